@@ -1,0 +1,122 @@
+"""The ``lake-coverage`` command: plan routes offline and list the planners."""
+
+import argparse
+import json
+from pathlib import Path
+import sys
+
+from lake_coverage.errors import LakeCoverageError
+from lake_coverage.maps import load_map
+from lake_coverage.planners import DEFAULT_PLANNER, PLANNERS
+from lake_coverage.planning import plan_coverage
+
+PROGRAM = 'lake-coverage'
+EXIT_BAD_INPUT = 2
+
+
+def format_metrics(route, resolution):
+    """Return the metrics table that ``plan`` prints, one figure per line."""
+    metrics = route.metrics
+    unreachable = metrics.unreachable_water_cells
+    rows = [
+        ('planner', route.planner),
+        ('start (cells)', f'({route.start[0]}, {route.start[1]})'),
+        ('connectivity', f'{route.connectivity}'),
+        ('coverage', f'{metrics.coverage:.1%} ({metrics.covered_water_cells} / '
+                     f'{metrics.reachable_water_cells} reachable water cells)'),
+        ('repetition rate', f'{metrics.repetition_rate:.1%} ({metrics.revisits} revisits / '
+                            f'{metrics.distinct_cells} distinct cells)'),
+        ('path length', f'{metrics.path_length_m:.2f} m ({metrics.route_points} points, '
+                        f'{resolution:g} m cells)'),
+        ('turns', f'{metrics.turns}'),
+        ('turning angle', f'{metrics.turning_angle_deg:.0f} deg'),
+        ('planning time', f'{metrics.planning_time_s * 1000.0:.1f} ms'),
+        ('unreachable water', f'{unreachable} cells'),
+    ]
+    lines = [f'{label:<18} {value}' for label, value in rows]
+    if unreachable:
+        cells = ', '.join(f'({x}, {y})' for x, y in route.unreachable_cells[:8].tolist())
+        more = f' and {unreachable - 8} more' if unreachable > 8 else ''
+        lines.append(f'{"":<18} at {cells}{more}')
+    return '\n'.join(lines)
+
+
+def command_plan(arguments):
+    """Plan one route and print its metrics; write JSON and PNG when asked."""
+    lake_map = load_map(arguments.map)
+    route = plan_coverage(lake_map, arguments.planner,
+                          tuple(arguments.start) if arguments.start else None,
+                          arguments.connectivity)
+    print(format_metrics(route, lake_map.resolution))
+    if arguments.json:
+        document = route.as_dict()
+        document['map'] = str(arguments.map)
+        document['resolution'] = lake_map.resolution
+        _write(arguments.json, json.dumps(document, indent=1) + '\n')
+    if arguments.png:
+        from lake_coverage.render import draw_route, route_title
+        _ensure_folder(arguments.png)
+        draw_route(lake_map, route.cells, arguments.png, route_title(route))
+    return 0
+
+
+def command_planners(_arguments):
+    """Print one line per registered planner."""
+    for name, planner in sorted(PLANNERS.items()):
+        default = ' (default)' if name == DEFAULT_PLANNER else ''
+        print(f'{name:<14} {planner.summary}{default}')
+    return 0
+
+
+def _ensure_folder(path):
+    folder = Path(path).parent
+    if not folder.is_dir():
+        raise LakeCoverageError(f'{path}: folder {folder} does not exist')
+
+
+def _write(path, text):
+    _ensure_folder(path)
+    try:
+        Path(path).write_text(text, encoding='utf-8')
+    except OSError as error:
+        raise LakeCoverageError(f'{path}: cannot write ({error.strerror})') from None
+
+
+def build_parser():
+    """Return the argument parser of ``lake-coverage``."""
+    parser = argparse.ArgumentParser(
+        prog=PROGRAM, description='Plan full-coverage routes for lake-cleaning boats.')
+    commands = parser.add_subparsers(dest='command', required=True, metavar='COMMAND')
+
+    plan = commands.add_parser('plan', help='plan a coverage route over a Nav2 map')
+    plan.add_argument('map', type=Path, help='Nav2 map YAML (image beside it)')
+    plan.add_argument('--planner', default=DEFAULT_PLANNER, choices=sorted(PLANNERS),
+                      help=f'planner to use (default {DEFAULT_PLANNER})')
+    plan.add_argument('--start', nargs=2, type=int, metavar=('X', 'Y'),
+                      help='start cell: x = column from the left, y = row from the bottom; '
+                           'default: the top-left cell of the largest body of water')
+    plan.add_argument('--connectivity', type=int, choices=(4, 8),
+                      help="neighbours per step (default: the planner's own)")
+    plan.add_argument('--json', type=Path, metavar='OUT.json',
+                      help='write planner, start, route cells and metrics as JSON')
+    plan.add_argument('--png', type=Path, metavar='OUT.png',
+                      help='draw the route coloured by visit count, as the paper does')
+    plan.set_defaults(handler=command_plan)
+
+    planners = commands.add_parser('planners', help='list the registered planners')
+    planners.set_defaults(handler=command_planners)
+    return parser
+
+
+def main(argv=None):
+    """Run the command line; bad input ends with one line on stderr and exit status 2."""
+    arguments = build_parser().parse_args(argv)
+    try:
+        return arguments.handler(arguments)
+    except LakeCoverageError as error:
+        print(f'{PROGRAM}: error: {error}', file=sys.stderr)
+        return EXIT_BAD_INPUT
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,160 @@
+"""Routes and their metrics, computed from the cells of the route and the map alone."""
+
+from dataclasses import asdict, dataclass
+import math
+
+from lake_coverage.preparation import reachable_from
+from lake_coverage.search import step_is_allowed
+import numpy as np
+
+
+def as_cell_array(cells):
+    """Return route cells as an int64 array of shape (N, 2) holding (x, y) rows."""
+    array = np.asarray(cells, dtype=np.int64)
+    if array.size == 0:
+        return array.reshape(0, 2)
+    if array.ndim != 2 or array.shape[1] != 2:
+        raise ValueError(f'route cells must be (x, y) pairs, got an array of shape {array.shape}')
+    return array
+
+
+def merge_consecutive_duplicates(cells):
+    """Drop each point that repeats the one before it (a route standing still is not a visit)."""
+    cells = as_cell_array(cells)
+    if len(cells) == 0:
+        return cells
+    keep = np.ones(len(cells), dtype=bool)
+    keep[1:] = np.any(cells[1:] != cells[:-1], axis=1)
+    return cells[keep]
+
+
+@dataclass(frozen=True)
+class RouteMetrics:
+    """
+    The figures of one route.  Cell counts are grid cells, lengths metres, angles degrees.
+
+    ``repetition_rate`` is (visits beyond the first) / (distinct cells covered), the seed paper's
+    figure, counted after consecutive duplicate points are merged.  ``coverage`` is the share of
+    the water reachable from the route's first cell that the route visits.
+    """
+
+    route_points: int
+    distinct_cells: int
+    revisits: int
+    repetition_rate: float
+    reachable_water_cells: int
+    covered_water_cells: int
+    coverage: float
+    path_length_m: float
+    turns: int
+    turning_angle_deg: float
+    unreachable_water_cells: int
+    planning_time_s: float
+
+    def as_dict(self):
+        """Return the metrics as a plain dictionary (for JSON)."""
+        return asdict(self)
+
+
+def heading_changes(cells):
+    """Return the turning angle in degrees (0..180) at each interior point of a merged route."""
+    steps = np.diff(as_cell_array(cells), axis=0).astype(np.float64)
+    if len(steps) < 2:
+        return np.zeros(0)
+    headings = np.arctan2(steps[:, 1], steps[:, 0])
+    change = np.abs(np.diff(headings))
+    change = np.minimum(change, 2.0 * math.pi - change)
+    return np.degrees(change)
+
+
+def measure_route(cells, water, resolution, planning_time_s=0.0):
+    """
+    Compute every metric of a route over a water grid.
+
+    :param cells: the route, (x, y) cells in order; its first cell is the start.
+    :param water: bool [y, x], the map's water cells.
+    :param resolution: metres per cell.
+    :param planning_time_s: how long planning took, seconds (measured by the caller).
+    """
+    route = merge_consecutive_duplicates(cells)
+    water = np.asarray(water, dtype=bool)
+    if len(route) == 0:
+        raise ValueError('cannot measure an empty route')
+    flat = route[:, 1] * water.shape[1] + route[:, 0]
+    distinct = np.unique(flat)
+    reachable = reachable_from(water, tuple(route[0]))
+    reachable_count = int(reachable.sum())
+    covered = int(reachable.ravel()[distinct].sum())
+    steps = np.diff(route, axis=0)
+    length_cells = float(np.hypot(steps[:, 0], steps[:, 1]).sum()) if len(steps) else 0.0
+    angles = heading_changes(route)
+    turning = angles > 1e-9
+    return RouteMetrics(
+        route_points=int(len(route)),
+        distinct_cells=int(len(distinct)),
+        revisits=int(len(route) - len(distinct)),
+        repetition_rate=float((len(route) - len(distinct)) / len(distinct)),
+        reachable_water_cells=reachable_count,
+        covered_water_cells=covered,
+        coverage=covered / reachable_count if reachable_count else 0.0,
+        path_length_m=length_cells * float(resolution),
+        turns=int(turning.sum()),
+        turning_angle_deg=float(angles[turning].sum()),
+        unreachable_water_cells=int((water & ~reachable).sum()),
+        planning_time_s=float(planning_time_s),
+    )
+
+
+def route_problems(cells, water, connectivity):
+    """
+    List what makes a route invalid: steps that are not allowed moves, or cells not water.
+
+    Returns an empty list for a valid route.  Consecutive duplicates are merged first.
+    """
+    route = merge_consecutive_duplicates(cells)
+    water = np.asarray(water, dtype=bool)
+    height, width = water.shape
+    problems = []
+    for x, y in route:
+        if not (0 <= x < width and 0 <= y < height) or not water[y, x]:
+            problems.append(f'cell ({x}, {y}) is not water')
+    largest_step = 1 if connectivity == 4 else 2
+    for (x0, y0), (x1, y1) in zip(route[:-1], route[1:]):
+        dx, dy = int(x1 - x0), int(y1 - y0)
+        if abs(dx) > 1 or abs(dy) > 1 or abs(dx) + abs(dy) > largest_step:
+            problems.append(f'step ({x0}, {y0}) -> ({x1}, {y1}) is not a move to a neighbour')
+        elif water[y0, x0] and not step_is_allowed(water, int(x0), int(y0), dx, dy):
+            problems.append(f'step ({x0}, {y0}) -> ({x1}, {y1}) slips between two obstacles')
+    return problems
+
+
+@dataclass(frozen=True)
+class CoverageRoute:
+    """
+    A planned route with what is needed to judge it.
+
+    :ivar planner: registry name of the planner that made it.
+    :ivar start: (x, y) start cell.
+    :ivar connectivity: 4 or 8.
+    :ivar cells: int array (N, 2) of (x, y) cells in the order sailed.
+    :ivar metrics: RouteMetrics of ``cells``.
+    :ivar unreachable_cells: int array (M, 2) of the water cells the boat cannot reach.
+    """
+
+    planner: str
+    start: tuple
+    connectivity: int
+    cells: np.ndarray
+    metrics: RouteMetrics
+    unreachable_cells: np.ndarray
+
+    def as_dict(self):
+        """Return the JSON form: planner, start, connectivity, cells, metrics, unreachable."""
+        return {
+            'planner': self.planner,
+            'start': [int(v) for v in self.start],
+            'connectivity': self.connectivity,
+            'cells': self.cells.tolist(),
+            'metrics': self.metrics.as_dict(),
+            'unreachable_cells': self.unreachable_cells.tolist(),
+        }

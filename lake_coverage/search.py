@@ -1,0 +1,119 @@
+"""
+Shortest paths on a water grid: A* between two cells and Dijkstra to the nearest goal.
+
+Cells are (x, y) tuples on a boolean grid indexed ``[y, x]``.  Steps go to the 4 or 8
+neighbours; a straight step costs 1 cell and a diagonal one sqrt(2).  A diagonal step is allowed
+only when at least one of the two cells it passes between is water, so a route never slips
+between two obstacles that touch at a corner.
+"""
+
+import heapq
+import math
+
+SQRT2 = math.sqrt(2.0)
+
+# North, east, south, west, then the diagonals.  The order breaks ties between equally short
+# paths, so it is part of the contract: it is the one that reproduces the paper's detours.
+ORTHOGONAL_STEPS = ((0, 1), (1, 0), (0, -1), (-1, 0))
+DIAGONAL_STEPS = ((1, 1), (1, -1), (-1, -1), (-1, 1))
+
+
+def steps_for(connectivity):
+    """Return the (dx, dy) moves of a 4- or 8-connected grid."""
+    if connectivity == 4:
+        return ORTHOGONAL_STEPS
+    if connectivity == 8:
+        return ORTHOGONAL_STEPS + DIAGONAL_STEPS
+    raise ValueError(f'connectivity must be 4 or 8, got {connectivity!r}')
+
+
+def step_is_allowed(water, x, y, dx, dy):
+    """Tell whether the boat may move from water cell (x, y) to (x + dx, y + dy)."""
+    height, width = water.shape
+    nx, ny = x + dx, y + dy
+    if not (0 <= nx < width and 0 <= ny < height) or not water[ny, nx]:
+        return False
+    if dx and dy:
+        return bool(water[y, nx] or water[ny, x])
+    return True
+
+
+def heuristic(connectivity, x, y, goal_x, goal_y):
+    """Admissible distance estimate in cells: Manhattan for 4, octile for 8 neighbours."""
+    ax, ay = abs(goal_x - x), abs(goal_y - y)
+    if connectivity == 4:
+        return ax + ay
+    return max(ax, ay) + (SQRT2 - 1.0) * min(ax, ay)
+
+
+def _neighbours(water, x, y, steps):
+    for dx, dy in steps:
+        if step_is_allowed(water, x, y, dx, dy):
+            yield x + dx, y + dy, (SQRT2 if dx and dy else 1.0)
+
+
+def _trace(parents, cell):
+    path = [cell]
+    while parents[cell] is not None:
+        cell = parents[cell]
+        path.append(cell)
+    path.reverse()
+    return path
+
+
+def _best_first(water, start, is_goal, estimate, connectivity):
+    """
+    Search from ``start`` until a goal cell is taken from the frontier; return the path to it.
+
+    ``estimate(x, y)`` is an admissible remaining cost (0 everywhere makes this Dijkstra).
+    Entries with equal priority leave the frontier first in, first out.
+    """
+    steps = steps_for(connectivity)
+    start = tuple(start)
+    best = {start: 0.0}
+    parents = {start: None}
+    closed = set()
+    counter = 0
+    frontier = [(estimate(*start), counter, start)]
+    while frontier:
+        _, _, cell = heapq.heappop(frontier)
+        if cell in closed:
+            continue
+        if is_goal(*cell):
+            return _trace(parents, cell)
+        closed.add(cell)
+        cost = best[cell]
+        for nx, ny, step_cost in _neighbours(water, cell[0], cell[1], steps):
+            neighbour = (nx, ny)
+            new_cost = cost + step_cost
+            if neighbour not in closed and new_cost < best.get(neighbour, math.inf) - 1e-9:
+                best[neighbour] = new_cost
+                parents[neighbour] = cell
+                counter += 1
+                heapq.heappush(frontier, (new_cost + estimate(nx, ny), counter, neighbour))
+    return None
+
+
+def astar(water, start, goal, connectivity=4):
+    """
+    Return a shortest path from ``start`` to ``goal`` as a list of cells, both included.
+
+    Returns None when the goal cannot be reached.  Among equally short paths the one found first
+    in the order of ``steps_for`` wins (first in, first out among equal estimates).
+    """
+    goal_x, goal_y = goal
+    return _best_first(
+        water, start, lambda x, y: x == goal_x and y == goal_y,
+        lambda x, y: heuristic(connectivity, x, y, goal_x, goal_y), connectivity)
+
+
+def nearest_path(water, start, is_goal, connectivity=4):
+    """
+    Return a shortest path from ``start`` to the nearest other cell where ``is_goal(x, y)`` holds.
+
+    A Dijkstra search over the water; the path includes both ends, None when no goal is reached.
+    """
+    start_x, start_y = start
+    return _best_first(
+        water, start, lambda x, y: (x != start_x or y != start_y) and is_goal(x, y),
+        lambda x, y: 0.0, connectivity)

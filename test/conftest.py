@@ -1,0 +1,28 @@
+"""Shared fixtures: the packaged paper lake and the paper's published routes."""
+
+import json
+from pathlib import Path
+
+from lake_coverage.maps import load_map, paper_cell_to_grid
+import pytest
+
+REPOSITORY = Path(__file__).resolve().parents[1]
+PAPER_LAKE_YAML = REPOSITORY / 'config' / 'maps' / 'paper_lake.yaml'
+PAPER_FIXTURE = Path(__file__).resolve().parent / 'fixtures' / 'paper_map.json'
+
+
+@pytest.fixture(scope='session')
+def paper_lake():
+    return load_map(PAPER_LAKE_YAML)
+
+
+@pytest.fixture(scope='session')
+def paper_data():
+    return json.loads(PAPER_FIXTURE.read_text())
+
+
+def published_route(paper_data, key):
+    """Return a published paper route converted to grid (x, y) cells."""
+    height = len(paper_data['grid'])
+    return [paper_cell_to_grid(row, column, height)
+            for row, column in paper_data[key]['sequence']]

@@ -1,0 +1,92 @@
+"""The ``lake-coverage`` command as a user runs it, in a separate process."""
+
+import json
+from pathlib import Path
+import subprocess
+import sys
+
+from conftest import PAPER_LAKE_YAML
+from lake_coverage.maps import load_map
+from lake_coverage.route import measure_route
+import numpy as np
+import pytest
+
+COMMAND = Path(sys.executable).parent / 'lake-coverage'
+
+
+def run(*arguments):
+    return subprocess.run([str(COMMAND), *map(str, arguments)], capture_output=True, text=True,
+                          timeout=120)
+
+
+def test_console_script_is_installed():
+    assert COMMAND.is_file(), f'{COMMAND} missing: run make venv'
+
+
+def test_planners_lists_each_planner_on_one_line():
+    result = run('planners')
+    assert result.returncode == 0
+    names = [line.split()[0] for line in result.stdout.splitlines()]
+    assert names == ['zigzag', 'zigzag_turn']
+
+
+def test_plan_prints_the_table_and_writes_json_and_png(tmp_path):
+    result = run('plan', PAPER_LAKE_YAML, '--planner', 'zigzag_turn', '--json',
+                 tmp_path / 'route.json', '--png', tmp_path / 'route.png')
+    assert result.returncode == 0, result.stderr
+    assert 'repetition rate    21.2% (7 revisits / 33 distinct cells)' in result.stdout
+    assert 'coverage           100.0% (33 / 33 reachable water cells)' in result.stdout
+    document = json.loads((tmp_path / 'route.json').read_text())
+    assert document['planner'] == 'zigzag_turn'
+    assert document['start'] == [0, 4]
+    assert document['cells'][0] == [0, 4]
+    # Every metric can be recomputed from the file and the map alone.
+    lake_map = load_map(PAPER_LAKE_YAML)
+    recomputed = measure_route(np.array(document['cells']), lake_map.water,
+                               document['resolution'], document['metrics']['planning_time_s'])
+    assert recomputed.as_dict() == document['metrics']
+    assert (tmp_path / 'route.png').read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+
+
+def test_start_and_connectivity_are_honoured(tmp_path):
+    result = run('plan', PAPER_LAKE_YAML, '--planner', 'zigzag', '--start', '7', '0',
+                 '--connectivity', '8', '--json', tmp_path / 'r.json')
+    assert result.returncode == 0, result.stderr
+    document = json.loads((tmp_path / 'r.json').read_text())
+    assert document['start'] == [7, 0]
+    assert document['connectivity'] == 8
+
+
+@pytest.mark.parametrize('arguments, message', [
+    (['plan', 'no/such/map.yaml'], 'no/such/map.yaml: map file does not exist'),
+    (['plan', PAPER_LAKE_YAML, '--start', '8', '0'], 'start (8, 0) is outside the map'),
+    (['plan', PAPER_LAKE_YAML, '--start', '3', '4'], 'start (3, 4) is not water'),
+])
+def test_bad_input_is_one_line_and_exit_2(arguments, message):
+    result = run(*arguments)
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1
+    assert lines[0].startswith(f'lake-coverage: error: {message}')
+    assert 'Traceback' not in result.stderr
+
+
+def test_malformed_yaml_and_unreadable_image(tmp_path):
+    (tmp_path / 'bad.yaml').write_text('image: [oops')
+    result = run('plan', tmp_path / 'bad.yaml')
+    assert result.returncode == 2
+    assert 'malformed YAML' in result.stderr and len(result.stderr.strip().splitlines()) == 1
+    (tmp_path / 'img.pgm').write_bytes(b'P5\n8 5\n255\n')
+    (tmp_path / 'img.yaml').write_text(
+        'image: img.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 0\n'
+        'occupied_thresh: 0.65\nfree_thresh: 0.196\n')
+    result = run('plan', tmp_path / 'img.yaml')
+    assert result.returncode == 2
+    assert 'img.pgm: cannot read map image' in result.stderr
+    assert 'Traceback' not in result.stderr
+
+
+def test_unwritable_output_is_reported(tmp_path):
+    result = run('plan', PAPER_LAKE_YAML, '--json', tmp_path / 'missing' / 'r.json')
+    assert result.returncode == 2
+    assert 'does not exist' in result.stderr

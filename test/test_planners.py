@@ -1,0 +1,83 @@
+"""The paper's planners on the paper's lake, and on small maps with exact expectations."""
+
+from conftest import published_route
+from lake_coverage.errors import PlanningInputError
+from lake_coverage.maps import lake_map_from_matrix, LakeMap
+from lake_coverage.planners import DEFAULT_PLANNER, get_planner, PLANNERS
+from lake_coverage.planning import plan_coverage
+from lake_coverage.preparation import default_start
+from lake_coverage.route import merge_consecutive_duplicates, route_problems
+import numpy as np
+import pytest
+
+
+def test_registry_lists_both_paper_planners():
+    assert {'zigzag', 'zigzag_turn'} <= set(PLANNERS)
+    assert DEFAULT_PLANNER in PLANNERS
+    with pytest.raises(ValueError, match="unknown planner 'spiral'; known planners: "):
+        get_planner('spiral')
+
+
+def test_default_start_is_the_papers_start(paper_lake):
+    assert default_start(paper_lake.water) == (0, 4)
+
+
+def test_zigzag_reproduces_the_published_route_before_optimisation(paper_lake, paper_data):
+    route = plan_coverage(paper_lake, 'zigzag')
+    published = merge_consecutive_duplicates(
+        published_route(paper_data, 'published_before_optimization'))
+    assert route.connectivity == 4
+    assert route.cells.tolist() == published.tolist()
+    assert route.metrics.covered_water_cells == 33
+    assert route.metrics.revisits == 21
+
+
+def test_zigzag_turn_covers_the_paper_lake_at_or_below_21_2_percent(paper_lake):
+    route = plan_coverage(paper_lake, 'zigzag_turn')
+    assert route.connectivity == 8
+    assert route.metrics.covered_water_cells == 33
+    assert route.metrics.reachable_water_cells == 33
+    assert route.metrics.repetition_rate <= 7 / 33
+    assert route_problems(route.cells, paper_lake.water, 8) == []
+
+
+def test_zigzag_turn_takes_the_open_side_where_the_paper_slipped(paper_lake):
+    cells = plan_coverage(paper_lake, 'zigzag_turn').cells.tolist()
+    at = cells.index([2, 2])
+    # The paper went (2, 2) -> (3, 1) between two obstacles; we go round above them.
+    assert cells[at + 1] == [3, 3]
+
+
+@pytest.mark.parametrize('planner', sorted(PLANNERS))
+def test_unreachable_water_is_reported_not_dropped(planner):
+    lake_map = lake_map_from_matrix([[0, 0, 1, 0],
+                                     [0, 0, 1, 0]])
+    route = plan_coverage(lake_map, planner, start=(0, 0))
+    assert route.metrics.coverage == 1.0
+    assert route.metrics.unreachable_water_cells == 2
+    assert sorted(route.unreachable_cells.tolist()) == [[3, 0], [3, 1]]
+
+
+@pytest.mark.parametrize('planner', sorted(PLANNERS))
+def test_open_rectangle_is_a_plain_zigzag(planner):
+    lake_map = LakeMap(np.zeros((3, 4), dtype=np.int8), 1.0)
+    route = plan_coverage(lake_map, planner)
+    assert route.cells.tolist() == [[0, 2], [1, 2], [2, 2], [3, 2], [3, 1], [2, 1], [1, 1],
+                                    [0, 1], [0, 0], [1, 0], [2, 0], [3, 0]]
+    assert route.metrics.repetition_rate == 0.0
+    assert route.metrics.turns == 4
+
+
+@pytest.mark.parametrize('start, message', [
+    ((9, 0), r'start \(9, 0\) is outside the map'),
+    ((2, 0), r'start \(2, 0\) is not water'),
+])
+def test_bad_start_is_refused_with_the_reason(start, message):
+    lake_map = lake_map_from_matrix([[0, 0, 1, 0]])
+    with pytest.raises(PlanningInputError, match=message):
+        plan_coverage(lake_map, 'zigzag', start=start)
+
+
+def test_map_without_water_is_refused():
+    with pytest.raises(PlanningInputError, match='no water cells'):
+        plan_coverage(LakeMap(np.full((2, 2), 100, dtype=np.int8), 1.0))
