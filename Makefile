@@ -9,11 +9,21 @@ OUT ?= out
 
 venv: $(STAMP)
 
-$(STAMP): requirements.txt constraints.txt setup.py setup.cfg package.xml
+$(STAMP): requirements.txt constraints.txt setup.py setup.cfg package.xml tools/ros2_compat/setup.py
 	@command -v $(PYTHON) >/dev/null || { echo "make: $(PYTHON) not found; set PYTHON=python3.11 or install Python 3.11" >&2; exit 2; }
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -c constraints.txt -r requirements.txt
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -c constraints.txt --no-deps --no-build-isolation -e .
+	@# An editable install leaves share/ empty: link it to the source tree, as colcon's
+	@# --symlink-install does, so ament_index finds the package and its config/.
+	mkdir -p $(VENV)/share/ament_index/resource_index/packages $(VENV)/share/lake_coverage
+	touch $(VENV)/share/ament_index/resource_index/packages/lake_coverage
+	ln -sfn $(CURDIR)/config $(VENV)/share/lake_coverage/config
+	ln -sf $(CURDIR)/package.xml $(VENV)/share/lake_coverage/package.xml
+	@# The ROS 2 wheels have no ros2cli: add the small ros2 of tools/ros2_compat unless a real
+	@# one is on PATH (a sourced ROS 2 install).
+	if command -v ros2 >/dev/null 2>&1; then echo "using $$(command -v ros2)"; else \
+		$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e tools/ros2_compat; fi
 	touch $@
 
 demo: venv

@@ -34,6 +34,9 @@ setup(
     entry_points={
         'console_scripts': [
             'lake-coverage = lake_coverage.cli:main',
+            'map_server = lake_coverage.nodes.map_server:main',
+            'planner = lake_coverage.nodes.planner:main',
+            'boat = lake_coverage.nodes.boat:main',
         ],
     },
 )

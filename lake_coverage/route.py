@@ -18,6 +18,13 @@ def as_cell_array(cells):
     return array
 
 
+def repetition_rate(visits, distinct_cells):
+    """Return (visits beyond the first) / (distinct cells visited); 0 when nothing is visited."""
+    if distinct_cells == 0:
+        return 0.0
+    return float((visits - distinct_cells) / distinct_cells)
+
+
 def merge_consecutive_duplicates(cells):
     """Drop each point that repeats the one before it (a route standing still is not a visit)."""
     cells = as_cell_array(cells)
@@ -93,7 +100,7 @@ def measure_route(cells, water, resolution, planning_time_s=0.0):
         route_points=int(len(route)),
         distinct_cells=int(len(distinct)),
         revisits=int(len(route) - len(distinct)),
-        repetition_rate=float((len(route) - len(distinct)) / len(distinct)),
+        repetition_rate=repetition_rate(len(route), len(distinct)),
         reachable_water_cells=reachable_count,
         covered_water_cells=covered,
         coverage=covered / reachable_count if reachable_count else 0.0,

@@ -1,0 +1,73 @@
+"""
+Grid cells <-> map-frame metres, for a LakeMap's resolution and origin (x, y, yaw).
+
+Cell (x, y) covers [x, x + 1) x [y, y + 1) in grid units; its centre is at (x + 0.5, y + 0.5)
+cells from the origin, rotated by the origin's yaw, as in nav_msgs/OccupancyGrid.
+"""
+
+import math
+
+import numpy as np
+
+
+def cell_centres(cells, lake_map):
+    """Return float array (N, 2): map-frame metres of the centres of (x, y) cells."""
+    cells = np.asarray(cells, dtype=np.float64).reshape(-1, 2)
+    origin_x, origin_y, yaw = lake_map.origin
+    local = (cells + 0.5) * lake_map.resolution
+    cos_yaw, sin_yaw = math.cos(yaw), math.sin(yaw)
+    return np.column_stack([origin_x + cos_yaw * local[:, 0] - sin_yaw * local[:, 1],
+                            origin_y + sin_yaw * local[:, 0] + cos_yaw * local[:, 1]])
+
+
+def points_to_cells(points, lake_map):
+    """Return int array (N, 2): the (x, y) cell containing each map-frame point (metres)."""
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    origin_x, origin_y, yaw = lake_map.origin
+    dx, dy = points[:, 0] - origin_x, points[:, 1] - origin_y
+    cos_yaw, sin_yaw = math.cos(yaw), math.sin(yaw)
+    local = np.column_stack([cos_yaw * dx + sin_yaw * dy, -sin_yaw * dx + cos_yaw * dy])
+    return np.floor(local / lake_map.resolution).astype(np.int64)
+
+
+def travel_headings(points):
+    """
+    Return the yaw (radians) of travel at each point of a polyline, shape (N,).
+
+    A point's heading is that of the segment leaving it; the last point keeps the heading of the
+    segment that reached it.  Zero-length segments take the heading of the next real one.
+    """
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    headings = np.zeros(len(points))
+    if len(points) < 2:
+        return headings
+    steps = np.diff(points, axis=0)
+    moving = np.hypot(steps[:, 0], steps[:, 1]) > 0
+    segment_yaw = np.arctan2(steps[:, 1], steps[:, 0])
+    if moving.any():
+        # Carry each real heading back over the zero-length segments before it.
+        index = np.where(moving, np.arange(len(steps)), len(steps))
+        next_moving = np.minimum.accumulate(index[::-1])[::-1]
+        last_moving = np.flatnonzero(moving)[-1]
+        next_moving = np.where(next_moving == len(steps), last_moving, next_moving)
+        segment_yaw = segment_yaw[next_moving]
+    headings[:-1] = segment_yaw
+    headings[-1] = segment_yaw[-1]
+    return headings
+
+
+def line_cells(start, end):
+    """
+    Return the cells (x, y) a straight step sequence passes from ``start`` to ``end``.
+
+    Both ends included.  For the horizontal, vertical and diagonal segments of an 8-connected
+    route this is exactly the cells of the route; other directions are rounded per step.
+    """
+    (x0, y0), (x1, y1) = start, end
+    count = max(abs(x1 - x0), abs(y1 - y0))
+    if count == 0:
+        return np.array([[x0, y0]], dtype=np.int64)
+    fractions = np.arange(count + 1) / count
+    xs = np.rint(x0 + fractions * (x1 - x0)).astype(np.int64)
+    ys = np.rint(y0 + fractions * (y1 - y0)).astype(np.int64)
+    return np.column_stack([xs, ys])

@@ -1,0 +1,132 @@
+"""The one place that converts between core types and ROS 2 messages."""
+
+import array
+import math
+
+from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion
+from lake_coverage.errors import PlanningInputError
+from lake_coverage.geometry import cell_centres, travel_headings
+from lake_coverage.maps import LakeMap
+from lake_coverage.route import merge_consecutive_duplicates
+from nav_msgs.msg import GridCells, OccupancyGrid, Path
+import numpy as np
+
+
+def yaw_to_quaternion(yaw):
+    """Return the Quaternion of a rotation by ``yaw`` radians about z."""
+    return Quaternion(x=0.0, y=0.0, z=math.sin(yaw / 2.0), w=math.cos(yaw / 2.0))
+
+
+def quaternion_to_yaw(quaternion):
+    """Return the rotation about z (radians) of a Quaternion."""
+    q = quaternion
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def lake_map_to_occupancy_grid(lake_map, frame_id, stamp):
+    """Return the nav_msgs/OccupancyGrid of a LakeMap (row-major, row 0 at the bottom)."""
+    message = OccupancyGrid()
+    message.header.frame_id = frame_id
+    message.header.stamp = stamp
+    message.info.map_load_time = stamp
+    message.info.resolution = float(lake_map.resolution)
+    message.info.width = lake_map.width
+    message.info.height = lake_map.height
+    message.info.origin = Pose()
+    message.info.origin.position.x, message.info.origin.position.y, yaw = lake_map.origin
+    message.info.origin.orientation = yaw_to_quaternion(yaw)
+    message.data = array.array('b', lake_map.occupancy.astype(np.int8).tobytes())
+    return message
+
+
+def occupancy_grid_to_lake_map(message):
+    """
+    Return the LakeMap of a nav_msgs/OccupancyGrid.
+
+    :raises PlanningInputError: naming what is wrong: a zero size, a data length that is not
+        width * height, values outside -1..100, or a resolution that is not a positive number.
+    """
+    info = message.info
+    width, height = int(info.width), int(info.height)
+    if width == 0 or height == 0:
+        raise PlanningInputError(f'map has zero size ({width} x {height} cells)')
+    if len(message.data) != width * height:
+        raise PlanningInputError(
+            f'map data has {len(message.data)} values, but width * height is '
+            f'{width} * {height} = {width * height}')
+    resolution = float(info.resolution)
+    if not (math.isfinite(resolution) and resolution > 0):
+        raise PlanningInputError(f'map resolution must be a positive number, got {resolution}')
+    # The message's data is an array.array('b'); read it without a copy.
+    data = np.frombuffer(message.data, dtype=np.int8)
+    bad = (data < -1) | (data > 100)
+    if bad.any():
+        index = int(np.flatnonzero(bad)[0])
+        raise PlanningInputError(
+            f'map has {int(bad.sum())} values outside -1..100, the first {int(data[index])} at '
+            f'cell ({index % width}, {index // width})')
+    position = info.origin.position
+    origin = (position.x, position.y, quaternion_to_yaw(info.origin.orientation))
+    if not all(math.isfinite(v) for v in origin):
+        raise PlanningInputError(f'map origin must be finite, got {origin}')
+    return LakeMap(data.reshape(height, width).copy(), resolution, origin)
+
+
+def route_to_path(cells, lake_map, frame_id, stamp):
+    """
+    Return the nav_msgs/Path of a route: one pose per route point, at the cell centres.
+
+    Consecutive duplicate points are merged; each pose faces the direction of travel.
+    """
+    route = merge_consecutive_duplicates(cells)
+    points = cell_centres(route, lake_map)
+    headings = travel_headings(points)
+    message = Path()
+    message.header.frame_id = frame_id
+    message.header.stamp = stamp
+    poses = []
+    for (x, y), yaw in zip(points.tolist(), headings.tolist()):
+        pose = PoseStamped()
+        pose.header.frame_id = frame_id
+        pose.header.stamp = stamp
+        pose.pose.position.x = x
+        pose.pose.position.y = y
+        pose.pose.orientation = yaw_to_quaternion(yaw)
+        poses.append(pose)
+    message.poses = poses
+    return message
+
+
+def path_to_points(message):
+    """Return float array (N, 2) of the map-frame positions of a nav_msgs/Path, metres."""
+    return np.array([[pose.pose.position.x, pose.pose.position.y] for pose in message.poses],
+                    dtype=np.float64).reshape(-1, 2)
+
+
+def pose_stamped(x, y, yaw, frame_id, stamp):
+    """Return a geometry_msgs/PoseStamped at (x, y) metres facing ``yaw`` radians."""
+    message = PoseStamped()
+    message.header.frame_id = frame_id
+    message.header.stamp = stamp
+    message.pose.position.x = float(x)
+    message.pose.position.y = float(y)
+    message.pose.orientation = yaw_to_quaternion(yaw)
+    return message
+
+
+def visited_grid_cells(cells, lake_map, frame_id, stamp):
+    """Return nav_msgs/GridCells holding the centres of the given (x, y) cells."""
+    message = GridCells()
+    message.header.frame_id = frame_id
+    message.header.stamp = stamp
+    message.cell_width = float(lake_map.resolution)
+    message.cell_height = float(lake_map.resolution)
+    message.cells = [Point(x=x, y=y, z=0.0) for x, y in cell_centres(cells, lake_map).tolist()]
+    return message
+
+
+def visit_count_grid(visit_counts, lake_map, frame_id, stamp):
+    """Return an OccupancyGrid of visit counts: -1 off the water, else the count capped at 100."""
+    values = np.where(lake_map.water, np.minimum(visit_counts, 100), -1).astype(np.int8)
+    counts_map = LakeMap(values, lake_map.resolution, lake_map.origin)
+    return lake_map_to_occupancy_grid(counts_map, frame_id, stamp)

@@ -1,0 +1,150 @@
+"""
+boat: a simulated boat that sails ``/coverage_path`` and reports what it covered.
+
+It publishes its pose, the cells it visited, their visit counts, its progress and its
+repetition rate, and logs one summary line when the path is done.  A new path replaces the old
+one at once (sailed from its first pose); visit counts carry on, since they are what the boat
+really did.  They start afresh only when a different map arrives.
+"""
+
+import time
+
+from geometry_msgs.msg import PoseStamped
+from lake_coverage.errors import LakeCoverageError
+from lake_coverage.messages import (
+    occupancy_grid_to_lake_map, path_to_points, pose_stamped, visit_count_grid,
+    visited_grid_cells)
+from lake_coverage.nodes.common import describe, exit_with, LATCHED_QOS, run_node
+from lake_coverage.simulation import BoatSimulation
+from nav_msgs.msg import GridCells, OccupancyGrid, Path
+import numpy as np
+from rcl_interfaces.msg import FloatingPointRange
+from rclpy.node import Node
+from std_msgs.msg import Float32
+
+
+def same_grid(first, second):
+    """Tell whether two LakeMaps have the same cells, size, resolution and origin."""
+    return (first.occupancy.shape == second.occupancy.shape
+            and first.resolution == second.resolution and first.origin == second.origin
+            and np.array_equal(first.occupancy, second.occupancy))
+
+
+class Boat(Node):
+    """Follow the latest coverage path at ``speed_mps`` and publish coverage as it goes."""
+
+    NODE_NAME = 'boat'
+
+    def __init__(self):
+        super().__init__(self.NODE_NAME)
+        self.declare_parameter('speed_mps', 1.5, describe(
+            'boat speed over the water, m/s',
+            floating_point_range=[FloatingPointRange(from_value=0.01, to_value=1000.0)]))
+        self.declare_parameter('rate_hz', 10.0, describe(
+            'simulation and publishing rate, Hz',
+            floating_point_range=[FloatingPointRange(from_value=0.5, to_value=200.0)]))
+        self.declare_parameter('time_scale', 1.0, describe(
+            'boat seconds per wall-clock second (a faster-than-real-time simulation)',
+            floating_point_range=[FloatingPointRange(from_value=0.01, to_value=100000.0)]))
+        self.add_post_set_parameters_callback(self._parameters_set)
+        self.simulation = None
+        self.frame_id = 'map'
+        self.pending_path = None
+        self.reported = True
+        self.pose_publisher = self.create_publisher(PoseStamped, 'boat/pose', 10)
+        self.cells_publisher = self.create_publisher(GridCells, 'coverage/visited_cells', 1)
+        self.counts_publisher = self.create_publisher(
+            OccupancyGrid, 'coverage/visit_counts', LATCHED_QOS)
+        self.progress_publisher = self.create_publisher(Float32, 'coverage/progress', 10)
+        self.repetition_publisher = self.create_publisher(
+            Float32, 'coverage/repetition_rate', 10)
+        self.create_subscription(OccupancyGrid, 'map', self._on_map, LATCHED_QOS)
+        self.create_subscription(Path, 'coverage_path', self._on_path, LATCHED_QOS)
+        self._last_tick = None
+        self._started_wall = None
+        self._counts_dirty = False
+        self.timer = self.create_timer(1.0 / self.get_parameter('rate_hz').value, self._tick)
+        self.get_logger().info('waiting for /map and /coverage_path')
+
+    def _parameters_set(self, parameters):
+        if any(parameter.name == 'rate_hz' for parameter in parameters):
+            self.timer.cancel()
+            self.timer = self.create_timer(1.0 / self.get_parameter('rate_hz').value,
+                                           self._tick)
+
+    def _on_map(self, message):
+        try:
+            lake_map = occupancy_grid_to_lake_map(message)
+        except LakeCoverageError as error:
+            self.get_logger().error(f'ignored map: {error}')
+            return
+        if self.simulation is not None and same_grid(self.simulation.lake_map, lake_map):
+            return
+        if self.simulation is not None:
+            self.get_logger().info('new map: visit counts start afresh')
+        self.simulation = BoatSimulation(lake_map)
+        self.frame_id = message.header.frame_id or 'map'
+        if self.pending_path is not None:
+            path, self.pending_path = self.pending_path, None
+            self._on_path(path)
+
+    def _on_path(self, message):
+        if self.simulation is None:
+            self.pending_path = message
+            self.get_logger().info('got a path before the map; it will start when /map arrives')
+            return
+        frame = message.header.frame_id or self.frame_id
+        if frame != self.frame_id:
+            self.get_logger().error(f'ignored path in frame {frame!r}: the map is in '
+                                    f'{self.frame_id!r}; keeping the current path')
+            return
+        try:
+            self.simulation.start_path(path_to_points(message))
+        except ValueError as error:
+            self.get_logger().error(f'ignored path: {error}; keeping the current path')
+            return
+        self.reported = False
+        self._counts_dirty = True
+        self._started_wall = time.monotonic()
+        self._last_tick = self._started_wall
+        self.get_logger().info(f'sailing a new path of {len(message.poses)} poses')
+
+    def _tick(self):
+        simulation = self.simulation
+        if simulation is None or self._last_tick is None:
+            return
+        now = time.monotonic()
+        elapsed, self._last_tick = now - self._last_tick, now
+        visited_before = int(simulation.visit_counts.sum())
+        if not simulation.finished:
+            simulation.advance(elapsed * self.get_parameter('time_scale').value,
+                               self.get_parameter('speed_mps').value)
+        self._counts_dirty |= int(simulation.visit_counts.sum()) != visited_before
+        self._publish(simulation)
+        if simulation.finished and not self.reported:
+            self.reported = True
+            self.get_logger().info(f'path done: {simulation.summary()} '
+                                   f'({now - self._started_wall:.1f} s wall clock)')
+
+    def _publish(self, simulation):
+        stamp = self.get_clock().now().to_msg()
+        x, y, yaw = simulation.pose()
+        self.pose_publisher.publish(pose_stamped(x, y, yaw, self.frame_id, stamp))
+        self.progress_publisher.publish(Float32(data=simulation.progress()))
+        self.repetition_publisher.publish(Float32(data=simulation.repetition_rate()))
+        if self._counts_dirty:
+            self._counts_dirty = False
+            lake_map = simulation.lake_map
+            self.cells_publisher.publish(visited_grid_cells(
+                simulation.visited_cells(), lake_map, self.frame_id, stamp))
+            self.counts_publisher.publish(visit_count_grid(
+                simulation.visit_counts, lake_map, self.frame_id, stamp))
+
+
+def main(args=None):
+    """Run the boat node."""
+    exit_with(run_node(Boat, args))
+
+
+if __name__ == '__main__':
+    main()

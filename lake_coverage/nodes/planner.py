@@ -1,0 +1,152 @@
+"""
+planner: plans a coverage route for every map on ``/map`` and publishes it on ``/coverage_path``.
+
+The start comes from the ``start_x`` / ``start_y`` parameters (map-frame metres; NaN, the
+default, means the core's default start) or from ``/initialpose`` (RViz's "2D Pose Estimate"),
+which sets those parameters.  Bad input is logged and the last good path stays published.
+"""
+
+import math
+
+from geometry_msgs.msg import PoseWithCovarianceStamped
+from lake_coverage.errors import LakeCoverageError, PlanningInputError
+from lake_coverage.geometry import points_to_cells
+from lake_coverage.messages import occupancy_grid_to_lake_map, route_to_path
+from lake_coverage.nodes.common import describe, exit_with, LATCHED_QOS, run_node
+from lake_coverage.planners import DEFAULT_PLANNER, PLANNERS
+from lake_coverage.planning import plan_coverage
+from lake_coverage.preparation import reachable_from
+from nav_msgs.msg import OccupancyGrid, Path
+from rcl_interfaces.msg import IntegerRange, SetParametersResult
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+PLAN_PARAMETERS = ('planner', 'connectivity', 'start_x', 'start_y')
+
+
+def start_cell(lake_map, start_x, start_y):
+    """
+    Return the grid cell of a start given in map-frame metres, or None for the default start.
+
+    :raises PlanningInputError: when the start is outside the map, on land, or cut off.
+    """
+    if math.isnan(start_x) and math.isnan(start_y):
+        return None
+    if math.isnan(start_x) or math.isnan(start_y):
+        raise PlanningInputError('set both start_x and start_y, or neither (NaN)')
+    (x, y), = points_to_cells([[start_x, start_y]], lake_map).tolist()
+    where = f'start ({start_x:.2f}, {start_y:.2f}) m, cell ({x}, {y}),'
+    if not (0 <= x < lake_map.width and 0 <= y < lake_map.height):
+        raise PlanningInputError(f'{where} is outside the map ({lake_map.width} x '
+                                 f'{lake_map.height} cells)')
+    water = lake_map.water
+    if not water[y, x]:
+        raise PlanningInputError(f'{where} is not water (it is land or unknown)')
+    if water.sum() > 1 and reachable_from(water, (x, y)).sum() == 1:
+        raise PlanningInputError(f'{where} is cut off from the water: no other water cell can '
+                                 f'be reached from it')
+    return x, y
+
+
+class Planner(Node):
+    """Replan on every new map and every parameter change; keep the last good path."""
+
+    NODE_NAME = 'planner'
+
+    def __init__(self):
+        super().__init__(self.NODE_NAME)
+        self.declare_parameter('planner', DEFAULT_PLANNER, describe(
+            'coverage planner to use', additional_constraints='one of: '
+            + ', '.join(sorted(PLANNERS))))
+        self.declare_parameter('connectivity', 0, describe(
+            "neighbours per step: 4 or 8; 0 means the planner's own default",
+            integer_range=[IntegerRange(from_value=0, to_value=8, step=4)]))
+        self.declare_parameter('start_x', math.nan, describe(
+            'start x in the map frame, metres; NaN: the top-left cell of the largest water body'))
+        self.declare_parameter('start_y', math.nan, describe(
+            'start y in the map frame, metres; NaN: the top-left cell of the largest water body'))
+        self.add_on_set_parameters_callback(self._check_parameters)
+        self.add_post_set_parameters_callback(self._parameters_set)
+        self.lake_map = None
+        self.frame_id = 'map'
+        self.path_publisher = self.create_publisher(Path, 'coverage_path', LATCHED_QOS)
+        self.create_subscription(OccupancyGrid, 'map', self._on_map, LATCHED_QOS)
+        self.create_subscription(PoseWithCovarianceStamped, 'initialpose',
+                                 self._on_initial_pose, 10)
+        self.get_logger().info('waiting for a map on /map')
+
+    def _check_parameters(self, parameters):
+        for parameter in parameters:
+            if parameter.name == 'planner' and parameter.value not in PLANNERS:
+                reason = (f'unknown planner {parameter.value!r}; known planners: '
+                          f'{", ".join(sorted(PLANNERS))}')
+                return SetParametersResult(successful=False, reason=reason)
+            if parameter.name in ('start_x', 'start_y') and math.isinf(parameter.value):
+                return SetParametersResult(successful=False,
+                                           reason=f'{parameter.name} must be finite or NaN')
+        return SetParametersResult(successful=True)
+
+    def _parameters_set(self, parameters):
+        if self.lake_map is not None and any(p.name in PLAN_PARAMETERS for p in parameters):
+            self._plan()
+
+    def _on_map(self, message):
+        try:
+            lake_map = occupancy_grid_to_lake_map(message)
+        except LakeCoverageError as error:
+            self.get_logger().error(f'ignored map: {error}; keeping the last good path')
+            return
+        self.lake_map = lake_map
+        self.frame_id = message.header.frame_id or 'map'
+        self._plan()
+
+    def _on_initial_pose(self, message):
+        frame = message.header.frame_id
+        if frame and frame != self.frame_id:
+            self.get_logger().error(f'ignored /initialpose in frame {frame!r}: the map is in '
+                                    f'{self.frame_id!r}')
+            return
+        position = message.pose.pose.position
+        if not (math.isfinite(position.x) and math.isfinite(position.y)):
+            self.get_logger().error('ignored /initialpose: its position is not finite')
+            return
+        self.get_logger().info(f'start from /initialpose: ({position.x:.2f}, '
+                               f'{position.y:.2f}) m')
+        self.set_parameters([
+            self._parameter('start_x', float(position.x)),
+            self._parameter('start_y', float(position.y))])
+
+    @staticmethod
+    def _parameter(name, value):
+        return Parameter(name, Parameter.Type.DOUBLE, value)
+
+    def _plan(self):
+        lake_map = self.lake_map
+        name = self.get_parameter('planner').value
+        connectivity = self.get_parameter('connectivity').value or None
+        try:
+            start = start_cell(lake_map, self.get_parameter('start_x').value,
+                               self.get_parameter('start_y').value)
+            route = plan_coverage(lake_map, name, start, connectivity)
+        except LakeCoverageError as error:
+            self.get_logger().error(f'cannot plan: {error}; keeping the last good path')
+            return
+        stamp = self.get_clock().now().to_msg()
+        self.path_publisher.publish(route_to_path(route.cells, lake_map, self.frame_id, stamp))
+        metrics = route.metrics
+        self.get_logger().info(
+            f'planned {route.planner} ({route.connectivity}-connected) from cell '
+            f'({route.start[0]}, {route.start[1]}): {metrics.route_points} poses, coverage '
+            f'{metrics.coverage:.1%} of {metrics.reachable_water_cells} reachable water cells, '
+            f'repetition rate {metrics.repetition_rate:.1%}, length {metrics.path_length_m:.1f} '
+            f'm, {metrics.turns} turns, planning time {metrics.planning_time_s:.3f} s, '
+            f'unreachable water {metrics.unreachable_water_cells} cells')
+
+
+def main(args=None):
+    """Run the planner node."""
+    exit_with(run_node(Planner, args))
+
+
+if __name__ == '__main__':
+    main()

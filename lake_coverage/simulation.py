@@ -1,0 +1,144 @@
+"""
+A simulated boat sailing a path over a lake map and counting the cells it enters.
+
+The boat moves along the path's polyline at a constant speed.  Each segment is rasterised into
+the cells it crosses (``geometry.line_cells``); the boat enters a cell when it passes that
+cell's point on the segment, and every entry is one visit.  On a path of cell centres this gives
+exactly the route's visits, so the boat's repetition rate equals the planner's.
+"""
+
+from lake_coverage.geometry import line_cells, points_to_cells, travel_headings
+from lake_coverage.preparation import reachable_from
+from lake_coverage.route import repetition_rate
+import numpy as np
+
+
+class BoatSimulation:
+    """
+    The boat's state on one map: visit counts, distance and time sailed, and the current path.
+
+    Visit counts persist across paths (they are what the boat really did); a new path starts
+    from its first pose.
+    """
+
+    def __init__(self, lake_map):
+        self.lake_map = lake_map
+        self.visit_counts = np.zeros(lake_map.occupancy.shape, dtype=np.int64)
+        self.distance_m = 0.0
+        self.time_s = 0.0
+        self.reachable = np.zeros(lake_map.occupancy.shape, dtype=bool)
+        self._points = np.zeros((0, 2))
+        self._headings = np.zeros(0)
+        self._cumulative = np.zeros(1)
+        self._entries = []
+        self._next_entry = 0
+        self._along = 0.0
+        self._current_cell = None
+        self.finished = True
+
+    def start_path(self, points):
+        """
+        Begin sailing ``points`` (N x 2, map-frame metres) from its first point.
+
+        :raises ValueError: when the path is empty, not finite, or leaves the map or its water.
+        """
+        points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        if len(points) == 0:
+            raise ValueError('the path has no poses')
+        if not np.isfinite(points).all():
+            raise ValueError('the path has poses that are not finite numbers')
+        cells = points_to_cells(points, self.lake_map)
+        height, width = self.visit_counts.shape
+        outside = (cells[:, 0] < 0) | (cells[:, 0] >= width) | (cells[:, 1] < 0) | \
+            (cells[:, 1] >= height)
+        if outside.any():
+            index = int(np.flatnonzero(outside)[0])
+            raise ValueError(f'pose {index} at ({points[index, 0]:.2f}, {points[index, 1]:.2f}) m '
+                             f'is outside the map')
+        water = self.lake_map.water
+        entries = []
+        segment_lengths = np.hypot(*np.diff(points, axis=0).T) if len(points) > 1 else []
+        cumulative = np.concatenate([[0.0], np.cumsum(segment_lengths)])
+        for index in range(len(points) - 1):
+            crossed = line_cells(tuple(cells[index]), tuple(cells[index + 1]))[1:]
+            for step, cell in enumerate(crossed, start=1):
+                fraction = step / len(crossed)
+                entries.append((cumulative[index] + fraction * segment_lengths[index],
+                                int(cell[0]), int(cell[1])))
+        on_land = [entry for entry in entries if not water[entry[2], entry[1]]]
+        if not water[cells[0, 1], cells[0, 0]]:
+            raise ValueError(f'the path starts on cell ({cells[0, 0]}, {cells[0, 1]}), '
+                             f'which is not water')
+        if on_land:
+            raise ValueError(f'the path crosses cell ({on_land[0][1]}, {on_land[0][2]}), '
+                             f'which is not water')
+        self._points = points
+        self._headings = travel_headings(points)
+        self._cumulative = cumulative
+        self._entries = entries
+        self._next_entry = 0
+        self._along = 0.0
+        self.finished = False
+        self.reachable = reachable_from(water, (int(cells[0, 0]), int(cells[0, 1])))
+        first = (int(cells[0, 0]), int(cells[0, 1]))
+        if first != self._current_cell:
+            self._enter(*first)
+
+    def _enter(self, x, y):
+        self.visit_counts[y, x] += 1
+        self._current_cell = (x, y)
+
+    def advance(self, seconds, speed_mps):
+        """Sail for ``seconds`` of boat time at ``speed_mps``; return True when the path ends."""
+        if self.finished:
+            return True
+        total = self._cumulative[-1]
+        step = min(seconds * speed_mps, total - self._along)
+        self._along += step
+        self.distance_m += step
+        self.time_s += step / speed_mps if speed_mps > 0 else 0.0
+        while self._next_entry < len(self._entries) and \
+                self._entries[self._next_entry][0] <= self._along + 1e-9:
+            _, x, y = self._entries[self._next_entry]
+            self._enter(x, y)
+            self._next_entry += 1
+        if self._along >= total - 1e-9:
+            self.finished = True
+        return self.finished
+
+    def pose(self):
+        """Return (x, y, yaw): where the boat is on its path, metres and radians."""
+        if len(self._points) == 0:
+            return None
+        index = int(np.searchsorted(self._cumulative, self._along, side='right')) - 1
+        index = min(max(index, 0), len(self._points) - 1)
+        if index >= len(self._points) - 1:
+            x, y = self._points[-1]
+            return float(x), float(y), float(self._headings[-1])
+        segment = self._cumulative[index + 1] - self._cumulative[index]
+        fraction = (self._along - self._cumulative[index]) / segment if segment > 0 else 0.0
+        x, y = self._points[index] + fraction * (self._points[index + 1] - self._points[index])
+        return float(x), float(y), float(self._headings[index])
+
+    def progress(self):
+        """Return the covered fraction (0..1) of the water reachable from the path's start."""
+        reachable = int(self.reachable.sum())
+        if reachable == 0:
+            return 0.0
+        return float(((self.visit_counts > 0) & self.reachable).sum() / reachable)
+
+    def repetition_rate(self):
+        """Return (visits beyond the first) / (distinct cells visited), as the core defines it."""
+        visited = int((self.visit_counts > 0).sum())
+        return repetition_rate(int(self.visit_counts.sum()), visited)
+
+    def visited_cells(self):
+        """Return int array (M, 2) of the (x, y) cells visited so far."""
+        ys, xs = np.nonzero(self.visit_counts)
+        return np.column_stack([xs, ys])
+
+    def summary(self):
+        """Return one line: coverage, repetition rate, distance and time sailed."""
+        return (f'coverage {self.progress():.1%} of {int(self.reachable.sum())} reachable water '
+                f'cells, repetition rate {self.repetition_rate():.1%}, sailed '
+                f'{self.distance_m:.1f} m in {self.time_s:.1f} s of boat time')

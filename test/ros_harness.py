@@ -1,0 +1,131 @@
+"""
+Start real node processes with ``ros2 run`` and talk to them from an rclpy context.
+
+Each RosGraph picks a random ROS_DOMAIN_ID and keeps discovery on localhost, so parallel test
+runs never hear each other.
+"""
+
+import os
+from pathlib import Path
+import random
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+
+ROS2 = shutil.which('ros2') or str(Path(sys.executable).parent / 'ros2')
+
+
+class NodeProcess:
+    """One ``ros2 run lake_coverage EXE`` process with its output in a file."""
+
+    def __init__(self, arguments, environment):
+        self.arguments = arguments
+        self.output = tempfile.NamedTemporaryFile(prefix='node_', suffix='.log', delete=False)
+        self.process = subprocess.Popen(arguments, stdout=self.output, stderr=subprocess.STDOUT,
+                                        stdin=subprocess.DEVNULL, env=environment)
+
+    def log(self):
+        return Path(self.output.name).read_text(errors='replace')
+
+    def wait_for_log(self, pattern, timeout=60.0, count=1):
+        """Wait until ``pattern`` (a regex) occurs ``count`` times in the output; return it."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            found = re.findall(pattern, self.log())
+            if len(found) >= count:
+                return found[count - 1]
+            if self.process.poll() is not None:
+                break
+            time.sleep(0.1)
+        raise AssertionError(f'{pattern!r} x{count} not seen in {self.arguments[3]} output '
+                             f'(exit {self.process.poll()}):\n{self.log()}')
+
+    def alive(self):
+        return self.process.poll() is None
+
+    def stop(self, signal_number=signal.SIGINT, timeout=20.0):
+        """Send ``signal_number`` and return the exit code."""
+        if self.process.poll() is None:
+            self.process.send_signal(signal_number)
+            try:
+                self.process.wait(timeout)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait()
+        return self.process.returncode
+
+
+class RosGraph:
+    """A private ROS domain: node processes plus a test node to publish and listen."""
+
+    def __init__(self):
+        self.domain_id = random.SystemRandom().randint(1, 100)
+        self.environment = dict(os.environ, ROS_DOMAIN_ID=str(self.domain_id),
+                                ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
+                                RCUTILS_LOGGING_BUFFERED_STREAM='0', PYTHONUNBUFFERED='1')
+        os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+        self.context = Context()
+        rclpy.init(context=self.context, domain_id=self.domain_id)
+        self.node = Node('_test_harness', context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.processes = []
+
+    def start(self, executable, *ros_arguments, package='lake_coverage'):
+        arguments = [ROS2, 'run', package, executable]
+        if ros_arguments:
+            arguments += ['--ros-args', *ros_arguments]
+        process = NodeProcess(arguments, self.environment)
+        self.processes.append(process)
+        return process
+
+    def spin_until(self, condition, timeout=30.0):
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if condition():
+                return True
+            self.executor.spin_once(timeout_sec=0.05)
+        return condition()
+
+    def receive(self, message_type, topic, qos, condition=lambda message: True, timeout=60.0):
+        """Subscribe (late) to ``topic`` and return the first message meeting ``condition``."""
+        received = []
+        subscription = self.node.create_subscription(
+            message_type, topic, lambda message: received.append(message), qos)
+        try:
+            found = self.spin_until(lambda: any(condition(m) for m in received), timeout)
+            assert found, f'no matching message on {topic} within {timeout} s'
+            return next(m for m in received if condition(m))
+        finally:
+            self.node.destroy_subscription(subscription)
+
+    def set_parameters(self, node_name, parameters, timeout=30.0):
+        """Call ``/node_name/set_parameters``; return the list of SetParametersResult."""
+        from rcl_interfaces.srv import SetParameters
+        client = self.node.create_client(SetParameters, f'/{node_name}/set_parameters')
+        try:
+            assert self.spin_until(lambda: client.service_is_ready(), timeout), \
+                f'/{node_name}/set_parameters not available'
+            request = SetParameters.Request(
+                parameters=[parameter.to_parameter_msg() for parameter in parameters])
+            future = client.call_async(request)
+            assert self.spin_until(future.done, timeout), 'set_parameters did not answer'
+            return future.result().results
+        finally:
+            self.node.destroy_client(client)
+
+    def close(self):
+        codes = [process.stop() for process in self.processes]
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+        return codes

@@ -1,0 +1,199 @@
+"""The three nodes as separate ``ros2 run`` processes, read from an independent subscriber."""
+
+import math
+import signal
+
+from builtin_interfaces.msg import Time
+from conftest import PAPER_LAKE_YAML, REPOSITORY
+from geometry_msgs.msg import PoseWithCovarianceStamped
+from lake_coverage.geometry import cell_centres, points_to_cells
+from lake_coverage.maps import LakeMap, load_map
+from lake_coverage.messages import (
+    lake_map_to_occupancy_grid, occupancy_grid_to_lake_map, path_to_points, route_to_path)
+from lake_coverage.nodes.common import LATCHED_QOS
+from lake_coverage.planning import plan_coverage
+from lake_coverage.route import measure_route
+from nav_msgs.msg import OccupancyGrid, Path
+import numpy as np
+import pytest
+from rclpy.parameter import Parameter
+from ros_harness import RosGraph
+from std_msgs.msg import Float32
+
+pytestmark = pytest.mark.ros
+
+DEMO_LAKE_YAML = REPOSITORY / 'config' / 'maps' / 'demo_lake.yaml'
+
+
+@pytest.fixture
+def graph():
+    ros_graph = RosGraph()
+    yield ros_graph
+    ros_graph.close()
+
+
+def test_three_nodes_cover_the_lake_and_stop_cleanly(graph):
+    map_server = graph.start('map_server', '-p', f'yaml_filename:={DEMO_LAKE_YAML}')
+    planner = graph.start('planner')
+    boat = graph.start('boat', '-p', 'time_scale:=20000.0', '-p', 'speed_mps:=5.0')
+    planner.wait_for_log(r'planned zigzag_turn', timeout=120)
+
+    # An independent subscriber that joins late still gets the map and the path.
+    grid = graph.receive(OccupancyGrid, '/map', LATCHED_QOS)
+    lake_map = occupancy_grid_to_lake_map(grid)
+    assert np.array_equal(lake_map.occupancy, load_map(DEMO_LAKE_YAML).occupancy)
+    path = graph.receive(Path, '/coverage_path', LATCHED_QOS)
+    assert path.header.frame_id == 'map'
+    expected = plan_coverage(lake_map, 'zigzag_turn')
+    points = path_to_points(path)
+    assert np.allclose(points, cell_centres(expected.cells, lake_map))
+    assert np.array_equal(points_to_cells(points, lake_map), expected.cells)
+
+    graph.receive(Float32, '/coverage/progress', 10, lambda m: m.data == 1.0, timeout=120)
+    rate = graph.receive(Float32, '/coverage/repetition_rate', 10)
+    recomputed = measure_route(points_to_cells(points, lake_map), lake_map.water, 2.0)
+    assert rate.data == pytest.approx(recomputed.repetition_rate, abs=1e-6)
+    boat.wait_for_log(r'path done: coverage 100\.0%')
+
+    assert map_server.stop(signal.SIGINT) == 0
+    assert planner.stop(signal.SIGTERM) == 0
+    assert boat.stop(signal.SIGINT) == 0
+    for process in (map_server, planner, boat):
+        assert 'Traceback' not in process.log()
+
+
+def publish_map(graph, lake_map, frame_id='map'):
+    publisher = graph.node.create_publisher(OccupancyGrid, '/map', LATCHED_QOS)
+    publisher.publish(lake_map_to_occupancy_grid(lake_map, frame_id,
+                                                 graph.node.get_clock().now().to_msg()))
+    return publisher
+
+
+def bad_grids(paper_lake):
+    def grid(lake_map=paper_lake):
+        return lake_map_to_occupancy_grid(lake_map, 'map', Time())
+
+    short = grid()
+    short.data = short.data[:-1]
+    empty = grid()
+    empty.info.width = 0
+    empty.data = []
+    land = grid(LakeMap(np.full((3, 3), 100, dtype=np.int8), 1.0))
+    out_of_range = grid()
+    out_of_range.data[5] = -50
+    nan_resolution = grid()
+    nan_resolution.info.resolution = math.nan
+    return grid(), [
+        (short, r'map data has 39 values, but width \* height is 8 \* 5 = 40'),
+        (empty, r'map has zero size \(0 x 5 cells\)'),
+        (land, r'the map has no water cells'),
+        (out_of_range, r'values outside -1\.\.100'),
+        (nan_resolution, r'resolution must be a positive number'),
+    ]
+
+
+def test_planner_survives_bad_maps_and_starts_keeping_the_last_path(graph, paper_lake):
+    planner = graph.start('planner', '-p', 'planner:=zigzag')
+    publisher = graph.node.create_publisher(OccupancyGrid, '/map', LATCHED_QOS)
+    good, bad = bad_grids(paper_lake)
+    publisher.publish(good)
+    planner.wait_for_log(r'planned zigzag')
+    first = path_to_points(graph.receive(Path, '/coverage_path', LATCHED_QOS))
+
+    for count, (grid, reason) in enumerate(bad, start=1):
+        publisher.publish(grid)
+        planner.wait_for_log(r'\[ERROR\].*ignored map: .*' + reason if 'water' not in reason
+                             else r'\[ERROR\].*cannot plan: ' + reason)
+        assert planner.alive()
+    publisher.publish(good)
+    planner.wait_for_log(r'planned zigzag', count=2)
+
+    for start, reason in [((3.5, 4.5), r'is not water'), ((20.0, 1.0), r'is outside the map')]:
+        results = graph.set_parameters('planner', [
+            Parameter('start_x', Parameter.Type.DOUBLE, start[0]),
+            Parameter('start_y', Parameter.Type.DOUBLE, start[1])])
+        assert all(result.successful for result in results)
+        planner.wait_for_log(r'\[ERROR\].*cannot plan: start \(' + f'{start[0]:.2f}' + '.*'
+                             + reason)
+    results = graph.set_parameters('planner', [Parameter('planner', Parameter.Type.STRING,
+                                                         'nonsense')])
+    assert not results[0].successful and 'unknown planner' in results[0].reason
+    results = graph.set_parameters('planner', [Parameter('connectivity',
+                                                         Parameter.Type.INTEGER, 6)])
+    assert not results[0].successful
+    assert planner.alive()
+    latest = path_to_points(graph.receive(Path, '/coverage_path', LATCHED_QOS))
+    assert np.array_equal(latest, first)
+    assert planner.stop() == 0
+    assert 'Traceback' not in planner.log()
+
+
+def test_planner_rejects_a_start_cut_off_from_the_water(graph):
+    lake_map = LakeMap(np.array([[0, 100, 0, 0]], dtype=np.int8), 1.0)
+    planner = graph.start('planner', '-p', 'start_x:=0.5', '-p', 'start_y:=0.5')
+    publish_map(graph, lake_map)
+    planner.wait_for_log(r'\[ERROR\].*cut off from the water')
+    assert planner.alive()
+
+
+def test_initial_pose_sets_the_start_and_replans(graph, paper_lake):
+    planner = graph.start('planner')
+    publish_map(graph, paper_lake)
+    planner.wait_for_log(r'planned zigzag_turn .* from cell \(0, 4\)')
+    pose = PoseWithCovarianceStamped()
+    pose.header.frame_id = 'map'
+    pose.pose.pose.position.x, pose.pose.pose.position.y = 7.3, 0.6
+    publisher = graph.node.create_publisher(PoseWithCovarianceStamped, '/initialpose', 10)
+    graph.spin_until(lambda: publisher.get_subscription_count() > 0, 20)
+    publisher.publish(pose)
+    planner.wait_for_log(r'planned zigzag_turn .* from cell \(7, 0\)')
+    path = graph.receive(Path, '/coverage_path', LATCHED_QOS,
+                         lambda m: abs(m.poses[0].pose.position.x - 7.5) < 1e-9)
+    assert path.poses[0].pose.position.y == 0.5
+
+
+def test_map_server_reloads_and_rejects_bad_files(graph, tmp_path):
+    map_server = graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}')
+    first = graph.receive(OccupancyGrid, '/map', LATCHED_QOS)
+    assert (first.info.width, first.info.height) == (8, 5)
+    assert set(first.data) == {0, 100}
+    results = graph.set_parameters('map_server', [Parameter(
+        'yaml_filename', Parameter.Type.STRING, str(tmp_path / 'missing.yaml'))])
+    assert not results[0].successful
+    assert 'missing.yaml: map file does not exist' in results[0].reason
+    map_server.wait_for_log(r'\[ERROR\].*rejected yaml_filename')
+    results = graph.set_parameters('map_server', [Parameter(
+        'yaml_filename', Parameter.Type.STRING, str(DEMO_LAKE_YAML))])
+    assert results[0].successful
+    second = graph.receive(OccupancyGrid, '/map', LATCHED_QOS, lambda m: m.info.width == 320)
+    assert second.info.height == 220 and second.info.resolution == 2.0
+    assert map_server.stop(signal.SIGTERM) == 0
+
+
+def test_map_server_with_a_bad_file_exits_with_one_error(graph, tmp_path):
+    (tmp_path / 'bad.yaml').write_text('image: [oops')
+    map_server = graph.start('map_server', '-p', f'yaml_filename:={tmp_path / "bad.yaml"}')
+    assert map_server.process.wait(60) != 0
+    errors = [line for line in map_server.log().splitlines() if '[ERROR]' in line]
+    assert len(errors) == 1 and 'bad.yaml: malformed YAML' in errors[0]
+    assert 'Traceback' not in map_server.log()
+
+
+def test_boat_ignores_bad_paths_and_keeps_sailing(graph, paper_lake):
+    boat = graph.start('boat', '-p', 'speed_mps:=0.5')
+    publish_map(graph, paper_lake)
+    publisher = graph.node.create_publisher(Path, '/coverage_path', LATCHED_QOS)
+    route = plan_coverage(paper_lake, 'zigzag_turn')
+    stamp = graph.node.get_clock().now().to_msg()
+    publisher.publish(route_to_path(route.cells, paper_lake, 'map', stamp))
+    boat.wait_for_log(r'sailing a new path of 40 poses')
+    empty = Path()
+    empty.header.frame_id = 'map'
+    publisher.publish(empty)
+    boat.wait_for_log(r'\[ERROR\].*ignored path: the path has no poses')
+    elsewhere = route_to_path(route.cells, paper_lake, 'odom', stamp)
+    publisher.publish(elsewhere)
+    boat.wait_for_log(r"\[ERROR\].*ignored path in frame 'odom'")
+    assert boat.alive()
+    progress = graph.receive(Float32, '/coverage/progress', 10, lambda m: m.data > 0.05)
+    assert progress.data <= 1.0

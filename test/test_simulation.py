@@ -1,0 +1,86 @@
+"""Geometry and the simulated boat, without a ROS graph."""
+
+import math
+
+from lake_coverage.geometry import cell_centres, line_cells, points_to_cells, travel_headings
+from lake_coverage.maps import lake_map_from_matrix, LakeMap
+from lake_coverage.planning import plan_coverage
+from lake_coverage.simulation import BoatSimulation
+import numpy as np
+import pytest
+
+
+def test_cell_centres_use_origin_and_resolution():
+    lake_map = LakeMap(np.zeros((3, 4), dtype=np.int8), 0.5, (10.0, -2.0, 0.0))
+    assert cell_centres([(0, 0), (3, 2)], lake_map).tolist() == [[10.25, -1.75], [11.75, -0.75]]
+    assert points_to_cells([[10.25, -1.75], [11.99, -0.51]], lake_map).tolist() == [
+        [0, 0], [3, 2]]
+
+
+def test_rotated_origin_round_trips():
+    lake_map = LakeMap(np.zeros((5, 5), dtype=np.int8), 2.0, (1.0, 1.0, math.pi / 2))
+    centres = cell_centres([(0, 0), (4, 1)], lake_map)
+    assert centres[0] == pytest.approx([0.0, 2.0])
+    assert points_to_cells(centres, lake_map).tolist() == [[0, 0], [4, 1]]
+
+
+def test_headings_follow_travel_and_skip_standing_still():
+    headings = travel_headings([[0, 0], [1, 0], [1, 0], [1, 1]])
+    assert headings == pytest.approx([0.0, math.pi / 2, math.pi / 2, math.pi / 2])
+
+
+def test_line_cells_of_straight_and_diagonal_segments():
+    assert line_cells((0, 0), (3, 0)).tolist() == [[0, 0], [1, 0], [2, 0], [3, 0]]
+    assert line_cells((2, 2), (0, 0)).tolist() == [[2, 2], [1, 1], [0, 0]]
+
+
+def test_boat_visits_equal_the_route_and_its_repetition_rate(paper_lake):
+    route = plan_coverage(paper_lake, 'zigzag')
+    boat = BoatSimulation(paper_lake)
+    boat.start_path(cell_centres(route.cells, paper_lake))
+    assert boat.progress() == pytest.approx(1 / 33)
+    while not boat.advance(0.5, 2.0):
+        pass
+    assert boat.progress() == 1.0
+    assert boat.repetition_rate() == pytest.approx(route.metrics.repetition_rate)
+    assert boat.distance_m == pytest.approx(route.metrics.path_length_m)
+    assert boat.time_s == pytest.approx(route.metrics.path_length_m / 2.0)
+    assert boat.pose()[:2] == pytest.approx(cell_centres(route.cells[-1:], paper_lake)[0])
+
+
+def test_waypoint_path_gives_the_same_visits_as_every_cell(paper_lake):
+    lake_map = LakeMap(np.zeros((3, 5), dtype=np.int8), 1.0)
+    cells = [(0, 0), (1, 0), (2, 0), (3, 0), (4, 0), (4, 1), (3, 2)]
+    waypoints = [(0, 0), (4, 0), (4, 1), (3, 2)]
+    every, corners = BoatSimulation(lake_map), BoatSimulation(lake_map)
+    every.start_path(cell_centres(cells, lake_map))
+    corners.start_path(cell_centres(waypoints, lake_map))
+    every.advance(100.0, 1.0)
+    corners.advance(100.0, 1.0)
+    assert np.array_equal(every.visit_counts, corners.visit_counts)
+
+
+def test_boat_counts_continue_across_paths():
+    lake_map = LakeMap(np.zeros((1, 3), dtype=np.int8), 1.0)
+    boat = BoatSimulation(lake_map)
+    boat.start_path(cell_centres([(0, 0), (1, 0), (2, 0)], lake_map))
+    boat.advance(1.2, 1.0)                       # now in cell (1, 0)
+    boat.start_path(cell_centres([(0, 0), (1, 0)], lake_map))
+    boat.advance(10.0, 1.0)
+    assert boat.visit_counts.tolist() == [[2, 2, 0]]
+    assert boat.repetition_rate() == 1.0
+
+
+@pytest.mark.parametrize('points, message', [
+    ([], 'no poses'),
+    ([[0.5, 0.5], [math.nan, 0.5]], 'not finite'),
+    ([[0.5, 0.5], [50.0, 0.5]], 'pose 1 at (50.00, 0.50) m is outside the map'),
+    ([[0.5, 0.5], [2.5, 0.5]], 'crosses cell (1, 0), which is not water'),
+    ([[1.5, 0.5]], 'starts on cell (1, 0), which is not water'),
+])
+def test_bad_paths_are_refused(points, message):
+    lake_map = lake_map_from_matrix([[0, 1, 0]])
+    boat = BoatSimulation(lake_map)
+    with pytest.raises(ValueError) as raised:
+        boat.start_path(points)
+    assert message in str(raised.value)

@@ -1,0 +1,292 @@
+"""
+The ``ros2`` command: a ros2cli-compatible subset for installs without ros2cli.
+
+``ros2 run``, ``ros2 pkg executables``, ``ros2 topic list|echo|hz`` and ``ros2 node list``,
+with ros2cli's arguments and output formats.  Graph commands run a hidden node (its name starts
+with an underscore, so ``ros2 node list`` does not show it) without a daemon.
+"""
+
+import argparse
+import importlib
+import math
+import os
+import sys
+import time
+
+from ros2_compat.formatting import message_to_yaml
+from ros2_compat.packages import default_prefix, executables
+
+HIDDEN_NODE = '_ros2cli_compat_{pid}'
+
+
+def _ensure_ament_prefix_path():
+    # ROS 2 wheels keep their share/ in the environment's prefix; nodes look there for it.
+    if not os.environ.get('AMENT_PREFIX_PATH'):
+        os.environ['AMENT_PREFIX_PATH'] = default_prefix()
+
+
+def command_run(arguments):
+    """Replace this process with the executable, so signals and exit code are the child's."""
+    found = executables(arguments.package)
+    if found is None:
+        print(f"Package '{arguments.package}' not found", file=sys.stderr)
+        return 1
+    if arguments.executable not in found:
+        print('No executable found', file=sys.stderr)
+        return 1
+    path = str(found[arguments.executable])
+    sys.stdout.flush()
+    os.execv(path, [path, *arguments.argv])
+
+
+def command_pkg_executables(arguments):
+    """Print ``PACKAGE EXECUTABLE`` per executable, as ros2 pkg executables does."""
+    found = executables(arguments.package)
+    if found is None:
+        print(f"Package '{arguments.package}' not found", file=sys.stderr)
+        return 1
+    for name in sorted(found):
+        print(f'{arguments.package} {name}')
+    return 0
+
+
+class _Graph:
+    """A hidden rclpy node for graph queries and subscriptions."""
+
+    def __init__(self):
+        import rclpy
+        from rclpy.node import Node
+        self.rclpy = rclpy
+        rclpy.init()
+        self.node = Node(HIDDEN_NODE.format(pid=os.getpid()), start_parameter_services=False,
+                         enable_rosout=False)
+
+    def spin_for(self, seconds):
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            self.rclpy.spin_once(self.node, timeout_sec=min(0.05, seconds))
+
+    def settle(self, minimum_seconds, query, quiet_seconds=0.5, maximum_seconds=5.0):
+        """Spin at least ``minimum_seconds``, then until ``query()`` stops changing."""
+        began = time.monotonic()
+        self.spin_for(minimum_seconds)
+        answer, changed = query(), time.monotonic()
+        while time.monotonic() - began < maximum_seconds and \
+                time.monotonic() - changed < quiet_seconds:
+            self.spin_for(0.1)
+            latest = query()
+            if latest != answer:
+                answer, changed = latest, time.monotonic()
+        return answer
+
+    def close(self):
+        self.node.destroy_node()
+        self.rclpy.try_shutdown()
+
+
+def _with_graph(function):
+    def run(arguments):
+        graph = _Graph()
+        from rclpy.executors import ExternalShutdownException
+        try:
+            return function(graph, arguments)
+        except (KeyboardInterrupt, ExternalShutdownException):
+            return 0
+        finally:
+            graph.close()
+    return run
+
+
+@_with_graph
+def command_topic_list(graph, arguments):
+    """Print the topics of the graph (with ``-t``, their types)."""
+    topics = graph.settle(arguments.spin_time, graph.node.get_topic_names_and_types)
+    for name, types in sorted(topics):
+        print(f'{name} [{", ".join(types)}]' if arguments.show_types else name)
+    return 0
+
+
+@_with_graph
+def command_node_list(graph, arguments):
+    """Print the fully qualified names of the graph's visible nodes."""
+    names = set()
+    nodes = graph.settle(arguments.spin_time, graph.node.get_node_names_and_namespaces)
+    for name, namespace in nodes:
+        if not name.startswith('_'):
+            names.add(namespace.rstrip('/') + '/' + name)
+    for name in sorted(names):
+        print(name)
+    return 0
+
+
+def _message_class(type_name):
+    package, kind, name = type_name.split('/')
+    return getattr(importlib.import_module(f'{package}.{kind}'), name)
+
+
+def _topic_type(graph, topic, given_type):
+    if given_type:
+        return _message_class(given_type)
+    warned = False
+    patience = time.monotonic() + 2.0
+    while True:
+        for name, types in graph.node.get_topic_names_and_types():
+            if name == topic and types:
+                return _message_class(types[0])
+        if not warned and time.monotonic() > patience:
+            print(f'WARNING: topic [{topic}] does not appear to be published yet',
+                  file=sys.stderr)
+            warned = True
+        graph.spin_for(0.2)
+
+
+def _subscription_qos(graph, topic, arguments):
+    """Choose the QoS as ros2cli does: match every publisher unless told otherwise."""
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    publishers = graph.node.get_publishers_info_by_topic(topic)
+    reliability, durability = ReliabilityPolicy.BEST_EFFORT, DurabilityPolicy.VOLATILE
+    if publishers:
+        if all(p.qos_profile.reliability == ReliabilityPolicy.RELIABLE for p in publishers):
+            reliability = ReliabilityPolicy.RELIABLE
+        if all(p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
+               for p in publishers):
+            durability = DurabilityPolicy.TRANSIENT_LOCAL
+    if arguments.qos_reliability:
+        reliability = ReliabilityPolicy[arguments.qos_reliability.upper()]
+    if arguments.qos_durability:
+        durability = DurabilityPolicy[arguments.qos_durability.upper()]
+    return QoSProfile(depth=arguments.qos_depth, reliability=reliability, durability=durability)
+
+
+def _resolved(topic):
+    return topic if topic.startswith('/') else '/' + topic
+
+
+@_with_graph
+def command_topic_echo(graph, arguments):
+    """Print each message of a topic as YAML followed by ``---``."""
+    topic = _resolved(arguments.topic_name)
+    message_class = _topic_type(graph, topic, arguments.message_type)
+    qos = _subscription_qos(graph, topic, arguments)
+    truncate_length = None if arguments.full_length else arguments.truncate_length
+    received = []
+
+    def on_message(message):
+        sys.stdout.write(message_to_yaml(message, truncate_length, arguments.no_arr,
+                                         arguments.no_str))
+        sys.stdout.write('---\n')
+        sys.stdout.flush()
+        received.append(True)
+
+    graph.node.create_subscription(message_class, topic, on_message, qos)
+    while not (arguments.once and received):
+        graph.rclpy.spin_once(graph.node, timeout_sec=0.1)
+    return 0
+
+
+@_with_graph
+def command_topic_hz(graph, arguments):
+    """Print the rate of a topic's messages about once a second, as ros2 topic hz does."""
+    topic = _resolved(arguments.topic_name)
+    message_class = _topic_type(graph, topic, arguments.message_type)
+    qos = _subscription_qos(graph, topic, arguments)
+    arrivals = []
+
+    def on_message(_message):
+        arrivals.append(time.monotonic())
+        del arrivals[:-(arguments.window + 1)]
+
+    graph.node.create_subscription(message_class, topic, on_message, qos)
+    next_report = time.monotonic() + 1.0
+    while True:
+        graph.rclpy.spin_once(graph.node, timeout_sec=0.05)
+        if time.monotonic() < next_report:
+            continue
+        next_report += 1.0
+        if len(arrivals) < 2:
+            continue
+        gaps = [b - a for a, b in zip(arrivals, arrivals[1:])]
+        mean = sum(gaps) / len(gaps)
+        deviation = math.sqrt(sum((gap - mean) ** 2 for gap in gaps) / len(gaps))
+        print(f'average rate: {1.0 / mean:.3f}\n\tmin: {min(gaps):.3f}s max: '
+              f'{max(gaps):.3f}s std dev: {deviation:.5f}s window: {len(arrivals)}', flush=True)
+
+
+def _add_qos_arguments(parser):
+    parser.add_argument('--qos-depth', type=int, default=10, metavar='N',
+                        help='queue size to subscribe with')
+    parser.add_argument('--qos-reliability', choices=('reliable', 'best_effort'),
+                        help='reliability to subscribe with (default: that of the publishers)')
+    parser.add_argument('--qos-durability', choices=('transient_local', 'volatile'),
+                        help='durability to subscribe with (default: that of the publishers)')
+
+
+def build_parser():
+    """Return the argument parser of the ``ros2`` subset."""
+    parser = argparse.ArgumentParser(prog='ros2', description='ros2 is an extensible command-'
+                                     'line tool for ROS 2 (the subset of ros2_compat).')
+    commands = parser.add_subparsers(dest='command', required=True, metavar='Commands')
+
+    run = commands.add_parser('run', help='Run a package specific executable')
+    run.add_argument('package', help='Name of the ROS package')
+    run.add_argument('executable', help='Name of the executable')
+    run.add_argument('argv', nargs=argparse.REMAINDER, help='Pass arbitrary arguments')
+    run.set_defaults(handler=command_run)
+
+    pkg = commands.add_parser('pkg', help='Various package related sub-commands')
+    pkg_commands = pkg.add_subparsers(dest='pkg_command', required=True)
+    pkg_executables = pkg_commands.add_parser('executables', help='Output executables')
+    pkg_executables.add_argument('package', help='The package name')
+    pkg_executables.set_defaults(handler=command_pkg_executables)
+
+    topic = commands.add_parser('topic', help='Various topic related sub-commands')
+    topic_commands = topic.add_subparsers(dest='topic_command', required=True)
+    topic_list = topic_commands.add_parser('list', help='Output a list of available topics')
+    topic_list.add_argument('-t', '--show-types', action='store_true',
+                            help='Additionally show the topic type')
+    topic_list.add_argument('--spin-time', type=float, default=1.0,
+                            help='Spin time in seconds to wait for discovery')
+    topic_list.set_defaults(handler=command_topic_list)
+    echo = topic_commands.add_parser('echo', help='Output messages from a topic')
+    echo.add_argument('topic_name', help="Name of the ROS topic to listen to (e.g. '/chatter')")
+    echo.add_argument('message_type', nargs='?',
+                      help="Type of the ROS message (e.g. 'std_msgs/msg/String')")
+    _add_qos_arguments(echo)
+    echo.add_argument('--once', action='store_true', help='Print the first message received '
+                      'and then exit')
+    echo.add_argument('--full-length', '-f', action='store_true',
+                      help='Output all elements for arrays, bytes, and string with a length > '
+                      "'--truncate-length'")
+    echo.add_argument('--truncate-length', '-l', type=int, default=128,
+                      help='The length to truncate arrays, bytes, and string to (default: 128)')
+    echo.add_argument('--no-arr', action='store_true', help="Don't print array fields of "
+                      'messages')
+    echo.add_argument('--no-str', action='store_true', help="Don't print string fields of "
+                      'messages')
+    echo.set_defaults(handler=command_topic_echo)
+    hz = topic_commands.add_parser('hz', help='Print the average publishing rate to screen')
+    hz.add_argument('topic_name', help="Name of the ROS topic to listen to (e.g. '/chatter')")
+    hz.add_argument('message_type', nargs='?', help='Type of the ROS message')
+    hz.add_argument('--window', '-w', type=int, default=10000,
+                    help='window size, in # of messages, for calculating rate')
+    _add_qos_arguments(hz)
+    hz.set_defaults(handler=command_topic_hz)
+
+    node = commands.add_parser('node', help='Various node related sub-commands')
+    node_commands = node.add_subparsers(dest='node_command', required=True)
+    node_list = node_commands.add_parser('list', help='Output a list of available nodes')
+    node_list.add_argument('--spin-time', type=float, default=1.0,
+                           help='Spin time in seconds to wait for discovery')
+    node_list.set_defaults(handler=command_node_list)
+    return parser
+
+
+def main(argv=None):
+    """Run ``ros2``; the exit status is the command's (for ``run``, the executable's)."""
+    _ensure_ament_prefix_path()
+    arguments = build_parser().parse_args(argv)
+    return arguments.handler(arguments)
+
+
+if __name__ == '__main__':
+    sys.exit(main())
