@@ -28,12 +28,7 @@ $(STAMP): requirements.txt constraints.txt setup.py setup.cfg package.xml tools/
 
 demo: venv
 	@mkdir -p $(OUT)
-	@for planner in $$($(BIN)/lake-coverage planners | cut -d' ' -f1); do \
-		echo "== $$planner on config/maps/paper_lake.yaml"; \
-		$(BIN)/lake-coverage plan config/maps/paper_lake.yaml --planner $$planner \
-			--json $(OUT)/paper_lake_$$planner.json --png $(OUT)/paper_lake_$$planner.png || exit $$?; \
-		echo "   wrote $(OUT)/paper_lake_$$planner.png and .json"; \
-	done
+	OUT=$(OUT) $(BIN)/python tools/demo.py
 
 test: venv
 	$(BIN)/python -m pytest

@@ -32,9 +32,15 @@ def cell_categories(occupancy, counts):
     return categories
 
 
-def draw_route(lake_map, cells, path, title, show_route_line=True):
-    """Write a PNG of ``lake_map`` with ``cells`` drawn over it, coloured by visit count."""
-    counts = visit_counts(cells, lake_map.occupancy.shape)
+def draw_route(lake_map, cells, path, title, counts=None):
+    """
+    Write a PNG of ``lake_map`` with the route ``cells`` drawn over it.
+
+    Cells are coloured by visit count: the route's own, or ``counts`` (int [y, x]) when given,
+    for example what the simulated boat reported.
+    """
+    if counts is None:
+        counts = visit_counts(cells, lake_map.occupancy.shape)
     categories = cell_categories(lake_map.occupancy, counts)
     height, width = categories.shape
     scale = 8.0 / max(width, height)
@@ -49,10 +55,10 @@ def draw_route(lake_map, cells, path, title, show_route_line=True):
         axes.grid(which='minor', color='#9a9a9a', linewidth=0.4)
         axes.tick_params(which='minor', length=0)
     route = merge_consecutive_duplicates(cells)
-    if show_route_line and len(route):
-        line_width = 1.6 if max(width, height) <= 60 else 0.5
-        axes.plot(route[:, 0], route[:, 1], color='#e08000', linewidth=line_width,
-                  label='route')
+    if len(route):
+        small = max(width, height) <= 60
+        axes.plot(route[:, 0], route[:, 1], color='#e08000', linewidth=1.6 if small else 0.3,
+                  alpha=1.0 if small else 0.5, label='route')
         axes.plot(*route[0], marker='o', color='#10a010', markersize=9, linestyle='none',
                   label='start')
         axes.plot(*route[-1], marker='X', color='#a01090', markersize=9, linestyle='none',

@@ -1,14 +1,18 @@
 """What the three nodes share: the latched QoS, parameter descriptors and ``main``."""
 
+import os
+import signal
 import sys
 
 from ament_index_python.packages import get_package_share_directory, PackageNotFoundError
 from rcl_interfaces.msg import ParameterDescriptor
 import rclpy
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
 
 PACKAGE = 'lake_coverage'
+SIGNAL_POLL_SECONDS = 0.2
 
 #: Reliable + transient local, depth 1: a late subscriber still gets the last message.
 LATCHED_QOS = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
@@ -22,25 +26,43 @@ def describe(description, **constraints):
 
 
 def package_share():
-    """Return share/lake_coverage of the install this node runs from, or None if not found."""
+    """
+    Return share/lake_coverage of the install this node runs from, or None if not found.
+
+    The ament index (AMENT_PREFIX_PATH) comes first; without it, the prefix of this Python
+    environment, where a pip install of the ROS 2 wheels keeps its share/.
+    """
     try:
         return get_package_share_directory(PACKAGE)
-    except (PackageNotFoundError, ValueError, LookupError):
-        return None
+    except (PackageNotFoundError, OSError, ValueError, LookupError):
+        fallback = os.path.join(sys.prefix, 'share', PACKAGE)
+        return fallback if os.path.isdir(fallback) else None
+
+
+def _interrupt(_signal_number, _frame):
+    raise KeyboardInterrupt
 
 
 def run_node(node_class, args=None):
     """
-    Start rclpy, spin one node until Ctrl-C or SIGTERM, shut down cleanly.
+    Start rclpy, spin one node until Ctrl-C or SIGTERM, shut down cleanly (exit status 0).
 
-    A node whose constructor raises ``StartupError`` logs it and the process exits with 1.
+    Signals are handled in Python rather than by rclpy: under load rclpy's handler was seen
+    not to wake a waiting executor (2 SIGTERMs in 15 lost), so the executor waits at most
+    ``SIGNAL_POLL_SECONDS`` at a time and the handlers raise KeyboardInterrupt.  A node whose
+    constructor raises ``StartupError`` logs it and the process exits with 1.
     """
-    rclpy.init(args=args)
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    signal.signal(signal.SIGINT, _interrupt)
+    signal.signal(signal.SIGTERM, _interrupt)
     node = None
     status = 0
     try:
         node = node_class()
-        rclpy.spin(node)
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        while rclpy.ok():
+            executor.spin_once(timeout_sec=SIGNAL_POLL_SECONDS)
     except StartupError as error:
         rclpy.logging.get_logger(node_class.NODE_NAME).error(str(error))
         status = 1

@@ -35,11 +35,12 @@ class MapServer(Node):
     def __init__(self):
         super().__init__(self.NODE_NAME)
         self.declare_parameter('yaml_filename', default_map_path(), describe(
-            'Nav2 map YAML to serve; set it at run time to load another map'))
+            'Nav2 map YAML to serve (empty: the packaged demo lake); set it at run time to '
+            'load another map'))
         self.declare_parameter('topic_name', 'map', describe(
             'topic the map is published on', read_only=True))
         self.declare_parameter('frame_id', 'map', describe('frame of the published map'))
-        yaml_filename = self.get_parameter('yaml_filename').value
+        yaml_filename = self.get_parameter('yaml_filename').value or default_map_path()
         if not yaml_filename:
             raise StartupError('no map to serve: set yaml_filename (the packaged demo lake was '
                                'not found; is AMENT_PREFIX_PATH set?)')

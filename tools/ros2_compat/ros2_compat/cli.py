@@ -17,6 +17,8 @@ from ros2_compat.formatting import message_to_yaml
 from ros2_compat.packages import default_prefix, executables
 
 HIDDEN_NODE = '_ros2cli_compat_{pid}'
+#: How long list commands listen before answering: one discovery announcement period.
+DISCOVERY_SECONDS = 3.0
 
 
 def _ensure_ament_prefix_path():
@@ -66,18 +68,29 @@ class _Graph:
         while time.monotonic() < deadline:
             self.rclpy.spin_once(self.node, timeout_sec=min(0.05, seconds))
 
-    def settle(self, minimum_seconds, query, quiet_seconds=0.5, maximum_seconds=5.0):
-        """Spin at least ``minimum_seconds``, then until ``query()`` stops changing."""
+    def settle(self, minimum_seconds, query, quiet_seconds=1.0, maximum_seconds=10.0):
+        """
+        Spin at least ``minimum_seconds``, then until ``query()`` stops changing.
+
+        Without a daemon, discovery is all there is: a participant can take one Fast DDS
+        announcement period (about 3 s) to show up, hence the 3 s default minimum, and an empty
+        answer (only this hidden node) is never taken as settled before the maximum.
+        """
         began = time.monotonic()
         self.spin_for(minimum_seconds)
         answer, changed = query(), time.monotonic()
-        while time.monotonic() - began < maximum_seconds and \
-                time.monotonic() - changed < quiet_seconds:
+        while time.monotonic() - began < maximum_seconds and (
+                time.monotonic() - changed < quiet_seconds or not self._others(answer)):
             self.spin_for(0.1)
             latest = query()
             if latest != answer:
                 answer, changed = latest, time.monotonic()
         return answer
+
+    def _others(self, answer):
+        own = self.node.get_name()
+        return any(entry[0] != own and entry[0] not in ('/rosout', '/parameter_events')
+                   for entry in answer)
 
     def close(self):
         self.node.destroy_node()
@@ -244,7 +257,7 @@ def build_parser():
     topic_list = topic_commands.add_parser('list', help='Output a list of available topics')
     topic_list.add_argument('-t', '--show-types', action='store_true',
                             help='Additionally show the topic type')
-    topic_list.add_argument('--spin-time', type=float, default=1.0,
+    topic_list.add_argument('--spin-time', type=float, default=DISCOVERY_SECONDS,
                             help='Spin time in seconds to wait for discovery')
     topic_list.set_defaults(handler=command_topic_list)
     echo = topic_commands.add_parser('echo', help='Output messages from a topic')
@@ -275,7 +288,7 @@ def build_parser():
     node = commands.add_parser('node', help='Various node related sub-commands')
     node_commands = node.add_subparsers(dest='node_command', required=True)
     node_list = node_commands.add_parser('list', help='Output a list of available nodes')
-    node_list.add_argument('--spin-time', type=float, default=1.0,
+    node_list.add_argument('--spin-time', type=float, default=DISCOVERY_SECONDS,
                            help='Spin time in seconds to wait for discovery')
     node_list.set_defaults(handler=command_node_list)
     return parser

@@ -1,0 +1,25 @@
+# Every parameter of the three nodes, with its default.  Use with any of them:
+#   ros2 run lake_coverage planner --ros-args --params-file config/params.yaml
+map_server:
+  ros__parameters:
+    # Nav2 map YAML to serve; empty: the packaged demo lake (share/lake_coverage/config/maps).
+    yaml_filename: ""
+    topic_name: map
+    frame_id: map
+
+planner:
+  ros__parameters:
+    # A registered planner: zigzag, zigzag_turn (lake-coverage planners lists them).
+    planner: zigzag_turn
+    # Neighbours per step, 4 or 8; 0: the planner's own default.
+    connectivity: 0
+    # Start in the map frame, metres; .nan: the top-left cell of the largest body of water.
+    start_x: .nan
+    start_y: .nan
+
+boat:
+  ros__parameters:
+    speed_mps: 1.5
+    rate_hz: 10.0
+    # Boat seconds per wall-clock second.
+    time_scale: 1.0

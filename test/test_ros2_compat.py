@@ -1,0 +1,106 @@
+"""The ``ros2`` stand-in of tools/ros2_compat against real node processes."""
+
+import os
+import select
+import signal
+import subprocess
+import time
+
+from conftest import PAPER_LAKE_YAML
+from lake_coverage.messages import route_to_path
+from lake_coverage.nodes.common import LATCHED_QOS
+from lake_coverage.planning import plan_coverage
+from nav_msgs.msg import OccupancyGrid, Path
+import pytest
+from ros_harness import NodeProcess, ROS2, RosGraph
+import yaml
+
+pytestmark = pytest.mark.ros
+
+
+@pytest.fixture
+def graph():
+    ros_graph = RosGraph()
+    yield ros_graph
+    ros_graph.close()
+
+
+def ros2(graph, *arguments, timeout=60, environment=None):
+    return subprocess.run([ROS2, *arguments], capture_output=True, text=True, timeout=timeout,
+                          env=environment or graph.environment)
+
+
+def test_run_passes_arguments_and_returns_the_exit_code(graph):
+    result = ros2(graph, 'run', 'lake_coverage', 'lake-coverage', 'plan', 'no/map.yaml')
+    assert result.returncode == 2
+    assert result.stderr.strip() == ('lake-coverage: error: no/map.yaml: map file does not '
+                                     'exist')
+
+
+def test_run_names_what_it_cannot_find(graph):
+    result = ros2(graph, 'run', 'no_such_package', 'x')
+    assert result.returncode == 1 and "Package 'no_such_package' not found" in result.stderr
+    result = ros2(graph, 'run', 'lake_coverage', 'no_such_executable')
+    assert result.returncode == 1 and 'No executable found' in result.stderr
+
+
+def test_run_sets_ament_prefix_path_when_unset(graph):
+    environment = {k: v for k, v in graph.environment.items() if k != 'AMENT_PREFIX_PATH'}
+    map_server = NodeProcess([ROS2, 'run', 'lake_coverage', 'map_server'], environment)
+    try:
+        map_server.wait_for_log(r'serving \S*share/lake_coverage/config/maps/demo_lake\.yaml')
+    finally:
+        assert map_server.stop(signal.SIGINT) == 0
+
+
+def test_echo_adapts_to_a_latched_publisher_and_prints_yaml(graph):
+    graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}')
+    graph.receive(OccupancyGrid, '/map', LATCHED_QOS)
+    result = ros2(graph, 'topic', 'echo', '/map', '--once')
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.endswith('---\n')
+    document = yaml.safe_load(result.stdout.split('---\n')[0])
+    assert document['header']['frame_id'] == 'map'
+    assert (document['info']['width'], document['info']['height']) == (8, 5)
+    assert len(document['data']) == 40 and set(document['data']) == {0, 100}
+    truncated = ros2(graph, 'topic', 'echo', '/map', '--once', '--truncate-length', '4')
+    assert yaml.safe_load(truncated.stdout.split('---\n')[0])['data'][4:] == ['...']
+
+
+def test_echo_coverage_path_once(graph, paper_lake):
+    publisher = graph.node.create_publisher(Path, '/coverage_path', LATCHED_QOS)
+    route = plan_coverage(paper_lake, 'zigzag_turn')
+    publisher.publish(route_to_path(route.cells, paper_lake, 'map',
+                                    graph.node.get_clock().now().to_msg()))
+    result = ros2(graph, 'topic', 'echo', '/coverage_path', '--once')
+    document = yaml.safe_load(result.stdout.split('---\n')[0])
+    assert len(document['poses']) == 40
+    assert document['poses'][0]['pose']['position'] == {'x': 0.5, 'y': 4.5, 'z': 0.0}
+
+
+def test_lists_and_hz(graph, paper_lake):
+    graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}')
+    graph.start('planner')
+    boat = graph.start('boat', '-p', 'rate_hz:=10.0', '-p', 'speed_mps:=0.2')
+    boat.wait_for_log(r'sailing a new path')
+    listed = ros2(graph, 'node', 'list')
+    assert listed.returncode == 0, listed.stderr
+    nodes = listed.stdout.splitlines()
+    assert {'/map_server', '/planner', '/boat'} <= set(nodes)
+    assert not any(name.startswith('/_') for name in nodes)
+    topics = ros2(graph, 'topic', 'list', '-t').stdout.splitlines()
+    assert '/coverage_path [nav_msgs/msg/Path]' in topics
+    assert '/map [nav_msgs/msg/OccupancyGrid]' in topics
+    hz = subprocess.Popen([ROS2, 'topic', 'hz', '/boat/pose'], stdout=subprocess.PIPE,
+                          stderr=subprocess.PIPE, text=True, env=graph.environment)
+    lines = []
+    deadline = time.monotonic() + 60
+    while len([line for line in lines if line.startswith('average rate')]) < 2:
+        ready, _, _ = select.select([hz.stdout], [], [], max(0.0, deadline - time.monotonic()))
+        assert ready, f'ros2 topic hz printed no rate within 60 s: {lines}'
+        lines.append(hz.stdout.readline())
+    hz.send_signal(signal.SIGINT)
+    assert hz.wait(30) == 0
+    rates = [float(line.split()[-1]) for line in lines if line.startswith('average rate')]
+    assert all(7.0 < rate < 13.0 for rate in rates), rates
+    assert os.path.basename(ROS2) == 'ros2'
