@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 OUT ?= out
 
-.PHONY: venv demo test clean
+.PHONY: venv demo paper test clean
 
 venv: $(STAMP)
 
@@ -29,6 +29,14 @@ $(STAMP): requirements.txt constraints.txt setup.py setup.cfg package.xml tools/
 demo: venv
 	@mkdir -p $(OUT)
 	OUT=$(OUT) $(BIN)/python tools/demo.py
+
+paper: venv
+	@mkdir -p $(OUT)
+	@for planner in $$($(BIN)/lake-coverage planners | cut -d' ' -f1); do \
+		echo "== $$planner on config/maps/paper_lake.yaml"; \
+		$(BIN)/lake-coverage plan config/maps/paper_lake.yaml --planner $$planner \
+			--json $(OUT)/paper_lake_$$planner.json --png $(OUT)/paper_lake_$$planner.png || exit $$?; \
+	done
 
 test: venv
 	$(BIN)/python -m pytest
