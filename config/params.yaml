@@ -6,6 +6,8 @@ map_server:
     yaml_filename: ""
     topic_name: map
     frame_id: map
+    # Largest map image accepted, width * height cells; checked before any pixel is decoded.
+    max_map_cells: 25000000
 
 planner:
   ros__parameters:

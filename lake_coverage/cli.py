@@ -6,7 +6,7 @@ from pathlib import Path
 import sys
 
 from lake_coverage.errors import LakeCoverageError
-from lake_coverage.maps import load_map
+from lake_coverage.maps import DEFAULT_MAX_MAP_CELLS, load_map
 from lake_coverage.planners import DEFAULT_PLANNER, PLANNERS
 from lake_coverage.planning import plan_coverage
 
@@ -43,7 +43,7 @@ def format_metrics(route, resolution):
 
 def command_plan(arguments):
     """Plan one route and print its metrics; write JSON and PNG when asked."""
-    lake_map = load_map(arguments.map)
+    lake_map = load_map(arguments.map, arguments.max_map_cells)
     route = plan_coverage(lake_map, arguments.planner,
                           tuple(arguments.start) if arguments.start else None,
                           arguments.connectivity)
@@ -97,6 +97,9 @@ def build_parser():
                            'default: the top-left cell of the largest body of water')
     plan.add_argument('--connectivity', type=int, choices=(4, 8),
                       help="neighbours per step (default: the planner's own)")
+    plan.add_argument('--max-map-cells', type=int, default=DEFAULT_MAX_MAP_CELLS, metavar='N',
+                      help='largest map image accepted, width * height '
+                           f'(default {DEFAULT_MAX_MAP_CELLS})')
     plan.add_argument('--json', type=Path, metavar='OUT.json',
                       help='write planner, start, route cells and metrics as JSON')
     plan.add_argument('--png', type=Path, metavar='OUT.png',

@@ -11,3 +11,7 @@ class MapLoadError(LakeCoverageError):
 
 class PlanningInputError(LakeCoverageError):
     """The map or the start given to a planner cannot be planned on."""
+
+
+class PlanningCancelled(Exception):
+    """A plan was abandoned because its caller asked it to stop (newer input arrived)."""

@@ -14,7 +14,7 @@ from pathlib import Path
 
 from lake_coverage.errors import MapLoadError
 import numpy as np
-from PIL import Image, UnidentifiedImageError
+from PIL import Image
 import yaml
 
 FREE = 0
@@ -22,6 +22,13 @@ OCCUPIED = 100
 UNKNOWN = -1
 
 MAP_MODES = ('trinary', 'scale', 'raw')
+
+#: The largest map image load_map accepts by default, in cells (5000 x 5000); a parameter
+#: (``max_map_cells`` of map_server, ``--max-map-cells`` of the CLI) raises it.
+DEFAULT_MAX_MAP_CELLS = 25_000_000
+
+# Our own size check, with the file's name in the message, replaces Pillow's global one.
+Image.MAX_IMAGE_PIXELS = None
 
 # The pixel values Nav2's map_saver writes in trinary mode.
 SAVED_FREE_PIXEL = 254
@@ -114,6 +121,10 @@ def _read_yaml(yaml_path):
         document = yaml.safe_load(yaml_path.read_text(encoding='utf-8'))
     except UnicodeDecodeError as error:
         raise MapLoadError(f'{yaml_path}: not a text file ({error.reason})') from None
+    except OSError as error:
+        raise MapLoadError(f'{yaml_path}: cannot read ({error.strerror})') from None
+    except RecursionError:
+        raise MapLoadError(f'{yaml_path}: malformed YAML: nested too deeply') from None
     except yaml.YAMLError as error:
         where = getattr(error, 'problem_mark', None)
         position = f' at line {where.line + 1}, column {where.column + 1}' if where else ''
@@ -124,13 +135,24 @@ def _read_yaml(yaml_path):
     return document
 
 
+def _is_number(value):
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _is_finite(value):
+    try:
+        return math.isfinite(value)
+    except OverflowError:
+        return False
+
+
 def _number(document, key, yaml_path):
     if key not in document:
         raise MapLoadError(f'{yaml_path}: required field {key!r} is missing')
     value = document[key]
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
+    if not _is_number(value):
         raise MapLoadError(f'{yaml_path}: field {key!r} must be a number, got {value!r}')
-    if not math.isfinite(value):
+    if not _is_finite(value):
         raise MapLoadError(f'{yaml_path}: field {key!r} must be finite, got {value!r}')
     return float(value)
 
@@ -139,7 +161,7 @@ def _load_parameters(document, yaml_path):
     if 'image' not in document:
         raise MapLoadError(f"{yaml_path}: required field 'image' is missing")
     image = document['image']
-    if not isinstance(image, str) or not image:
+    if not isinstance(image, str) or not image or '\0' in image:
         raise MapLoadError(f"{yaml_path}: field 'image' must be a non-empty file name, "
                            f'got {image!r}')
     resolution = _number(document, 'resolution', yaml_path)
@@ -149,8 +171,7 @@ def _load_parameters(document, yaml_path):
     if 'origin' not in document:
         raise MapLoadError(f"{yaml_path}: required field 'origin' is missing")
     if (not isinstance(origin, list) or len(origin) != 3
-            or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in origin)
-            or not all(math.isfinite(v) for v in origin)):
+            or not all(_is_number(v) and _is_finite(v) for v in origin)):
         raise MapLoadError(f"{yaml_path}: field 'origin' must be a list of three numbers "
                            f'[x, y, yaw], got {origin!r}')
     free_thresh = _number(document, 'free_thresh', yaml_path)
@@ -179,7 +200,7 @@ def _load_parameters(document, yaml_path):
         occupied_thresh, mode, bool(negate)
 
 
-def _read_pixels(image_path):
+def _read_pixels(image_path, max_cells):
     """Return (shade of R, G, B in 0..1, alpha in 0..1 or None) as float arrays [row, column]."""
     if not image_path.exists():
         raise MapLoadError(f'{image_path}: map image does not exist')
@@ -187,32 +208,44 @@ def _read_pixels(image_path):
         raise MapLoadError(f'{image_path}: map image is not a file')
     try:
         with Image.open(image_path) as image:
+            width, height = image.size
+            if width * height > max_cells:
+                raise MapLoadError(
+                    f'{image_path}: image is {width} x {height} = {width * height} cells, over '
+                    f'the limit of {max_cells} cells (raise max_map_cells to load it)')
+            if width == 0 or height == 0:
+                raise MapLoadError(f'{image_path}: image has zero size ({width} x {height})')
             image.load()
-            mode = image.mode
-            if mode == 'P':
-                image = image.convert('RGBA' if 'transparency' in image.info else 'RGB')
-                mode = image.mode
-            if mode == '1':
-                image = image.convert('L')
-                mode = 'L'
-            if mode in ('I;16', 'I;16B', 'I;16L', 'I'):
-                # Pillow opens 16-bit grey images as 'I;16' or 'I'; both hold 0..65535.
-                pixels = np.asarray(image, dtype=np.float64)
-                return np.clip(pixels / 65535.0, 0.0, 1.0), None
-            if mode in ('L', 'LA', 'RGB', 'RGBA'):
-                pixels = np.asarray(image, dtype=np.float64) / 255.0
-            else:
-                raise MapLoadError(f'{image_path}: unsupported image mode {mode!r} '
-                                   f'(use 8- or 16-bit grey, RGB or RGBA)')
-    except (UnidentifiedImageError, OSError, SyntaxError, ValueError) as error:
-        raise MapLoadError(f'{image_path}: cannot read map image ({error})') from None
+            return _shade_and_alpha(image, image_path)
+    except MapLoadError:
+        raise
+    except Exception as error:  # Pillow's decoders raise many kinds of error on corrupt files.
+        raise MapLoadError(f'{image_path}: cannot read map image '
+                           f'({type(error).__name__}: {error})') from None
+
+
+def _shade_and_alpha(image, image_path):
+    mode = image.mode
+    if mode == 'P':
+        image = image.convert('RGBA' if 'transparency' in image.info else 'RGB')
+    elif mode == '1':
+        image = image.convert('L')
+    mode = image.mode
+    if mode in ('I;16', 'I;16B', 'I;16L', 'I'):
+        # Pillow opens 16-bit grey images as 'I;16' or 'I'; both hold 0..65535.
+        pixels = np.asarray(image, dtype=np.float64)
+        return np.clip(pixels / 65535.0, 0.0, 1.0), None
+    if mode not in ('L', 'LA', 'RGB', 'RGBA'):
+        raise MapLoadError(f'{image_path}: unsupported image mode {mode!r} '
+                           f'(use 8- or 16-bit grey, RGB or RGBA)')
+    pixels = np.asarray(image)
     if mode == 'L':
-        return pixels, None
+        return pixels / 255.0, None
     if mode == 'LA':
-        return pixels[..., 0], pixels[..., 1]
-    if mode == 'RGB':
-        return pixels.mean(axis=2), None
-    return pixels[..., :3].mean(axis=2), pixels[..., 3]
+        return pixels[..., 0] / 255.0, pixels[..., 1] / 255.0
+    # Sum the colour channels as integers: no float copy of every channel.
+    shade = pixels[..., :3].sum(axis=2, dtype=np.uint16) / (3 * 255.0)
+    return shade, (pixels[..., 3] / 255.0 if mode == 'RGBA' else None)
 
 
 def occupancy_from_pixels(shade, alpha, mode, negate, free_thresh, occupied_thresh):
@@ -247,17 +280,19 @@ def occupancy_from_pixels(shade, alpha, mode, negate, free_thresh, occupied_thre
     return np.flipud(cells).astype(np.int8)
 
 
-def load_map(yaml_path):
+def load_map(yaml_path, max_cells=DEFAULT_MAX_MAP_CELLS):
     """
     Load a Nav2 map-server map (YAML plus PGM, PNG or another image Pillow reads).
 
+    :param max_cells: largest image (width * height) accepted; checked from the image header
+        before any pixel is decoded, so a file claiming a huge size costs no memory.
     :raises MapLoadError: naming the file and what is wrong with it.
     """
     yaml_path = Path(yaml_path)
     document = _read_yaml(yaml_path)
     image_path, resolution, origin, free_thresh, occupied_thresh, mode, negate = \
         _load_parameters(document, yaml_path)
-    shade, alpha = _read_pixels(image_path)
+    shade, alpha = _read_pixels(image_path, max_cells)
     occupancy = occupancy_from_pixels(shade, alpha, mode, negate, free_thresh, occupied_thresh)
     return LakeMap(occupancy, resolution, origin)
 

@@ -2,7 +2,7 @@
 
 from dataclasses import dataclass
 
-from lake_coverage.errors import PlanningInputError
+from lake_coverage.errors import PlanningCancelled, PlanningInputError
 import numpy as np
 from scipy import ndimage
 
@@ -16,12 +16,20 @@ class CoverageProblem:
     :ivar reachable: bool [y, x], the water cells the boat can reach from ``start``.
     :ivar start: (x, y) grid cell the route begins at, always reachable.
     :ivar connectivity: 4 or 8 neighbours per step.
+    :ivar should_stop: called now and then while planning; when it returns True the planner
+        raises PlanningCancelled.
     """
 
     water: np.ndarray
     reachable: np.ndarray
     start: tuple
     connectivity: int
+    should_stop: object = None
+
+    def check_stop(self):
+        """Raise PlanningCancelled if the caller asked the planner to stop."""
+        if self.should_stop is not None and self.should_stop():
+            raise PlanningCancelled('planning was cancelled')
 
     @property
     def unreachable(self):
@@ -79,7 +87,7 @@ def check_start(water, start):
     return x, y
 
 
-def prepare_problem(water, start=None, connectivity=4):
+def prepare_problem(water, start=None, connectivity=4, should_stop=None):
     """Build the CoverageProblem for a water grid and an optional start cell."""
     water = np.asarray(water, dtype=bool)
     if connectivity not in (4, 8):
@@ -87,4 +95,4 @@ def prepare_problem(water, start=None, connectivity=4):
     if not water.any():
         raise PlanningInputError('the map has no water cells (occupancy 0) to cover')
     start = default_start(water) if start is None else check_start(water, start)
-    return CoverageProblem(water, reachable_from(water, start), start, connectivity)
+    return CoverageProblem(water, reachable_from(water, start), start, connectivity, should_stop)

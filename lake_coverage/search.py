@@ -61,12 +61,17 @@ def _trace(parents, cell):
     return path
 
 
-def _best_first(water, start, is_goal, estimate, connectivity):
+#: How many frontier cells a search takes between two calls of its ``check`` callback.
+CHECK_EVERY = 4096
+
+
+def _best_first(water, start, is_goal, estimate, connectivity, check=None):
     """
     Search from ``start`` until a goal cell is taken from the frontier; return the path to it.
 
     ``estimate(x, y)`` is an admissible remaining cost (0 everywhere makes this Dijkstra).
-    Entries with equal priority leave the frontier first in, first out.
+    Entries with equal priority leave the frontier first in, first out.  ``check``, when
+    given, is called every CHECK_EVERY cells and may raise to abandon the search.
     """
     steps = steps_for(connectivity)
     start = tuple(start)
@@ -75,10 +80,14 @@ def _best_first(water, start, is_goal, estimate, connectivity):
     closed = set()
     counter = 0
     frontier = [(estimate(*start), counter, start)]
+    taken = 0
     while frontier:
         _, _, cell = heapq.heappop(frontier)
         if cell in closed:
             continue
+        taken += 1
+        if check is not None and taken % CHECK_EVERY == 0:
+            check()
         if is_goal(*cell):
             return _trace(parents, cell)
         closed.add(cell)
@@ -94,7 +103,7 @@ def _best_first(water, start, is_goal, estimate, connectivity):
     return None
 
 
-def astar(water, start, goal, connectivity=4):
+def astar(water, start, goal, connectivity=4, check=None):
     """
     Return a shortest path from ``start`` to ``goal`` as a list of cells, both included.
 
@@ -104,10 +113,10 @@ def astar(water, start, goal, connectivity=4):
     goal_x, goal_y = goal
     return _best_first(
         water, start, lambda x, y: x == goal_x and y == goal_y,
-        lambda x, y: heuristic(connectivity, x, y, goal_x, goal_y), connectivity)
+        lambda x, y: heuristic(connectivity, x, y, goal_x, goal_y), connectivity, check)
 
 
-def nearest_path(water, start, is_goal, connectivity=4):
+def nearest_path(water, start, is_goal, connectivity=4, check=None):
     """
     Return a shortest path from ``start`` to the nearest other cell where ``is_goal(x, y)`` holds.
 
@@ -116,4 +125,4 @@ def nearest_path(water, start, is_goal, connectivity=4):
     start_x, start_y = start
     return _best_first(
         water, start, lambda x, y: (x != start_x or y != start_y) and is_goal(x, y),
-        lambda x, y: 0.0, connectivity)
+        lambda x, y: 0.0, connectivity, check)

@@ -84,6 +84,11 @@ class BoatSimulation:
         if first != self._current_cell:
             self._enter(*first)
 
+    def is_current_path(self, points):
+        """Tell whether ``points`` (N x 2 metres) is the path being sailed now."""
+        points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        return len(self._points) > 0 and np.array_equal(points, self._points)
+
     def _enter(self, x, y):
         self.visit_counts[y, x] += 1
         self._current_cell = (x, y)

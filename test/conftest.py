@@ -26,3 +26,25 @@ def published_route(paper_data, key):
     height = len(paper_data['grid'])
     return [paper_cell_to_grid(row, column, height)
             for row, column in paper_data[key]['sequence']]
+
+
+# The reliability table: every class of bad input or fault the suite tries, how many cases of
+# it ran, and the outcome each must have.  Printed at the end of the run for the README.
+RELIABILITY = {}
+
+
+def record_reliability(input_class, cases, expected):
+    """Count ``cases`` more cases of ``input_class`` that met ``expected``."""
+    entry = RELIABILITY.setdefault(input_class, [0, expected])
+    entry[0] += cases
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config):
+    if not RELIABILITY:
+        return
+    verdict = 'all passed' if exitstatus == 0 else 'NOT all passed'
+    terminalreporter.section(f'reliability table ({verdict})')
+    terminalreporter.line('| input or fault | cases run | expected outcome |')
+    terminalreporter.line('|---|---|---|')
+    for input_class, (cases, expected) in RELIABILITY.items():
+        terminalreporter.line(f'| {input_class} | {cases} | {expected} |')

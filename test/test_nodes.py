@@ -161,7 +161,8 @@ def test_map_server_reloads_and_rejects_bad_files(graph, tmp_path):
         'yaml_filename', Parameter.Type.STRING, str(tmp_path / 'missing.yaml'))])
     assert not results[0].successful
     assert 'missing.yaml: map file does not exist' in results[0].reason
-    map_server.wait_for_log(r'\[ERROR\].*rejected yaml_filename')
+    map_server.wait_for_log(r'\[ERROR\].*rejected parameter change \(yaml_filename\): .*'
+                            r'missing\.yaml: map file does not exist')
     results = graph.set_parameters('map_server', [Parameter(
         'yaml_filename', Parameter.Type.STRING, str(DEMO_LAKE_YAML))])
     assert results[0].successful

@@ -1,7 +1,7 @@
 """The paper's planners on the paper's lake, and on small maps with exact expectations."""
 
 from conftest import published_route
-from lake_coverage.errors import PlanningInputError
+from lake_coverage.errors import PlanningCancelled, PlanningInputError
 from lake_coverage.maps import lake_map_from_matrix, LakeMap
 from lake_coverage.planners import DEFAULT_PLANNER, get_planner, PLANNERS
 from lake_coverage.planning import plan_coverage
@@ -81,3 +81,17 @@ def test_bad_start_is_refused_with_the_reason(start, message):
 def test_map_without_water_is_refused():
     with pytest.raises(PlanningInputError, match='no water cells'):
         plan_coverage(LakeMap(np.full((2, 2), 100, dtype=np.int8), 1.0))
+
+
+@pytest.mark.parametrize('planner', sorted(PLANNERS))
+def test_planning_stops_when_asked(planner):
+    calls = []
+
+    def should_stop():
+        calls.append(True)
+        return len(calls) > 3
+
+    lake_map = LakeMap(np.zeros((60, 60), dtype=np.int8), 1.0)
+    with pytest.raises(PlanningCancelled):
+        plan_coverage(lake_map, planner, should_stop=should_stop)
+    assert len(calls) == 4

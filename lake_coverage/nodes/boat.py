@@ -14,12 +14,12 @@ from lake_coverage.errors import LakeCoverageError
 from lake_coverage.messages import (
     occupancy_grid_to_lake_map, path_to_points, pose_stamped, visit_count_grid,
     visited_grid_cells)
-from lake_coverage.nodes.common import describe, exit_with, LATCHED_QOS, run_node
+from lake_coverage.nodes.common import (
+    describe, exit_with, LakeCoverageNode, LATCHED_QOS, run_node)
 from lake_coverage.simulation import BoatSimulation
 from nav_msgs.msg import GridCells, OccupancyGrid, Path
 import numpy as np
 from rcl_interfaces.msg import FloatingPointRange
-from rclpy.node import Node
 from std_msgs.msg import Float32
 
 
@@ -30,7 +30,7 @@ def same_grid(first, second):
             and np.array_equal(first.occupancy, second.occupancy))
 
 
-class Boat(Node):
+class Boat(LakeCoverageNode):
     """Follow the latest coverage path at ``speed_mps`` and publish coverage as it goes."""
 
     NODE_NAME = 'boat'
@@ -98,8 +98,13 @@ class Boat(Node):
             self.get_logger().error(f'ignored path in frame {frame!r}: the map is in '
                                     f'{self.frame_id!r}; keeping the current path')
             return
+        points = path_to_points(message)
+        if self.simulation.is_current_path(points):
+            # A restarted planner republishes the same latched path: sail on.
+            self.get_logger().info('got the path being sailed again; sailing on')
+            return
         try:
-            self.simulation.start_path(path_to_points(message))
+            self.simulation.start_path(points)
         except ValueError as error:
             self.get_logger().error(f'ignored path: {error}; keeping the current path')
             return

@@ -8,6 +8,7 @@ from ament_index_python.packages import get_package_share_directory, PackageNotF
 from rcl_interfaces.msg import ParameterDescriptor
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 
@@ -73,6 +74,19 @@ def run_node(node_class, args=None):
             node.destroy_node()
         rclpy.try_shutdown()
     return status
+
+
+class LakeCoverageNode(Node):
+    """A Node that logs every rejected parameter change with its reason."""
+
+    def set_parameters_atomically(self, parameter_list):
+        """Set parameters as rclpy does; log a rejection (type, range or our own check)."""
+        result = super().set_parameters_atomically(parameter_list)
+        if not result.successful:
+            names = ', '.join(parameter.name for parameter in parameter_list)
+            self.get_logger().error(f'rejected parameter change ({names}): {result.reason}; '
+                                    f'keeping the old value')
+        return result
 
 
 class StartupError(Exception):

@@ -9,14 +9,13 @@ with the reason and the old map stays served.
 import os
 
 from lake_coverage.errors import LakeCoverageError
-from lake_coverage.maps import load_map
+from lake_coverage.maps import DEFAULT_MAX_MAP_CELLS, load_map
 from lake_coverage.messages import lake_map_to_occupancy_grid
 from lake_coverage.nodes.common import (
-    describe, exit_with, LATCHED_QOS, package_share, run_node, StartupError)
+    describe, exit_with, LakeCoverageNode, LATCHED_QOS, package_share, run_node, StartupError)
 from nav_msgs.msg import OccupancyGrid
 from nav_msgs.srv import GetMap
-from rcl_interfaces.msg import SetParametersResult
-from rclpy.node import Node
+from rcl_interfaces.msg import IntegerRange, SetParametersResult
 
 DEFAULT_MAP = 'demo_lake.yaml'
 
@@ -27,7 +26,7 @@ def default_map_path():
     return os.path.join(share, 'config', 'maps', DEFAULT_MAP) if share else ''
 
 
-class MapServer(Node):
+class MapServer(LakeCoverageNode):
     """Serve one map on a latched topic and on the ``~/map`` service (nav_msgs/GetMap)."""
 
     NODE_NAME = 'map_server'
@@ -40,12 +39,15 @@ class MapServer(Node):
         self.declare_parameter('topic_name', 'map', describe(
             'topic the map is published on', read_only=True))
         self.declare_parameter('frame_id', 'map', describe('frame of the published map'))
+        self.declare_parameter('max_map_cells', DEFAULT_MAX_MAP_CELLS, describe(
+            'largest map image accepted (width * height), checked before decoding',
+            integer_range=[IntegerRange(from_value=1, to_value=2**40, step=1)]))
         yaml_filename = self.get_parameter('yaml_filename').value or default_map_path()
         if not yaml_filename:
             raise StartupError('no map to serve: set yaml_filename (the packaged demo lake was '
                                'not found; is AMENT_PREFIX_PATH set?)')
         try:
-            self.lake_map = load_map(yaml_filename)
+            self.lake_map = load_map(yaml_filename, self.get_parameter('max_map_cells').value)
         except LakeCoverageError as error:
             raise StartupError(f'cannot serve map: {error}') from None
         self.frame_id = self.get_parameter('frame_id').value
@@ -58,12 +60,13 @@ class MapServer(Node):
         self._publish(yaml_filename)
 
     def _check_parameters(self, parameters):
+        limits = [p.value for p in parameters if p.name == 'max_map_cells']
+        max_cells = limits[0] if limits else self.get_parameter('max_map_cells').value
         for parameter in parameters:
             if parameter.name == 'yaml_filename':
                 try:
-                    self._pending_map = load_map(parameter.value)
+                    self._pending_map = load_map(parameter.value, max_cells)
                 except LakeCoverageError as error:
-                    self.get_logger().error(f'rejected yaml_filename: {error}')
                     return SetParametersResult(successful=False, reason=str(error))
             if parameter.name == 'frame_id' and not parameter.value:
                 return SetParametersResult(successful=False, reason='frame_id must not be empty')

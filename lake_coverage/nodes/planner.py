@@ -7,18 +7,20 @@ which sets those parameters.  Bad input is logged and the last good path stays p
 """
 
 import math
+import threading
+from typing import NamedTuple
 
 from geometry_msgs.msg import PoseWithCovarianceStamped
-from lake_coverage.errors import LakeCoverageError, PlanningInputError
+from lake_coverage.errors import LakeCoverageError, PlanningCancelled, PlanningInputError
 from lake_coverage.geometry import points_to_cells
 from lake_coverage.messages import occupancy_grid_to_lake_map, route_to_path
-from lake_coverage.nodes.common import describe, exit_with, LATCHED_QOS, run_node
+from lake_coverage.nodes.common import (
+    describe, exit_with, LakeCoverageNode, LATCHED_QOS, run_node)
 from lake_coverage.planners import DEFAULT_PLANNER, PLANNERS
 from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import reachable_from
 from nav_msgs.msg import OccupancyGrid, Path
 from rcl_interfaces.msg import IntegerRange, SetParametersResult
-from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 PLAN_PARAMETERS = ('planner', 'connectivity', 'start_x', 'start_y')
@@ -48,8 +50,13 @@ def start_cell(lake_map, start_x, start_y):
     return x, y
 
 
-class Planner(Node):
-    """Replan on every new map and every parameter change; keep the last good path."""
+class Planner(LakeCoverageNode):
+    """
+    Replan on every new map and every parameter change; keep the last good path.
+
+    Plans run on a worker thread, so the node answers parameter requests while it plans.  A
+    new map or parameter abandons the plan in progress: the newest input always wins.
+    """
 
     NODE_NAME = 'planner'
 
@@ -73,6 +80,12 @@ class Planner(Node):
         self.create_subscription(OccupancyGrid, 'map', self._on_map, LATCHED_QOS)
         self.create_subscription(PoseWithCovarianceStamped, 'initialpose',
                                  self._on_initial_pose, 10)
+        self._wake = threading.Condition()
+        self._cancel = threading.Event()
+        self._pending = None
+        self._stopping = False
+        self._worker = threading.Thread(target=self._work, name='planning', daemon=True)
+        self._worker.start()
         self.get_logger().info('waiting for a map on /map')
 
     def _check_parameters(self, parameters):
@@ -88,7 +101,7 @@ class Planner(Node):
 
     def _parameters_set(self, parameters):
         if self.lake_map is not None and any(p.name in PLAN_PARAMETERS for p in parameters):
-            self._plan()
+            self._schedule()
 
     def _on_map(self, message):
         try:
@@ -98,7 +111,7 @@ class Planner(Node):
             return
         self.lake_map = lake_map
         self.frame_id = message.header.frame_id or 'map'
-        self._plan()
+        self._schedule()
 
     def _on_initial_pose(self, message):
         frame = message.header.frame_id
@@ -120,19 +133,46 @@ class Planner(Node):
     def _parameter(name, value):
         return Parameter(name, Parameter.Type.DOUBLE, value)
 
-    def _plan(self):
-        lake_map = self.lake_map
-        name = self.get_parameter('planner').value
-        connectivity = self.get_parameter('connectivity').value or None
+    def _schedule(self):
+        """Hand the newest map and parameters to the worker, abandoning any older plan."""
+        request = PlanRequest(
+            self.lake_map, self.frame_id, self.get_parameter('planner').value,
+            self.get_parameter('connectivity').value or None,
+            self.get_parameter('start_x').value, self.get_parameter('start_y').value)
+        with self._wake:
+            self._pending = request
+            self._cancel.set()
+            self._wake.notify()
+
+    def _work(self):
+        """Plan the newest request, forever: one plan at a time, off the executor's thread."""
+        while True:
+            with self._wake:
+                while self._pending is None and not self._stopping:
+                    self._wake.wait()
+                if self._stopping:
+                    return
+                request, self._pending = self._pending, None
+                self._cancel.clear()
+            self._plan(request)
+
+    def _plan(self, request):
         try:
-            start = start_cell(lake_map, self.get_parameter('start_x').value,
-                               self.get_parameter('start_y').value)
-            route = plan_coverage(lake_map, name, start, connectivity)
+            start = start_cell(request.lake_map, request.start_x, request.start_y)
+            route = plan_coverage(request.lake_map, request.planner, start,
+                                  request.connectivity, should_stop=self._cancel.is_set)
+            path = route_to_path(route.cells, request.lake_map, request.frame_id,
+                                 self.get_clock().now().to_msg())
+        except PlanningCancelled:
+            self.get_logger().info('abandoned a plan: a newer map or parameter arrived')
+            return
         except LakeCoverageError as error:
             self.get_logger().error(f'cannot plan: {error}; keeping the last good path')
             return
-        stamp = self.get_clock().now().to_msg()
-        self.path_publisher.publish(route_to_path(route.cells, lake_map, self.frame_id, stamp))
+        if self._cancel.is_set():
+            self.get_logger().info('dropped a finished plan: a newer map or parameter arrived')
+            return
+        self.path_publisher.publish(path)
         metrics = route.metrics
         self.get_logger().info(
             f'planned {route.planner} ({route.connectivity}-connected) from cell '
@@ -141,6 +181,26 @@ class Planner(Node):
             f'repetition rate {metrics.repetition_rate:.1%}, length {metrics.path_length_m:.1f} '
             f'm, {metrics.turns} turns, planning time {metrics.planning_time_s:.3f} s, '
             f'unreachable water {metrics.unreachable_water_cells} cells')
+
+    def destroy_node(self):
+        """Stop the worker (abandoning any plan in progress), then destroy the node."""
+        with self._wake:
+            self._stopping = True
+            self._cancel.set()
+            self._wake.notify()
+        self._worker.join(timeout=10.0)
+        super().destroy_node()
+
+
+class PlanRequest(NamedTuple):
+    """What one plan needs, taken from the node at the moment it was asked for."""
+
+    lake_map: object
+    frame_id: str
+    planner: str
+    connectivity: object
+    start_x: float
+    start_y: float
 
 
 def main(args=None):

@@ -9,6 +9,7 @@ class _Sweep:
     """The boat's progress through one plan: position, lane directions and what is covered."""
 
     def __init__(self, problem):
+        self.problem = problem
         self.reachable = problem.reachable
         self.connectivity = problem.connectivity
         self.height, self.width = self.reachable.shape
@@ -88,6 +89,7 @@ class ZigzagPlanner(CoveragePlanner):
         # or across lanes, so this bound is never reached by a correct planner.
         passes_left = 8 * sweep.remaining + 16
         while sweep.remaining > 0:
+            problem.check_stop()
             passes_left -= 1
             if passes_left < 0:
                 raise RuntimeError(f'{self.name} made no progress at {(sweep.x, sweep.y)}')
@@ -110,7 +112,8 @@ class ZigzagPlanner(CoveragePlanner):
 
     def _pass_obstacle(self, sweep):
         target = sweep.first_water_behind_obstacle()
-        path = astar(sweep.reachable, (sweep.x, sweep.y), target, sweep.connectivity)
+        path = astar(sweep.reachable, (sweep.x, sweep.y), target, sweep.connectivity,
+                     sweep.problem.check_stop)
         sweep.follow(path)
 
     def _change_lane(self, sweep):
@@ -118,7 +121,7 @@ class ZigzagPlanner(CoveragePlanner):
         if next_lane is None:
             sweep.dy = -sweep.dy
             path = nearest_path(sweep.reachable, (sweep.x, sweep.y), sweep.is_uncovered,
-                                sweep.connectivity)
+                                sweep.connectivity, sweep.problem.check_stop)
         elif next_lane == sweep.y + sweep.dy and sweep.reachable[next_lane, sweep.x]:
             sweep.visit(sweep.x, next_lane)
             sweep.dx = -sweep.dx
@@ -126,7 +129,8 @@ class ZigzagPlanner(CoveragePlanner):
         else:
             path = nearest_path(
                 sweep.reachable, (sweep.x, sweep.y),
-                lambda x, y: y == next_lane and sweep.is_uncovered(x, y), sweep.connectivity)
+                lambda x, y: y == next_lane and sweep.is_uncovered(x, y), sweep.connectivity,
+                sweep.problem.check_stop)
         sweep.follow(path)
         sweep.dx = -sweep.dx
         if not sweep.uncovered_ahead():
