@@ -123,6 +123,19 @@ class RosGraph:
         finally:
             self.node.destroy_client(client)
 
+    def get_parameters(self, node_name, names, timeout=30.0):
+        """Call ``/node_name/get_parameters``; return the values in the order of ``names``."""
+        from rcl_interfaces.srv import GetParameters
+        from rclpy.parameter import parameter_value_to_python
+        client = self.node.create_client(GetParameters, f'/{node_name}/get_parameters')
+        try:
+            assert self.spin_until(lambda: client.service_is_ready(), timeout)
+            future = client.call_async(GetParameters.Request(names=list(names)))
+            assert self.spin_until(future.done, timeout), 'get_parameters did not answer'
+            return [parameter_value_to_python(value) for value in future.result().values]
+        finally:
+            self.node.destroy_client(client)
+
     def close(self):
         codes = [process.stop() for process in self.processes]
         self.executor.shutdown()

@@ -4,7 +4,7 @@ import math
 import signal
 
 from builtin_interfaces.msg import Time
-from conftest import PAPER_LAKE_YAML, REPOSITORY
+from conftest import PAPER_LAKE_YAML, record_reliability, REPOSITORY
 from geometry_msgs.msg import PoseWithCovarianceStamped
 from lake_coverage.geometry import cell_centres, points_to_cells
 from lake_coverage.maps import LakeMap, load_map
@@ -60,6 +60,7 @@ def test_three_nodes_cover_the_lake_and_stop_cleanly(graph):
     assert boat.stop(signal.SIGINT) == 0
     for process in (map_server, planner, boat):
         assert 'Traceback' not in process.log()
+    record_reliability('SIGINT and SIGTERM to running nodes', 3, 'exit code 0, no traceback')
 
 
 def publish_map(graph, lake_map, frame_id='map'):
@@ -83,7 +84,14 @@ def bad_grids(paper_lake):
     out_of_range.data[5] = -50
     nan_resolution = grid()
     nan_resolution.info.resolution = math.nan
+    zero_height = grid()
+    zero_height.info.height = 0
+    zero_height.data = []
+    zero_resolution = grid()
+    zero_resolution.info.resolution = 0.0
     return grid(), [
+        (zero_height, r'map has zero size \(8 x 0 cells\)'),
+        (zero_resolution, r'resolution must be a positive number, got 0\.0'),
         (short, r'map data has 39 values, but width \* height is 8 \* 5 = 40'),
         (empty, r'map has zero size \(0 x 5 cells\)'),
         (land, r'the map has no water cells'),
@@ -105,6 +113,9 @@ def test_planner_survives_bad_maps_and_starts_keeping_the_last_path(graph, paper
         planner.wait_for_log(r'\[ERROR\].*ignored map: .*' + reason if 'water' not in reason
                              else r'\[ERROR\].*cannot plan: ' + reason)
         assert planner.alive()
+        record_reliability('planner: map with bad data length, zero width or height, no '
+                           'water, values outside -1..100, NaN or zero resolution', 1,
+                           'one error line, last good path kept')
     publisher.publish(good)
     planner.wait_for_log(r'planned zigzag', count=2)
 
@@ -115,6 +126,8 @@ def test_planner_survives_bad_maps_and_starts_keeping_the_last_path(graph, paper
         assert all(result.successful for result in results)
         planner.wait_for_log(r'\[ERROR\].*cannot plan: start \(' + f'{start[0]:.2f}' + '.*'
                              + reason)
+        record_reliability('planner: start on land, outside the map or cut off', 1,
+                           'one error line, last good path kept')
     results = graph.set_parameters('planner', [Parameter('planner', Parameter.Type.STRING,
                                                          'nonsense')])
     assert not results[0].successful and 'unknown planner' in results[0].reason
@@ -134,6 +147,8 @@ def test_planner_rejects_a_start_cut_off_from_the_water(graph):
     publish_map(graph, lake_map)
     planner.wait_for_log(r'\[ERROR\].*cut off from the water')
     assert planner.alive()
+    record_reliability('planner: start on land, outside the map or cut off', 1,
+                       'one error line, last good path kept')
 
 
 def test_initial_pose_sets_the_start_and_replans(graph, paper_lake):
@@ -163,6 +178,8 @@ def test_map_server_reloads_and_rejects_bad_files(graph, tmp_path):
     assert 'missing.yaml: map file does not exist' in results[0].reason
     map_server.wait_for_log(r'\[ERROR\].*rejected parameter change \(yaml_filename\): .*'
                             r'missing\.yaml: map file does not exist')
+    record_reliability('map_server: bad yaml_filename set at run time', 1,
+                       'change rejected with the reason, old map served')
     results = graph.set_parameters('map_server', [Parameter(
         'yaml_filename', Parameter.Type.STRING, str(DEMO_LAKE_YAML))])
     assert results[0].successful
@@ -178,6 +195,7 @@ def test_map_server_with_a_bad_file_exits_with_one_error(graph, tmp_path):
     errors = [line for line in map_server.log().splitlines() if '[ERROR]' in line]
     assert len(errors) == 1 and 'bad.yaml: malformed YAML' in errors[0]
     assert 'Traceback' not in map_server.log()
+    record_reliability('map_server: bad map file at start-up', 1, 'one error line, exit 1')
 
 
 def test_boat_ignores_bad_paths_and_keeps_sailing(graph, paper_lake):
@@ -196,5 +214,7 @@ def test_boat_ignores_bad_paths_and_keeps_sailing(graph, paper_lake):
     publisher.publish(elsewhere)
     boat.wait_for_log(r"\[ERROR\].*ignored path in frame 'odom'")
     assert boat.alive()
+    record_reliability('boat: empty path, path in another frame', 2,
+                       'refused with the reason, current path kept')
     progress = graph.receive(Float32, '/coverage/progress', 10, lambda m: m.data > 0.05)
     assert progress.data <= 1.0

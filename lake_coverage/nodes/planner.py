@@ -157,6 +157,9 @@ class Planner(LakeCoverageNode):
             self._plan(request)
 
     def _plan(self, request):
+        lake_map = request.lake_map
+        self.get_logger().info(f'planning {request.planner} on a {lake_map.width} x '
+                               f'{lake_map.height} map')
         try:
             start = start_cell(request.lake_map, request.start_x, request.start_y)
             route = plan_coverage(request.lake_map, request.planner, start,

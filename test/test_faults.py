@@ -1,0 +1,183 @@
+"""
+Nodes under faults, as real processes.
+
+Huge and bursting maps, bad paths, restarts, and bad parameter values.  Each case checks the
+process (alive), the log (one clear line) and the topic (the last good state kept).
+"""
+
+import math
+import signal
+import time
+
+from conftest import PAPER_LAKE_YAML, record_reliability
+from lake_coverage.maps import LakeMap
+from lake_coverage.messages import lake_map_to_occupancy_grid, path_to_points, route_to_path
+from lake_coverage.nodes.common import LATCHED_QOS
+from lake_coverage.planning import plan_coverage
+from nav_msgs.msg import OccupancyGrid, Path
+import numpy as np
+import pytest
+from rclpy.parameter import Parameter
+from ros_harness import RosGraph
+from std_msgs.msg import Float32
+
+pytestmark = pytest.mark.ros
+
+
+@pytest.fixture
+def graph():
+    ros_graph = RosGraph()
+    yield ros_graph
+    ros_graph.close()
+
+
+def grid_message(graph, lake_map, frame_id='map'):
+    return lake_map_to_occupancy_grid(lake_map, frame_id, graph.node.get_clock().now().to_msg())
+
+
+def received_path(graph, condition=lambda message: True):
+    return path_to_points(graph.receive(Path, '/coverage_path', LATCHED_QOS, condition))
+
+
+def test_newest_map_wins_over_a_huge_plan_and_parameters_stay_answered(graph, paper_lake):
+    planner = graph.start('planner')
+    publisher = graph.node.create_publisher(OccupancyGrid, '/map', LATCHED_QOS)
+    huge = LakeMap(np.zeros((4000, 4000), dtype=np.int8), 1.0)
+    publisher.publish(grid_message(graph, huge))
+    planner.wait_for_log(r'planning zigzag_turn on a 4000 x 4000 map', timeout=120)
+    began = time.monotonic()
+    results = graph.set_parameters('planner', [Parameter('connectivity',
+                                                         Parameter.Type.INTEGER, 4)])
+    answered = time.monotonic() - began
+    assert results[0].successful and answered < 10.0, answered
+    publisher.publish(grid_message(graph, paper_lake))
+    planner.wait_for_log(r'abandoned a plan: a newer map or parameter arrived', timeout=60)
+    planner.wait_for_log(r'planned zigzag_turn \(4-connected\)', timeout=60)
+    expected = plan_coverage(paper_lake, 'zigzag_turn', None, 4)
+    assert len(received_path(graph)) == len(expected.cells)
+    assert planner.alive()
+    record_reliability('planner: 4000 x 4000 map while planning, then a new map', 1,
+                       'newest map planned, parameters answered while planning')
+
+
+def test_a_burst_of_50_maps_ends_with_the_path_of_the_last(graph):
+    planner = graph.start('planner', '-p', 'planner:=zigzag')
+    publisher = graph.node.create_publisher(OccupancyGrid, '/map', LATCHED_QOS)
+    graph.spin_until(lambda: publisher.get_subscription_count() > 0, 30)
+    maps = [LakeMap(np.zeros((3 + index % 5, 4 + index // 5), dtype=np.int8), 1.0)
+            for index in range(50)]
+    for lake_map in maps:
+        publisher.publish(grid_message(graph, lake_map))
+        time.sleep(0.02)
+    last = maps[-1]
+    expected = plan_coverage(last, 'zigzag')
+    path = received_path(graph, lambda message: len(message.poses) == len(expected.cells))
+    assert np.allclose(path, (expected.cells + 0.5))
+    planner.wait_for_log(r'planned zigzag')
+    assert planner.alive()
+    plans = planner.log().count('planned zigzag')
+    assert 1 <= plans <= 50
+    record_reliability('planner: burst of 50 maps in one second', 50,
+                       'the last map planned, node alive')
+
+
+def publish_paper_path(graph, paper_lake, frame_id='map'):
+    publisher = graph.node.create_publisher(Path, '/coverage_path', LATCHED_QOS)
+    route = plan_coverage(paper_lake, 'zigzag_turn')
+    message = route_to_path(route.cells, paper_lake, frame_id,
+                            graph.node.get_clock().now().to_msg())
+    publisher.publish(message)
+    return publisher, message
+
+
+def test_boat_refuses_nan_and_far_away_poses_and_keeps_up_with_new_paths(graph, paper_lake):
+    boat = graph.start('boat', '-p', 'speed_mps:=0.5')
+    map_publisher = graph.node.create_publisher(OccupancyGrid, '/map', LATCHED_QOS)
+    map_publisher.publish(grid_message(graph, paper_lake))
+    publisher, good = publish_paper_path(graph, paper_lake)
+    boat.wait_for_log(r'sailing a new path of 40 poses')
+    for change, reason in [(lambda pose: setattr(pose.pose.position, 'x', math.nan),
+                            r'poses that are not finite'),
+                           (lambda pose: setattr(pose.pose.position, 'y', 1e6),
+                            r'is outside the map')]:
+        bad = route_to_path(np.array([[0, 4], [1, 4], [2, 4]]), paper_lake, 'map',
+                            graph.node.get_clock().now().to_msg())
+        change(bad.poses[1])
+        publisher.publish(bad)
+        boat.wait_for_log(r'\[ERROR\].*ignored path: .*' + reason)
+        record_reliability('boat: path with NaN or far-away poses', 1,
+                           'refused with the reason, current path kept')
+    assert boat.alive()
+    cells = plan_coverage(paper_lake, 'zigzag_turn').cells
+    for index in range(30):
+        # A new, different path every 100 ms: each starts one cell further along.
+        publisher.publish(route_to_path(cells[index % 10:], paper_lake, 'map',
+                                        graph.node.get_clock().now().to_msg()))
+        graph.spin_until(lambda: False, 0.1)
+    boat.wait_for_log(r'sailing a new path', count=10)
+    assert boat.alive()
+    graph.receive(Float32, '/coverage/progress', 10)
+    record_reliability('boat: a new path every 100 ms for 3 s', 30, 'each taken, node alive')
+
+
+def test_restarted_planner_and_map_server_leave_the_boat_sailing(graph):
+    map_server = graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}')
+    planner = graph.start('planner')
+    boat = graph.start('boat', '-p', 'speed_mps:=0.5')
+    boat.wait_for_log(r'sailing a new path of 40 poses', timeout=60)
+    before = graph.receive(Float32, '/coverage/progress', 10, lambda m: m.data > 0.05).data
+
+    assert planner.stop(signal.SIGKILL) == -signal.SIGKILL
+    planner = graph.start('planner')
+    planner.wait_for_log(r'planned zigzag_turn')
+    boat.wait_for_log(r'got the path being sailed again; sailing on')
+    after = graph.receive(Float32, '/coverage/progress', 10).data
+    assert after >= before
+    assert boat.log().count('sailing a new path') == 1
+    # A late subscriber gets the latched map and path again.
+    assert len(graph.receive(OccupancyGrid, '/map', LATCHED_QOS).data) == 40
+    assert len(received_path(graph)) == 40
+    record_reliability('restart: planner killed (SIGKILL) while the boat sails', 1,
+                       'boat keeps path and visit counts, latched map and path served again')
+
+    assert map_server.stop(signal.SIGINT) == 0
+    map_server = graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}')
+    planner.wait_for_log(r'planned zigzag_turn', count=2)
+    time.sleep(2.0)
+    assert planner.log().count('planned zigzag_turn') == 2
+    assert boat.log().count('sailing a new path') == 1 and boat.alive()
+    record_reliability('restart: map_server restarted', 1, 'planner replans once, boat sails on')
+
+
+BAD_PARAMETERS = [
+    ('map_server', 'max_map_cells', Parameter.Type.INTEGER, 0, 25000000),
+    ('map_server', 'frame_id', Parameter.Type.INTEGER, 5, 'map'),
+    ('map_server', 'topic_name', Parameter.Type.STRING, 'elsewhere', 'map'),
+    ('planner', 'connectivity', Parameter.Type.INTEGER, 6, 0),
+    ('planner', 'connectivity', Parameter.Type.STRING, 'eight', 0),
+    ('planner', 'planner', Parameter.Type.STRING, 'no_such_planner', 'zigzag_turn'),
+    ('planner', 'start_x', Parameter.Type.STRING, 'left', None),
+    ('planner', 'start_y', Parameter.Type.DOUBLE, math.inf, None),
+    ('boat', 'speed_mps', Parameter.Type.DOUBLE, -1.0, 1.5),
+    ('boat', 'rate_hz', Parameter.Type.STRING, 'fast', 10.0),
+    ('boat', 'time_scale', Parameter.Type.DOUBLE, 0.0, 1.0),
+]
+
+
+def test_bad_parameter_values_are_rejected_and_the_old_value_stays(graph):
+    processes = {'map_server': graph.start('map_server', '-p',
+                                           f'yaml_filename:={PAPER_LAKE_YAML}'),
+                 'planner': graph.start('planner'), 'boat': graph.start('boat')}
+    for node_name, name, kind, value, old in BAD_PARAMETERS:
+        results = graph.set_parameters(node_name, [Parameter(name, kind, value)])
+        assert not results[0].successful and results[0].reason, (node_name, name, value)
+        kept, = graph.get_parameters(node_name, [name])
+        if old is None:
+            assert math.isnan(kept)
+        else:
+            assert kept == old
+        processes[node_name].wait_for_log(rf'\[ERROR\].*rejected parameter change \({name}\)')
+        assert processes[node_name].alive()
+        record_reliability('parameters: out of range, wrong type, read-only, unknown planner',
+                           1, 'rejected with the reason, logged, old value kept')
+    assert len(received_path(graph)) == 40
