@@ -11,6 +11,15 @@ PAPER_LAKE_YAML = REPOSITORY / 'config' / 'maps' / 'paper_lake.yaml'
 PAPER_FIXTURE = Path(__file__).resolve().parent / 'fixtures' / 'paper_map.json'
 
 
+@pytest.fixture
+def graph():
+    """Yield a private ROS domain for node processes (see ros_harness); close it afterwards."""
+    from ros_harness import RosGraph
+    ros_graph = RosGraph()
+    yield ros_graph
+    ros_graph.close()
+
+
 @pytest.fixture(scope='session')
 def paper_lake():
     return load_map(PAPER_LAKE_YAML)

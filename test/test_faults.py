@@ -18,17 +18,9 @@ from nav_msgs.msg import OccupancyGrid, Path
 import numpy as np
 import pytest
 from rclpy.parameter import Parameter
-from ros_harness import RosGraph
 from std_msgs.msg import Float32
 
 pytestmark = pytest.mark.ros
-
-
-@pytest.fixture
-def graph():
-    ros_graph = RosGraph()
-    yield ros_graph
-    ros_graph.close()
 
 
 def grid_message(graph, lake_map, frame_id='map'):

@@ -17,19 +17,11 @@ from nav_msgs.msg import OccupancyGrid, Path
 import numpy as np
 import pytest
 from rclpy.parameter import Parameter
-from ros_harness import RosGraph
 from std_msgs.msg import Float32
 
 pytestmark = pytest.mark.ros
 
 DEMO_LAKE_YAML = REPOSITORY / 'config' / 'maps' / 'demo_lake.yaml'
-
-
-@pytest.fixture
-def graph():
-    ros_graph = RosGraph()
-    yield ros_graph
-    ros_graph.close()
 
 
 def test_three_nodes_cover_the_lake_and_stop_cleanly(graph):

@@ -12,17 +12,10 @@ from lake_coverage.nodes.common import LATCHED_QOS
 from lake_coverage.planning import plan_coverage
 from nav_msgs.msg import OccupancyGrid, Path
 import pytest
-from ros_harness import NodeProcess, ROS2, RosGraph
+from ros_harness import NodeProcess, ROS2
 import yaml
 
 pytestmark = pytest.mark.ros
-
-
-@pytest.fixture
-def graph():
-    ros_graph = RosGraph()
-    yield ros_graph
-    ros_graph.close()
 
 
 def ros2(graph, *arguments, timeout=60, environment=None):
