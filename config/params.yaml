@@ -18,6 +18,8 @@ planner:
     # Start in the map frame, metres; .nan: the top-left cell of the largest body of water.
     start_x: .nan
     start_y: .nan
+    # waypoints: the points where the heading changes; cells: one pose per route cell.
+    path_mode: waypoints
 
 boat:
   ros__parameters:

@@ -7,7 +7,7 @@ from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.geometry import cell_centres, travel_headings
 from lake_coverage.maps import LakeMap
-from lake_coverage.route import merge_consecutive_duplicates
+from lake_coverage.route import merge_consecutive_duplicates, waypoints_of
 from nav_msgs.msg import GridCells, OccupancyGrid, Path
 import numpy as np
 
@@ -72,13 +72,20 @@ def occupancy_grid_to_lake_map(message):
     return LakeMap(data.reshape(height, width).copy(), resolution, origin)
 
 
-def route_to_path(cells, lake_map, frame_id, stamp):
-    """
-    Return the nav_msgs/Path of a route: one pose per route point, at the cell centres.
+PATH_MODES = ('waypoints', 'cells')
 
-    Consecutive duplicate points are merged; each pose faces the direction of travel.
+
+def route_to_path(cells, lake_map, frame_id, stamp, path_mode='cells'):
     """
-    route = merge_consecutive_duplicates(cells)
+    Return the nav_msgs/Path of a route, poses at cell centres facing the direction of travel.
+
+    :param path_mode: 'cells' for one pose per route point (consecutive duplicates merged),
+        'waypoints' for the first and last points and the points where the heading changes;
+        straight 8-connected lines between waypoints give back every cell of the route.
+    """
+    if path_mode not in PATH_MODES:
+        raise ValueError(f'path_mode must be one of {", ".join(PATH_MODES)}, got {path_mode!r}')
+    route = merge_consecutive_duplicates(cells) if path_mode == 'cells' else waypoints_of(cells)
     points = cell_centres(route, lake_map)
     headings = travel_headings(points)
     message = Path()

@@ -3,6 +3,7 @@
 from dataclasses import asdict, dataclass
 import math
 
+from lake_coverage.geometry import line_cells
 from lake_coverage.preparation import reachable_from
 from lake_coverage.search import step_is_allowed
 import numpy as np
@@ -61,6 +62,33 @@ class RouteMetrics:
     def as_dict(self):
         """Return the metrics as a plain dictionary (for JSON)."""
         return asdict(self)
+
+
+def waypoints_of(cells):
+    """
+    Return the route's waypoints: its first and last points and each point where it turns.
+
+    Consecutive duplicates are merged first.  Every stretch between two waypoints is straight in
+    one of the 8 grid directions, so ``cells_between_waypoints`` gives back the exact route.
+    """
+    route = merge_consecutive_duplicates(cells)
+    if len(route) <= 2:
+        return route
+    steps = np.diff(route, axis=0)
+    turning = np.any(steps[1:] != steps[:-1], axis=1)
+    keep = np.concatenate([[True], turning, [True]])
+    return route[keep]
+
+
+def cells_between_waypoints(waypoints):
+    """Join consecutive waypoints with straight 8-connected lines; return every cell, in order."""
+    waypoints = as_cell_array(waypoints)
+    if len(waypoints) <= 1:
+        return waypoints
+    pieces = [waypoints[:1]]
+    for (x0, y0), (x1, y1) in zip(waypoints[:-1].tolist(), waypoints[1:].tolist()):
+        pieces.append(line_cells((x0, y0), (x1, y1))[1:])
+    return np.concatenate(pieces)
 
 
 def heading_changes(cells):

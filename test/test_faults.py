@@ -10,10 +10,12 @@ import signal
 import time
 
 from conftest import PAPER_LAKE_YAML, record_reliability
+from lake_coverage.geometry import points_to_cells
 from lake_coverage.maps import LakeMap
 from lake_coverage.messages import lake_map_to_occupancy_grid, path_to_points, route_to_path
 from lake_coverage.nodes.common import LATCHED_QOS
 from lake_coverage.planning import plan_coverage
+from lake_coverage.route import cells_between_waypoints
 from nav_msgs.msg import OccupancyGrid, Path
 import numpy as np
 import pytest
@@ -31,6 +33,11 @@ def received_path(graph, condition=lambda message: True):
     return path_to_points(graph.receive(Path, '/coverage_path', LATCHED_QOS, condition))
 
 
+def received_route(graph, lake_map):
+    """Return every cell of the latched path, its waypoints joined by straight lines."""
+    return cells_between_waypoints(points_to_cells(received_path(graph), lake_map))
+
+
 def test_newest_map_wins_over_a_huge_plan_and_parameters_stay_answered(graph, paper_lake):
     planner = graph.start('planner')
     publisher = graph.node.create_publisher(OccupancyGrid, '/map', LATCHED_QOS)
@@ -46,14 +53,14 @@ def test_newest_map_wins_over_a_huge_plan_and_parameters_stay_answered(graph, pa
     planner.wait_for_log(r'abandoned a plan: a newer map or parameter arrived', timeout=60)
     planner.wait_for_log(r'planned zigzag_turn \(4-connected\)', timeout=60)
     expected = plan_coverage(paper_lake, 'zigzag_turn', None, 4)
-    assert len(received_path(graph)) == len(expected.cells)
+    assert np.array_equal(received_route(graph, paper_lake), expected.cells)
     assert planner.alive()
     record_reliability('planner: 4000 x 4000 map while planning, then a new map', 1,
                        'newest map planned, parameters answered while planning')
 
 
 def test_a_burst_of_50_maps_ends_with_the_path_of_the_last(graph):
-    planner = graph.start('planner', '-p', 'planner:=zigzag')
+    planner = graph.start('planner', '-p', 'planner:=zigzag', '-p', 'path_mode:=cells')
     publisher = graph.node.create_publisher(OccupancyGrid, '/map', LATCHED_QOS)
     graph.spin_until(lambda: publisher.get_subscription_count() > 0, 30)
     maps = [LakeMap(np.zeros((3 + index % 5, 4 + index // 5), dtype=np.int8), 1.0)
@@ -112,11 +119,11 @@ def test_boat_refuses_nan_and_far_away_poses_and_keeps_up_with_new_paths(graph, 
     record_reliability('boat: a new path every 100 ms for 3 s', 30, 'each taken, node alive')
 
 
-def test_restarted_planner_and_map_server_leave_the_boat_sailing(graph):
+def test_restarted_planner_and_map_server_leave_the_boat_sailing(graph, paper_lake):
     map_server = graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}')
     planner = graph.start('planner')
     boat = graph.start('boat', '-p', 'speed_mps:=0.5')
-    boat.wait_for_log(r'sailing a new path of 40 poses', timeout=60)
+    boat.wait_for_log(r'sailing a new path of \d+ poses', timeout=60)
     before = graph.receive(Float32, '/coverage/progress', 10, lambda m: m.data > 0.05).data
 
     assert planner.stop(signal.SIGKILL) == -signal.SIGKILL
@@ -128,7 +135,7 @@ def test_restarted_planner_and_map_server_leave_the_boat_sailing(graph):
     assert boat.log().count('sailing a new path') == 1
     # A late subscriber gets the latched map and path again.
     assert len(graph.receive(OccupancyGrid, '/map', LATCHED_QOS).data) == 40
-    assert len(received_path(graph)) == 40
+    assert len(received_route(graph, paper_lake)) == 40
     record_reliability('restart: planner killed (SIGKILL) while the boat sails', 1,
                        'boat keeps path and visit counts, latched map and path served again')
 
@@ -150,13 +157,14 @@ BAD_PARAMETERS = [
     ('planner', 'planner', Parameter.Type.STRING, 'no_such_planner', 'zigzag_turn'),
     ('planner', 'start_x', Parameter.Type.STRING, 'left', None),
     ('planner', 'start_y', Parameter.Type.DOUBLE, math.inf, None),
+    ('planner', 'path_mode', Parameter.Type.STRING, 'every_other_cell', 'waypoints'),
     ('boat', 'speed_mps', Parameter.Type.DOUBLE, -1.0, 1.5),
     ('boat', 'rate_hz', Parameter.Type.STRING, 'fast', 10.0),
     ('boat', 'time_scale', Parameter.Type.DOUBLE, 0.0, 1.0),
 ]
 
 
-def test_bad_parameter_values_are_rejected_and_the_old_value_stays(graph):
+def test_bad_parameter_values_are_rejected_and_the_old_value_stays(graph, paper_lake):
     processes = {'map_server': graph.start('map_server', '-p',
                                            f'yaml_filename:={PAPER_LAKE_YAML}'),
                  'planner': graph.start('planner'), 'boat': graph.start('boat')}
@@ -172,4 +180,4 @@ def test_bad_parameter_values_are_rejected_and_the_old_value_stays(graph):
         assert processes[node_name].alive()
         record_reliability('parameters: out of range, wrong type, read-only, unknown planner',
                            1, 'rejected with the reason, logged, old value kept')
-    assert len(received_path(graph)) == 40
+    assert len(received_route(graph, paper_lake)) == 40

@@ -12,7 +12,7 @@ from lake_coverage.messages import (
     lake_map_to_occupancy_grid, occupancy_grid_to_lake_map, path_to_points, route_to_path)
 from lake_coverage.nodes.common import LATCHED_QOS
 from lake_coverage.planning import plan_coverage
-from lake_coverage.route import measure_route
+from lake_coverage.route import cells_between_waypoints, measure_route, waypoints_of
 from nav_msgs.msg import OccupancyGrid, Path
 import numpy as np
 import pytest
@@ -38,12 +38,14 @@ def test_three_nodes_cover_the_lake_and_stop_cleanly(graph):
     assert path.header.frame_id == 'map'
     expected = plan_coverage(lake_map, 'zigzag_turn')
     points = path_to_points(path)
-    assert np.allclose(points, cell_centres(expected.cells, lake_map))
-    assert np.array_equal(points_to_cells(points, lake_map), expected.cells)
+    # The default path_mode publishes waypoints; straight lines between them are the route.
+    assert np.allclose(points, cell_centres(waypoints_of(expected.cells), lake_map))
+    cells = cells_between_waypoints(points_to_cells(points, lake_map))
+    assert np.array_equal(cells, expected.cells)
 
     graph.receive(Float32, '/coverage/progress', 10, lambda m: m.data == 1.0, timeout=120)
     rate = graph.receive(Float32, '/coverage/repetition_rate', 10)
-    recomputed = measure_route(points_to_cells(points, lake_map), lake_map.water, 2.0)
+    recomputed = measure_route(cells, lake_map.water, 2.0)
     assert rate.data == pytest.approx(recomputed.repetition_rate, abs=1e-6)
     boat.wait_for_log(r'path done: coverage 100\.0%')
 

@@ -15,7 +15,8 @@ from lake_coverage.maps import LakeMap
 from lake_coverage.planners import PLANNERS
 from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import reachable_from
-from lake_coverage.route import measure_route, route_problems
+from lake_coverage.route import (
+    cells_between_waypoints, measure_route, route_problems, waypoints_of)
 import numpy as np
 import pytest
 
@@ -104,6 +105,7 @@ def test_routes_are_valid_complete_and_measured_honestly(planner, connectivity, 
     recomputed = measure_route(route.cells, water, lake_map.resolution,
                                route.metrics.planning_time_s)
     assert recomputed == route.metrics
+    assert np.array_equal(cells_between_waypoints(waypoints_of(route.cells)), route.cells)
     again = plan_coverage(lake_map, planner, start, connectivity)
     assert np.array_equal(again.cells, route.cells)
     record_reliability('random maps through every planner (hypothesis)', 1,

@@ -4,7 +4,8 @@ import math
 
 from conftest import published_route
 from lake_coverage.route import (
-    heading_changes, measure_route, merge_consecutive_duplicates, route_problems)
+    cells_between_waypoints, heading_changes, measure_route, merge_consecutive_duplicates,
+    route_problems, waypoints_of)
 import numpy as np
 import pytest
 
@@ -89,3 +90,17 @@ def test_route_problems_name_each_fault():
         'step (0, 1) -> (1, 0) is not a move to a neighbour']
     assert route_problems([(1, 0), (2, 1)], water, 8) == [
         'step (1, 0) -> (2, 1) slips between two obstacles']
+
+
+def test_waypoints_keep_the_turns_and_give_back_the_route():
+    cells = [(0, 0), (1, 0), (2, 0), (3, 1), (4, 2), (4, 2), (4, 3), (3, 3), (2, 3)]
+    waypoints = waypoints_of(cells)
+    assert waypoints.tolist() == [[0, 0], [2, 0], [4, 2], [4, 3], [2, 3]]
+    assert cells_between_waypoints(waypoints).tolist() == \
+        merge_consecutive_duplicates(cells).tolist()
+
+
+def test_waypoints_of_short_routes():
+    assert waypoints_of([(3, 3)]).tolist() == [[3, 3]]
+    assert waypoints_of([(3, 3), (4, 4)]).tolist() == [[3, 3], [4, 4]]
+    assert cells_between_waypoints([(1, 1)]).tolist() == [[1, 1]]

@@ -13,7 +13,7 @@ from typing import NamedTuple
 from geometry_msgs.msg import PoseWithCovarianceStamped
 from lake_coverage.errors import LakeCoverageError, PlanningCancelled, PlanningInputError
 from lake_coverage.geometry import points_to_cells
-from lake_coverage.messages import occupancy_grid_to_lake_map, route_to_path
+from lake_coverage.messages import occupancy_grid_to_lake_map, PATH_MODES, route_to_path
 from lake_coverage.nodes.common import (
     describe, exit_with, LakeCoverageNode, LATCHED_QOS, run_node)
 from lake_coverage.planners import DEFAULT_PLANNER, PLANNERS
@@ -23,7 +23,7 @@ from nav_msgs.msg import OccupancyGrid, Path
 from rcl_interfaces.msg import IntegerRange, SetParametersResult
 from rclpy.parameter import Parameter
 
-PLAN_PARAMETERS = ('planner', 'connectivity', 'start_x', 'start_y')
+PLAN_PARAMETERS = ('planner', 'connectivity', 'start_x', 'start_y', 'path_mode')
 
 
 def start_cell(lake_map, start_x, start_y):
@@ -72,6 +72,10 @@ class Planner(LakeCoverageNode):
             'start x in the map frame, metres; NaN: the top-left cell of the largest water body'))
         self.declare_parameter('start_y', math.nan, describe(
             'start y in the map frame, metres; NaN: the top-left cell of the largest water body'))
+        self.declare_parameter('path_mode', 'waypoints', describe(
+            'waypoints: only the points where the heading changes (straight 8-connected lines '
+            'between them give back every cell); cells: one pose per route cell',
+            additional_constraints='one of: ' + ', '.join(PATH_MODES)))
         self.add_on_set_parameters_callback(self._check_parameters)
         self.add_post_set_parameters_callback(self._parameters_set)
         self.lake_map = None
@@ -94,6 +98,10 @@ class Planner(LakeCoverageNode):
                 reason = (f'unknown planner {parameter.value!r}; known planners: '
                           f'{", ".join(sorted(PLANNERS))}')
                 return SetParametersResult(successful=False, reason=reason)
+            if parameter.name == 'path_mode' and parameter.value not in PATH_MODES:
+                return SetParametersResult(
+                    successful=False, reason=f'path_mode must be one of '
+                    f'{", ".join(PATH_MODES)}, got {parameter.value!r}')
             if parameter.name in ('start_x', 'start_y') and math.isinf(parameter.value):
                 return SetParametersResult(successful=False,
                                            reason=f'{parameter.name} must be finite or NaN')
@@ -138,7 +146,8 @@ class Planner(LakeCoverageNode):
         request = PlanRequest(
             self.lake_map, self.frame_id, self.get_parameter('planner').value,
             self.get_parameter('connectivity').value or None,
-            self.get_parameter('start_x').value, self.get_parameter('start_y').value)
+            self.get_parameter('start_x').value, self.get_parameter('start_y').value,
+            self.get_parameter('path_mode').value)
         with self._wake:
             self._pending = request
             self._cancel.set()
@@ -165,7 +174,7 @@ class Planner(LakeCoverageNode):
             route = plan_coverage(request.lake_map, request.planner, start,
                                   request.connectivity, should_stop=self._cancel.is_set)
             path = route_to_path(route.cells, request.lake_map, request.frame_id,
-                                 self.get_clock().now().to_msg())
+                                 self.get_clock().now().to_msg(), request.path_mode)
         except PlanningCancelled:
             self.get_logger().info('abandoned a plan: a newer map or parameter arrived')
             return
@@ -179,7 +188,8 @@ class Planner(LakeCoverageNode):
         metrics = route.metrics
         self.get_logger().info(
             f'planned {route.planner} ({route.connectivity}-connected) from cell '
-            f'({route.start[0]}, {route.start[1]}): {metrics.route_points} poses, coverage '
+            f'({route.start[0]}, {route.start[1]}): {metrics.route_points} route points '
+            f'({len(path.poses)} {request.path_mode} poses), coverage '
             f'{metrics.coverage:.1%} of {metrics.reachable_water_cells} reachable water cells, '
             f'repetition rate {metrics.repetition_rate:.1%}, length {metrics.path_length_m:.1f} '
             f'm, {metrics.turns} turns, planning time {metrics.planning_time_s:.3f} s, '
@@ -204,6 +214,7 @@ class PlanRequest(NamedTuple):
     connectivity: object
     start_x: float
     start_y: float
+    path_mode: str
 
 
 def main(args=None):
