@@ -97,3 +97,9 @@ def test_lists_and_hz(graph, paper_lake):
     rates = [float(line.split()[-1]) for line in lines if line.startswith('average rate')]
     assert all(7.0 < rate < 13.0 for rate in rates), rates
     assert os.path.basename(ROS2) == 'ros2'
+
+
+def test_echo_names_an_unknown_message_type(graph):
+    result = ros2(graph, 'topic', 'echo', '/anything', 'no_such_msgs/msg/Nothing', '--once')
+    assert result.returncode == 1
+    assert result.stderr.strip() == "The message type 'no_such_msgs/msg/Nothing' is invalid"

@@ -189,7 +189,7 @@ class Planner(LakeCoverageNode):
         self.get_logger().info(
             f'planned {route.planner} ({route.connectivity}-connected) from cell '
             f'({route.start[0]}, {route.start[1]}): {metrics.route_points} route points '
-            f'({len(path.poses)} {request.path_mode} poses), coverage '
+            f'({len(path.poses)} poses, path_mode {request.path_mode}), coverage '
             f'{metrics.coverage:.1%} of {metrics.reachable_water_cells} reachable water cells, '
             f'repetition rate {metrics.repetition_rate:.1%}, length {metrics.path_length_m:.1f} '
             f'm, {metrics.turns} turns, planning time {metrics.planning_time_s:.3f} s, '

@@ -38,7 +38,11 @@ def command_run(arguments):
         return 1
     path = str(found[arguments.executable])
     sys.stdout.flush()
-    os.execv(path, [path, *arguments.argv])
+    try:
+        os.execv(path, [path, *arguments.argv])
+    except OSError as error:
+        print(f'cannot run {path}: {error.strerror}', file=sys.stderr)
+        return 126
 
 
 def command_pkg_executables(arguments):
@@ -105,6 +109,9 @@ def _with_graph(function):
             return function(graph, arguments)
         except (KeyboardInterrupt, ExternalShutdownException):
             return 0
+        except UnknownMessageType as error:
+            print(error, file=sys.stderr)
+            return 1
         finally:
             graph.close()
     return run
@@ -132,9 +139,16 @@ def command_node_list(graph, arguments):
     return 0
 
 
+class UnknownMessageType(Exception):
+    """A message type name that does not import; ros2cli calls it invalid, and so do we."""
+
+
 def _message_class(type_name):
-    package, kind, name = type_name.split('/')
-    return getattr(importlib.import_module(f'{package}.{kind}'), name)
+    try:
+        package, kind, name = type_name.split('/')
+        return getattr(importlib.import_module(f'{package}.{kind}'), name)
+    except (ValueError, ImportError, AttributeError):
+        raise UnknownMessageType(f"The message type '{type_name}' is invalid") from None
 
 
 def _topic_type(graph, topic, given_type):
