@@ -2,8 +2,8 @@
 
 from lake_coverage.errors import MapLoadError
 from lake_coverage.maps import (
-    lake_map_from_matrix, lake_map_to_matrix, LakeMap, load_map, occupancy_from_pixels,
-    save_map)
+    grid_cell_to_paper, lake_map_from_matrix, lake_map_to_matrix, LakeMap, load_map,
+    occupancy_from_pixels, paper_cell_to_grid, save_map)
 import numpy as np
 from PIL import Image
 import pytest
@@ -163,3 +163,10 @@ def test_corrupt_image_is_named(tmp_path):
     (tmp_path / 'map.yaml').write_text(MAP_YAML.format(image='m.png', mode='trinary', negate=0))
     with pytest.raises(MapLoadError, match=r'm\.png: cannot read map image'):
         load_map(tmp_path / 'map.yaml')
+
+
+def test_paper_cells_and_grid_cells_convert_both_ways():
+    assert paper_cell_to_grid(0, 0, 5) == (0, 4)
+    assert paper_cell_to_grid(2, 3, 5) == (3, 2)
+    assert grid_cell_to_paper(3, 2, 5) == (2, 3)
+    assert grid_cell_to_paper(*paper_cell_to_grid(4, 7, 5), 5) == (4, 7)
