@@ -1,5 +1,5 @@
 """
-Shortest paths on a water grid: A* between two cells and Dijkstra to the nearest goal.
+Shortest paths on a water grid: A* between two cells, and Dijkstra to the nearest goal.
 
 Cells are (x, y) tuples on a boolean grid indexed ``[y, x]``.  Steps go to the 4 or 8
 neighbours; a straight step costs 1 cell and a diagonal one sqrt(2).  A diagonal step is allowed
@@ -9,6 +9,10 @@ between two obstacles that touch at a corner.
 
 import heapq
 import math
+
+import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import dijkstra
 
 SQRT2 = math.sqrt(2.0)
 
@@ -116,13 +120,68 @@ def astar(water, start, goal, connectivity=4, check=None):
         lambda x, y: heuristic(connectivity, x, y, goal_x, goal_y), connectivity, check)
 
 
-def nearest_path(water, start, is_goal, connectivity=4, check=None):
+class WaterGraph:
     """
-    Return a shortest path from ``start`` to the nearest other cell where ``is_goal(x, y)`` holds.
+    The allowed moves of a water grid as a sparse graph, for many nearest-goal searches.
 
-    A Dijkstra search over the water; the path includes both ends, None when no goal is reached.
+    Built once (vectorised over every cell); each search runs scipy's Dijkstra in C within a
+    distance limit that grows fourfold until a goal is inside it, so a search costs about the
+    size of the region it has to explore, not of the lake.
     """
-    start_x, start_y = start
-    return _best_first(
-        water, start, lambda x, y: (x != start_x or y != start_y) and is_goal(x, y),
-        lambda x, y: 0.0, connectivity, check)
+
+    FIRST_LIMIT = 64.0
+
+    def __init__(self, water, connectivity=4):
+        water = np.asarray(water, dtype=bool)
+        self.shape = water.shape
+        height, width = water.shape
+        index = np.arange(height * width).reshape(height, width)
+        sources, targets, costs = [], [], []
+        for dx, dy in steps_for(connectivity):
+            # Cells (x, y) whose neighbour (x + dx, y + dy) lies inside the grid.
+            xs = slice(max(0, -dx), width - max(0, dx))
+            ys = slice(max(0, -dy), height - max(0, dy))
+            moved_xs = slice(max(0, dx), width - max(0, -dx))
+            moved_ys = slice(max(0, dy), height - max(0, -dy))
+            allowed = water[ys, xs] & water[moved_ys, moved_xs]
+            if dx and dy:
+                allowed &= water[ys, moved_xs] | water[moved_ys, xs]
+            sources.append(index[ys, xs][allowed])
+            targets.append(index[moved_ys, moved_xs][allowed])
+            costs.append(np.full(int(allowed.sum()), SQRT2 if dx and dy else 1.0))
+        self.matrix = csr_matrix(
+            (np.concatenate(costs), (np.concatenate(sources), np.concatenate(targets))),
+            shape=(height * width, height * width))
+
+    def nearest_path(self, start, goals, check=None):
+        """
+        Return a shortest path from ``start`` to the nearest cell of the bool grid ``goals``.
+
+        The start itself never counts as a goal; among equally near goals the one with the
+        lowest index (y * width + x) wins.  None when no goal can be reached.
+        """
+        height, width = self.shape
+        start_index = start[1] * width + start[0]
+        goal_flat = np.asarray(goals, dtype=bool).ravel().copy()
+        goal_flat[start_index] = False
+        if not goal_flat.any():
+            return None
+        limit = self.FIRST_LIMIT
+        explored_before = -1
+        while True:
+            if check is not None:
+                check()
+            distances, predecessors = dijkstra(self.matrix, indices=start_index,
+                                               return_predecessors=True, limit=limit)
+            reached = np.flatnonzero(goal_flat & np.isfinite(distances))
+            if len(reached):
+                goal = int(reached[np.argmin(distances[reached])])
+                path = [goal]
+                while path[-1] != start_index:
+                    path.append(int(predecessors[path[-1]]))
+                return [(cell % width, cell // width) for cell in reversed(path)]
+            explored = int(np.isfinite(distances).sum())
+            if explored == explored_before:
+                return None  # The limit grew and nothing more was reached: no goal is reachable.
+            explored_before = explored
+            limit *= 4.0

@@ -2,7 +2,8 @@
 
 import math
 
-from lake_coverage.search import astar, heuristic, nearest_path, step_is_allowed, steps_for
+from lake_coverage.search import (
+    astar, heuristic, step_is_allowed, steps_for, WaterGraph)
 import numpy as np
 import pytest
 
@@ -59,13 +60,46 @@ def test_heuristics_are_manhattan_and_octile():
     assert heuristic(8, 0, 0, 3, 4) == pytest.approx(4 + 3 * (math.sqrt(2) - 1))
 
 
-def test_nearest_path_stops_at_the_closest_goal():
-    water = grid(['.....'])
-    path = nearest_path(water, (2, 0), lambda x, y: x in (0, 4) and x != 2, 4)
-    assert path == [(2, 0), (1, 0), (0, 0)] or path == [(2, 0), (3, 0), (4, 0)]
-    assert len(path) == 3
-
-
 def test_bad_connectivity_is_refused():
     with pytest.raises(ValueError, match='connectivity must be 4 or 8'):
         steps_for(6)
+
+
+def test_water_graph_finds_the_nearest_goal_by_path_not_by_distance():
+    water = grid(['.....',
+                  '.###.',
+                  '.#.#.',
+                  '.....'])
+    graph = WaterGraph(water, 4)
+    goals = np.zeros_like(water)
+    goals[1, 2] = True          # just below the start, but behind the wall: 7 steps round
+    goals[3, 4] = True          # the far corner: 4 steps straight along the top
+    path = graph.nearest_path((0, 3), goals)
+    assert path == [(0, 3), (1, 3), (2, 3), (3, 3), (4, 3)]
+
+
+def test_water_graph_paths_are_valid_and_as_short_as_astar():
+    generator = np.random.default_rng(5)
+    water = generator.random((30, 40)) > 0.3
+    for connectivity in (4, 8):
+        graph = WaterGraph(water, connectivity)
+        ys, xs = np.nonzero(water)
+        start = (int(xs[0]), int(ys[0]))
+        goals = np.zeros_like(water)
+        goals[int(ys[-1]), int(xs[-1])] = True
+        path = graph.nearest_path(start, goals)
+        reference = astar(water, start, (int(xs[-1]), int(ys[-1])), connectivity)
+        if reference is None:
+            assert path is None
+            continue
+        assert path[0] == start and path[-1] == reference[-1]
+        assert path_length(path) == pytest.approx(path_length(reference))
+        for (x0, y0), (x1, y1) in zip(path, path[1:]):
+            assert step_is_allowed(water, x0, y0, x1 - x0, y1 - y0)
+
+
+def test_water_graph_says_none_when_no_goal_is_reachable():
+    water = grid(['..#..'])
+    goals = np.zeros_like(water)
+    goals[0, 4] = True
+    assert WaterGraph(water, 8).nearest_path((0, 0), goals) is None

@@ -1,7 +1,7 @@
 """The seed paper's section 5 planner: zigzag lanes with A* detours behind obstacles."""
 
 from lake_coverage.planners.base import CoveragePlanner
-from lake_coverage.search import astar, nearest_path
+from lake_coverage.search import astar, WaterGraph
 import numpy as np
 
 
@@ -17,6 +17,7 @@ class _Sweep:
         self.uncovered_per_lane = self.reachable.sum(axis=1)
         self.remaining = int(self.uncovered_per_lane.sum())
         self.route = []
+        self._graph = None
         self.x, self.y = problem.start
         row = self.reachable[self.y]
         # Sweep first towards the side with more water, along the lane and across lanes.
@@ -57,6 +58,12 @@ class _Sweep:
 
     def is_uncovered(self, x, y):
         return bool(self.reachable[y, x] and not self.covered[y, x])
+
+    def path_to_nearest(self, goals):
+        """Shortest path from the boat to the nearest cell of the bool grid ``goals``."""
+        if self._graph is None:
+            self._graph = WaterGraph(self.reachable, self.connectivity)
+        return self._graph.nearest_path((self.x, self.y), goals, self.problem.check_stop)
 
 
 class ZigzagPlanner(CoveragePlanner):
@@ -118,19 +125,18 @@ class ZigzagPlanner(CoveragePlanner):
 
     def _change_lane(self, sweep):
         next_lane = self._next_lane_with_uncovered_water(sweep)
-        if next_lane is None:
-            sweep.dy = -sweep.dy
-            path = nearest_path(sweep.reachable, (sweep.x, sweep.y), sweep.is_uncovered,
-                                sweep.connectivity, sweep.problem.check_stop)
-        elif next_lane == sweep.y + sweep.dy and sweep.reachable[next_lane, sweep.x]:
+        if next_lane == sweep.y + sweep.dy and sweep.reachable[next_lane, sweep.x]:
             sweep.visit(sweep.x, next_lane)
             sweep.dx = -sweep.dx
             return
+        uncovered = sweep.reachable & ~sweep.covered
+        if next_lane is None:
+            sweep.dy = -sweep.dy
+            path = sweep.path_to_nearest(uncovered)
         else:
-            path = nearest_path(
-                sweep.reachable, (sweep.x, sweep.y),
-                lambda x, y: y == next_lane and sweep.is_uncovered(x, y), sweep.connectivity,
-                sweep.problem.check_stop)
+            in_lane = np.zeros_like(uncovered)
+            in_lane[next_lane] = uncovered[next_lane]
+            path = sweep.path_to_nearest(in_lane)
         sweep.follow(path)
         sweep.dx = -sweep.dx
         if not sweep.uncovered_ahead():
