@@ -69,21 +69,23 @@ def _trace(parents, cell):
 CHECK_EVERY = 4096
 
 
-def _best_first(water, start, is_goal, estimate, connectivity, check=None):
+def astar(water, start, goal, connectivity=4, check=None):
     """
-    Search from ``start`` until a goal cell is taken from the frontier; return the path to it.
+    Return a shortest path from ``start`` to ``goal`` as a list of cells, both included.
 
-    ``estimate(x, y)`` is an admissible remaining cost (0 everywhere makes this Dijkstra).
-    Entries with equal priority leave the frontier first in, first out.  ``check``, when
-    given, is called every CHECK_EVERY cells and may raise to abandon the search.
+    Returns None when the goal cannot be reached.  Among equally short paths the one found first
+    in the order of ``steps_for`` wins (first in, first out among equal estimates).  ``check``,
+    when given, is called every CHECK_EVERY cells and may raise to abandon the search.
     """
     steps = steps_for(connectivity)
     start = tuple(start)
+    goal = tuple(goal)
+    goal_x, goal_y = goal
     best = {start: 0.0}
     parents = {start: None}
     closed = set()
     counter = 0
-    frontier = [(estimate(*start), counter, start)]
+    frontier = [(heuristic(connectivity, *start, goal_x, goal_y), counter, start)]
     taken = 0
     while frontier:
         _, _, cell = heapq.heappop(frontier)
@@ -92,7 +94,7 @@ def _best_first(water, start, is_goal, estimate, connectivity, check=None):
         taken += 1
         if check is not None and taken % CHECK_EVERY == 0:
             check()
-        if is_goal(*cell):
+        if cell == goal:
             return _trace(parents, cell)
         closed.add(cell)
         cost = best[cell]
@@ -103,21 +105,9 @@ def _best_first(water, start, is_goal, estimate, connectivity, check=None):
                 best[neighbour] = new_cost
                 parents[neighbour] = cell
                 counter += 1
-                heapq.heappush(frontier, (new_cost + estimate(nx, ny), counter, neighbour))
+                estimate = new_cost + heuristic(connectivity, nx, ny, goal_x, goal_y)
+                heapq.heappush(frontier, (estimate, counter, neighbour))
     return None
-
-
-def astar(water, start, goal, connectivity=4, check=None):
-    """
-    Return a shortest path from ``start`` to ``goal`` as a list of cells, both included.
-
-    Returns None when the goal cannot be reached.  Among equally short paths the one found first
-    in the order of ``steps_for`` wins (first in, first out among equal estimates).
-    """
-    goal_x, goal_y = goal
-    return _best_first(
-        water, start, lambda x, y: x == goal_x and y == goal_y,
-        lambda x, y: heuristic(connectivity, x, y, goal_x, goal_y), connectivity, check)
 
 
 class WaterGraph:
