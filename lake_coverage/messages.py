@@ -91,16 +91,8 @@ def route_to_path(cells, lake_map, frame_id, stamp, path_mode='cells'):
     message = Path()
     message.header.frame_id = frame_id
     message.header.stamp = stamp
-    poses = []
-    for (x, y), yaw in zip(points.tolist(), headings.tolist()):
-        pose = PoseStamped()
-        pose.header.frame_id = frame_id
-        pose.header.stamp = stamp
-        pose.pose.position.x = x
-        pose.pose.position.y = y
-        pose.pose.orientation = yaw_to_quaternion(yaw)
-        poses.append(pose)
-    message.poses = poses
+    message.poses = [pose_stamped(x, y, yaw, frame_id, stamp)
+                     for (x, y), yaw in zip(points.tolist(), headings.tolist())]
     return message
 
 
