@@ -27,6 +27,11 @@ class BoatSimulation:
         self.distance_m = 0.0
         self.time_s = 0.0
         self.reachable = np.zeros(lake_map.occupancy.shape, dtype=bool)
+        # Kept as the boat enters cells, so a timer tick never sums the whole grid.
+        self.visits = 0
+        self._distinct_cells = 0
+        self._reachable_cells = 0
+        self._covered_reachable_cells = 0
         self._points = np.zeros((0, 2))
         self._headings = np.zeros(0)
         self._cumulative = np.zeros(1)
@@ -80,6 +85,8 @@ class BoatSimulation:
         self._along = 0.0
         self.finished = False
         self.reachable = reachable_from(water, (int(cells[0, 0]), int(cells[0, 1])))
+        self._reachable_cells = int(self.reachable.sum())
+        self._covered_reachable_cells = int(((self.visit_counts > 0) & self.reachable).sum())
         first = (int(cells[0, 0]), int(cells[0, 1]))
         if first != self._current_cell:
             self._enter(*first)
@@ -91,6 +98,10 @@ class BoatSimulation:
 
     def _enter(self, x, y):
         self.visit_counts[y, x] += 1
+        self.visits += 1
+        if self.visit_counts[y, x] == 1:
+            self._distinct_cells += 1
+            self._covered_reachable_cells += int(self.reachable[y, x])
         self._current_cell = (x, y)
 
     def advance(self, seconds, speed_mps):
@@ -127,15 +138,13 @@ class BoatSimulation:
 
     def progress(self):
         """Return the covered fraction (0..1) of the water reachable from the path's start."""
-        reachable = int(self.reachable.sum())
-        if reachable == 0:
+        if self._reachable_cells == 0:
             return 0.0
-        return float(((self.visit_counts > 0) & self.reachable).sum() / reachable)
+        return self._covered_reachable_cells / self._reachable_cells
 
     def repetition_rate(self):
         """Return (visits beyond the first) / (distinct cells visited), as the core defines it."""
-        visited = int((self.visit_counts > 0).sum())
-        return repetition_rate(int(self.visit_counts.sum()), visited)
+        return repetition_rate(self.visits, self._distinct_cells)
 
     def visited_cells(self):
         """Return int array (M, 2) of the (x, y) cells visited so far."""
@@ -144,6 +153,6 @@ class BoatSimulation:
 
     def summary(self):
         """Return one line: coverage, repetition rate, distance and time sailed."""
-        return (f'coverage {self.progress():.1%} of {int(self.reachable.sum())} reachable water '
+        return (f'coverage {self.progress():.1%} of {self._reachable_cells} reachable water '
                 f'cells, repetition rate {self.repetition_rate():.1%}, sailed '
                 f'{self.distance_m:.1f} m in {self.time_s:.1f} s of boat time')

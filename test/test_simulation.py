@@ -84,3 +84,20 @@ def test_bad_paths_are_refused(points, message):
     with pytest.raises(ValueError) as raised:
         boat.start_path(points)
     assert message in str(raised.value)
+
+
+def test_running_counters_equal_a_recount_of_the_grid(paper_lake):
+    boat = BoatSimulation(paper_lake)
+    route = plan_coverage(paper_lake, 'zigzag_turn')
+    points = cell_centres(route.cells, paper_lake)
+    boat.start_path(points)
+    boat.advance(7.3, 1.0)
+    boat.start_path(points[5:])                  # counts carry on over a new path
+    for _ in range(8):
+        boat.advance(3.1, 1.0)
+        counts = boat.visit_counts
+        assert boat.visits == counts.sum()
+        assert boat.repetition_rate() == pytest.approx(
+            (counts.sum() - (counts > 0).sum()) / (counts > 0).sum())
+        assert boat.progress() == pytest.approx(
+            ((counts > 0) & boat.reachable).sum() / boat.reachable.sum())

@@ -120,11 +120,11 @@ class Boat(LakeCoverageNode):
             return
         now = time.monotonic()
         elapsed, self._last_tick = now - self._last_tick, now
-        visited_before = int(simulation.visit_counts.sum())
+        visits_before = simulation.visits
         if not simulation.finished:
             simulation.advance(elapsed * self.get_parameter('time_scale').value,
                                self.get_parameter('speed_mps').value)
-        self._counts_dirty |= int(simulation.visit_counts.sum()) != visited_before
+        self._counts_dirty |= simulation.visits != visits_before
         self._publish(simulation)
         if simulation.finished and not self.reported:
             self.reported = True
