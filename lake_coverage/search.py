@@ -110,6 +110,28 @@ def astar(water, start, goal, connectivity=4, check=None):
     return None
 
 
+def allowed_moves(water, connectivity):
+    """
+    Yield every allowed move of a bool [y, x] water grid, one direction at a time, vectorised.
+
+    Each item is (dx, dy, here, there, allowed): ``here`` and ``there`` are (ys, xs) slices
+    of the grid such that cell ``[here]`` moves by (dx, dy) to cell ``[there]``, and
+    ``allowed`` is the bool grid, shaped like those slices, of the moves ``step_is_allowed``
+    permits.
+    """
+    height, width = water.shape
+    for dx, dy in steps_for(connectivity):
+        # Cells (x, y) whose neighbour (x + dx, y + dy) lies inside the grid.
+        xs = slice(max(0, -dx), width - max(0, dx))
+        ys = slice(max(0, -dy), height - max(0, dy))
+        moved_xs = slice(max(0, dx), width - max(0, -dx))
+        moved_ys = slice(max(0, dy), height - max(0, -dy))
+        allowed = water[ys, xs] & water[moved_ys, moved_xs]
+        if dx and dy:
+            allowed &= water[ys, moved_xs] | water[moved_ys, xs]
+        yield dx, dy, (ys, xs), (moved_ys, moved_xs), allowed
+
+
 class WaterGraph:
     """
     The allowed moves of a water grid as a sparse graph, for many nearest-goal searches.
@@ -127,17 +149,9 @@ class WaterGraph:
         height, width = water.shape
         index = np.arange(height * width).reshape(height, width)
         sources, targets, costs = [], [], []
-        for dx, dy in steps_for(connectivity):
-            # Cells (x, y) whose neighbour (x + dx, y + dy) lies inside the grid.
-            xs = slice(max(0, -dx), width - max(0, dx))
-            ys = slice(max(0, -dy), height - max(0, dy))
-            moved_xs = slice(max(0, dx), width - max(0, -dx))
-            moved_ys = slice(max(0, dy), height - max(0, -dy))
-            allowed = water[ys, xs] & water[moved_ys, moved_xs]
-            if dx and dy:
-                allowed &= water[ys, moved_xs] | water[moved_ys, xs]
-            sources.append(index[ys, xs][allowed])
-            targets.append(index[moved_ys, moved_xs][allowed])
+        for dx, dy, here, there, allowed in allowed_moves(water, connectivity):
+            sources.append(index[here][allowed])
+            targets.append(index[there][allowed])
             costs.append(np.full(int(allowed.sum()), SQRT2 if dx and dy else 1.0))
         self.matrix = csr_matrix(
             (np.concatenate(costs), (np.concatenate(sources), np.concatenate(targets))),
@@ -175,3 +189,41 @@ class WaterGraph:
                 return None  # The limit grew and nothing more was reached: no goal is reachable.
             explored_before = explored
             limit *= 4.0
+
+
+def shortest_path(water, start, goal, connectivity=4, check=None):
+    """
+    Return a shortest path from ``start`` to ``goal`` as a list of cells, both included.
+
+    scipy's Dijkstra runs on the allowed moves inside a window around the two cells, widened
+    by a margin that doubles until the path found is provably shortest: a path that left the
+    window would have to travel at least the margin out and back, so a path found inside it no
+    longer than twice the margin is shortest over the whole grid.  The cost is therefore about
+    the area the path's length spans, not the lake's.  None when ``goal`` cannot be reached.
+    ``check``, when given, is called before each window's search and may raise to abandon it.
+    """
+    water = np.asarray(water, dtype=bool)
+    height, width = water.shape
+    (start_x, start_y), (goal_x, goal_y) = start, goal
+    margin = 16
+    while True:
+        if check is not None:
+            check()
+        low_x = max(0, min(start_x, goal_x) - margin)
+        high_x = min(width, max(start_x, goal_x) + margin + 1)
+        low_y = max(0, min(start_y, goal_y) - margin)
+        high_y = min(height, max(start_y, goal_y) + margin + 1)
+        whole_grid = low_x == 0 and low_y == 0 and high_x == width and high_y == height
+        window = water[low_y:high_y, low_x:high_x]
+        goals = np.zeros_like(window)
+        goals[goal_y - low_y, goal_x - low_x] = True
+        path = WaterGraph(window, connectivity).nearest_path(
+            (start_x - low_x, start_y - low_y), goals)
+        if path is not None:
+            steps = np.diff(np.asarray(path), axis=0)
+            length = float(np.hypot(steps[:, 0], steps[:, 1]).sum())
+            if whole_grid or length <= 2 * margin:
+                return [(x + low_x, y + low_y) for x, y in path]
+        elif whole_grid:
+            return None
+        margin *= 2

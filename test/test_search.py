@@ -3,7 +3,7 @@
 import math
 
 from lake_coverage.search import (
-    astar, heuristic, step_is_allowed, steps_for, WaterGraph)
+    astar, heuristic, shortest_path, step_is_allowed, steps_for, WaterGraph)
 import numpy as np
 import pytest
 
@@ -103,3 +103,39 @@ def test_water_graph_says_none_when_no_goal_is_reachable():
     goals = np.zeros_like(water)
     goals[0, 4] = True
     assert WaterGraph(water, 8).nearest_path((0, 0), goals) is None
+
+
+def test_shortest_path_is_as_short_as_astar_and_valid_on_random_grids():
+    generator = np.random.default_rng(11)
+    for trial in range(20):
+        water = generator.random((40, 60)) > 0.35
+        ys, xs = np.nonzero(water)
+        first, last = generator.integers(len(xs), size=2)
+        start, goal = (int(xs[first]), int(ys[first])), (int(xs[last]), int(ys[last]))
+        for connectivity in (4, 8):
+            path = shortest_path(water, start, goal, connectivity)
+            reference = astar(water, start, goal, connectivity)
+            if reference is None:
+                assert path is None
+                continue
+            assert path[0] == start and path[-1] == goal
+            assert path_length(path) == pytest.approx(path_length(reference))
+            for (x0, y0), (x1, y1) in zip(path, path[1:]):
+                assert max(abs(x1 - x0), abs(y1 - y0)) == 1
+                assert step_is_allowed(water, x0, y0, x1 - x0, y1 - y0)
+
+
+def test_shortest_path_widens_its_window_for_a_long_way_round():
+    # A wall 100 cells long between two cells 2 apart: the path must leave any small window.
+    water = np.ones((120, 5), dtype=bool)
+    water[0:110, 2] = False
+    path = shortest_path(water, (1, 0), (3, 0), 4)
+    assert path is not None
+    assert len(path) - 1 == 2 * 110 + 2
+    diagonal = shortest_path(water, (1, 0), (3, 0), 8)
+    assert path_length(diagonal) == pytest.approx(path_length(astar(water, (1, 0), (3, 0), 8)))
+
+
+def test_shortest_path_says_none_when_the_goal_is_cut_off():
+    water = grid(['..#..'])
+    assert shortest_path(water, (0, 0), (4, 0), 8) is None
