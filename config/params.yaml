@@ -11,8 +11,8 @@ map_server:
 
 planner:
   ros__parameters:
-    # A registered planner: zigzag, zigzag_turn (lake-coverage planners lists them).
-    planner: zigzag_turn
+    # A registered planner: cell_boustrophedon, zigzag, zigzag_turn (lake-coverage planners).
+    planner: cell_boustrophedon
     # Neighbours per step, 4 or 8; 0: the planner's own default.
     connectivity: 0
     # Start in the map frame, metres; .nan: the top-left cell of the largest body of water.

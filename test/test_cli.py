@@ -27,7 +27,7 @@ def test_planners_lists_each_planner_on_one_line():
     result = run('planners')
     assert result.returncode == 0
     names = [line.split()[0] for line in result.stdout.splitlines()]
-    assert names == ['zigzag', 'zigzag_turn']
+    assert names == ['cell_boustrophedon', 'zigzag', 'zigzag_turn']
 
 
 def test_plan_prints_the_table_and_writes_json_and_png(tmp_path):

@@ -14,6 +14,7 @@ from lake_coverage.geometry import points_to_cells
 from lake_coverage.maps import LakeMap
 from lake_coverage.messages import lake_map_to_occupancy_grid, path_to_points, route_to_path
 from lake_coverage.nodes.common import LATCHED_QOS
+from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
 from lake_coverage.route import cells_between_waypoints
 from nav_msgs.msg import OccupancyGrid, Path
@@ -39,7 +40,8 @@ def received_route(graph, lake_map):
 
 
 def test_newest_map_wins_over_a_huge_plan_and_parameters_stay_answered(graph, paper_lake):
-    planner = graph.start('planner')
+    # zigzag_turn plans an open 4000 x 4000 map for minutes: long enough to interrupt.
+    planner = graph.start('planner', '-p', 'planner:=zigzag_turn')
     publisher = graph.node.create_publisher(OccupancyGrid, '/map', LATCHED_QOS)
     huge = LakeMap(np.zeros((4000, 4000), dtype=np.int8), 1.0)
     publisher.publish(grid_message(graph, huge))
@@ -128,22 +130,22 @@ def test_restarted_planner_and_map_server_leave_the_boat_sailing(graph, paper_la
 
     assert planner.stop(signal.SIGKILL) == -signal.SIGKILL
     planner = graph.start('planner')
-    planner.wait_for_log(r'planned zigzag_turn')
+    planner.wait_for_log(rf'planned {DEFAULT_PLANNER}')
     boat.wait_for_log(r'got the path being sailed again; sailing on')
     after = graph.receive(Float32, '/coverage/progress', 10).data
     assert after >= before
     assert boat.log().count('sailing a new path') == 1
     # A late subscriber gets the latched map and path again.
     assert len(graph.receive(OccupancyGrid, '/map', LATCHED_QOS).data) == 40
-    assert len(received_route(graph, paper_lake)) == 40
+    assert len(received_route(graph, paper_lake)) == len(plan_coverage(paper_lake).cells)
     record_reliability('restart: planner killed (SIGKILL) while the boat sails', 1,
                        'boat keeps path and visit counts, latched map and path served again')
 
     assert map_server.stop(signal.SIGINT) == 0
     map_server = graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}')
-    planner.wait_for_log(r'planned zigzag_turn', count=2)
+    planner.wait_for_log(rf'planned {DEFAULT_PLANNER}', count=2)
     time.sleep(2.0)
-    assert planner.log().count('planned zigzag_turn') == 2
+    assert planner.log().count(f'planned {DEFAULT_PLANNER}') == 2
     assert boat.log().count('sailing a new path') == 1 and boat.alive()
     record_reliability('restart: map_server restarted', 1, 'planner replans once, boat sails on')
 
@@ -154,7 +156,7 @@ BAD_PARAMETERS = [
     ('map_server', 'topic_name', Parameter.Type.STRING, 'elsewhere', 'map'),
     ('planner', 'connectivity', Parameter.Type.INTEGER, 6, 0),
     ('planner', 'connectivity', Parameter.Type.STRING, 'eight', 0),
-    ('planner', 'planner', Parameter.Type.STRING, 'no_such_planner', 'zigzag_turn'),
+    ('planner', 'planner', Parameter.Type.STRING, 'no_such_planner', DEFAULT_PLANNER),
     ('planner', 'start_x', Parameter.Type.STRING, 'left', None),
     ('planner', 'start_y', Parameter.Type.DOUBLE, math.inf, None),
     ('planner', 'path_mode', Parameter.Type.STRING, 'every_other_cell', 'waypoints'),
@@ -180,4 +182,4 @@ def test_bad_parameter_values_are_rejected_and_the_old_value_stays(graph, paper_
         assert processes[node_name].alive()
         record_reliability('parameters: out of range, wrong type, read-only, unknown planner',
                            1, 'rejected with the reason, logged, old value kept')
-    assert len(received_route(graph, paper_lake)) == 40
+    assert len(received_route(graph, paper_lake)) == len(plan_coverage(paper_lake).cells)

@@ -11,6 +11,7 @@ from lake_coverage.maps import LakeMap, load_map
 from lake_coverage.messages import (
     lake_map_to_occupancy_grid, occupancy_grid_to_lake_map, path_to_points, route_to_path)
 from lake_coverage.nodes.common import LATCHED_QOS
+from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
 from lake_coverage.route import cells_between_waypoints, measure_route, waypoints_of
 from nav_msgs.msg import OccupancyGrid, Path
@@ -28,7 +29,7 @@ def test_three_nodes_cover_the_lake_and_stop_cleanly(graph):
     map_server = graph.start('map_server', '-p', f'yaml_filename:={DEMO_LAKE_YAML}')
     planner = graph.start('planner')
     boat = graph.start('boat', '-p', 'time_scale:=20000.0', '-p', 'speed_mps:=5.0')
-    planner.wait_for_log(r'planned zigzag_turn', timeout=120)
+    planner.wait_for_log(rf'planned {DEFAULT_PLANNER}', timeout=120)
 
     # An independent subscriber that joins late still gets the map and the path.
     grid = graph.receive(OccupancyGrid, '/map', LATCHED_QOS)
@@ -36,7 +37,7 @@ def test_three_nodes_cover_the_lake_and_stop_cleanly(graph):
     assert np.array_equal(lake_map.occupancy, load_map(DEMO_LAKE_YAML).occupancy)
     path = graph.receive(Path, '/coverage_path', LATCHED_QOS)
     assert path.header.frame_id == 'map'
-    expected = plan_coverage(lake_map, 'zigzag_turn')
+    expected = plan_coverage(lake_map)
     points = path_to_points(path)
     # The default path_mode publishes waypoints; straight lines between them are the route.
     assert np.allclose(points, cell_centres(waypoints_of(expected.cells), lake_map))
@@ -148,14 +149,14 @@ def test_planner_rejects_a_start_cut_off_from_the_water(graph):
 def test_initial_pose_sets_the_start_and_replans(graph, paper_lake):
     planner = graph.start('planner')
     publish_map(graph, paper_lake)
-    planner.wait_for_log(r'planned zigzag_turn .* from cell \(0, 4\)')
+    planner.wait_for_log(rf'planned {DEFAULT_PLANNER} .* from cell \(0, 4\)')
     pose = PoseWithCovarianceStamped()
     pose.header.frame_id = 'map'
     pose.pose.pose.position.x, pose.pose.pose.position.y = 7.3, 0.6
     publisher = graph.node.create_publisher(PoseWithCovarianceStamped, '/initialpose', 10)
     graph.spin_until(lambda: publisher.get_subscription_count() > 0, 20)
     publisher.publish(pose)
-    planner.wait_for_log(r'planned zigzag_turn .* from cell \(7, 0\)')
+    planner.wait_for_log(rf'planned {DEFAULT_PLANNER} .* from cell \(7, 0\)')
     path = graph.receive(Path, '/coverage_path', LATCHED_QOS,
                          lambda m: abs(m.poses[0].pose.position.x - 7.5) < 1e-9)
     assert path.poses[0].pose.position.y == 0.5

@@ -4,6 +4,7 @@ from conftest import published_route
 from lake_coverage.errors import PlanningCancelled, PlanningInputError
 from lake_coverage.maps import lake_map_from_matrix, LakeMap
 from lake_coverage.planners import DEFAULT_PLANNER, get_planner, PLANNERS
+from lake_coverage.planners.exact_search import exact_route
 from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import default_start
 from lake_coverage.route import merge_consecutive_duplicates, route_problems
@@ -11,9 +12,9 @@ import numpy as np
 import pytest
 
 
-def test_registry_lists_both_paper_planners():
-    assert {'zigzag', 'zigzag_turn'} <= set(PLANNERS)
-    assert DEFAULT_PLANNER in PLANNERS
+def test_registry_lists_the_paper_planners_and_ours_as_default():
+    assert {'zigzag', 'zigzag_turn', 'cell_boustrophedon'} <= set(PLANNERS)
+    assert DEFAULT_PLANNER == 'cell_boustrophedon'
     with pytest.raises(ValueError, match="unknown planner 'spiral'; known planners: "):
         get_planner('spiral')
 
@@ -95,3 +96,59 @@ def test_planning_stops_when_asked(planner):
     with pytest.raises(PlanningCancelled):
         plan_coverage(lake_map, planner, should_stop=should_stop)
     assert len(calls) == 4
+
+
+def test_cell_boustrophedon_visits_every_cell_of_the_paper_lake_once(paper_lake):
+    route = plan_coverage(paper_lake)
+    assert route.planner == 'cell_boustrophedon' and route.connectivity == 8
+    assert route.start == (0, 4)
+    assert route.metrics.revisits == 0
+    assert route.metrics.covered_water_cells == 33
+    assert len(route.cells) == 33
+    # No corner slips: every step is an allowed 8-neighbour move.
+    assert route_problems(route.cells, paper_lake.water, 8) == []
+
+
+def test_exact_search_finds_a_path_through_every_cell_or_says_none():
+    two_by_three = np.ones((2, 3), dtype=bool)
+    route = exact_route(two_by_three, (0, 0), 4)
+    assert len(route) == 6 and len(set(route)) == 6 and route[0] == (0, 0)
+    assert route_problems(route, two_by_three, 4) == []
+    # A plus sign: with 4 neighbours no path from its centre runs through all four arms
+    # (with 8 there is one, cutting diagonally from arm to arm past the centre).
+    plus = np.zeros((3, 3), dtype=bool)
+    plus[1, :] = plus[:, 1] = True
+    assert exact_route(plus, (1, 1), 4) is None
+    assert len(exact_route(plus, (1, 1), 8)) == 5
+
+
+def test_cell_boustrophedon_falls_back_when_no_exact_route_exists(paper_lake):
+    # With 4 neighbours the paper's lake has no route through every cell once.
+    assert exact_route(paper_lake.water, (0, 4), 4) is None
+    route = plan_coverage(paper_lake, 'cell_boustrophedon', connectivity=4)
+    assert route.metrics.coverage == 1.0
+    assert route_problems(route.cells, paper_lake.water, 4) == []
+
+
+def test_cell_boustrophedon_sweeps_an_open_rectangle_in_the_fewest_lanes():
+    route = plan_coverage(LakeMap(np.zeros((20, 30), dtype=np.int8), 1.0))
+    # 20 lanes of 30 cells, no revisit, two turns at each of the 19 lane changes.
+    assert route.metrics.revisits == 0
+    assert route.metrics.turns == 38
+    assert route.cells[:3].tolist() == [[0, 19], [1, 19], [2, 19]]
+
+
+@pytest.mark.parametrize('rock, revisits', [
+    ((slice(5, 6), slice(20, 21)), 1),
+    ((slice(4, 6), slice(19, 21)), 4),
+])
+def test_cell_boustrophedon_hops_round_rocks_inside_the_lanes(rock, revisits):
+    occupancy = np.zeros((11, 40), dtype=np.int8)
+    occupancy[rock] = 100
+    lake_map = LakeMap(occupancy, 1.0)
+    route = plan_coverage(lake_map)
+    # Each lane through the rock hops round it through the lane beside: one revisit per
+    # cell of the rock.
+    assert route.metrics.coverage == 1.0
+    assert route.metrics.revisits == revisits
+    assert route_problems(route.cells, lake_map.water, 8) == []

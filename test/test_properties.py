@@ -2,7 +2,7 @@
 Properties every registered planner keeps on random maps (hypothesis).
 
 The number of examples is set by the hypothesis profile: ``ci`` (the default: 500 for each of
-the planner and connectivity pairs, 2,000 maps in all) or ``thorough`` (4 times as many),
+the planner and connectivity pairs, 3,000 maps in all) or ``thorough`` (4 times as many),
 chosen with HYPOTHESIS_PROFILE=thorough for longer local runs.
 """
 
@@ -10,6 +10,7 @@ import os
 
 from conftest import record_reliability
 from hypothesis import given, HealthCheck, settings, strategies as st
+from lake_coverage.bounds import forced_revisits
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.maps import LakeMap
 from lake_coverage.planners import PLANNERS
@@ -106,6 +107,7 @@ def test_routes_are_valid_complete_and_measured_honestly(planner, connectivity, 
                                route.metrics.planning_time_s)
     assert recomputed == route.metrics
     assert np.array_equal(cells_between_waypoints(waypoints_of(route.cells)), route.cells)
+    assert route.metrics.revisits >= forced_revisits(reachable, connectivity)
     again = plan_coverage(lake_map, planner, start, connectivity)
     assert np.array_equal(again.cells, route.cells)
     record_reliability('random maps through every planner (hypothesis)', 1,

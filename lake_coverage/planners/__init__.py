@@ -1,12 +1,14 @@
 """The registry of coverage planners: one module each, registered here by name."""
 
+from lake_coverage.planners.cell_boustrophedon import CellBoustrophedonPlanner
 from lake_coverage.planners.zigzag import ZigzagPlanner
 from lake_coverage.planners.zigzag_turn import ZigzagTurnPlanner
 
-PLANNERS = {planner.name: planner for planner in (ZigzagPlanner, ZigzagTurnPlanner)}
+PLANNERS = {planner.name: planner for planner in (
+    ZigzagPlanner, ZigzagTurnPlanner, CellBoustrophedonPlanner)}
 
 #: The planner used when the user names none.
-DEFAULT_PLANNER = 'zigzag_turn'
+DEFAULT_PLANNER = 'cell_boustrophedon'
 
 
 def get_planner(name):

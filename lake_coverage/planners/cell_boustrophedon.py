@@ -1,0 +1,123 @@
+"""
+cell_boustrophedon: boustrophedon cells in a tour that keeps transits short, lanes either way.
+
+1. Rocks (land of at most ``MAX_ROCK_CELLS`` cells with water all round) are filled in, so
+   they do not split lanes; the lanes are later sailed round them.
+2. The water is cut into boustrophedon cells (``lake_coverage.decomposition``); the cell
+   holding the start is split at the start's lane, so the route begins at a cell's corner.
+3. Each cell may be swept through (one zigzag) or out and back (along one half of each lane
+   and back along the other), entered at any corner, optionally sailing back along its
+   shortest lane once to end on the other side (``planners.cell_tour.CellSweeps``).
+4. The order of the cells and the way into each is a tour built greedily and improved by
+   local search, to keep the cells sailed twice few (``planners.cell_tour.CellTour``).
+5. Steps 1 to 4 are done with lanes along x and along y; the route is sailed
+   (``planners.route_builder``) for the orientation whose tour costs less.
+
+Lakes of at most ``EXACT_SEARCH_CELLS`` cells first get a bounded exact search for a route
+that visits every cell once (``planners.exact_search``): the paper's lake has one.
+"""
+
+from lake_coverage.decomposition import cell_neighbours, decompose, split_at
+from lake_coverage.planners.base import CoveragePlanner
+from lake_coverage.planners.cell_tour import CellSweeps, CellTour
+from lake_coverage.planners.exact_search import exact_route
+from lake_coverage.planners.route_builder import pass_ends, RouteBuilder
+import numpy as np
+from scipy import ndimage
+
+#: Lakes with at most this many reachable cells first try an exact search for a route that
+#: visits every cell once.
+EXACT_SEARCH_CELLS = 100
+#: Land bodies of at most this many cells, with water all round, are rocks: lanes are sailed
+#: round them instead of being split into cells by them.
+MAX_ROCK_CELLS = 12
+
+
+def fill_rocks(reachable, max_cells):
+    """
+    Return ``reachable`` with every rock filled in.
+
+    A rock is land of at most ``max_cells`` cells that water surrounds (it does not touch the
+    map's edge).  Lanes are planned on the filled grid and sailed round the rocks on the real
+    one.
+    """
+    land = ~reachable
+    labels, count = ndimage.label(land, structure=np.ones((3, 3), dtype=bool))
+    if count == 0:
+        return reachable
+    sizes = np.bincount(labels.ravel())
+    small = sizes <= max_cells
+    small[0] = False
+    edge = np.unique(np.concatenate([labels[0], labels[-1], labels[:, 0], labels[:, -1]]))
+    small[edge] = False
+    return reachable | small[labels]
+
+
+class LanePlan:
+    """The plan with lanes along x on ``reachable`` (which may be the transposed grid)."""
+
+    def __init__(self, problem, reachable, start):
+        self.problem = problem
+        self.reachable = reachable
+        self.start = start
+        # Rocks are sailed round inside the lanes instead of splitting them into cells.
+        decomposition = split_at(decompose(fill_rocks(reachable, MAX_ROCK_CELLS)), *start)
+        self.sweeps = CellSweeps(decomposition, reachable)
+        tour = CellTour(self.sweeps, start)
+        order, modes = tour.greedy(cell_neighbours(decomposition),
+                                   decomposition.cell_at(*start))
+        self.order, self.modes = tour.improve(order, modes, check=problem.check_stop)
+        self.cost = tour.cost(self.order, self.modes)
+        self.lanes = len(decomposition.rows)
+
+    def expected_cost(self):
+        """Return (expected revisits, lanes): the tour's cost, then turns to break ties."""
+        return self.cost, self.lanes
+
+    def route(self):
+        """Sail the tour: each cell's passes, and shortest paths between cells."""
+        problem, reachable = self.problem, self.reachable
+        builder = RouteBuilder(problem, reachable, self.start)
+        for cell, mode in zip(self.order.tolist(), self.modes.tolist()):
+            problem.check_stop()
+            passes, _ = self.sweeps.passes(cell, mode % CellSweeps.VARIANTS)
+            piece = RouteBuilder(problem, reachable, pass_ends(passes[0])[0])
+            for lanes, rightwards, turn_back_at in passes:
+                piece.zigzag(lanes, rightwards, turn_back_at)
+            cells = piece.cells()
+            if mode >= CellSweeps.VARIANTS:
+                cells = cells[::-1]
+            builder.move_to((int(cells[0, 0]), int(cells[0, 1])))
+            builder.append(cells[1:, 0], cells[1:, 1])
+        return builder.cells()
+
+
+class CellBoustrophedonPlanner(CoveragePlanner):
+    """
+    Boustrophedon cells, each swept through or out and back, in a locally optimised tour.
+
+    Lanes run along whichever axis gives the cheaper tour.  See the module docstring.
+    """
+
+    name = 'cell_boustrophedon'
+    summary = ('boustrophedon cells in a locally optimised tour, through or out and back, '
+               'lanes along x or y (8-connected)')
+    default_connectivity = 8
+
+    def plan(self, problem):
+        reachable = problem.reachable
+        start = problem.start
+        # Plan the tour both ways (lanes along x, and along y on the transposed grid) and sail
+        # the one expected to revisit less; routes are only built for that one.
+        along_rows = LanePlan(problem, reachable, start)
+        along_columns = LanePlan(problem, reachable.T, (start[1], start[0]))
+        if along_columns.expected_cost() < along_rows.expected_cost():
+            route = along_columns.route()[:, ::-1]
+        else:
+            route = along_rows.route()
+        if len(route) > int(reachable.sum()) and int(reachable.sum()) <= EXACT_SEARCH_CELLS:
+            # The route revisits: on a small lake, search for one that visits every cell once.
+            exact = exact_route(reachable, start, problem.connectivity)
+            if exact is not None:
+                return exact
+        return route

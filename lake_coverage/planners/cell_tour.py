@@ -1,0 +1,380 @@
+"""
+The ways to sweep one boustrophedon cell, and the tour that orders the cells of a lake.
+
+Choosing the order of the cells and the way into each is a generalised travelling salesman
+problem: ``CellTour`` builds a tour greedily (nearest entry, neighbours first) and improves it
+by local search (best way per cell, 2-opt, Or-opt).  Its cost counts the cells a route sails
+twice: the transits between cells (Chebyshev distance, the steps of an 8-connected line) and
+what each way of sweeping costs inside its cell (``CellSweeps.passes``).
+"""
+
+from lake_coverage.planners.route_builder import chebyshev, pass_ends
+import numpy as np
+
+#: The internal cost of a way to sweep that must not be chosen.
+_NEVER = 1e9
+
+
+class CellSweeps:
+    """
+    The ways to sweep each cell, as lists of zigzag passes, with where each begins and ends.
+
+    A cell is swept *through* (one zigzag from its bottom lane to its top lane or back) or
+    *out and back* (a zigzag over one half of each lane away from an end, then one over the
+    other halves back to it, so the boat ends where it began).  Either may sail back once
+    along its shortest lane, which moves its end to the other side.  That makes 8 ways through
+    and 16 out and back (``VARIANTS``); sailing any of them backwards makes 48 *modes*.
+    """
+
+    VARIANTS = 24
+
+    def __init__(self, decomposition, reachable):
+        self.decomposition = decomposition
+        self.reachable = reachable
+        self.rows = decomposition.rows.tolist()
+        self.first = decomposition.first.tolist()
+        self.last = decomposition.last.tolist()
+        count = len(decomposition.cells)
+        self._lanes = {}
+        self.entry_x = np.zeros((count, self.VARIANTS), dtype=np.int64)
+        self.entry_y = np.zeros((count, self.VARIANTS), dtype=np.int64)
+        self.exit_x = np.zeros((count, self.VARIANTS), dtype=np.int64)
+        self.exit_y = np.zeros((count, self.VARIANTS), dtype=np.int64)
+        self.extra = np.zeros((count, self.VARIANTS), dtype=np.float64)
+        for cell in range(count):
+            single_lane = len(decomposition.cells[cell]) == 1
+            for variant in range(self.VARIANTS):
+                if single_lane and variant >= 8:
+                    # Out and back along one lane is the same as through: never choose it.
+                    self.entry_x[cell, variant] = self.entry_x[cell, variant % 8]
+                    self.entry_y[cell, variant] = self.entry_y[cell, variant % 8]
+                    self.exit_x[cell, variant] = self.exit_x[cell, variant % 8]
+                    self.exit_y[cell, variant] = self.exit_y[cell, variant % 8]
+                    self.extra[cell, variant] = _NEVER
+                    continue
+                passes, internal = self.passes(cell, variant)
+                (entry, _), (_, exit_) = pass_ends(passes[0]), pass_ends(passes[-1])
+                self.entry_x[cell, variant], self.entry_y[cell, variant] = entry
+                self.exit_x[cell, variant], self.exit_y[cell, variant] = exit_
+                self.extra[cell, variant] = internal
+
+    def lanes(self, cell, from_bottom, half=None):
+        """
+        Return the lanes of a cell from the ``from_bottom`` end, as (row, first, last).
+
+        ``half`` 0 keeps the left half of each lane (the middle cell of an odd one included),
+        1 the right half (empty halves left out), None the whole lane.
+        """
+        key = (cell, from_bottom, half)
+        if key in self._lanes:
+            return self._lanes[key]
+        members = self.decomposition.cells[cell]
+        if not from_bottom:
+            members = members[::-1]
+        lanes = []
+        self._lanes[key] = lanes
+        for segment in members:
+            row, low, high = self.rows[segment], self.first[segment], self.last[segment]
+            if half is not None:
+                middle = self._middle(row, low, high)
+                low, high = (low, middle - 1) if half == 0 else (middle, high)
+            if low <= high:
+                lanes.append((row, low, high))
+        return lanes
+
+    def _middle(self, row, low, high):
+        """Return where to split a lane in halves: its middle, moved off any rock."""
+        middle = low + (high - low + 2) // 2
+        if middle > high or (self.reachable[row, middle] and self.reachable[row, middle - 1]):
+            return middle
+        lane = self.reachable[row, low:high + 1]
+        # Both cells either side of the split must be water; rocks are a few cells wide.
+        both = np.flatnonzero(lane[1:] & lane[:-1]) + 1 + low
+        if len(both) == 0:
+            return high + 1
+        return int(both[np.argmin(np.abs(both - middle))])
+
+    def passes(self, cell, variant):
+        """
+        Return (passes, internal cost) of one way to sweep ``cell``.
+
+        A pass is (lanes, rightwards, turn_back_at) for ``RouteBuilder.zigzag``.  The internal
+        cost counts the cells sailed twice that the way itself makes: the lane sailed back
+        along, and the hop from the end of the way out to the start of the way back.
+        """
+        from_bottom, from_left = bool(variant & 1), bool(variant & 2)
+        if variant < 8:
+            lanes = self.lanes(cell, from_bottom)
+            turn_back, cost = _turn_back(lanes, variant & 4)
+            return [(lanes, from_left, turn_back)], cost + _lane_change_cost(
+                lanes, from_left, turn_back)
+        out_turn, back_turn = variant & 4, variant & 16
+        half = 0 if from_left else 1
+        out_lanes = self.lanes(cell, from_bottom, half)
+        back_lanes = self.lanes(cell, not from_bottom, 1 - half)
+        if not out_lanes:
+            # One cell wide: there is no right half to go out along; never choose this way.
+            return [(self.lanes(cell, from_bottom), from_left, None)], _NEVER
+        # The way out starts at the outer end of its first lane.
+        out_turn_at, out_cost = _turn_back(out_lanes, out_turn)
+        out_pass = (out_lanes, from_left, out_turn_at)
+        out_cost += _lane_change_cost(*out_pass)
+        if not back_lanes:
+            return [out_pass], out_cost
+        _, out_end = pass_ends(out_pass)
+        row, low, high = back_lanes[0]
+        # The way back starts at whichever end of its first lane is nearer.
+        rightwards = chebyshev(out_end, (low, row)) <= chebyshev(out_end, (high, row))
+        back_turn_at, back_cost = _turn_back(back_lanes, back_turn)
+        back_pass = (back_lanes, rightwards, back_turn_at)
+        back_cost += _lane_change_cost(*back_pass)
+        hop = chebyshev(out_end, pass_ends(back_pass)[0])
+        return [out_pass, back_pass], out_cost + back_cost + max(hop - 1, 0)
+
+
+def _turn_back(lanes, wanted):
+    """Return (index of the shortest lane, its length) if ``wanted``, else (None, 0)."""
+    if not wanted or not lanes:
+        return None, 0
+    widths = [high - low for _, low, high in lanes]
+    shortest = int(np.argmin(widths))
+    return shortest, widths[shortest]
+
+
+def _lane_change_cost(lanes, rightwards, turn_back_at):
+    """
+    Return the cells a zigzag sails twice at its lane changes.
+
+    Where two lanes end d > 1 columns apart on the side the boat changes lanes, it runs d - 1
+    cells along the longer one (see ``RouteBuilder._lane_change``).
+    """
+    if len(lanes) < 2:
+        return 0
+    lows = np.array([low for _, low, _ in lanes])
+    highs = np.array([high for _, _, high in lanes])
+    index = np.arange(len(lanes))
+    # The direction of each lane: alternating, with one more swap after the lane sailed back.
+    flips = index + (index > turn_back_at if turn_back_at is not None else 0)
+    right = (flips % 2 == 0) == rightwards
+    ends = np.where(right, highs, lows)
+    begins = np.where(right, lows, highs)
+    return int(np.maximum(np.abs(begins[1:] - ends[:-1]) - 1, 0).sum())
+
+
+class CellTour:
+    """
+    The order to sweep the cells in, and the way each is swept.
+
+    A generalised travelling salesman tour over the cells, built greedily and improved by
+    local search.
+
+    Each cell is swept in one of the 48 modes of ``CellSweeps``.  The cost of a tour is the
+    sum of the Chebyshev distances from each cell's exit to the next one's entry (the cells a
+    transit sails through, nearly all of them revisits) plus each mode's internal cost.
+    """
+
+    #: Distance evaluations the local search may spend, about rounds * cells^2.
+    SEARCH_BUDGET = 4e6
+
+    def __init__(self, sweeps, start):
+        variants = CellSweeps.VARIANTS
+        self.count = len(sweeps.entry_x)
+        # Modes below VARIANTS sail a variant forwards, the others backwards.
+        self.entry_x = np.concatenate([sweeps.entry_x, sweeps.exit_x], axis=1)
+        self.entry_y = np.concatenate([sweeps.entry_y, sweeps.exit_y], axis=1)
+        self.exit_x = np.concatenate([sweeps.exit_x, sweeps.entry_x], axis=1)
+        self.exit_y = np.concatenate([sweeps.exit_y, sweeps.entry_y], axis=1)
+        self.extra = np.concatenate([sweeps.extra, sweeps.extra], axis=1)
+        modes = np.arange(2 * variants)
+        self.reversed_mode = np.broadcast_to((modes + variants) % (2 * variants),
+                                             (self.count, 2 * variants))
+        self.mode_count = 2 * variants
+        self.start = tuple(start)
+
+    def distance(self, from_x, from_y, to_x, to_y):
+        return np.maximum(np.abs(from_x - to_x), np.abs(from_y - to_y))
+
+    def greedy(self, neighbours, first_cell):
+        """Return (cells, modes): each step the nearest entry of an unswept neighbour, else any."""
+        swept = np.zeros(self.count, dtype=bool)
+        order, modes = [], []
+        here_x, here_y = self.start
+        candidates = [first_cell]
+        plain = np.arange(self.mode_count)
+        while len(order) < self.count:
+            pool = (np.asarray(sorted(candidates), dtype=np.int64) if candidates
+                    else np.flatnonzero(~swept))
+            cost = self.distance(here_x, here_y, self.entry_x[pool][:, plain],
+                                 self.entry_y[pool][:, plain]) + self.extra[pool][:, plain]
+            best = int(np.argmin(cost))
+            cell, mode = int(pool[best // len(plain)]), int(plain[best % len(plain)])
+            swept[cell] = True
+            order.append(cell)
+            modes.append(mode)
+            here_x, here_y = self.exit_x[cell, mode], self.exit_y[cell, mode]
+            candidates = [other for other in neighbours[cell] if not swept[other]]
+        return np.asarray(order, dtype=np.int64), np.asarray(modes, dtype=np.int64)
+
+    def cost(self, order, modes):
+        """Return what the tour costs, in cells sailed twice (see the class docstring)."""
+        entry_x, entry_y = self.entry_x[order, modes], self.entry_y[order, modes]
+        exit_x, exit_y = self.exit_x[order, modes], self.exit_y[order, modes]
+        transits = self.distance(exit_x[:-1], exit_y[:-1], entry_x[1:], entry_y[1:]).sum()
+        first = self.distance(self.start[0], self.start[1], entry_x[0], entry_y[0])
+        return float(transits + first + self.extra[order, modes].sum())
+
+    def improve(self, order, modes, rounds=50, check=None):
+        """
+        Improve the tour by local search until no move helps (or ``rounds`` rounds).
+
+        Moves: the best mode of each cell given its neighbours in the tour, and 2-opt
+        (sailing a stretch of the tour backwards).  The first cell stays first.
+        """
+        order, modes = order.copy(), modes.copy()
+        # Each round costs about (cells)^2 distance evaluations, vectorised per cell; bound
+        # the rounds so that the search stays linear in practice on lakes of many cells.
+        rounds = max(1, min(rounds, int(self.SEARCH_BUDGET / max(len(order), 1) ** 2)))
+        lengths = (1, 2, 3) if len(order) <= 1000 else (1,)
+        for _ in range(rounds):
+            if check is not None:
+                check()
+            improved = self._best_modes(order, modes)
+            improved |= self._two_opt(order, modes)
+            for length in lengths:
+                moved, order, modes = self._or_opt(order, modes, length)
+                improved |= moved
+            if not improved:
+                break
+        return order, modes
+
+    def _best_modes(self, order, modes):
+        improved = False
+        count = len(order)
+        all_modes = np.arange(self.mode_count)
+        for index in range(count):
+            cell = order[index]
+            if index == 0:
+                before_x, before_y = self.start
+            else:
+                before_x = self.exit_x[order[index - 1], modes[index - 1]]
+                before_y = self.exit_y[order[index - 1], modes[index - 1]]
+            cost = self.distance(before_x, before_y, self.entry_x[cell], self.entry_y[cell])
+            cost = cost + self.extra[cell]
+            if index + 1 < count:
+                after = order[index + 1], modes[index + 1]
+                cost = cost + self.distance(self.exit_x[cell], self.exit_y[cell],
+                                            self.entry_x[after], self.entry_y[after])
+            best = int(all_modes[np.argmin(cost)])
+            if cost[best] < cost[modes[index]]:
+                modes[index] = best
+                improved = True
+        return improved
+
+    def _or_opt(self, order, modes, length):
+        """
+        Move stretches of ``length`` cells elsewhere in the tour where that shortens it.
+
+        A stretch may also be put back the other way round.  Returns (improved, order, modes).
+        """
+        improved = False
+        index = 1
+        while index + length <= len(order):
+            count = len(order)
+            stretch = slice(index, index + length)
+            head, tail = order[index], order[index + length - 1]
+            head_mode, tail_mode = modes[index], modes[index + length - 1]
+            before = index - 1
+            after = index + length
+            exit_x = self.exit_x[order, modes]
+            exit_y = self.exit_y[order, modes]
+            entry_x = self.entry_x[order, modes]
+            entry_y = self.entry_y[order, modes]
+            # What taking the stretch out saves.
+            removed = self.distance(exit_x[before], exit_y[before], entry_x[index],
+                                    entry_y[index])
+            bridge = 0.0
+            if after < count:
+                removed = removed + self.distance(exit_x[index + length - 1],
+                                                  exit_y[index + length - 1],
+                                                  entry_x[after], entry_y[after])
+                bridge = self.distance(exit_x[before], exit_y[before], entry_x[after],
+                                       entry_y[after])
+            saving = removed - bridge
+            # Where to put it: between cell j and j + 1 of the tour without it.
+            rest = np.concatenate([np.arange(0, index), np.arange(after, count)])
+            rest_next = np.append(rest[1:], -1)
+            joined = rest_next >= 0
+            options = []
+            forwards = (self.entry_x[head, head_mode], self.entry_y[head, head_mode],
+                        self.exit_x[tail, tail_mode], self.exit_y[tail, tail_mode])
+            tail_back = self.reversed_mode[tail, tail_mode]
+            head_back = self.reversed_mode[head, head_mode]
+            backwards = (self.entry_x[tail, tail_back], self.entry_y[tail, tail_back],
+                         self.exit_x[head, head_back], self.exit_y[head, head_back])
+            for flipped, (in_x, in_y, out_x, out_y) in ((False, forwards), (True, backwards)):
+                added = self.distance(exit_x[rest], exit_y[rest], in_x, in_y)
+                later = np.zeros(len(rest))
+                later[joined] = (self.distance(out_x, out_y, entry_x[rest_next[joined]],
+                                               entry_y[rest_next[joined]])
+                                 - self.distance(exit_x[rest[joined]], exit_y[rest[joined]],
+                                                 entry_x[rest_next[joined]],
+                                                 entry_y[rest_next[joined]]))
+                options.append(added + later)
+            cost = np.minimum(options[0], options[1])
+            best = int(np.argmin(cost))
+            if saving - cost[best] > 0.5:
+                flipped = options[1][best] < options[0][best]
+                cells, cell_modes = order[stretch].copy(), modes[stretch].copy()
+                if flipped:
+                    cell_modes = self.reversed_mode[cells, cell_modes][::-1]
+                    cells = cells[::-1]
+                kept_order = np.concatenate([order[:index], order[after:]])
+                kept_modes = np.concatenate([modes[:index], modes[after:]])
+                position = best + 1
+                order = np.concatenate([kept_order[:position], cells, kept_order[position:]])
+                modes = np.concatenate([kept_modes[:position], cell_modes,
+                                        kept_modes[position:]])
+                improved = True
+            index += 1
+        return improved, order, modes
+
+    def _two_opt(self, order, modes):
+        """Apply improving reversals of order[i + 1 .. j]; return whether any was found."""
+        improved = False
+        count = len(order)
+        for index in range(count - 1):
+            exit_x = self.exit_x[order, modes]
+            exit_y = self.exit_y[order, modes]
+            entry_x = self.entry_x[order, modes]
+            entry_y = self.entry_y[order, modes]
+            reversed_modes = self.reversed_mode[order, modes]
+            # Reversed, cell j is entered where it used to be left, and cell i + 1 left where it
+            # used to be entered.
+            new_entry_x = self.entry_x[order, reversed_modes]
+            new_entry_y = self.entry_y[order, reversed_modes]
+            new_exit_x = self.exit_x[order, reversed_modes]
+            new_exit_y = self.exit_y[order, reversed_modes]
+            ends = np.arange(index + 1, count)
+            old = self.distance(exit_x[index], exit_y[index], entry_x[index + 1],
+                                entry_y[index + 1])
+            new = self.distance(exit_x[index], exit_y[index], new_entry_x[ends],
+                                new_entry_y[ends])
+            following = ends + 1
+            inside = following < count
+            old_after = np.zeros(len(ends))
+            new_after = np.zeros(len(ends))
+            old_after[inside] = self.distance(exit_x[ends[inside]], exit_y[ends[inside]],
+                                              entry_x[following[inside]],
+                                              entry_y[following[inside]])
+            new_after[inside] = self.distance(new_exit_x[index + 1], new_exit_y[index + 1],
+                                              entry_x[following[inside]],
+                                              entry_y[following[inside]])
+            gain = old + old_after - new - new_after
+            best = int(np.argmax(gain))
+            if gain[best] > 0.5:
+                end = int(ends[best])
+                stretch = slice(index + 1, end + 1)
+                modes[stretch] = reversed_modes[stretch][::-1]
+                order[stretch] = order[stretch][::-1]
+                improved = True
+        return improved
