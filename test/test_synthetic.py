@@ -3,7 +3,7 @@
 from conftest import REPOSITORY
 from lake_coverage.maps import load_map
 from lake_coverage.preparation import reachable_from
-from lake_coverage.synthetic import DEMO_LAKE, generate_lake
+from lake_coverage.synthetic import DEMO_LAKE, generate_lake, generate_rough_lake
 import numpy as np
 from scipy import ndimage
 
@@ -35,3 +35,32 @@ def test_same_seed_same_lake_other_seed_other_lake():
     first = generate_lake(80, 60, seed=3)
     assert np.array_equal(first.occupancy, generate_lake(80, 60, seed=3).occupancy)
     assert not np.array_equal(first.occupancy, generate_lake(80, 60, seed=4).occupancy)
+
+
+def test_rough_lakes_are_a_pure_function_of_their_arguments():
+    first = generate_rough_lake(120, 90, seed=5, islands=3, rocks=4, arms=1, channels=2)
+    again = generate_rough_lake(120, 90, seed=5, islands=3, rocks=4, arms=1, channels=2)
+    other = generate_rough_lake(120, 90, seed=6, islands=3, rocks=4, arms=1, channels=2)
+    assert np.array_equal(first.occupancy, again.occupancy)
+    assert not np.array_equal(first.occupancy, other.occupancy)
+
+
+def test_rough_lakes_have_a_land_border_islands_and_rocks():
+    lake = generate_rough_lake(200, 200, seed=9, islands=4, rocks=6)
+    water = lake.water
+    assert not (water[0].any() or water[-1].any() or water[:, 0].any() or water[:, -1].any())
+    land_labels, land_count = ndimage.label(~water, structure=np.ones((3, 3)))
+    sizes = np.bincount(land_labels.ravel())[1:]
+    border = set(np.unique(np.concatenate([land_labels[0], land_labels[-1],
+                                           land_labels[:, 0], land_labels[:, -1]])))
+    enclosed = [size for label, size in enumerate(sizes, 1) if label not in border]
+    # The four islands asked for, ringed by water; rocks of a few cells beside them (placed
+    # where open water allows, so up to the six asked for).
+    assert sum(size > 12 for size in enclosed) == 4
+    assert 1 <= sum(size <= 12 for size in enclosed) <= 6
+
+
+def test_rough_lake_features_add_water_beyond_the_plain_lake():
+    plain = generate_rough_lake(160, 160, seed=2, islands=0)
+    with_arms = generate_rough_lake(160, 160, seed=2, islands=0, arms=2, channels=2)
+    assert with_arms.water.sum() > plain.water.sum()
