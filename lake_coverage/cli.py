@@ -62,9 +62,64 @@ def command_plan(arguments):
 
 def command_planners(_arguments):
     """Print one line per registered planner."""
+    width = max(len(name) for name in PLANNERS)
     for name, planner in sorted(PLANNERS.items()):
         default = ' (default)' if name == DEFAULT_PLANNER else ''
-        print(f'{name:<14} {planner.summary}{default}')
+        print(f'{name:<{width}} {planner.summary}{default}')
+    return 0
+
+
+def default_paper_map():
+    """Return the packaged paper lake: installed under share/, else in the source tree."""
+    candidates = [Path(sys.prefix) / 'share' / 'lake_coverage' / 'config' / 'maps',
+                  Path(__file__).resolve().parent.parent / 'config' / 'maps']
+    for folder in candidates:
+        if (folder / 'paper_lake.yaml').is_file():
+            return folder / 'paper_lake.yaml'
+    raise LakeCoverageError('cannot find paper_lake.yaml in '
+                            + ' or '.join(str(folder) for folder in candidates)
+                            + '; give it with --paper-map')
+
+
+def command_bench(arguments):
+    """Run the benchmark suite and print (and optionally write) its tables."""
+    from lake_coverage import benchmark
+    unknown = [name for name in arguments.planners if name not in PLANNERS]
+    if unknown:
+        raise LakeCoverageError(f'unknown planner {unknown[0]!r}; known planners: '
+                                f'{", ".join(sorted(PLANNERS))}')
+    if arguments.repeat < 1:
+        raise LakeCoverageError(f'--repeat must be at least 1, got {arguments.repeat}')
+    if arguments.png_dir is not None and not arguments.png_dir.is_dir():
+        raise LakeCoverageError(f'{arguments.png_dir}: no such folder for --png-dir')
+    paper_map = arguments.paper_map or default_paper_map()
+    lakes = benchmark.suite(arguments.quick, paper_map)
+    keep = benchmark.DRAWN_NAMES if arguments.png_dir is not None else ()
+    results = benchmark.run(lakes, arguments.planners, arguments.repeat,
+                            progress=lambda line: print(line, file=sys.stderr, flush=True),
+                            keep=keep)
+    ours, baseline = DEFAULT_PLANNER, 'zigzag_turn'
+    sections = [
+        f'Machine: {benchmark.machine()}.  Every planner at 8-connectivity; times are medians '
+        f'of {arguments.repeat} runs; {", ".join(benchmark.BASELINES)} only on grids of at '
+        f'most {benchmark.BASELINE_MAX_CELLS:,} cells.',
+        '## Targets\n\n' + benchmark.targets_table(
+            benchmark.targets(results, ours, baseline)),
+        '## Every planner on every lake\n\n' + benchmark.results_table(results),
+        '## Scaling\n\n' + benchmark.scaling_table(results),
+        f'## {ours} against {baseline}\n\n' + benchmark.ratio_table(results, ours, baseline),
+    ]
+    text = '\n\n'.join(sections) + '\n'
+    print(text, end='')
+    if arguments.markdown:
+        _write(arguments.markdown, text)
+    if arguments.png_dir is not None:
+        from lake_coverage.render import draw_route, route_title
+        for result in results:
+            if result.route is not None:
+                draw_route(result.lake_map, result.route.cells,
+                           arguments.png_dir / f'{result.lake}_{result.planner}.png',
+                           f'{result.lake}: ' + route_title(result.route))
     return 0
 
 
@@ -108,6 +163,21 @@ def build_parser():
 
     planners = commands.add_parser('planners', help='list the registered planners')
     planners.set_defaults(handler=command_planners)
+
+    bench = commands.add_parser('bench', help='run every planner on the seeded lake suite')
+    bench.add_argument('--quick', action='store_true',
+                       help='only the small lakes and one scaling lake (what CI runs)')
+    bench.add_argument('--planners', nargs='+', default=sorted(PLANNERS), metavar='NAME',
+                       help='planners to run (default: all)')
+    bench.add_argument('--repeat', type=int, default=3, metavar='N',
+                       help='timed runs per planner and lake; medians are printed (default 3)')
+    bench.add_argument('--markdown', type=Path, metavar='OUT.md',
+                       help='also write the tables to this file')
+    bench.add_argument('--png-dir', type=Path, metavar='DIR',
+                       help='draw three representative lakes, planned by each planner')
+    bench.add_argument('--paper-map', type=Path, metavar='MAP.yaml',
+                       help='the paper lake (default: the packaged one)')
+    bench.set_defaults(handler=command_bench)
     return parser
 
 

@@ -1,0 +1,344 @@
+"""
+The benchmark: a suite of seeded lakes, every planner on each, and the tables that compare them.
+
+Everything printed is measured on the routes of this run: metrics by ``route.measure_route``,
+the forced minimum by ``bounds.forced_revisits``, planning time as the median of repeated runs
+(``RouteMetrics.planning_time_s``: the planner alone, without loading or measuring), and peak
+memory with tracemalloc over one whole ``plan_coverage`` call (preparation, planning and
+measuring; numpy's buffers are traced too).
+"""
+
+from dataclasses import dataclass, field
+import os
+import platform
+import statistics
+import time
+import tracemalloc
+
+from lake_coverage.bounds import forced_revisits
+from lake_coverage.maps import load_map
+from lake_coverage.planning import plan_coverage
+from lake_coverage.preparation import prepare_problem
+from lake_coverage.synthetic import generate_rough_lake
+
+
+@dataclass(frozen=True)
+class LakeSpec:
+    """One lake of the suite: a name, and the arguments of ``generate_rough_lake``."""
+
+    name: str
+    width: int
+    height: int
+    seed: int
+    features: dict = field(default_factory=dict)
+
+    def build(self):
+        """Return the LakeMap (the same for the same spec, every time)."""
+        return generate_rough_lake(self.width, self.height, self.seed, **self.features)
+
+
+def _spec(name, width, height, seed, **features):
+    return LakeSpec(name, width, height, seed, features)
+
+
+#: The scaling lakes: one shape at four sizes.
+SCALING = {'islands': 8, 'rocks': 12, 'arms': 2, 'channels': 2}
+
+#: The full suite (the paper lake is added by ``suite``).  Seeds are fixed.
+SUITE = (
+    _spec('pond-50', 50, 50, 101, islands=0),
+    _spec('rocky-pond-50', 50, 50, 102, islands=1, rocks=3),
+    _spec('bay-64', 64, 64, 103, islands=1, arms=1),
+    _spec('tall-pond-40x90', 40, 90, 124, islands=1, rocks=1),
+    _spec('channel-80', 80, 80, 104, islands=1, channels=2),
+    _spec('bays-90', 90, 90, 125, islands=0, arms=2, ragged=0.8),
+    _spec('islands-100', 100, 100, 105, islands=4, rocks=4),
+    _spec('smooth-120', 120, 120, 106, islands=2, ragged=0.1, roughness=0.2),
+    _spec('ragged-128', 128, 128, 107, islands=2, ragged=1.0),
+    _spec('rocky-150', 150, 150, 126, islands=2, rocks=20),
+    _spec('reservoir-160', 160, 160, 108, islands=2, arms=3),
+    _spec('channels-200', 200, 200, 110, islands=3, channels=3),
+    _spec('islands-20-240', 240, 240, 111, islands=20, rocks=10),
+    _spec('scale-250', 250, 250, 200, **SCALING),
+    _spec('rocky-300x260', 300, 260, 112, islands=4, rocks=30),
+    _spec('reservoir-320', 320, 320, 113, islands=3, arms=5, channels=1),
+    _spec('long-thin-400x40', 400, 40, 109, islands=1, rocks=2),
+    _spec('wide-480x240', 480, 240, 114, islands=6, arms=2),
+    _spec('scale-500', 500, 500, 200, **SCALING),
+    _spec('islands-20-600', 600, 600, 115, islands=20, rocks=20),
+    _spec('ragged-640', 640, 640, 116, islands=5, ragged=1.0),
+    _spec('reservoir-800', 800, 800, 118, islands=4, arms=6, channels=2),
+    _spec('channels-900', 900, 900, 119, islands=6, channels=3),
+    _spec('scale-1000', 1000, 1000, 200, **SCALING),
+    _spec('smooth-1200', 1200, 1200, 120, islands=8, ragged=0.2),
+    _spec('islands-20-1400', 1400, 1400, 121, islands=20, rocks=40),
+    _spec('long-thin-1600x120', 1600, 120, 117, islands=4, rocks=10),
+    _spec('million-1600', 1600, 1600, 127, islands=10, rocks=20, arms=2, channels=2),
+    _spec('reservoir-1600', 1600, 1600, 122, islands=10, arms=6, channels=3),
+    _spec('scale-2000', 2000, 2000, 200, **SCALING),
+    _spec('ragged-2000', 2000, 2000, 123, islands=12, rocks=40, arms=3, channels=3,
+          ragged=1.0),
+)
+
+#: The lakes of ``--quick`` (what CI runs): the small ones and one scaling lake.
+QUICK_NAMES = ('paper', 'pond-50', 'rocky-pond-50', 'bay-64', 'channel-80', 'islands-100',
+               'ragged-128', 'reservoir-160', 'channels-200', 'scale-250')
+
+#: Lakes drawn by ``lake-coverage bench --png-dir``: three kinds of lake.
+DRAWN_NAMES = ('islands-100', 'reservoir-160', 'rocky-300x260')
+
+#: The lakes the scaling table reads, by side length.
+SCALING_NAMES = ('scale-250', 'scale-500', 'scale-1000', 'scale-2000')
+
+PAPER = 'paper'
+
+
+def suite(quick=False, paper_map=None):
+    """
+    Return the suite as a list of (name, LakeMap builder) pairs, in order of size.
+
+    :param paper_map: path of the paper lake's YAML (the packaged one is used by the CLI).
+    """
+    lakes = []
+    if paper_map is not None:
+        lakes.append((PAPER, lambda: load_map(paper_map)))
+    for spec in SUITE:
+        lakes.append((spec.name, spec.build))
+    if quick:
+        lakes = [(name, build) for name, build in lakes if name in QUICK_NAMES]
+    return lakes
+
+
+@dataclass
+class Result:
+    """One planner on one lake."""
+
+    lake: str
+    width: int
+    height: int
+    planner: str
+    reachable: int
+    forced: int
+    metrics: object
+    times_s: list
+    peak_bytes: int
+    lake_map: object = None
+    route: object = None
+
+    @property
+    def time_s(self):
+        """Median planning time, seconds."""
+        return statistics.median(self.times_s)
+
+    @property
+    def excess(self):
+        """Repetition above the forced minimum: (revisits - forced) / distinct cells."""
+        distinct = self.metrics.distinct_cells
+        return (self.metrics.revisits - self.forced) / distinct if distinct else 0.0
+
+
+#: The paper's planners run only on grids of at most this many cells: at 2000 x 2000,
+#: zigzag_turn had not finished after 15 minutes (see the README).
+BASELINE_MAX_CELLS = 1_000_000
+BASELINES = ('zigzag', 'zigzag_turn')
+
+
+def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=()):
+    """
+    Plan every lake with every planner and measure it.
+
+    The paper's planners (``BASELINES``) are left out on grids over ``BASELINE_MAX_CELLS``.
+
+    :param lakes: (name, builder) pairs from ``suite``.
+    :param planners: registry names.
+    :param repeat: timed runs per planner and lake; the median is reported.
+    :param progress: optional callable given one line of text per finished plan.
+    :param keep: names of lakes whose maps and routes to keep on the results (for drawing).
+    :returns: a list of Result.
+    """
+    results = []
+    for name, build in lakes:
+        lake_map = build()
+        problem = prepare_problem(lake_map.water, None, connectivity)
+        forced = forced_revisits(problem.reachable, connectivity)
+        reachable = int(problem.reachable.sum())
+        for planner in planners:
+            if planner in BASELINES and lake_map.width * lake_map.height > BASELINE_MAX_CELLS:
+                continue
+            tracemalloc.start()
+            route = plan_coverage(lake_map, planner, None, connectivity)
+            _, peak = tracemalloc.get_traced_memory()
+            tracemalloc.stop()
+            times = []
+            for _ in range(repeat):
+                times.append(plan_coverage(lake_map, planner, None,
+                                           connectivity).metrics.planning_time_s)
+            result = Result(name, lake_map.width, lake_map.height, planner, reachable, forced,
+                            route.metrics, times, peak)
+            if name in keep:
+                result.lake_map, result.route = lake_map, route
+            results.append(result)
+            if progress is not None:
+                progress(f'{name} {planner}: {result.metrics.repetition_rate:.2%} repetition, '
+                         f'{result.time_s:.3f} s')
+    return results
+
+
+def _table(header, rows):
+    """Return a Markdown table."""
+    lines = ['| ' + ' | '.join(header) + ' |',
+             '|' + '|'.join('---' for _ in header) + '|']
+    lines.extend('| ' + ' | '.join(str(value) for value in row) + ' |' for row in rows)
+    return '\n'.join(lines)
+
+
+def results_table(results):
+    """Per planner and lake: every figure of the route."""
+    rows = []
+    for result in results:
+        metrics = result.metrics
+        rows.append([
+            result.lake, f'{result.width}x{result.height}', result.planner,
+            f'{result.reachable:,}', f'{metrics.coverage:.2%}',
+            f'{metrics.repetition_rate:.2%}', f'{result.forced:,}', f'{result.excess:.2%}',
+            f'{metrics.path_length_m:,.0f}', f'{metrics.turns:,}',
+            f'{metrics.turning_angle_deg:,.0f}', f'{result.time_s:.3f}',
+            f'{result.peak_bytes / 2 ** 20:,.1f}'])
+    return _table(['lake', 'grid', 'planner', 'reachable cells', 'coverage', 'repetition',
+                   'forced revisits', 'excess repetition', 'length (m)', 'turns',
+                   'turning (deg)', 'time (s)', 'peak (MiB)'], rows)
+
+
+def scaling_table(results):
+    """Time and memory against reachable cells on the scaling lakes, per planner."""
+    rows = []
+    by_planner = {}
+    for result in results:
+        if result.lake in SCALING_NAMES:
+            by_planner.setdefault(result.planner, []).append(result)
+    for planner, planner_results in by_planner.items():
+        smallest = min(planner_results, key=lambda result: result.reachable)
+        base = smallest.time_s / smallest.reachable
+        for result in sorted(planner_results, key=lambda result: result.reachable):
+            per_cell = result.time_s / result.reachable
+            rows.append([planner, result.lake, f'{result.reachable:,}', f'{result.time_s:.3f}',
+                         f'{per_cell * 1e6:.2f}', f'{per_cell / base:.2f}',
+                         f'{result.peak_bytes / 2 ** 20:,.1f}',
+                         f'{result.peak_bytes / result.reachable:.0f}'])
+    return _table(['planner', 'lake', 'reachable cells', 'time (s)', 'time per cell (us)',
+                   'per cell / smallest', 'peak (MiB)', 'peak bytes per cell'], rows)
+
+
+def ratio_table(results, ours, baseline):
+    """Ours against the baseline, lake by lake."""
+    rows = []
+    pairs = _pairs(results, ours, baseline)
+    for mine, theirs in pairs:
+        rows.append([
+            mine.lake, f'{mine.excess:.2%}', f'{theirs.excess:.2%}',
+            f'{mine.metrics.turns / max(theirs.metrics.turns, 1):.2f}',
+            f'{mine.metrics.path_length_m / theirs.metrics.path_length_m:.3f}',
+            f'{mine.time_s / theirs.time_s:.2f}' if theirs.time_s > 0 else '-'])
+    return _table(['lake', f'{ours} excess', f'{baseline} excess', 'turns ratio',
+                   'length ratio', 'time ratio'], rows)
+
+
+def _pairs(results, ours, baseline):
+    mine = {result.lake: result for result in results if result.planner == ours}
+    theirs = {result.lake: result for result in results if result.planner == baseline}
+    return [(mine[lake], theirs[lake]) for lake in mine if lake in theirs]
+
+
+@dataclass(frozen=True)
+class Target:
+    """One target of issue 4 and whether this run meets it."""
+
+    name: str
+    measured: str
+    met: bool
+
+
+def targets(results, ours, baseline, million=1_000_000):
+    """Check the targets of the planner against this run's results."""
+    checks = []
+    mine = [result for result in results if result.planner == ours]
+    if not mine:
+        return checks
+    coverage = min(result.metrics.coverage for result in mine)
+    checks.append(Target('coverage 100 % of reachable water on every lake',
+                         f'lowest {coverage:.2%}', coverage == 1.0))
+    paper = [result for result in mine if result.lake == PAPER]
+    if paper:
+        checks.append(Target('paper lake: 0 revisits', f'{paper[0].metrics.revisits}',
+                             paper[0].metrics.revisits == 0))
+    mean_excess = statistics.mean(result.excess for result in mine)
+    generated = [result.excess for result in mine if result.lake != PAPER]
+    without_paper = (f'; {statistics.mean(generated):.2%} without the paper lake'
+                     if paper and generated else '')
+    worst = max(mine, key=lambda result: result.excess)
+    checks.append(Target('excess repetition on average at most 1.5 %',
+                         f'{mean_excess:.2%} over {len(mine)} lakes{without_paper}',
+                         mean_excess <= 0.015))
+    checks.append(Target('excess repetition at most 5 % on every lake',
+                         f'{worst.excess:.2%} ({worst.lake})', worst.excess <= 0.05))
+    pairs = _pairs(results, ours, baseline)
+    if pairs:
+        fewer = sum(mine.metrics.turns < theirs.metrics.turns for mine, theirs in pairs)
+        total_mine = sum(mine.metrics.turns for mine, _ in pairs)
+        total_theirs = sum(theirs.metrics.turns for _, theirs in pairs)
+        checks.append(Target(f'fewer turns than {baseline} over the suite',
+                             f'{total_mine:,} against {total_theirs:,}',
+                             total_mine < total_theirs))
+        checks.append(Target(f'fewer turns than {baseline} on at least 90 % of lakes',
+                             f'{fewer} of {len(pairs)}', fewer >= 0.9 * len(pairs)))
+        length_mine = sum(mine.metrics.path_length_m for mine, _ in pairs)
+        length_theirs = sum(theirs.metrics.path_length_m for _, theirs in pairs)
+        checks.append(Target(f'total path length no longer than {baseline}',
+                             f'{length_mine:,.0f} m against {length_theirs:,.0f} m',
+                             length_mine <= length_theirs))
+    big = [result for result in mine if result.reachable >= million]
+    if big:
+        # The target is 3 s for a lake of a million reachable cells; larger lakes are held to
+        # the same time per cell.
+        slowest = max(big, key=lambda result: result.time_s / result.reachable)
+        per_million = slowest.time_s / slowest.reachable * million
+        heaviest = max(big, key=lambda result: result.peak_bytes / result.reachable)
+        peak_per_million = heaviest.peak_bytes / heaviest.reachable * million
+        checks.append(Target(
+            f'at most 3 s per {million:,} reachable cells on the largest lakes',
+            f'{per_million:.2f} s per million ({slowest.lake}: {slowest.time_s:.2f} s for '
+            f'{slowest.reachable:,} cells)', per_million <= 3.0))
+        checks.append(Target(
+            f'at most 1.5 GB peak memory per {million:,} reachable cells',
+            f'{peak_per_million / 1e9:.2f} GB per million ({heaviest.lake}: '
+            f'{heaviest.peak_bytes / 1e9:.2f} GB)', peak_per_million <= 1.5e9))
+    scaling = sorted((result for result in mine if result.lake in SCALING_NAMES),
+                     key=lambda result: result.reachable)
+    if len(scaling) >= 2:
+        first, last = scaling[0], scaling[-1]
+        ratio = (last.time_s / last.reachable) / (first.time_s / first.reachable)
+        checks.append(Target(f'time per cell at {last.lake} within 2x of {first.lake}',
+                             f'{ratio:.2f}x', ratio <= 2.0))
+    return checks
+
+
+def targets_table(checks):
+    """Return the targets, what was measured, and whether each is met, as a table."""
+    return _table(['target', 'measured', 'met'],
+                  [[check.name, check.measured, 'yes' if check.met else 'NO']
+                   for check in checks])
+
+
+def machine():
+    """One line naming the machine and Python that produced the figures."""
+    model = platform.processor() or platform.machine()
+    try:
+        with open('/proc/cpuinfo', encoding='utf-8') as cpuinfo:
+            for line in cpuinfo:
+                if line.startswith('model name'):
+                    model = line.split(':', 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    return (f'{model}, {os.cpu_count()} cores, Python {platform.python_version()}, '
+            f'{time.strftime("%Y-%m-%d")}')

@@ -1,0 +1,106 @@
+"""The benchmark suite, its target checks, and ``lake-coverage bench --quick`` as CI runs it."""
+
+from pathlib import Path
+import subprocess
+import sys
+
+from conftest import PAPER_LAKE_YAML
+from lake_coverage import benchmark
+from lake_coverage.route import RouteMetrics
+import pytest
+
+COMMAND = Path(sys.executable).parent / 'lake-coverage'
+
+
+def test_the_suite_has_thirty_seeded_lakes_from_50_to_2000_cells_a_side():
+    lakes = benchmark.suite(paper_map=PAPER_LAKE_YAML)
+    names = [name for name, _ in lakes]
+    assert len(names) >= 31 and len(set(names)) == len(names)
+    assert names[0] == benchmark.PAPER
+    sides = [side for spec in benchmark.SUITE for side in (spec.width, spec.height)]
+    assert min(sides) <= 50 and max(sides) == 2000
+    assert set(benchmark.SCALING_NAMES) <= set(names)
+    assert set(benchmark.QUICK_NAMES) <= set(names)
+    assert set(benchmark.DRAWN_NAMES) <= set(names)
+    quick = [name for name, _ in benchmark.suite(True, PAPER_LAKE_YAML)]
+    assert quick == [name for name in names if name in benchmark.QUICK_NAMES]
+
+
+def result(lake, planner, revisits, turns, length, time_s=0.1, forced=0, distinct=1000,
+           reachable=1000):
+    metrics = RouteMetrics(
+        route_points=distinct + revisits, distinct_cells=distinct, revisits=revisits,
+        repetition_rate=revisits / distinct, reachable_water_cells=reachable,
+        covered_water_cells=distinct, coverage=distinct / reachable, path_length_m=length,
+        turns=turns, turning_angle_deg=90.0 * turns, unreachable_water_cells=0,
+        planning_time_s=time_s)
+    return benchmark.Result(lake, 10, 10, planner, reachable, forced, metrics, [time_s],
+                            2 ** 20)
+
+
+def checks_by_name(results):
+    return {check.name: check for check in benchmark.targets(results, 'ours', 'theirs')}
+
+
+def test_targets_are_met_and_missed_by_the_figures_themselves():
+    results = [result('a', 'ours', 10, 5, 90.0), result('a', 'theirs', 300, 10, 100.0),
+               result('b', 'ours', 20, 5, 90.0, forced=15), result('b', 'theirs', 300, 10, 100.0)]
+    checks = checks_by_name(results)
+    # Excess over the forced minimum: 1.0 % and 0.5 %.
+    assert checks['excess repetition on average at most 1.5 %'].met
+    assert checks['excess repetition on average at most 1.5 %'].measured.startswith('0.75%')
+    assert checks['excess repetition at most 5 % on every lake'].met
+    assert checks['fewer turns than theirs over the suite'].met
+    assert checks['total path length no longer than theirs'].met
+
+    results[2] = result('b', 'ours', 80, 12, 120.0)
+    checks = checks_by_name(results)
+    assert not checks['excess repetition at most 5 % on every lake'].met
+    assert checks['excess repetition at most 5 % on every lake'].measured == '8.00% (b)'
+    assert not checks['fewer turns than theirs on at least 90 % of lakes'].met
+    assert not checks['total path length no longer than theirs'].met
+
+
+def test_speed_targets_are_checked_per_million_cells():
+    big = [result('big', 'ours', 0, 1, 1.0, time_s=4.0, distinct=2_000_000,
+                  reachable=2_000_000)]
+    check = checks_by_name(big)['at most 3 s per 1,000,000 reachable cells on the largest lakes']
+    # 4 s for 2 M cells is 2 s per million.
+    assert check.met and check.measured.startswith('2.00 s per million')
+
+
+def test_bench_quick_prints_every_table_and_meets_coverage(tmp_path):
+    markdown = tmp_path / 'bench.md'
+    completed = subprocess.run(
+        [str(COMMAND), 'bench', '--quick', '--repeat', '1', '--markdown', str(markdown),
+         '--png-dir', str(tmp_path)], capture_output=True, text=True, timeout=600)
+    assert completed.returncode == 0, completed.stderr
+    output = completed.stdout
+    for heading in ('## Targets', '## Every planner on every lake', '## Scaling',
+                    '## cell_boustrophedon against zigzag_turn'):
+        assert heading in output
+    assert markdown.read_text() == output
+    rows = [line.split(' | ') for line in output.splitlines()
+            if line.startswith('| ') and ' | cell_boustrophedon | ' in line]
+    assert len(rows) == len(benchmark.QUICK_NAMES)
+    assert all(row[4] == '100.00%' for row in rows)
+    paper = next(row for row in rows if row[0] == '| paper')
+    assert paper[5] == '0.00%'
+    assert '| coverage 100 % of reachable water on every lake | lowest 100.00% | yes |' in output
+    assert '| paper lake: 0 revisits | 0 | yes |' in output
+    drawn = sorted(path.name for path in tmp_path.glob('*.png'))
+    assert 'islands-100_cell_boustrophedon.png' in drawn
+    assert len(drawn) == 2 * 3
+
+
+@pytest.mark.parametrize('arguments, message', [
+    (['--planners', 'spiral'], "unknown planner 'spiral'"),
+    (['--repeat', '0'], '--repeat must be at least 1'),
+    (['--png-dir', '/no/such/folder'], 'no such folder for --png-dir'),
+])
+def test_bench_bad_arguments_are_one_line_and_exit_2(arguments, message):
+    completed = subprocess.run([str(COMMAND), 'bench', '--quick', *arguments],
+                               capture_output=True, text=True, timeout=60)
+    assert completed.returncode == 2
+    assert message in completed.stderr
+    assert 'Traceback' not in completed.stderr
