@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 OUT ?= out
 
-.PHONY: venv demo paper test clean
+.PHONY: venv demo paper bench figures test clean
 
 venv: $(STAMP)
 
@@ -37,6 +37,13 @@ paper: venv
 		$(BIN)/lake-coverage plan config/maps/paper_lake.yaml --planner $$planner \
 			--json $(OUT)/paper_lake_$$planner.json --png $(OUT)/paper_lake_$$planner.png || exit $$?; \
 	done
+
+bench: venv
+	@mkdir -p $(OUT)/bench
+	$(BIN)/lake-coverage bench --markdown $(OUT)/benchmark.md --png-dir $(OUT)/bench
+
+figures: venv
+	OUT=$(OUT) $(BIN)/python tools/figures.py
 
 test: venv
 	$(BIN)/python -m pytest

@@ -70,6 +70,11 @@ def draw_route(lake_map, cells, path, title, counts=None):
     line_handles, _ = axes.get_legend_handles_labels()
     axes.legend(handles=line_handles + handles, loc='upper left', bbox_to_anchor=(1.01, 1.0),
                 fontsize=8, frameon=False)
+    _finish(figure, axes, title, path)
+
+
+def _finish(figure, axes, title, path):
+    """Label the axes in cells, title the figure, write it to ``path`` and free it."""
     axes.set_xlabel('x (cells)')
     axes.set_ylabel('y (cells)')
     axes.set_title(title, fontsize=9)
@@ -85,3 +90,30 @@ def route_title(route):
             f'{metrics.coverage:.1%}, repetition {metrics.repetition_rate:.1%}\n'
             f'length {metrics.path_length_m:.1f} m, {metrics.turns} turns, '
             f'{metrics.revisits} revisits / {metrics.distinct_cells} cells')
+
+
+def draw_cells(lake_map, cell_grid, cells, path, title):
+    """
+    Write a PNG of a cell decomposition with the route ``cells`` drawn over it.
+
+    Each cell of ``cell_grid`` (int [y, x], -1 outside any cell) gets its own colour; land is
+    black and water outside every cell (unreachable) white.
+    """
+    height, width = cell_grid.shape
+    palette = plt.get_cmap('tab20').colors
+    image = np.zeros((height, width, 3))
+    inside = cell_grid >= 0
+    colours = np.array(palette)[cell_grid[inside] % len(palette)]
+    image[inside] = colours
+    image[~inside & (lake_map.occupancy == 0)] = (1.0, 1.0, 1.0)
+    scale = 8.0 / max(width, height)
+    figure, axes = plt.subplots(figsize=(max(4.0, width * scale) + 0.6,
+                                         max(3.0, height * scale) + 1.0), dpi=120)
+    axes.imshow(image, origin='lower', interpolation='nearest',
+                extent=(-0.5, width - 0.5, -0.5, height - 0.5))
+    route = merge_consecutive_duplicates(cells)
+    if len(route):
+        axes.plot(route[:, 0], route[:, 1], color='#202020', linewidth=0.6)
+        axes.plot(*route[0], marker='o', color='#10a010', markersize=8, linestyle='none')
+        axes.plot(*route[-1], marker='X', color='#a01090', markersize=8, linestyle='none')
+    _finish(figure, axes, title, path)

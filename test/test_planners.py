@@ -4,9 +4,11 @@ from conftest import published_route
 from lake_coverage.errors import PlanningCancelled, PlanningInputError
 from lake_coverage.maps import lake_map_from_matrix, LakeMap
 from lake_coverage.planners import DEFAULT_PLANNER, get_planner, PLANNERS
+from lake_coverage.planners.cell_boustrophedon import CellBoustrophedonPlanner
 from lake_coverage.planners.exact_search import exact_route
 from lake_coverage.planning import plan_coverage
-from lake_coverage.preparation import default_start
+from lake_coverage.preparation import default_start, prepare_problem
+from lake_coverage.render import draw_cells
 from lake_coverage.route import merge_consecutive_duplicates, route_problems
 import numpy as np
 import pytest
@@ -152,3 +154,17 @@ def test_cell_boustrophedon_hops_round_rocks_inside_the_lanes(rock, revisits):
     assert route.metrics.coverage == 1.0
     assert route.metrics.revisits == revisits
     assert route_problems(route.cells, lake_map.water, 8) == []
+
+
+def test_cell_grid_labels_exactly_the_reachable_water(tmp_path):
+    lake_map = lake_map_from_matrix([[0, 0, 0, 0, 1, 0],
+                                     [0, 1, 1, 0, 1, 0],
+                                     [0, 0, 0, 0, 1, 1]])
+    problem = prepare_problem(lake_map.water, (0, 2), 8)
+    grid = CellBoustrophedonPlanner().cell_grid(problem)
+    assert np.array_equal(grid >= 0, problem.reachable)
+    # The two-cell wall is a rock, filled in for planning and hopped round: one cell.
+    assert len(np.unique(grid[grid >= 0])) == 1
+    route = plan_coverage(lake_map, start=(0, 2))
+    draw_cells(lake_map, grid, route.cells, tmp_path / 'cells.png', 'cells')
+    assert (tmp_path / 'cells.png').stat().st_size > 1000

@@ -62,6 +62,7 @@ class LanePlan:
         self.start = start
         # Rocks are sailed round inside the lanes instead of splitting them into cells.
         decomposition = split_at(decompose(fill_rocks(reachable, MAX_ROCK_CELLS)), *start)
+        self.decomposition = decomposition
         self.sweeps = CellSweeps(decomposition, reachable)
         tour = CellTour(self.sweeps, start)
         order, modes = tour.greedy(cell_neighbours(decomposition),
@@ -106,18 +107,41 @@ class CellBoustrophedonPlanner(CoveragePlanner):
 
     def plan(self, problem):
         reachable = problem.reachable
-        start = problem.start
-        # Plan the tour both ways (lanes along x, and along y on the transposed grid) and sail
-        # the one expected to revisit less; routes are only built for that one.
-        along_rows = LanePlan(problem, reachable, start)
-        along_columns = LanePlan(problem, reachable.T, (start[1], start[0]))
-        if along_columns.expected_cost() < along_rows.expected_cost():
-            route = along_columns.route()[:, ::-1]
-        else:
-            route = along_rows.route()
+        lane_plan, transposed = self.choose_lanes(problem)
+        route = lane_plan.route()
+        if transposed:
+            route = route[:, ::-1]
         if len(route) > int(reachable.sum()) and int(reachable.sum()) <= EXACT_SEARCH_CELLS:
             # The route revisits: on a small lake, search for one that visits every cell once.
-            exact = exact_route(reachable, start, problem.connectivity)
+            exact = exact_route(reachable, problem.start, problem.connectivity)
             if exact is not None:
                 return exact
         return route
+
+    @staticmethod
+    def choose_lanes(problem):
+        """
+        Return (LanePlan, transposed): the tour of the orientation expected to revisit less.
+
+        Both are planned, lanes along x and lanes along y (on the transposed grid, then
+        ``transposed`` is True); only the chosen one's route is ever built.
+        """
+        start = problem.start
+        along_rows = LanePlan(problem, problem.reachable, start)
+        along_columns = LanePlan(problem, problem.reachable.T, (start[1], start[0]))
+        if along_columns.expected_cost() < along_rows.expected_cost():
+            return along_columns, True
+        return along_rows, False
+
+    def cell_grid(self, problem):
+        """Return int [y, x]: the cell of each reachable cell in the chosen plan, -1 elsewhere."""
+        lane_plan, transposed = self.choose_lanes(problem)
+        decomposition = lane_plan.decomposition
+        grid = np.full(lane_plan.reachable.shape, -1, dtype=np.int64)
+        lengths = decomposition.last - decomposition.first + 1
+        rows = np.repeat(decomposition.rows, lengths)
+        columns = (np.repeat(decomposition.first - np.cumsum(lengths) + lengths, lengths)
+                   + np.arange(int(lengths.sum())))
+        grid[rows, columns] = np.repeat(decomposition.cell_of, lengths)
+        grid[~lane_plan.reachable] = -1
+        return grid.T if transposed else grid

@@ -150,6 +150,10 @@ def _lane_change_cost(lanes, rightwards, turn_back_at):
     """
     if len(lanes) < 2:
         return 0
+    if len(lanes) == 2 and turn_back_at is None:
+        (_, low, high), (_, next_low, next_high) = lanes
+        change = abs(next_high - high) if rightwards else abs(next_low - low)
+        return max(change - 1, 0)
     lows = np.array([low for _, low, _ in lanes])
     highs = np.array([high for _, _, high in lanes])
     index = np.arange(len(lanes))
@@ -200,14 +204,20 @@ class CellTour:
         order, modes = [], []
         here_x, here_y = self.start
         candidates = [first_cell]
-        plain = np.arange(self.mode_count)
         while len(order) < self.count:
-            pool = (np.asarray(sorted(candidates), dtype=np.int64) if candidates
-                    else np.flatnonzero(~swept))
-            cost = self.distance(here_x, here_y, self.entry_x[pool][:, plain],
-                                 self.entry_y[pool][:, plain]) + self.extra[pool][:, plain]
+            if candidates:
+                pool = np.asarray(sorted(candidates), dtype=np.int64)
+            else:
+                # Nothing unswept touches the last cell: the unswept cell with the nearest
+                # corner (the entries of the four plain ways through it), then its best mode.
+                pool = np.flatnonzero(~swept)
+                corner = self.distance(here_x, here_y, self.entry_x[pool, :4],
+                                       self.entry_y[pool, :4])
+                pool = pool[[int(np.argmin(corner)) // 4]]
+            cost = self.distance(here_x, here_y, self.entry_x[pool],
+                                 self.entry_y[pool]) + self.extra[pool]
             best = int(np.argmin(cost))
-            cell, mode = int(pool[best // len(plain)]), int(plain[best % len(plain)])
+            cell, mode = int(pool[best // self.mode_count]), best % self.mode_count
             swept[cell] = True
             order.append(cell)
             modes.append(mode)
@@ -227,8 +237,9 @@ class CellTour:
         """
         Improve the tour by local search until no move helps (or ``rounds`` rounds).
 
-        Moves: the best mode of each cell given its neighbours in the tour, and 2-opt
-        (sailing a stretch of the tour backwards).  The first cell stays first.
+        Moves: the best mode of each cell given its neighbours in the tour, 2-opt (sailing a
+        stretch of the tour backwards) and Or-opt (moving one to three cells elsewhere).  The
+        first cell stays first.
         """
         order, modes = order.copy(), modes.copy()
         # Each round costs about (cells)^2 distance evaluations, vectorised per cell; bound
