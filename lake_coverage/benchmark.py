@@ -4,16 +4,18 @@ The benchmark: a suite of seeded lakes, every planner on each, and the tables th
 Everything printed is measured on the routes of this run: metrics by ``route.measure_route``,
 the forced minimum by ``bounds.forced_revisits``, planning time as the median of repeated runs
 (``RouteMetrics.planning_time_s``: the planner alone, without loading or measuring), and peak
-memory with tracemalloc over one whole ``plan_coverage`` call (preparation, planning and
-measuring; numpy's buffers are traced too).
+memory as the resident-set high-water mark of a forked process that runs one whole
+``plan_coverage`` (interpreter, libraries and the lake map included, so it over-counts what
+planning itself needs).
 """
 
 from dataclasses import dataclass, field
+import multiprocessing
 import os
 import platform
+import resource
 import statistics
 import time
-import tracemalloc
 
 from lake_coverage.bounds import forced_revisits
 from lake_coverage.maps import load_map
@@ -143,7 +145,7 @@ BASELINE_MAX_CELLS = 1_000_000
 BASELINES = ('zigzag', 'zigzag_turn')
 
 
-def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=()):
+def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), baseline_repeat=1):
     """
     Plan every lake with every planner and measure it.
 
@@ -151,7 +153,8 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=()):
 
     :param lakes: (name, builder) pairs from ``suite``.
     :param planners: registry names.
-    :param repeat: timed runs per planner and lake; the median is reported.
+    :param repeat: timed runs per lake of the other planners; the median is reported.
+    :param baseline_repeat: timed runs per lake of the paper's planners (they are slow).
     :param progress: optional callable given one line of text per finished plan.
     :param keep: names of lakes whose maps and routes to keep on the results (for drawing).
     :returns: a list of Result.
@@ -163,16 +166,14 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=()):
         forced = forced_revisits(problem.reachable, connectivity)
         reachable = int(problem.reachable.sum())
         for planner in planners:
-            if planner in BASELINES and lake_map.width * lake_map.height > BASELINE_MAX_CELLS:
+            baseline = planner in BASELINES
+            if baseline and lake_map.width * lake_map.height > BASELINE_MAX_CELLS:
                 continue
-            tracemalloc.start()
-            route = plan_coverage(lake_map, planner, None, connectivity)
-            _, peak = tracemalloc.get_traced_memory()
-            tracemalloc.stop()
-            times = []
-            for _ in range(repeat):
-                times.append(plan_coverage(lake_map, planner, None,
-                                           connectivity).metrics.planning_time_s)
+            peak = peak_memory(lake_map, planner, connectivity)
+            routes = [plan_coverage(lake_map, planner, None, connectivity)
+                      for _ in range(baseline_repeat if baseline else repeat)]
+            times = [route.metrics.planning_time_s for route in routes]
+            route = routes[0]
             result = Result(name, lake_map.width, lake_map.height, planner, reachable, forced,
                             route.metrics, times, peak)
             if name in keep:
@@ -180,8 +181,38 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=()):
             results.append(result)
             if progress is not None:
                 progress(f'{name} {planner}: {result.metrics.repetition_rate:.2%} repetition, '
-                         f'{result.time_s:.3f} s')
+                         f'{result.time_s:.3f} s, {peak / 2 ** 20:,.0f} MiB')
     return results
+
+
+def peak_memory(lake_map, planner, connectivity):
+    """
+    Return the peak resident memory, bytes, of a forked process that plans the lake once.
+
+    The child starts with this process's memory (the interpreter, the libraries, the map), so
+    the figure is an upper bound on what planning needs.
+    """
+    context = multiprocessing.get_context('fork')
+    receive, send = context.Pipe(duplex=False)
+    child = context.Process(target=_plan_and_report,
+                            args=(send, lake_map, planner, connectivity))
+    child.start()
+    send.close()
+    try:
+        peak = receive.recv()
+    except EOFError:
+        raise RuntimeError(f'planning {planner} in a child process failed '
+                           f'(exit code {child.exitcode})') from None
+    finally:
+        child.join()
+    return peak
+
+
+def _plan_and_report(send, lake_map, planner, connectivity):
+    plan_coverage(lake_map, planner, None, connectivity)
+    # ru_maxrss is in KiB on Linux.
+    send.send(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)
+    send.close()
 
 
 def _table(header, rows):
@@ -206,7 +237,7 @@ def results_table(results):
             f'{result.peak_bytes / 2 ** 20:,.1f}'])
     return _table(['lake', 'grid', 'planner', 'reachable cells', 'coverage', 'repetition',
                    'forced revisits', 'excess repetition', 'length (m)', 'turns',
-                   'turning (deg)', 'time (s)', 'peak (MiB)'], rows)
+                   'turning (deg)', 'time (s)', 'peak RSS (MiB)'], rows)
 
 
 def scaling_table(results):
@@ -226,7 +257,7 @@ def scaling_table(results):
                          f'{result.peak_bytes / 2 ** 20:,.1f}',
                          f'{result.peak_bytes / result.reachable:.0f}'])
     return _table(['planner', 'lake', 'reachable cells', 'time (s)', 'time per cell (us)',
-                   'per cell / smallest', 'peak (MiB)', 'peak bytes per cell'], rows)
+                   'per cell / smallest', 'peak RSS (MiB)', 'peak bytes per cell'], rows)
 
 
 def ratio_table(results, ours, baseline):
@@ -302,16 +333,15 @@ def targets(results, ours, baseline, million=1_000_000):
         # the same time per cell.
         slowest = max(big, key=lambda result: result.time_s / result.reachable)
         per_million = slowest.time_s / slowest.reachable * million
-        heaviest = max(big, key=lambda result: result.peak_bytes / result.reachable)
-        peak_per_million = heaviest.peak_bytes / heaviest.reachable * million
+        heaviest = max(big, key=lambda result: result.peak_bytes)
         checks.append(Target(
             f'at most 3 s per {million:,} reachable cells on the largest lakes',
             f'{per_million:.2f} s per million ({slowest.lake}: {slowest.time_s:.2f} s for '
             f'{slowest.reachable:,} cells)', per_million <= 3.0))
         checks.append(Target(
-            f'at most 1.5 GB peak memory per {million:,} reachable cells',
-            f'{peak_per_million / 1e9:.2f} GB per million ({heaviest.lake}: '
-            f'{heaviest.peak_bytes / 1e9:.2f} GB)', peak_per_million <= 1.5e9))
+            f'at most 1.5 GB peak memory on lakes of {million:,} reachable cells or more',
+            f'{heaviest.peak_bytes / 1e9:.2f} GB ({heaviest.lake}, '
+            f'{heaviest.reachable:,} cells)', heaviest.peak_bytes <= 1.5e9))
     scaling = sorted((result for result in mine if result.lake in SCALING_NAMES),
                      key=lambda result: result.reachable)
     if len(scaling) >= 2:

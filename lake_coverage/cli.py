@@ -88,8 +88,10 @@ def command_bench(arguments):
     if unknown:
         raise LakeCoverageError(f'unknown planner {unknown[0]!r}; known planners: '
                                 f'{", ".join(sorted(PLANNERS))}')
-    if arguments.repeat < 1:
-        raise LakeCoverageError(f'--repeat must be at least 1, got {arguments.repeat}')
+    for option, value in (('--repeat', arguments.repeat),
+                          ('--baseline-repeat', arguments.baseline_repeat)):
+        if value < 1:
+            raise LakeCoverageError(f'{option} must be at least 1, got {value}')
     if arguments.png_dir is not None and not arguments.png_dir.is_dir():
         raise LakeCoverageError(f'{arguments.png_dir}: no such folder for --png-dir')
     paper_map = arguments.paper_map or default_paper_map()
@@ -97,12 +99,14 @@ def command_bench(arguments):
     keep = benchmark.DRAWN_NAMES if arguments.png_dir is not None else ()
     results = benchmark.run(lakes, arguments.planners, arguments.repeat,
                             progress=lambda line: print(line, file=sys.stderr, flush=True),
-                            keep=keep)
+                            keep=keep, baseline_repeat=arguments.baseline_repeat)
     ours, baseline = DEFAULT_PLANNER, 'zigzag_turn'
     sections = [
-        f'Machine: {benchmark.machine()}.  Every planner at 8-connectivity; times are medians '
-        f'of {arguments.repeat} runs; {", ".join(benchmark.BASELINES)} only on grids of at '
-        f'most {benchmark.BASELINE_MAX_CELLS:,} cells.',
+        f'Machine: {benchmark.machine()}.  Every planner at 8-connectivity.  Times are medians '
+        f'of {arguments.repeat} runs ({arguments.baseline_repeat} for '
+        f'{" and ".join(benchmark.BASELINES)}, which run only on grids of at most '
+        f'{benchmark.BASELINE_MAX_CELLS:,} cells).  Peak RSS: a forked process planning the '
+        'lake once, interpreter and map included.',
         '## Targets\n\n' + benchmark.targets_table(
             benchmark.targets(results, ours, baseline)),
         '## Every planner on every lake\n\n' + benchmark.results_table(results),
@@ -171,6 +175,9 @@ def build_parser():
                        help='planners to run (default: all)')
     bench.add_argument('--repeat', type=int, default=3, metavar='N',
                        help='timed runs per planner and lake; medians are printed (default 3)')
+    bench.add_argument('--baseline-repeat', type=int, default=1, metavar='N',
+                       help="timed runs per lake of the paper's planners, which are slow "
+                            '(default 1)')
     bench.add_argument('--markdown', type=Path, metavar='OUT.md',
                        help='also write the tables to this file')
     bench.add_argument('--png-dir', type=Path, metavar='DIR',

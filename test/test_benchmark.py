@@ -96,6 +96,7 @@ def test_bench_quick_prints_every_table_and_meets_coverage(tmp_path):
 @pytest.mark.parametrize('arguments, message', [
     (['--planners', 'spiral'], "unknown planner 'spiral'"),
     (['--repeat', '0'], '--repeat must be at least 1'),
+    (['--baseline-repeat', '0'], '--baseline-repeat must be at least 1'),
     (['--png-dir', '/no/such/folder'], 'no such folder for --png-dir'),
 ])
 def test_bench_bad_arguments_are_one_line_and_exit_2(arguments, message):
