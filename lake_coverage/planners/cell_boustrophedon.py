@@ -13,8 +13,9 @@ cell_boustrophedon: boustrophedon cells in a tour that keeps transits short, lan
 5. Steps 1 to 4 are done with lanes along x and along y; the route is sailed
    (``planners.route_builder``) for the orientation whose tour costs less.
 
-Lakes of at most ``EXACT_SEARCH_CELLS`` cells first get a bounded exact search for a route
-that visits every cell once (``planners.exact_search``): the paper's lake has one.
+A lake of at most ``EXACT_SEARCH_CELLS`` cells whose route still revisits then gets a bounded
+exact search for a route that visits every cell once (``planners.exact_search``): the paper's
+lake has one.
 """
 
 from lake_coverage.decomposition import cell_neighbours, decompose, split_at
@@ -25,8 +26,8 @@ from lake_coverage.planners.route_builder import pass_ends, RouteBuilder
 import numpy as np
 from scipy import ndimage
 
-#: Lakes with at most this many reachable cells first try an exact search for a route that
-#: visits every cell once.
+#: Lakes with at most this many reachable cells whose route revisits get an exact search for a
+#: route that visits every cell once.
 EXACT_SEARCH_CELLS = 100
 #: Land bodies of at most this many cells, with water all round, are rocks: lanes are sailed
 #: round them instead of being split into cells by them.
@@ -106,14 +107,14 @@ class CellBoustrophedonPlanner(CoveragePlanner):
     default_connectivity = 8
 
     def plan(self, problem):
-        reachable = problem.reachable
         lane_plan, transposed = self.choose_lanes(problem)
         route = lane_plan.route()
         if transposed:
             route = route[:, ::-1]
-        if len(route) > int(reachable.sum()) and int(reachable.sum()) <= EXACT_SEARCH_CELLS:
+        cells = int(problem.reachable.sum())
+        if len(route) > cells and cells <= EXACT_SEARCH_CELLS:
             # The route revisits: on a small lake, search for one that visits every cell once.
-            exact = exact_route(reachable, problem.start, problem.connectivity)
+            exact = exact_route(problem.reachable, problem.start, problem.connectivity)
             if exact is not None:
                 return exact
         return route

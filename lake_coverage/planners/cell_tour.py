@@ -98,9 +98,12 @@ class CellSweeps:
         """
         Return (passes, internal cost) of one way to sweep ``cell``.
 
-        A pass is (lanes, rightwards, turn_back_at) for ``RouteBuilder.zigzag``.  The internal
-        cost counts the cells sailed twice that the way itself makes: the lane sailed back
-        along, and the hop from the end of the way out to the start of the way back.
+        Variant bits: 1 entered at the bottom lane, 2 at the left end, 4 the (first) pass sails
+        back along its shortest lane; variants 8 to 23 are out and back, and 16 to 23 also
+        sail back along the shortest lane of the way back.  A pass is (lanes, rightwards,
+        turn_back_at) for ``RouteBuilder.zigzag``.  The internal cost counts the cells sailed
+        twice that the way itself makes: at lane changes, along the lane sailed back, and on
+        the hop from the end of the way out to the start of the way back.
         """
         from_bottom, from_left = bool(variant & 1), bool(variant & 2)
         if variant < 8:

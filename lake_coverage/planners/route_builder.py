@@ -91,7 +91,7 @@ class RouteBuilder:
             self.append(xs, np.full(len(xs), row))
             return
         land = np.flatnonzero(~water)
-        # Runs of water between rocks: sail each, and a shortest path from one to the next.
+        # Runs of water between rocks: sail each, and hop round the rock to the next.
         breaks = np.flatnonzero(np.diff(land) > 1)
         run_starts = np.concatenate([[land[0]], land[breaks + 1]])
         run_ends = np.concatenate([land[breaks], [land[-1]]])
