@@ -97,7 +97,7 @@ PAPER = 'paper'
 
 def suite(quick=False, paper_map=None):
     """
-    Return the suite as a list of (name, LakeMap builder) pairs, in order of size.
+    Return the suite as a list of (name, LakeMap builder) pairs: the paper lake, then SUITE.
 
     :param paper_map: path of the paper lake's YAML (the packaged one is used by the CLI).
     """

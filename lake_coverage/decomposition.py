@@ -68,7 +68,7 @@ class CellDecomposition:
     upper: np.ndarray
 
     def cell_at(self, x, y):
-        """Return the cell holding grid cell (x, y), which must be in the grid."""
+        """Return the cell holding grid cell (x, y), which must be in one of the segments."""
         row_start = np.searchsorted(self.rows, y, side='left')
         row_end = np.searchsorted(self.rows, y, side='right')
         in_row = np.arange(row_start, row_end)
