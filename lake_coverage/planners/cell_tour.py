@@ -325,7 +325,7 @@ class CellTour:
             head_back = self.reversed_mode[head, head_mode]
             backwards = (self.entry_x[tail, tail_back], self.entry_y[tail, tail_back],
                          self.exit_x[head, head_back], self.exit_y[head, head_back])
-            for flipped, (in_x, in_y, out_x, out_y) in ((False, forwards), (True, backwards)):
+            for in_x, in_y, out_x, out_y in (forwards, backwards):
                 added = self.distance(exit_x[rest], exit_y[rest], in_x, in_y)
                 later = np.zeros(len(rest))
                 later[joined] = (self.distance(out_x, out_y, entry_x[rest_next[joined]],
