@@ -20,6 +20,11 @@ planner:
     start_y: .nan
     # waypoints: the points where the heading changes; cells: one pose per route cell.
     path_mode: waypoints
+    # The boat, metres.  tool_width_m is the lane spacing and the coverage grid's cell; land is
+    # inflated by hull_width_m / 2 + safety_margin_m.  0.0 for a width: the map's resolution.
+    tool_width_m: 0.0
+    hull_width_m: 0.0
+    safety_margin_m: 0.0
 
 boat:
   ros__parameters:

@@ -5,6 +5,7 @@ import json
 from pathlib import Path
 import sys
 
+from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.errors import LakeCoverageError
 from lake_coverage.maps import DEFAULT_MAX_MAP_CELLS, load_map
 from lake_coverage.planners import DEFAULT_PLANNER, PLANNERS
@@ -14,24 +15,39 @@ PROGRAM = 'lake-coverage'
 EXIT_BAD_INPUT = 2
 
 
-def format_metrics(route, resolution):
+def format_metrics(route):
     """Return the metrics table that ``plan`` prints, one figure per line."""
-    metrics = route.metrics
+    metrics, sweep, grid = route.metrics, route.sweep, route.grid
+    boat, areas = sweep.boat, sweep.areas
+    cell_m = grid.lake_map.resolution
     unreachable = metrics.unreachable_water_cells
+    kind = 'water cells' if grid.is_map_grid else 'coverage cells'
     rows = [
         ('planner', route.planner),
-        ('start (cells)', f'({route.start[0]}, {route.start[1]})'),
+        ('start', f'({route.start[0]}, {route.start[1]}) '
+                  + ('cell' if grid.is_map_grid else 'coverage cell')),
         ('connectivity', f'{route.connectivity}'),
+        ('boat', f'tool {boat.tool_width_m:g} m, hull {boat.hull_width_m:g} m, safety margin '
+                 f'{boat.safety_margin_m:g} m: keeps {boat.clearance_m:g} m from land'),
+        ('coverage grid', f'{grid.lake_map.width} x {grid.lake_map.height} cells of {cell_m:g} m'
+                          + (' (the map grid)' if grid.is_map_grid else '')),
         ('coverage', f'{metrics.coverage:.1%} ({metrics.covered_water_cells} / '
-                     f'{metrics.reachable_water_cells} reachable water cells)'),
+                     f'{metrics.reachable_water_cells} reachable {kind})'),
         ('repetition rate', f'{metrics.repetition_rate:.1%} ({metrics.revisits} revisits / '
                             f'{metrics.distinct_cells} distinct cells)'),
         ('path length', f'{metrics.path_length_m:.2f} m ({metrics.route_points} points, '
-                        f'{resolution:g} m cells)'),
+                        f'{cell_m:g} m cells)'),
         ('turns', f'{metrics.turns}'),
         ('turning angle', f'{metrics.turning_angle_deg:.0f} deg'),
-        ('planning time', f'{metrics.planning_time_s * 1000.0:.1f} ms'),
-        ('unreachable water', f'{unreachable} cells'),
+        ('planning time', f'{metrics.planning_time_s * 1000.0:.1f} ms, after '
+                          f'{route.preparation_time_s * 1000.0:.1f} ms of map preparation'),
+        ('swept area', f'{sweep.swept_m2:,.1f} of {sweep.sweepable_m2:,.1f} m2 sweepable '
+                       f'({sweep.footprint_coverage:.1%}), tool footprint counted'),
+        ('unsweepable water', f'{areas.unsweepable_m2:,.1f} of {areas.water_m2:,.1f} m2: '
+                              f'{areas.clearance_m2:,.1f} within the clearance, '
+                              f'{areas.footprint_m2:,.1f} where no whole tool cell fits'),
+        ('unreachable water', f'{unreachable} {"cells" if grid.is_map_grid else kind} '
+                              f'({sweep.unreachable_m2:,.1f} m2)'),
     ]
     lines = [f'{label:<18} {value}' for label, value in rows]
     if unreachable:
@@ -44,10 +60,11 @@ def format_metrics(route, resolution):
 def command_plan(arguments):
     """Plan one route and print its metrics; write JSON and PNG when asked."""
     lake_map = load_map(arguments.map, arguments.max_map_cells)
+    boat = BoatGeometry(arguments.tool_width, arguments.hull_width, arguments.safety_margin)
     route = plan_coverage(lake_map, arguments.planner,
                           tuple(arguments.start) if arguments.start else None,
-                          arguments.connectivity)
-    print(format_metrics(route, lake_map.resolution))
+                          arguments.connectivity, boat=boat)
+    print(format_metrics(route))
     if arguments.json:
         document = route.as_dict()
         document['map'] = str(arguments.map)
@@ -56,7 +73,7 @@ def command_plan(arguments):
     if arguments.png:
         from lake_coverage.render import draw_route, route_title
         _ensure_folder(arguments.png)
-        draw_route(lake_map, route.cells, arguments.png, route_title(route))
+        draw_route(route.grid.lake_map, route.cells, arguments.png, route_title(route))
     return 0
 
 
@@ -156,6 +173,13 @@ def build_parser():
                            'default: the top-left cell of the largest body of water')
     plan.add_argument('--connectivity', type=int, choices=(4, 8),
                       help="neighbours per step (default: the planner's own)")
+    plan.add_argument('--tool-width', type=float, metavar='M',
+                      help='width the boat sweeps, metres: the lane spacing and the coverage '
+                           "grid's cell (default: the map's resolution)")
+    plan.add_argument('--hull-width', type=float, metavar='M',
+                      help="the boat's hull width, metres (default: the map's resolution)")
+    plan.add_argument('--safety-margin', type=float, default=0.0, metavar='M',
+                      help='clearance from land beyond half the hull width, metres (default 0)')
     plan.add_argument('--max-map-cells', type=int, default=DEFAULT_MAX_MAP_CELLS, metavar='N',
                       help='largest map image accepted, width * height '
                            f'(default {DEFAULT_MAX_MAP_CELLS})')

@@ -1,34 +1,58 @@
-"""The planning pipeline: map -> problem -> planner -> measured route."""
+"""The planning pipeline: map -> coverage grid -> problem -> planner -> measured route."""
 
 import time
 
+from lake_coverage.coverage_grid import build_coverage_grid
+from lake_coverage.errors import PlanningInputError
 from lake_coverage.planners import DEFAULT_PLANNER, get_planner
-from lake_coverage.preparation import prepare_problem
-from lake_coverage.route import as_cell_array, CoverageRoute, measure_route
+from lake_coverage.preparation import check_start, prepare_problem
+from lake_coverage.route import as_cell_array, CoverageRoute, measure_route, measure_sweep
 import numpy as np
 
 
 def plan_coverage(lake_map, planner_name=DEFAULT_PLANNER, start=None, connectivity=None,
-                  should_stop=None):
+                  should_stop=None, boat=None, refuse_isolated_start=False):
     """
     Plan a coverage route over a LakeMap and measure it.
 
+    The route runs over the coverage grid of ``boat`` (``coverage_grid.build_coverage_grid``):
+    its cells are coverage cells, the tool width wide.  With the default boat they are the
+    map's own cells.
+
     :param lake_map: the LakeMap to cover.
     :param planner_name: a name registered in ``lake_coverage.planners``.
-    :param start: (x, y) grid cell, or None for ``preparation.default_start``.
+    :param start: (x, y) map cell, or None for ``preparation.default_start`` on the coverage
+        grid.  The route starts in the coverage cell that holds the map cell's centre.
     :param connectivity: 4 or 8, or None for the planner's own default.
     :param should_stop: optional callable; planning raises PlanningCancelled soon after it
         returns True.
+    :param boat: a ``coverage_grid.BoatGeometry``, or None for the map's resolution.
+    :param refuse_isolated_start: raise PlanningInputError when the start's coverage cell has
+        no navigable neighbour although other cells are navigable.
     :raises ValueError: for an unknown planner name.
-    :raises PlanningInputError: for a map without water or a start outside the map or on land.
+    :raises PlanningInputError: for a map without water, a start outside the map, on land or
+        within the clearance of land, or a bad boat geometry.
     """
     planner = get_planner(planner_name)
     connectivity = planner.default_connectivity if connectivity is None else connectivity
-    problem = prepare_problem(lake_map.water, start, connectivity, should_stop)
+    preparing = time.perf_counter()
+    grid = build_coverage_grid(lake_map, boat)
+    if lake_map.water.any() and not grid.navigable.any():
+        raise PlanningInputError(
+            f'no water is sweepable: no {grid.boat.tool_width_m:g} m tool cell fits on water '
+            f'that keeps {grid.boat.clearance_m:g} m (half the hull width plus the safety '
+            f'margin) from land and the map edge')
+    coverage_start = None if start is None else _coverage_start(lake_map, grid, start)
+    problem = prepare_problem(grid.navigable, coverage_start, connectivity, should_stop)
+    preparation_time_s = time.perf_counter() - preparing
+    if refuse_isolated_start and problem.reachable.sum() == 1 and grid.navigable.sum() > 1:
+        raise PlanningInputError(
+            f'start cell {tuple(start) if start else problem.start} is cut off from the water: '
+            f'no other coverage cell can be reached from it')
     began = time.perf_counter()
     cells = as_cell_array(planner.plan(problem))
     elapsed = time.perf_counter() - began
-    metrics = measure_route(cells, problem.water, lake_map.resolution, elapsed)
+    metrics = measure_route(cells, problem.water, grid.boat.tool_width_m, elapsed)
     unreachable_y, unreachable_x = np.nonzero(problem.unreachable)
     return CoverageRoute(
         planner=planner.name,
@@ -37,4 +61,24 @@ def plan_coverage(lake_map, planner_name=DEFAULT_PLANNER, start=None, connectivi
         cells=cells,
         metrics=metrics,
         unreachable_cells=np.column_stack([unreachable_x, unreachable_y]).astype(np.int64),
+        grid=grid,
+        sweep=measure_sweep(metrics, grid),
+        preparation_time_s=preparation_time_s,
     )
+
+
+def _coverage_start(lake_map, grid, start):
+    """Return the coverage cell of a map-cell start, checking it on both grids."""
+    start = check_start(lake_map.water, start)
+    if grid.is_map_grid and grid.navigable.shape == lake_map.water.shape:
+        cell = start
+    else:
+        cell = grid.coverage_cell_of(start)
+    x, y = cell
+    rows, columns = grid.navigable.shape
+    if not (0 <= x < columns and 0 <= y < rows and grid.navigable[y, x]):
+        raise PlanningInputError(
+            f'start {start} is water, but not sweepable: it is within {grid.boat.clearance_m:g} '
+            f'm (half the hull width plus the safety margin) of land or the map edge, or no '
+            f'{grid.boat.tool_width_m:g} m tool cell of such water holds it')
+    return cell

@@ -164,16 +164,69 @@ def route_problems(cells, water, connectivity):
 
 
 @dataclass(frozen=True)
+class SweepReport:
+    """
+    What the route sweeps, in square metres, with the tool-width footprint accounted for.
+
+    Each coverage cell the route visits is swept whole: the boat passes its centre, and the
+    cell is the tool width across.
+
+    :ivar boat: the BoatGeometry the route was planned for (metres).
+    :ivar areas: the map's SweepAreas: water, unsweepable (clearance, footprint), navigable.
+    :ivar unreachable_m2: navigable water the boat cannot reach from its start.
+    :ivar sweepable_m2: navigable water reachable from the start.
+    :ivar swept_m2: the part of it the route sweeps.
+    :ivar footprint_coverage: ``swept_m2 / sweepable_m2``.
+    """
+
+    boat: object
+    areas: object
+    unreachable_m2: float
+    sweepable_m2: float
+    swept_m2: float
+    footprint_coverage: float
+
+    def as_dict(self):
+        """Return the JSON form: boat widths, the map's areas and the route's."""
+        return {
+            'tool_width_m': self.boat.tool_width_m,
+            'hull_width_m': self.boat.hull_width_m,
+            'safety_margin_m': self.boat.safety_margin_m,
+            'clearance_m': self.boat.clearance_m,
+            **self.areas.as_dict(),
+            'unreachable_m2': self.unreachable_m2,
+            'sweepable_m2': self.sweepable_m2,
+            'swept_m2': self.swept_m2,
+            'footprint_coverage': self.footprint_coverage,
+        }
+
+
+def measure_sweep(metrics, grid):
+    """Return the SweepReport of a route from its RouteMetrics over ``grid`` (a CoverageGrid)."""
+    cell_m2 = grid.cell_area_m2
+    sweepable = metrics.reachable_water_cells * cell_m2
+    swept = metrics.covered_water_cells * cell_m2
+    return SweepReport(grid.boat, grid.areas, metrics.unreachable_water_cells * cell_m2,
+                       sweepable, swept, swept / sweepable if sweepable else 0.0)
+
+
+@dataclass(frozen=True)
 class CoverageRoute:
     """
     A planned route with what is needed to judge it.
 
     :ivar planner: registry name of the planner that made it.
-    :ivar start: (x, y) start cell.
+    :ivar start: (x, y) coverage cell the route starts in.
     :ivar connectivity: 4 or 8.
-    :ivar cells: int array (N, 2) of (x, y) cells in the order sailed.
-    :ivar metrics: RouteMetrics of ``cells``.
-    :ivar unreachable_cells: int array (M, 2) of the water cells the boat cannot reach.
+    :ivar cells: int array (N, 2) of (x, y) coverage cells in the order sailed.
+    :ivar metrics: RouteMetrics of ``cells`` over the coverage grid (lengths in metres).
+    :ivar unreachable_cells: int array (M, 2) of the navigable coverage cells the boat cannot
+        reach.
+    :ivar grid: the ``coverage_grid.CoverageGrid`` planned on; ``grid.lake_map`` places its
+        cells in the map frame.
+    :ivar sweep: SweepReport of the route.
+    :ivar preparation_time_s: wall time of map preparation (inflation, coverage grid, the
+        reachable water) before the planner ran, seconds.
     """
 
     planner: str
@@ -182,14 +235,23 @@ class CoverageRoute:
     cells: np.ndarray
     metrics: RouteMetrics
     unreachable_cells: np.ndarray
+    grid: object
+    sweep: SweepReport
+    preparation_time_s: float = 0.0
 
     def as_dict(self):
-        """Return the JSON form: planner, start, connectivity, cells, metrics, unreachable."""
+        """Return the JSON form: planner, start, grid, cells, metrics, sweep, unreachable."""
+        coverage_map = self.grid.lake_map
         return {
             'planner': self.planner,
             'start': [int(v) for v in self.start],
             'connectivity': self.connectivity,
+            'coverage_grid': {'width': coverage_map.width, 'height': coverage_map.height,
+                              'cell_m': coverage_map.resolution,
+                              'origin': list(coverage_map.origin)},
             'cells': self.cells.tolist(),
             'metrics': self.metrics.as_dict(),
+            'sweep': self.sweep.as_dict(),
+            'preparation_time_s': self.preparation_time_s,
             'unreachable_cells': self.unreachable_cells.tolist(),
         }

@@ -154,5 +154,6 @@ class BoatSimulation:
     def summary(self):
         """Return one line: coverage, repetition rate, distance and time sailed."""
         return (f'coverage {self.progress():.1%} of {self._reachable_cells} reachable water '
-                f'cells, repetition rate {self.repetition_rate():.1%}, sailed '
-                f'{self.distance_m:.1f} m in {self.time_s:.1f} s of boat time')
+                f'cells of {self.lake_map.resolution:g} m, repetition rate '
+                f'{self.repetition_rate():.1%}, sailed {self.distance_m:.1f} m in '
+                f'{self.time_s:.1f} s of boat time')

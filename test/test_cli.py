@@ -57,7 +57,33 @@ def test_start_and_connectivity_are_honoured(tmp_path):
     assert document['connectivity'] == 8
 
 
+def test_boat_widths_make_the_coverage_grid_and_the_sweep_report(tmp_path):
+    demo = PAPER_LAKE_YAML.parent / 'demo_lake.yaml'
+    result = run('plan', demo, '--tool-width', '6', '--hull-width', '3', '--safety-margin',
+                 '1.5', '--json', tmp_path / 'route.json')
+    assert result.returncode == 0, result.stderr
+    assert 'boat               tool 6 m, hull 3 m, safety margin 1.5 m: keeps 3 m from land' \
+        in result.stdout
+    assert 'coverage grid      107 x 74 cells of 6 m\n' in result.stdout
+    document = json.loads((tmp_path / 'route.json').read_text())
+    sweep = document['sweep']
+    assert document['coverage_grid'] == {'width': 107, 'height': 74, 'cell_m': 6.0,
+                                         'origin': [0.0, 0.0, 0.0]}
+    metrics = document['metrics']
+    assert sweep['swept_m2'] == metrics['covered_water_cells'] * 36.0
+    assert f'swept area         {sweep["swept_m2"]:,.1f} of {sweep["sweepable_m2"]:,.1f} m2 ' \
+        'sweepable (100.0%)' in result.stdout
+    assert f'unsweepable water  {sweep["unsweepable_m2"]:,.1f} of 134,828.0 m2: ' \
+        f'{sweep["clearance_m2"]:,.1f} within the clearance' in result.stdout
+    assert sweep['unsweepable_m2'] > 0 and sweep['clearance_m2'] > 0
+
+
 @pytest.mark.parametrize('arguments, message', [
+    (['plan', PAPER_LAKE_YAML, '--tool-width', '0'],
+     'tool width (tool_width_m) must be more than 0 m, got 0'),
+    (['plan', PAPER_LAKE_YAML, '--hull-width', '3'], 'no water is sweepable'),
+    (['plan', PAPER_LAKE_YAML.parent / 'demo_lake.yaml', '--hull-width', '10', '--start', '165',
+      '209'], 'start (165, 209) is water, but not sweepable: it is within 5 m'),
     (['plan', 'no/such/map.yaml'], 'no/such/map.yaml: map file does not exist'),
     (['plan', PAPER_LAKE_YAML, '--start', '8', '0'], 'start (8, 0) is outside the map'),
     (['plan', PAPER_LAKE_YAML, '--start', '3', '4'], 'start (3, 4) is not water'),

@@ -1,11 +1,13 @@
 """The three nodes as separate ``ros2 run`` processes, read from an independent subscriber."""
 
 import math
+import re
 import signal
 
 from builtin_interfaces.msg import Time
 from conftest import PAPER_LAKE_YAML, record_reliability, REPOSITORY
 from geometry_msgs.msg import PoseWithCovarianceStamped
+from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.geometry import cell_centres, points_to_cells
 from lake_coverage.maps import LakeMap, load_map
 from lake_coverage.messages import (
@@ -56,6 +58,40 @@ def test_three_nodes_cover_the_lake_and_stop_cleanly(graph):
     for process in (map_server, planner, boat):
         assert 'Traceback' not in process.log()
     record_reliability('SIGINT and SIGTERM to running nodes', 3, 'exit code 0, no traceback')
+
+
+def test_a_boat_with_a_size_is_planned_and_sailed_on_the_tool_width_grid(graph):
+    graph.start('map_server', '-p', f'yaml_filename:={DEMO_LAKE_YAML}')
+    planner = graph.start('planner', '-p', 'tool_width_m:=6.0', '-p', 'hull_width_m:=3.0',
+                          '-p', 'safety_margin_m:=1.5')
+    boat = graph.start('boat', '-p', 'time_scale:=20000.0', '-p', 'speed_mps:=5.0')
+    planner.wait_for_log(r'planned .* of a 107 x 74 coverage grid of 6 m cells \(tool 6 m, '
+                         r'hull 3 m, margin 1\.5 m\).* unsweepable water \d', timeout=120)
+    lake_map = load_map(DEMO_LAKE_YAML)
+    expected = plan_coverage(lake_map, boat=BoatGeometry(6.0, 3.0, 1.5))
+    coverage_map = occupancy_grid_to_lake_map(
+        graph.receive(OccupancyGrid, '/coverage_grid', LATCHED_QOS))
+    assert coverage_map.resolution == 6.0 and coverage_map.origin == lake_map.origin
+    assert np.array_equal(coverage_map.water, expected.grid.navigable)
+    points = path_to_points(graph.receive(Path, '/coverage_path', LATCHED_QOS))
+    assert np.allclose(points, cell_centres(waypoints_of(expected.cells), coverage_map))
+    # Every pose keeps the clearance: it lies in a safe cell of the map.
+    map_cells = points_to_cells(points, lake_map)
+    assert expected.grid.safe[map_cells[:, 1], map_cells[:, 0]].all()
+    boat.wait_for_log(r'counting visits on /coverage_grid: 107 x 74 cells of 6 m')
+    boat.wait_for_log(re.escape(
+        f'path done: coverage 100.0% of {expected.metrics.reachable_water_cells} reachable '
+        f'water cells of 6 m, repetition rate {expected.metrics.repetition_rate:.1%}'))
+
+    # Back to the map's own resolution: replanned, and the boat counts on the new grid.
+    results = graph.set_parameters('planner', [Parameter('tool_width_m', value=0.0)])
+    assert results[0].successful
+    planner.wait_for_log(r'planned .* of a 320 x 220 coverage grid of 2 m cells \(tool 2 m')
+    boat.wait_for_log(r'counting visits on /coverage_grid: 320 x 220 cells of 2 m; visit '
+                      r'counts start afresh')
+    boat.wait_for_log(r'path done: coverage 100\.0%', count=2)
+    results = graph.set_parameters('planner', [Parameter('hull_width_m', value=-1.0)])
+    assert not results[0].successful
 
 
 def publish_map(graph, lake_map, frame_id='map'):

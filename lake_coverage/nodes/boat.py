@@ -1,10 +1,12 @@
 """
 boat: a simulated boat that sails ``/coverage_path`` and reports what it covered.
 
-It publishes its pose, the cells it visited, their visit counts, its progress and its
-repetition rate, and logs one summary line when the path is done.  A new path replaces the old
-one at once (sailed from its first pose); visit counts carry on, since they are what the boat
-really did.  They start afresh only when a different map arrives.
+It counts its visits on the grid the path was planned on: the planner's ``/coverage_grid``
+(cells of the tool width) once one has arrived, else the water of ``/map``.  It publishes its
+pose, the cells it visited, their visit counts, its progress and its repetition rate, and logs
+one summary line when the path is done.  A new path replaces the old one at once (sailed from
+its first pose); visit counts carry on, since they are what the boat really did.  They start
+afresh only when the grid changes, and the current path is then sailed again on the new grid.
 """
 
 import time
@@ -24,10 +26,10 @@ from std_msgs.msg import Float32
 
 
 def same_grid(first, second):
-    """Tell whether two LakeMaps have the same cells, size, resolution and origin."""
+    """Tell whether two LakeMaps have the same water cells, size, resolution and origin."""
     return (first.occupancy.shape == second.occupancy.shape
             and first.resolution == second.resolution and first.origin == second.origin
-            and np.array_equal(first.occupancy, second.occupancy))
+            and np.array_equal(first.water, second.water))
 
 
 class Boat(LakeCoverageNode):
@@ -49,7 +51,10 @@ class Boat(LakeCoverageNode):
         self.add_post_set_parameters_callback(self._parameters_set)
         self.simulation = None
         self.frame_id = 'map'
-        self.pending_path = None
+        # The newest good grid from each topic, as (LakeMap, frame id).
+        self.grids = {'map': None, 'coverage_grid': None}
+        # The path being sailed, or waiting for a grid: sailed again when the grid changes.
+        self.path_message = None
         self.reported = True
         self.pose_publisher = self.create_publisher(PoseStamped, 'boat/pose', 10)
         self.cells_publisher = self.create_publisher(GridCells, 'coverage/visited_cells', 1)
@@ -58,7 +63,11 @@ class Boat(LakeCoverageNode):
         self.progress_publisher = self.create_publisher(Float32, 'coverage/progress', 10)
         self.repetition_publisher = self.create_publisher(
             Float32, 'coverage/repetition_rate', 10)
-        self.create_subscription(OccupancyGrid, 'map', self._on_map, LATCHED_QOS)
+        self.create_subscription(OccupancyGrid, 'map',
+                                 lambda message: self._on_grid('map', message), LATCHED_QOS)
+        self.create_subscription(OccupancyGrid, 'coverage_grid',
+                                 lambda message: self._on_grid('coverage_grid', message),
+                                 LATCHED_QOS)
         self.create_subscription(Path, 'coverage_path', self._on_path, LATCHED_QOS)
         self._last_tick = None
         self._started_wall = None
@@ -72,25 +81,32 @@ class Boat(LakeCoverageNode):
             self.timer = self.create_timer(1.0 / self.get_parameter('rate_hz').value,
                                            self._tick)
 
-    def _on_map(self, message):
+    def _on_grid(self, topic, message):
         try:
             lake_map = occupancy_grid_to_lake_map(message)
         except LakeCoverageError as error:
-            self.get_logger().error(f'ignored map: {error}')
+            self.get_logger().error(f'ignored {topic}: {error}')
             return
-        if self.simulation is not None and same_grid(self.simulation.lake_map, lake_map):
+        self.grids[topic] = (lake_map, message.header.frame_id or 'map')
+        lake_map, frame_id = self.grids['coverage_grid'] or self.grids['map']
+        if self.simulation is not None and same_grid(self.simulation.lake_map, lake_map) \
+                and frame_id == self.frame_id:
             return
-        if self.simulation is not None:
-            self.get_logger().info('new map: visit counts start afresh')
+        source = 'coverage_grid' if self.grids['coverage_grid'] else 'map'
+        self.get_logger().info(
+            f'counting visits on /{source}: {lake_map.width} x {lake_map.height} cells of '
+            f'{lake_map.resolution:g} m' + ('; visit counts start afresh'
+                                            if self.simulation is not None else ''))
         self.simulation = BoatSimulation(lake_map)
-        self.frame_id = message.header.frame_id or 'map'
-        if self.pending_path is not None:
-            path, self.pending_path = self.pending_path, None
-            self._on_path(path)
+        self.frame_id = frame_id
+        # Nothing to sail or publish on the new grid until a path starts on it.
+        self._last_tick = None
+        if self.path_message is not None:
+            self._on_path(self.path_message)
 
     def _on_path(self, message):
         if self.simulation is None:
-            self.pending_path = message
+            self.path_message = message
             self.get_logger().info('got a path before the map; it will start when /map arrives')
             return
         frame = message.header.frame_id or self.frame_id
@@ -108,6 +124,7 @@ class Boat(LakeCoverageNode):
         except ValueError as error:
             self.get_logger().error(f'ignored path: {error}; keeping the current path')
             return
+        self.path_message = message
         self.reported = False
         self._counts_dirty = True
         self._started_wall = time.monotonic()

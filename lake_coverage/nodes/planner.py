@@ -11,26 +11,28 @@ import threading
 from typing import NamedTuple
 
 from geometry_msgs.msg import PoseWithCovarianceStamped
+from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.errors import LakeCoverageError, PlanningCancelled, PlanningInputError
 from lake_coverage.geometry import points_to_cells
-from lake_coverage.messages import occupancy_grid_to_lake_map, PATH_MODES, route_to_path
+from lake_coverage.messages import (
+    lake_map_to_occupancy_grid, occupancy_grid_to_lake_map, PATH_MODES, route_to_path)
 from lake_coverage.nodes.common import (
     describe, exit_with, LakeCoverageNode, LATCHED_QOS, run_node)
 from lake_coverage.planners import DEFAULT_PLANNER, PLANNERS
 from lake_coverage.planning import plan_coverage
-from lake_coverage.preparation import reachable_from
 from nav_msgs.msg import OccupancyGrid, Path
-from rcl_interfaces.msg import IntegerRange, SetParametersResult
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, SetParametersResult
 from rclpy.parameter import Parameter
 
-PLAN_PARAMETERS = ('planner', 'connectivity', 'start_x', 'start_y', 'path_mode')
+PLAN_PARAMETERS = ('planner', 'connectivity', 'start_x', 'start_y', 'path_mode', 'tool_width_m',
+                   'hull_width_m', 'safety_margin_m')
 
 
 def start_cell(lake_map, start_x, start_y):
     """
     Return the grid cell of a start given in map-frame metres, or None for the default start.
 
-    :raises PlanningInputError: when the start is outside the map, on land, or cut off.
+    :raises PlanningInputError: when the start is outside the map or on land.
     """
     if math.isnan(start_x) and math.isnan(start_y):
         return None
@@ -41,13 +43,14 @@ def start_cell(lake_map, start_x, start_y):
     if not (0 <= x < lake_map.width and 0 <= y < lake_map.height):
         raise PlanningInputError(f'{where} is outside the map ({lake_map.width} x '
                                  f'{lake_map.height} cells)')
-    water = lake_map.water
-    if not water[y, x]:
+    if not lake_map.water[y, x]:
         raise PlanningInputError(f'{where} is not water (it is land or unknown)')
-    if water.sum() > 1 and reachable_from(water, (x, y)).sum() == 1:
-        raise PlanningInputError(f'{where} is cut off from the water: no other water cell can '
-                                 f'be reached from it')
     return x, y
+
+
+def boat_geometry(tool_width_m, hull_width_m, safety_margin_m):
+    """Return the BoatGeometry of the node's parameters, where a width of 0 means the map's."""
+    return BoatGeometry(tool_width_m or None, hull_width_m or None, safety_margin_m)
 
 
 class Planner(LakeCoverageNode):
@@ -76,11 +79,22 @@ class Planner(LakeCoverageNode):
             'waypoints: only the points where the heading changes (straight 8-connected lines '
             'between them give back every cell); cells: one pose per route cell',
             additional_constraints='one of: ' + ', '.join(PATH_MODES)))
+        widths = [FloatingPointRange(from_value=0.0, to_value=1.0e6)]
+        self.declare_parameter('tool_width_m', 0.0, describe(
+            "width the boat sweeps, metres: the lane spacing and the coverage grid's cell; 0: "
+            "the map's resolution", floating_point_range=widths))
+        self.declare_parameter('hull_width_m', 0.0, describe(
+            "the boat's hull width, metres; land is inflated by half of it plus "
+            "safety_margin_m; 0: the map's resolution", floating_point_range=widths))
+        self.declare_parameter('safety_margin_m', 0.0, describe(
+            'clearance from land and islands beyond half the hull width, metres',
+            floating_point_range=widths))
         self.add_on_set_parameters_callback(self._check_parameters)
         self.add_post_set_parameters_callback(self._parameters_set)
         self.lake_map = None
         self.frame_id = 'map'
         self.path_publisher = self.create_publisher(Path, 'coverage_path', LATCHED_QOS)
+        self.grid_publisher = self.create_publisher(OccupancyGrid, 'coverage_grid', LATCHED_QOS)
         self.create_subscription(OccupancyGrid, 'map', self._on_map, LATCHED_QOS)
         self.create_subscription(PoseWithCovarianceStamped, 'initialpose',
                                  self._on_initial_pose, 10)
@@ -147,7 +161,10 @@ class Planner(LakeCoverageNode):
             self.lake_map, self.frame_id, self.get_parameter('planner').value,
             self.get_parameter('connectivity').value or None,
             self.get_parameter('start_x').value, self.get_parameter('start_y').value,
-            self.get_parameter('path_mode').value)
+            self.get_parameter('path_mode').value, boat_geometry(
+                self.get_parameter('tool_width_m').value,
+                self.get_parameter('hull_width_m').value,
+                self.get_parameter('safety_margin_m').value))
         with self._wake:
             self._pending = request
             self._cancel.set()
@@ -172,9 +189,12 @@ class Planner(LakeCoverageNode):
         try:
             start = start_cell(request.lake_map, request.start_x, request.start_y)
             route = plan_coverage(request.lake_map, request.planner, start,
-                                  request.connectivity, should_stop=self._cancel.is_set)
-            path = route_to_path(route.cells, request.lake_map, request.frame_id,
-                                 self.get_clock().now().to_msg(), request.path_mode)
+                                  request.connectivity, should_stop=self._cancel.is_set,
+                                  boat=request.boat, refuse_isolated_start=True)
+            stamp = self.get_clock().now().to_msg()
+            grid = lake_map_to_occupancy_grid(route.grid.lake_map, request.frame_id, stamp)
+            path = route_to_path(route.cells, route.grid.lake_map, request.frame_id, stamp,
+                                 request.path_mode)
         except PlanningCancelled:
             self.get_logger().info('abandoned a plan: a newer map or parameter arrived')
             return
@@ -184,16 +204,27 @@ class Planner(LakeCoverageNode):
         if self._cancel.is_set():
             self.get_logger().info('dropped a finished plan: a newer map or parameter arrived')
             return
+        # The grid first: a boat that counts visits on it should have it before the path.
+        self.grid_publisher.publish(grid)
         self.path_publisher.publish(path)
-        metrics = route.metrics
+        metrics, sweep, boat = route.metrics, route.sweep, route.grid.boat
+        coverage_map = route.grid.lake_map
         self.get_logger().info(
             f'planned {route.planner} ({route.connectivity}-connected) from cell '
-            f'({route.start[0]}, {route.start[1]}): {metrics.route_points} route points '
+            f'({route.start[0]}, {route.start[1]}) of a {coverage_map.width} x '
+            f'{coverage_map.height} coverage grid of {coverage_map.resolution:g} m cells (tool '
+            f'{boat.tool_width_m:g} m, hull {boat.hull_width_m:g} m, margin '
+            f'{boat.safety_margin_m:g} m): {metrics.route_points} route points '
             f'({len(path.poses)} poses, path_mode {request.path_mode}), coverage '
             f'{metrics.coverage:.1%} of {metrics.reachable_water_cells} reachable water cells, '
             f'repetition rate {metrics.repetition_rate:.1%}, length {metrics.path_length_m:.1f} '
             f'm, {metrics.turns} turns, planning time {metrics.planning_time_s:.3f} s, '
-            f'unreachable water {metrics.unreachable_water_cells} cells')
+            f'unreachable water {metrics.unreachable_water_cells} cells; swept '
+            f'{sweep.swept_m2:.1f} of {sweep.sweepable_m2:.1f} m2 sweepable '
+            f'({sweep.footprint_coverage:.1%}), unsweepable water '
+            f'{sweep.areas.unsweepable_m2:.1f} of {sweep.areas.water_m2:.1f} m2 '
+            f'({sweep.areas.clearance_m2:.1f} within the '
+            f'clearance, {sweep.areas.footprint_m2:.1f} where no whole tool cell fits)')
 
     def destroy_node(self):
         """Stop the worker (abandoning any plan in progress), then destroy the node."""
@@ -215,6 +246,7 @@ class PlanRequest(NamedTuple):
     start_x: float
     start_y: float
     path_mode: str
+    boat: BoatGeometry
 
 
 def main(args=None):
