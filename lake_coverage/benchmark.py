@@ -18,6 +18,8 @@ import statistics
 import time
 
 from lake_coverage.bounds import forced_revisits
+from lake_coverage.coverage_grid import build_coverage_grid, require_sweepable
+from lake_coverage.errors import PlanningInputError
 from lake_coverage.maps import load_map
 from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import prepare_problem
@@ -126,6 +128,9 @@ class Result:
     peak_bytes: int
     lake_map: object = None
     route: object = None
+    #: SweepReport of the first run, and the map-preparation times of every run (seconds).
+    sweep: object = None
+    preparation_s: list = field(default_factory=list)
 
     @property
     def time_s(self):
@@ -145,11 +150,15 @@ BASELINE_MAX_CELLS = 1_000_000
 BASELINES = ('zigzag', 'zigzag_turn')
 
 
-def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), baseline_repeat=1):
+def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), baseline_repeat=1,
+        boat=None):
     """
     Plan every lake with every planner and measure it.
 
-    The paper's planners (``BASELINES``) are left out on grids over ``BASELINE_MAX_CELLS``.
+    The paper's planners (``BASELINES``) are left out on coverage grids over
+    ``BASELINE_MAX_CELLS`` cells.  With a ``boat`` (``coverage_grid.BoatGeometry``) every lake is
+    planned on its coverage grid; a lake with no water sweepable by that boat is left out, and
+    ``progress`` says so.
 
     :param lakes: (name, builder) pairs from ``suite``.
     :param planners: registry names.
@@ -162,20 +171,30 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
     results = []
     for name, build in lakes:
         lake_map = build()
-        problem = prepare_problem(lake_map.water, None, connectivity)
+        try:
+            grid = build_coverage_grid(lake_map, boat)
+            require_sweepable(grid, lake_map.water)
+            navigable = grid.navigable
+            problem = prepare_problem(navigable, None, connectivity)
+        except PlanningInputError as error:
+            if progress is not None:
+                progress(f'{name}: left out: {error}')
+            continue
         forced = forced_revisits(problem.reachable, connectivity)
         reachable = int(problem.reachable.sum())
+        height, width = navigable.shape
         for planner in planners:
             baseline = planner in BASELINES
-            if baseline and lake_map.width * lake_map.height > BASELINE_MAX_CELLS:
+            if baseline and width * height > BASELINE_MAX_CELLS:
                 continue
-            peak = peak_memory(lake_map, planner, connectivity)
-            routes = [plan_coverage(lake_map, planner, None, connectivity)
+            peak = peak_memory(lake_map, planner, connectivity, boat)
+            routes = [plan_coverage(lake_map, planner, None, connectivity, boat=boat)
                       for _ in range(baseline_repeat if baseline else repeat)]
             times = [route.metrics.planning_time_s for route in routes]
             route = routes[0]
-            result = Result(name, lake_map.width, lake_map.height, planner, reachable, forced,
-                            route.metrics, times, peak)
+            result = Result(name, width, height, planner, reachable, forced, route.metrics,
+                            times, peak, sweep=route.sweep,
+                            preparation_s=[route.preparation_time_s for route in routes])
             if name in keep:
                 result.lake_map, result.route = lake_map, route
             results.append(result)
@@ -185,7 +204,7 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
     return results
 
 
-def peak_memory(lake_map, planner, connectivity):
+def peak_memory(lake_map, planner, connectivity, boat=None):
     """
     Return the peak resident memory, bytes, of a forked process that plans the lake once.
 
@@ -195,7 +214,7 @@ def peak_memory(lake_map, planner, connectivity):
     context = multiprocessing.get_context('fork')
     receive, send = context.Pipe(duplex=False)
     child = context.Process(target=_plan_and_report,
-                            args=(send, lake_map, planner, connectivity))
+                            args=(send, lake_map, planner, connectivity, boat))
     child.start()
     send.close()
     try:
@@ -208,8 +227,8 @@ def peak_memory(lake_map, planner, connectivity):
     return peak
 
 
-def _plan_and_report(send, lake_map, planner, connectivity):
-    plan_coverage(lake_map, planner, None, connectivity)
+def _plan_and_report(send, lake_map, planner, connectivity, boat):
+    plan_coverage(lake_map, planner, None, connectivity, boat=boat)
     # ru_maxrss is in KiB on Linux.
     send.send(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)
     send.close()
@@ -272,6 +291,24 @@ def ratio_table(results, ours, baseline):
             f'{mine.time_s / theirs.time_s:.2f}' if theirs.time_s > 0 else '-'])
     return _table(['lake', f'{ours} excess', f'{baseline} excess', 'turns ratio',
                    'length ratio', 'time ratio'], rows)
+
+
+def boat_table(results, planner):
+    """Per lake, for one planner: the coverage grid, the water it leaves and what it sweeps."""
+    rows = []
+    for result in results:
+        if result.planner != planner or result.sweep is None:
+            continue
+        sweep, areas = result.sweep, result.sweep.areas
+        rows.append([
+            result.lake, f'{result.width}x{result.height}', f'{sweep.boat.tool_width_m:g}',
+            f'{areas.water_m2:,.0f}', f'{areas.clearance_m2:,.0f}', f'{areas.footprint_m2:,.0f}',
+            f'{sweep.unreachable_m2:,.0f}', f'{sweep.sweepable_m2:,.0f}',
+            f'{sweep.swept_m2:,.0f}', f'{sweep.footprint_coverage:.2%}',
+            f'{statistics.median(result.preparation_s):.3f}'])
+    return _table(['lake', 'coverage grid', 'cell (m)', 'water (m2)', 'within clearance (m2)',
+                   'no whole tool cell (m2)', 'unreachable (m2)', 'sweepable (m2)',
+                   'swept (m2)', 'swept share', 'preparation (s)'], rows)
 
 
 def _pairs(results, ours, baseline):

@@ -114,22 +114,35 @@ def command_bench(arguments):
     paper_map = arguments.paper_map or default_paper_map()
     lakes = benchmark.suite(arguments.quick, paper_map)
     keep = benchmark.DRAWN_NAMES if arguments.png_dir is not None else ()
+    sized = (arguments.tool_width, arguments.hull_width, arguments.safety_margin) != \
+        (None, None, 0.0)
+    boat = BoatGeometry(arguments.tool_width, arguments.hull_width, arguments.safety_margin)
+    # Check the widths given before any lake is built; None stays the map's resolution.
+    boat.resolved(1.0)
     results = benchmark.run(lakes, arguments.planners, arguments.repeat,
                             progress=lambda line: print(line, file=sys.stderr, flush=True),
-                            keep=keep, baseline_repeat=arguments.baseline_repeat)
+                            keep=keep, baseline_repeat=arguments.baseline_repeat,
+                            boat=boat if sized else None)
     ours, baseline = DEFAULT_PLANNER, 'zigzag_turn'
+    boat_line = (f'  The boat: tool {_width(arguments.tool_width)}, hull '
+                 f'{_width(arguments.hull_width)}, safety margin {arguments.safety_margin:g} m; '
+                 'every lake is planned on its coverage grid, and the grid sizes and cells '
+                 'below are coverage cells.' if sized else '')
     sections = [
         f'Machine: {benchmark.machine()}.  Every planner at 8-connectivity.  Times are medians '
         f'of {arguments.repeat} runs ({arguments.baseline_repeat} for '
         f'{" and ".join(benchmark.BASELINES)}, which run only on grids of at most '
         f'{benchmark.BASELINE_MAX_CELLS:,} cells).  Peak RSS: a forked process planning the '
-        'lake once, interpreter and map included.',
+        'lake once, interpreter and map included.' + boat_line,
         '## Targets\n\n' + benchmark.targets_table(
             benchmark.targets(results, ours, baseline)),
         '## Every planner on every lake\n\n' + benchmark.results_table(results),
         '## Scaling\n\n' + benchmark.scaling_table(results),
         f'## {ours} against {baseline}\n\n' + benchmark.ratio_table(results, ours, baseline),
     ]
+    if sized:
+        sections.append(f'## What {ours} sweeps with this boat\n\n'
+                        + benchmark.boat_table(results, ours))
     text = '\n\n'.join(sections) + '\n'
     print(text, end='')
     if arguments.markdown:
@@ -144,6 +157,10 @@ def command_bench(arguments):
     return 0
 
 
+def _width(metres):
+    return "the map's resolution" if metres is None else f'{metres:g} m'
+
+
 def _ensure_folder(path):
     folder = Path(path).parent
     if not folder.is_dir():
@@ -156,6 +173,18 @@ def _write(path, text):
         Path(path).write_text(text, encoding='utf-8')
     except OSError as error:
         raise LakeCoverageError(f'{path}: cannot write ({error.strerror})') from None
+
+
+def add_boat_arguments(parser):
+    """Add --tool-width, --hull-width and --safety-margin (metres) to a command's parser."""
+    parser.add_argument('--tool-width', type=float, metavar='M',
+                        help='width the boat sweeps, metres: the lane spacing and the coverage '
+                             "grid's cell (default: the map's resolution)")
+    parser.add_argument('--hull-width', type=float, metavar='M',
+                        help="the boat's hull width, metres (default: the map's resolution)")
+    parser.add_argument('--safety-margin', type=float, default=0.0, metavar='M',
+                        help='clearance from land beyond half the hull width, metres '
+                             '(default 0)')
 
 
 def build_parser():
@@ -173,13 +202,7 @@ def build_parser():
                            'default: the top-left cell of the largest body of water')
     plan.add_argument('--connectivity', type=int, choices=(4, 8),
                       help="neighbours per step (default: the planner's own)")
-    plan.add_argument('--tool-width', type=float, metavar='M',
-                      help='width the boat sweeps, metres: the lane spacing and the coverage '
-                           "grid's cell (default: the map's resolution)")
-    plan.add_argument('--hull-width', type=float, metavar='M',
-                      help="the boat's hull width, metres (default: the map's resolution)")
-    plan.add_argument('--safety-margin', type=float, default=0.0, metavar='M',
-                      help='clearance from land beyond half the hull width, metres (default 0)')
+    add_boat_arguments(plan)
     plan.add_argument('--max-map-cells', type=int, default=DEFAULT_MAX_MAP_CELLS, metavar='N',
                       help='largest map image accepted, width * height '
                            f'(default {DEFAULT_MAX_MAP_CELLS})')
@@ -202,6 +225,7 @@ def build_parser():
     bench.add_argument('--baseline-repeat', type=int, default=1, metavar='N',
                        help="timed runs per lake of the paper's planners, which are slow "
                             '(default 1)')
+    add_boat_arguments(bench)
     bench.add_argument('--markdown', type=Path, metavar='OUT.md',
                        help='also write the tables to this file')
     bench.add_argument('--png-dir', type=Path, metavar='DIR',

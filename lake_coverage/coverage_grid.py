@@ -222,6 +222,20 @@ def build_coverage_grid(lake_map, boat=None, max_cells=MAX_COVERAGE_CELLS):
                         boat, ratio, areas)
 
 
+def require_sweepable(grid, water):
+    """
+    Raise PlanningInputError when the map has water but the boat can sweep none of it.
+
+    :param grid: the CoverageGrid of the map.
+    :param water: bool [y, x], the map's water.
+    """
+    if water.any() and not grid.navigable.any():
+        raise PlanningInputError(
+            f'no water is sweepable: no {grid.boat.tool_width_m:g} m tool cell fits on water '
+            f'that keeps {grid.boat.clearance_m:g} m (half the hull width plus the safety '
+            f'margin) from land and the map edge')
+
+
 def _fully_safe_cells(safe, ratio, columns, rows):
     """Return bool [rows, columns]: coverage cells whose square overlaps only safe map cells."""
     height, width = safe.shape

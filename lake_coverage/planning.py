@@ -2,7 +2,7 @@
 
 import time
 
-from lake_coverage.coverage_grid import build_coverage_grid
+from lake_coverage.coverage_grid import build_coverage_grid, require_sweepable
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.planners import DEFAULT_PLANNER, get_planner
 from lake_coverage.preparation import check_start, prepare_problem
@@ -37,11 +37,7 @@ def plan_coverage(lake_map, planner_name=DEFAULT_PLANNER, start=None, connectivi
     connectivity = planner.default_connectivity if connectivity is None else connectivity
     preparing = time.perf_counter()
     grid = build_coverage_grid(lake_map, boat)
-    if lake_map.water.any() and not grid.navigable.any():
-        raise PlanningInputError(
-            f'no water is sweepable: no {grid.boat.tool_width_m:g} m tool cell fits on water '
-            f'that keeps {grid.boat.clearance_m:g} m (half the hull width plus the safety '
-            f'margin) from land and the map edge')
+    require_sweepable(grid, lake_map.water)
     coverage_start = None if start is None else _coverage_start(lake_map, grid, start)
     problem = prepare_problem(grid.navigable, coverage_start, connectivity, should_stop)
     preparation_time_s = time.perf_counter() - preparing

@@ -6,6 +6,8 @@ import sys
 
 from conftest import PAPER_LAKE_YAML
 from lake_coverage import benchmark
+from lake_coverage.coverage_grid import BoatGeometry
+from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.route import RouteMetrics
 import pytest
 
@@ -93,7 +95,29 @@ def test_bench_quick_prints_every_table_and_meets_coverage(tmp_path):
     assert len(drawn) == 2 * 3
 
 
+def test_bench_with_a_boat_plans_every_lake_on_its_coverage_grid():
+    lakes = [lake for lake in benchmark.suite(paper_map=PAPER_LAKE_YAML)
+             if lake[0] in (benchmark.PAPER, 'pond-50')]
+    lines = []
+    results = benchmark.run(lakes, [DEFAULT_PLANNER], repeat=1, progress=lines.append,
+                            boat=BoatGeometry(2.0, 2.0, 1.0))
+    # The paper lake (1 m cells, 8 x 5) has no water 2 m from its shore.
+    assert lines[0].startswith('paper: left out: no water is sweepable')
+    pond, = results
+    assert (pond.lake, pond.width, pond.height) == ('pond-50', 25, 25)
+    assert pond.metrics.coverage == 1.0
+    assert pond.sweep.sweepable_m2 == pond.reachable * 4.0
+    areas = pond.sweep.areas
+    assert areas.clearance_m2 + areas.footprint_m2 + areas.navigable_m2 == areas.water_m2
+    table = benchmark.boat_table(results, DEFAULT_PLANNER)
+    assert table.splitlines()[2].startswith(
+        f'| pond-50 | 25x25 | 2 | {areas.water_m2:,.0f} | {areas.clearance_m2:,.0f} | '
+        f'{areas.footprint_m2:,.0f} | 0 | {pond.sweep.sweepable_m2:,.0f} | '
+        f'{pond.sweep.swept_m2:,.0f} | 100.00% | ')
+
+
 @pytest.mark.parametrize('arguments, message', [
+    (['--tool-width', '-1'], 'tool width (tool_width_m) must be more than 0 m'),
     (['--planners', 'spiral'], "unknown planner 'spiral'"),
     (['--repeat', '0'], '--repeat must be at least 1'),
     (['--baseline-repeat', '0'], '--baseline-repeat must be at least 1'),
