@@ -38,4 +38,5 @@ def test_rviz_config_shows_map_path_visit_counts_and_boat():
     document = yaml.safe_load((CONFIG / 'lake_coverage.rviz').read_text())
     topics = {display['Topic']['Value'] for display in
               document['Visualization Manager']['Displays']}
-    assert {'/map', '/coverage_path', '/coverage/visit_counts', '/boat/pose'} <= topics
+    assert {'/map', '/coverage_path', '/coverage_grid', '/coverage/visit_counts',
+            '/boat/pose'} <= topics

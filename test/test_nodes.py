@@ -90,8 +90,18 @@ def test_a_boat_with_a_size_is_planned_and_sailed_on_the_tool_width_grid(graph):
     boat.wait_for_log(r'counting visits on /coverage_grid: 320 x 220 cells of 2 m; visit '
                       r'counts start afresh')
     boat.wait_for_log(r'path done: coverage 100\.0%', count=2)
+    last_good = path_to_points(graph.receive(Path, '/coverage_path', LATCHED_QOS))
     results = graph.set_parameters('planner', [Parameter('hull_width_m', value=-1.0)])
     assert not results[0].successful
+    results = graph.set_parameters('planner', [Parameter('hull_width_m', value=1000.0)])
+    assert results[0].successful
+    planner.wait_for_log(r'\[ERROR\].*cannot plan: no water is sweepable: no 2 m tool cell '
+                         r'fits on water that keeps 501\.5 m')
+    assert planner.alive()
+    assert np.array_equal(path_to_points(graph.receive(Path, '/coverage_path', LATCHED_QOS)),
+                          last_good)
+    record_reliability('planner: hull too wide for any water', 1,
+                       'one error line, last good path kept')
 
 
 def publish_map(graph, lake_map, frame_id='map'):
