@@ -10,8 +10,9 @@ cell_boustrophedon: boustrophedon cells in a tour that keeps transits short, lan
    shortest lane once to end on the other side (``planners.cell_tour.CellSweeps``).
 4. The order of the cells and the way into each is a tour built greedily and improved by
    local search, to keep the cells sailed twice few (``planners.cell_tour.CellTour``).
-5. Steps 1 to 4 are done with lanes along x and along y; the route is sailed
-   (``planners.route_builder``) for the orientation whose tour costs less.
+5. Steps 1 to 4 are done with lanes along x and along y, each with a second tour that also
+   charges for every lane sailed; the route is sailed (``planners.route_builder``) for the
+   one of the four tours with the fewest expected revisits plus ``LANE_WORTH`` per lane.
 
 A lake of at most ``EXACT_SEARCH_CELLS`` cells whose route still revisits then gets a bounded
 exact search for a route that visits every cell once (``planners.exact_search``): the paper's
@@ -32,6 +33,12 @@ EXACT_SEARCH_CELLS = 100
 #: Land bodies of at most this many cells, with water all round, are rocks: lanes are sailed
 #: round them instead of being split into cells by them.
 MAX_ROCK_CELLS = 12
+#: What the second tour of each orientation charges per lane sailed, in revisits: it favours
+#: sweeping a cell through over out and back, which doubles its lanes.
+FRUGAL_LANE_COST = 1.0
+#: What the choice between the tours charges per lane sailed, in revisits.  A lane is about
+#: two turns, so a revisit is worth about seven turns; chosen by one sweep over the benchmark.
+LANE_WORTH = 0.3
 
 
 def fill_rocks(reachable, max_cells):
@@ -55,25 +62,35 @@ def fill_rocks(reachable, max_cells):
 
 
 class LanePlan:
-    """The plan with lanes along x on ``reachable`` (which may be the transposed grid)."""
+    """
+    The plan with lanes along x on ``reachable`` (which may be the transposed grid).
 
-    def __init__(self, problem, reachable, start):
+    :param sweeps: the CellSweeps of an earlier plan on the same grid, to reuse; None to
+        decompose the grid.
+    :param lane_cost: what the tour search charges per lane sailed, in revisits (0: revisits
+        only).
+    """
+
+    def __init__(self, problem, reachable, start, sweeps=None, lane_cost=0.0):
         self.problem = problem
         self.reachable = reachable
         self.start = start
-        # Rocks are sailed round inside the lanes instead of splitting them into cells.
-        decomposition = split_at(decompose(fill_rocks(reachable, MAX_ROCK_CELLS)), *start)
+        if sweeps is None:
+            # Rocks are sailed round inside the lanes instead of splitting them into cells.
+            decomposition = split_at(decompose(fill_rocks(reachable, MAX_ROCK_CELLS)), *start)
+            sweeps = CellSweeps(decomposition, reachable)
+        decomposition = sweeps.decomposition
         self.decomposition = decomposition
-        self.sweeps = CellSweeps(decomposition, reachable)
-        tour = CellTour(self.sweeps, start)
+        self.sweeps = sweeps
+        tour = CellTour(sweeps, start, lane_cost)
         order, modes = tour.greedy(cell_neighbours(decomposition),
                                    decomposition.cell_at(*start))
         self.order, self.modes = tour.improve(order, modes, check=problem.check_stop)
-        self.cost = tour.cost(self.order, self.modes)
-        self.lanes = len(decomposition.rows)
+        self.cost = tour.expected_revisits(self.order, self.modes)
+        self.lanes = int(tour.lane_passes[self.order, self.modes].sum())
 
     def expected_cost(self):
-        """Return (expected revisits, lanes): the tour's cost, then turns to break ties."""
+        """Return (expected revisits, lanes sailed): revisits, then turns to break ties."""
         return self.cost, self.lanes
 
     def route(self):
@@ -98,7 +115,8 @@ class CellBoustrophedonPlanner(CoveragePlanner):
     """
     Boustrophedon cells, each swept through or out and back, in a locally optimised tour.
 
-    Lanes run along whichever axis gives the cheaper tour.  See the module docstring.
+    Lanes run along whichever axis gives the cheaper tour, revisits and lanes both counted.
+    See the module docstring.
     """
 
     name = 'cell_boustrophedon'
@@ -122,17 +140,23 @@ class CellBoustrophedonPlanner(CoveragePlanner):
     @staticmethod
     def choose_lanes(problem):
         """
-        Return (LanePlan, transposed): the tour of the orientation expected to revisit less.
+        Return (LanePlan, transposed): of four tours, the one expected to cost least.
 
-        Both are planned, lanes along x and lanes along y (on the transposed grid, then
-        ``transposed`` is True); only the chosen one's route is ever built.
+        Lanes along x and lanes along y (on the transposed grid, then ``transposed`` is
+        True), each with a tour of revisits only and one that also charges
+        ``FRUGAL_LANE_COST`` per lane.  The cheapest in expected revisits plus
+        ``LANE_WORTH`` per lane sailed wins.  Only its route is ever built.
         """
         start = problem.start
-        along_rows = LanePlan(problem, problem.reachable, start)
-        along_columns = LanePlan(problem, problem.reachable.T, (start[1], start[0]))
-        if along_columns.expected_cost() < along_rows.expected_cost():
-            return along_columns, True
-        return along_rows, False
+        plans = []
+        for reachable, plan_start, transposed in ((problem.reachable, start, False),
+                                                  (problem.reachable.T, start[::-1], True)):
+            revisits_only = LanePlan(problem, reachable, plan_start)
+            frugal = LanePlan(problem, reachable, plan_start, revisits_only.sweeps,
+                              FRUGAL_LANE_COST)
+            plans += [(revisits_only, transposed), (frugal, transposed)]
+        return min(plans, key=lambda plan: (plan[0].cost + LANE_WORTH * plan[0].lanes,
+                                            plan[0].cost))
 
     def cell_grid(self, problem):
         """Return int [y, x]: the cell of each reachable cell in the chosen plan, -1 elsewhere."""

@@ -3,10 +3,14 @@ The ways to sweep one boustrophedon cell, and the tour that orders the cells of 
 
 Choosing the order of the cells and the way into each is a generalised travelling salesman
 problem: ``CellTour`` builds a tour greedily (nearest entry, neighbours first) and improves it
-by local search (best way per cell, 2-opt, Or-opt).  Its cost counts the cells a route sails
+by local search (best way per cell, 2-opt, Or-opt), then gives the tour the best ways for its
+order exactly (dynamic programming).  A tour of a few cells is searched exhaustively, and one of
+a dozen by moves that re-choose every way.  Its cost counts the cells a route sails
 twice: the transits between cells (Chebyshev distance, the steps of an 8-connected line) and
 what each way of sweeping costs inside its cell (``CellSweeps.passes``).
 """
+
+import itertools
 
 from lake_coverage.planners.route_builder import chebyshev, pass_ends
 import numpy as np
@@ -41,6 +45,8 @@ class CellSweeps:
         self.exit_x = np.zeros((count, self.VARIANTS), dtype=np.int64)
         self.exit_y = np.zeros((count, self.VARIANTS), dtype=np.int64)
         self.extra = np.zeros((count, self.VARIANTS), dtype=np.float64)
+        #: Lanes each way sails, a lane sailed back included: the way's turns, about twice it.
+        self.lane_passes = np.zeros((count, self.VARIANTS), dtype=np.int64)
         for cell in range(count):
             single_lane = len(decomposition.cells[cell]) == 1
             for variant in range(self.VARIANTS):
@@ -51,12 +57,15 @@ class CellSweeps:
                     self.exit_x[cell, variant] = self.exit_x[cell, variant % 8]
                     self.exit_y[cell, variant] = self.exit_y[cell, variant % 8]
                     self.extra[cell, variant] = _NEVER
+                    self.lane_passes[cell, variant] = self.lane_passes[cell, variant % 8]
                     continue
                 passes, internal = self.passes(cell, variant)
                 (entry, _), (_, exit_) = pass_ends(passes[0]), pass_ends(passes[-1])
                 self.entry_x[cell, variant], self.entry_y[cell, variant] = entry
                 self.exit_x[cell, variant], self.exit_y[cell, variant] = exit_
                 self.extra[cell, variant] = internal
+                self.lane_passes[cell, variant] = sum(
+                    len(lanes) + (turn_back_at is not None) for lanes, _, turn_back_at in passes)
 
     def lanes(self, cell, from_bottom, half=None):
         """
@@ -182,8 +191,15 @@ class CellTour:
 
     #: Distance evaluations the local search may spend, about rounds * cells^2.
     SEARCH_BUDGET = 4e6
+    #: Tours of at most this many cells try every order (the first cell fixed).
+    EXHAUSTIVE_CELLS = 6
+    #: Tours of at most this many cells also try every single-cell move with the best ways for
+    #: the whole new order, which takes a tour out of optima that need two changes at once.
+    SMALL_TOUR_CELLS = 12
+    #: Tours of at most this many cells get the exact best ways for their order.
+    EXACT_MODES_CELLS = 20000
 
-    def __init__(self, sweeps, start):
+    def __init__(self, sweeps, start, lane_cost=0.0):
         variants = CellSweeps.VARIANTS
         self.count = len(sweeps.entry_x)
         # Modes below VARIANTS sail a variant forwards, the others backwards.
@@ -191,7 +207,10 @@ class CellTour:
         self.entry_y = np.concatenate([sweeps.entry_y, sweeps.exit_y], axis=1)
         self.exit_x = np.concatenate([sweeps.exit_x, sweeps.entry_x], axis=1)
         self.exit_y = np.concatenate([sweeps.exit_y, sweeps.entry_y], axis=1)
-        self.extra = np.concatenate([sweeps.extra, sweeps.extra], axis=1)
+        self.revisits = np.concatenate([sweeps.extra, sweeps.extra], axis=1)
+        self.lane_passes = np.concatenate([sweeps.lane_passes, sweeps.lane_passes], axis=1)
+        # What the search minimises: revisits, plus ``lane_cost`` for each lane sailed.
+        self.extra = self.revisits + lane_cost * self.lane_passes
         modes = np.arange(2 * variants)
         self.reversed_mode = np.broadcast_to((modes + variants) % (2 * variants),
                                              (self.count, 2 * variants))
@@ -236,6 +255,11 @@ class CellTour:
         first = self.distance(self.start[0], self.start[1], entry_x[0], entry_y[0])
         return float(transits + first + self.extra[order, modes].sum())
 
+    def expected_revisits(self, order, modes):
+        """Return the tour's cells sailed twice, without any lane cost."""
+        transits = self.cost(order, modes) - self.extra[order, modes].sum()
+        return float(transits + self.revisits[order, modes].sum())
+
     def improve(self, order, modes, rounds=50, check=None):
         """
         Improve the tour by local search until no move helps (or ``rounds`` rounds).
@@ -259,6 +283,61 @@ class CellTour:
                 improved |= moved
             if not improved:
                 break
+        count = len(order)
+        if count <= 1 or count > self.EXACT_MODES_CELLS:
+            return order, modes
+        best_modes, best_cost = self.best_modes_for(order)
+        if best_cost > self.cost(order, modes):
+            best_modes, best_cost = modes, self.cost(order, modes)
+        if count <= self.EXHAUSTIVE_CELLS:
+            for rest in itertools.permutations(order[1:].tolist()):
+                candidate = np.asarray([order[0], *rest], dtype=np.int64)
+                candidate_modes, cost = self.best_modes_for(candidate)
+                if cost < best_cost - 1e-9:
+                    order, best_modes, best_cost = candidate, candidate_modes, cost
+        elif count <= self.SMALL_TOUR_CELLS:
+            order, best_modes = self._move_with_best_modes(order, best_modes, best_cost, check)
+        return order, best_modes
+
+    def best_modes_for(self, order):
+        """
+        Return (modes, cost): the ways to sweep the cells of ``order`` that make it cheapest.
+
+        A shortest path through one layer of modes per cell (dynamic programming), exact for
+        the order given; about cells * modes^2 distance evaluations.
+        """
+        first = order[0]
+        cost = self.distance(self.start[0], self.start[1], self.entry_x[first],
+                             self.entry_y[first]) + self.extra[first]
+        columns = np.arange(self.mode_count)
+        choices = []
+        for previous, cell in zip(order[:-1].tolist(), order[1:].tolist()):
+            step = self.distance(self.exit_x[previous][:, None], self.exit_y[previous][:, None],
+                                 self.entry_x[cell][None, :], self.entry_y[cell][None, :])
+            total = cost[:, None] + step
+            choice = np.argmin(total, axis=0)
+            choices.append(choice)
+            cost = total[choice, columns] + self.extra[cell]
+        mode = int(np.argmin(cost))
+        modes = [mode]
+        for choice in reversed(choices):
+            mode = int(choice[mode])
+            modes.append(mode)
+        return np.asarray(modes[::-1], dtype=np.int64), float(cost.min())
+
+    def _move_with_best_modes(self, order, modes, cost, check):
+        """Move single cells elsewhere, with the best ways for each new order, while it helps."""
+        improved = True
+        while improved:
+            improved = False
+            for index, position in itertools.permutations(range(1, len(order)), 2):
+                if check is not None:
+                    check()
+                candidate = np.insert(np.delete(order, index), position, order[index])
+                candidate_modes, candidate_cost = self.best_modes_for(candidate)
+                if candidate_cost < cost - 1e-9:
+                    order, modes, cost = candidate, candidate_modes, candidate_cost
+                    improved = True
         return order, modes
 
     def _best_modes(self, order, modes):
