@@ -3,7 +3,10 @@ planner: plans a coverage route for every map on ``/map`` and publishes it on ``
 
 The start comes from the ``start_x`` / ``start_y`` parameters (map-frame metres; NaN, the
 default, means the core's default start) or from ``/initialpose`` (RViz's "2D Pose Estimate"),
-which sets those parameters.  Bad input is logged and the last good path stays published.
+which sets those parameters.  The route runs over the coverage grid of the boat's widths
+(``tool_width_m``, ``hull_width_m``, ``safety_margin_m``), which is published on
+``/coverage_grid`` before each path.  Bad input is logged and the last good path stays
+published.
 """
 
 import math
