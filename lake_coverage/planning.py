@@ -66,11 +66,7 @@ def plan_coverage(lake_map, planner_name=DEFAULT_PLANNER, start=None, connectivi
 def _coverage_start(lake_map, grid, start):
     """Return the coverage cell of a map-cell start, checking it on both grids."""
     start = check_start(lake_map.water, start)
-    if grid.is_map_grid and grid.navigable.shape == lake_map.water.shape:
-        cell = start
-    else:
-        cell = grid.coverage_cell_of(start)
-    x, y = cell
+    x, y = cell = grid.coverage_cell_of(start)
     rows, columns = grid.navigable.shape
     if not (0 <= x < columns and 0 <= y < rows and grid.navigable[y, x]):
         raise PlanningInputError(
