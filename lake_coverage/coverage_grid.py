@@ -180,7 +180,7 @@ class CoverageGrid:
     @property
     def is_map_grid(self):
         """Tell whether coverage cells are the map's own cells (tool width = resolution)."""
-        return abs(self.cells_per_coverage_cell - 1.0) <= _SLACK
+        return _is_one_map_cell(self.cells_per_coverage_cell)
 
     def coverage_cell_of(self, map_cell):
         """Return the (x, y) coverage cell holding the centre of an (x, y) map cell."""
@@ -211,7 +211,7 @@ def build_coverage_grid(lake_map, boat=None, max_cells=MAX_COVERAGE_CELLS):
             f'{max_cells:,} allowed; use a wider tool or a coarser map')
     water = lake_map.water
     safe = inflate_obstacles(water, boat.clearance_m / resolution)
-    if columns == width and rows == height and abs(ratio - 1.0) <= _SLACK:
+    if _is_one_map_cell(ratio):
         # Coverage cells are the map's cells: each overlaps only itself.
         navigable = safe
     else:
@@ -220,6 +220,10 @@ def build_coverage_grid(lake_map, boat=None, max_cells=MAX_COVERAGE_CELLS):
     areas = _sweep_areas(water, safe, navigable, resolution, boat.tool_width_m)
     return CoverageGrid(navigable, LakeMap(occupancy, boat.tool_width_m, lake_map.origin), safe,
                         boat, ratio, areas)
+
+
+def _is_one_map_cell(ratio):
+    return abs(ratio - 1.0) <= _SLACK
 
 
 def require_sweepable(grid, water):

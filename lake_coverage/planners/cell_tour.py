@@ -286,9 +286,8 @@ class CellTour:
         count = len(order)
         if count <= 1 or count > self.EXACT_MODES_CELLS:
             return order, modes
+        # Exact for the order, so never worse than the modes local search chose.
         best_modes, best_cost = self.best_modes_for(order)
-        if best_cost > self.cost(order, modes):
-            best_modes, best_cost = modes, self.cost(order, modes)
         if count <= self.EXHAUSTIVE_CELLS:
             for rest in itertools.permutations(order[1:].tolist()):
                 candidate = np.asarray([order[0], *rest], dtype=np.int64)
