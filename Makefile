@@ -4,8 +4,10 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 OUT ?= out
+# pytest-xdist worker processes for `make test` and `make check`: one per core by default.
+JOBS ?= auto
 
-.PHONY: venv demo paper bench figures test clean
+.PHONY: venv demo paper bench figures test check clean
 
 venv: $(STAMP)
 
@@ -45,8 +47,15 @@ bench: venv
 figures: venv
 	OUT=$(OUT) $(BIN)/python tools/figures.py
 
+# Everything CI runs: unit, property and fuzz tests at the ci example counts, the linters,
+# the node processes and the colcon build.
 test: venv
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n $(JOBS)
+
+# The edit-test loop: unit and property tests at a tenth of the examples, no ROS processes
+# and no colcon build.
+check: venv
+	HYPOTHESIS_PROFILE=fast $(BIN)/python -m pytest -n $(JOBS) -m 'not ros'
 
 clean:
 	rm -rf $(VENV) $(OUT) build install log .pytest_cache .hypothesis

@@ -1,10 +1,12 @@
 """
 Start real node processes with ``ros2 run`` and talk to them from an rclpy context.
 
-Each RosGraph picks a random ROS_DOMAIN_ID and keeps discovery on localhost, so parallel test
-runs never hear each other.
+Each RosGraph takes a ROS_DOMAIN_ID of its own and keeps discovery on localhost, so parallel test
+runs never hear each other: pytest-xdist workers share the domains 1 to 100 out in disjoint
+ranges, and the graphs of one worker take the ids of its range in turn, from a random one on.
 """
 
+import itertools
 import os
 from pathlib import Path
 import random
@@ -22,6 +24,23 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 
 ROS2 = shutil.which('ros2') or str(Path(sys.executable).parent / 'ros2')
+#: The domain ids the test graphs use: all below 101, which Fast DDS maps to distinct ports.
+DOMAIN_IDS = range(1, 101)
+
+
+def _domain_ids():
+    """Yield this process's ROS_DOMAIN_IDs, one per RosGraph, from its worker's own range."""
+    workers = int(os.environ.get('PYTEST_XDIST_WORKER_COUNT', '1'))
+    worker = int(os.environ.get('PYTEST_XDIST_WORKER', 'gw0').removeprefix('gw'))
+    size = max(1, len(DOMAIN_IDS) // workers)
+    first = worker * size % len(DOMAIN_IDS)
+    own = DOMAIN_IDS[first:first + size]
+    offset = random.SystemRandom().randrange(len(own))
+    for turn in itertools.count():
+        yield own[(offset + turn) % len(own)]
+
+
+_NEXT_DOMAIN_ID = _domain_ids()
 
 
 class NodeProcess:
@@ -68,7 +87,7 @@ class RosGraph:
     """A private ROS domain: node processes plus a test node to publish and listen."""
 
     def __init__(self):
-        self.domain_id = random.SystemRandom().randint(1, 100)
+        self.domain_id = next(_NEXT_DOMAIN_ID)
         self.environment = dict(os.environ, ROS_DOMAIN_ID=str(self.domain_id),
                                 ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
                                 RCUTILS_LOGGING_BUFFERED_STREAM='0', PYTHONUNBUFFERED='1')

@@ -2,7 +2,7 @@
 
 import math
 
-from conftest import record_reliability
+from conftest import example_count, record_reliability
 from hypothesis import given, settings, strategies as st
 from lake_coverage import coverage_grid
 from lake_coverage.coverage_grid import BoatGeometry, build_coverage_grid, inflate_obstacles
@@ -77,7 +77,7 @@ def test_the_map_edge_is_kept_clear_like_land():
         [(x, y) for x in range(2, 5) for y in range(2, 5)]
 
 
-@settings(max_examples=150, deadline=None, database=None)
+@settings(max_examples=example_count(150))
 @given(seed=st.integers(0, 2**32 - 1), width=st.integers(1, 30), height=st.integers(1, 30),
        density=st.sampled_from([0.02, 0.1, 0.3]), clearance=st.floats(0.0, 6.0),
        band_rows=st.integers(1, 8))
@@ -249,7 +249,7 @@ def boats_on_lakes(draw):
     return lake_map, boat
 
 
-@settings(max_examples=400, deadline=None, database=None)
+@settings(max_examples=example_count(400))
 @given(case=boats_on_lakes())
 def test_routes_for_a_boat_with_a_size_stay_clear_and_cover_the_sweepable_water(case):
     lake_map, boat = case

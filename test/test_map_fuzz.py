@@ -8,7 +8,7 @@ never in another exception.
 import io
 import os
 
-from conftest import record_reliability
+from conftest import example_count, record_reliability
 from hypothesis import given, HealthCheck, settings, strategies as st
 from lake_coverage.errors import MapLoadError
 from lake_coverage.maps import load_map
@@ -16,7 +16,8 @@ import numpy as np
 from PIL import Image
 import pytest
 
-FUZZ_EXAMPLES = int(os.environ.get('LAKE_COVERAGE_FUZZ_EXAMPLES', '600'))
+#: Mutated files for each seed file in the ``ci`` profile: 4 seeds make 2,400 files a run.
+FUZZ_EXAMPLES = example_count(int(os.environ.get('LAKE_COVERAGE_FUZZ_EXAMPLES', '600')))
 
 VALID_YAML = ('image: {image}\nmode: trinary\nresolution: 0.5\norigin: [0.0, 0.0, 0.0]\n'
               'negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n')
@@ -152,7 +153,7 @@ def mutate(data, positions, values, cut):
     return bytes(mutated[:cut]) if cut is not None else bytes(mutated)
 
 
-FUZZ_SETTINGS = settings(max_examples=FUZZ_EXAMPLES, deadline=None, database=None,
+FUZZ_SETTINGS = settings(max_examples=FUZZ_EXAMPLES,
                          suppress_health_check=[HealthCheck.too_slow,
                                                 HealthCheck.function_scoped_fixture])
 

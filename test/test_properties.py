@@ -1,15 +1,21 @@
 """
 Properties every registered planner keeps on random maps (hypothesis).
 
-The number of examples is set by the hypothesis profile: ``ci`` (the default: 500 for each of
-the planner and connectivity pairs, 3,000 maps in all) or ``thorough`` (4 times as many),
-chosen with HYPOTHESIS_PROFILE=thorough for longer local runs.
+The lakes come in two tests, so that what they cost is bounded:
+
+- small lakes, 1 to 24 cells a side: ``SMALL_LAKES`` examples for each planner and
+  connectivity, which cost milliseconds each;
+- large lakes, 25 to 200 cells on at least one side: ``LARGE_LAKES`` examples for each pair.
+  One of them takes up to 17 s (a 200 x 200 lake with 30 % of its cells rocks, planned twice
+  by cell_boustrophedon), so their number, not chance, bounds the suite's time.
+
+Before, one test drew both, a side large with a chance of a quarter, and a run took 20 to 50
+minutes as the draw went.  The counts are those of the ``ci`` profile; ``fast`` and
+``thorough`` scale them (conftest.py).
 """
 
-import os
-
-from conftest import record_reliability
-from hypothesis import given, HealthCheck, settings, strategies as st
+from conftest import example_count, record_reliability
+from hypothesis import given, settings, strategies as st
 from lake_coverage.bounds import forced_revisits
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.maps import LakeMap
@@ -21,26 +27,28 @@ from lake_coverage.route import (
 import numpy as np
 import pytest
 
-settings.register_profile('ci', max_examples=500, deadline=None, database=None,
-                          suppress_health_check=[HealthCheck.too_slow])
-settings.register_profile('thorough', max_examples=2000, deadline=None, database=None,
-                          suppress_health_check=[HealthCheck.too_slow])
-settings.load_profile(os.environ.get('HYPOTHESIS_PROFILE', 'ci'))
+#: Examples for each planner and connectivity in the ``ci`` profile: 6 pairs of 380 small
+#: lakes and 10 large ones make 2,340 random maps a run.
+SMALL_LAKES = 380
+LARGE_LAKES = 10
 
-
-SIDES = st.one_of(st.integers(1, 24), st.integers(1, 24), st.integers(1, 24),
-                  st.integers(25, 200))
+SMALL_SIDE = st.integers(1, 24)
+LARGE_SIDE = st.integers(25, 200)
+ANY_SIDE = st.one_of(SMALL_SIDE, LARGE_SIDE)
+#: (width, height) of small lakes, and of large ones: one side large, the other either.
+SMALL_SIDES = st.tuples(SMALL_SIDE, SMALL_SIDE)
+LARGE_SIDES = st.one_of(st.tuples(LARGE_SIDE, ANY_SIDE), st.tuples(SMALL_SIDE, LARGE_SIDE))
 
 
 @st.composite
-def lakes(draw):
+def lakes(draw, sides):
     """
-    Random lakes, 1 to 200 cells a side (most small, about a quarter of sides large).
+    Random lakes with (width, height) drawn from ``sides``.
 
     Obstacle noise, rectangular islands, land walls crossed by channels 1 to 3 cells wide, and
     enclosed ponds (water inside a ring of land, which the boat cannot reach).
     """
-    width, height = draw(SIDES), draw(SIDES)
+    width, height = draw(sides)
     generator = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
     density = draw(st.sampled_from([0.0, 0.05, 0.15, 0.3]))
     land = generator.random((height, width)) < density
@@ -81,8 +89,24 @@ def lakes(draw):
 
 @pytest.mark.parametrize('planner', sorted(PLANNERS))
 @pytest.mark.parametrize('connectivity', [4, 8])
-@given(case=lakes())
-def test_routes_are_valid_complete_and_measured_honestly(planner, connectivity, case):
+@settings(max_examples=example_count(SMALL_LAKES))
+@given(case=lakes(SMALL_SIDES))
+def test_routes_on_small_lakes_are_valid_complete_and_measured_honestly(
+        planner, connectivity, case):
+    check_route(planner, connectivity, case, 'small')
+
+
+@pytest.mark.parametrize('planner', sorted(PLANNERS))
+@pytest.mark.parametrize('connectivity', [4, 8])
+@settings(max_examples=example_count(LARGE_LAKES))
+@given(case=lakes(LARGE_SIDES))
+def test_routes_on_large_lakes_are_valid_complete_and_measured_honestly(
+        planner, connectivity, case):
+    check_route(planner, connectivity, case, 'large')
+
+
+def check_route(planner, connectivity, case, size):
+    """Plan ``case`` and check the route; count it in the reliability table as ``size``."""
     lake_map, start = case
     water = lake_map.water
     inside = 0 <= start[0] < lake_map.width and 0 <= start[1] < lake_map.height
@@ -110,5 +134,5 @@ def test_routes_are_valid_complete_and_measured_honestly(planner, connectivity, 
     assert route.metrics.revisits >= forced_revisits(reachable, connectivity)
     again = plan_coverage(lake_map, planner, start, connectivity)
     assert np.array_equal(again.cells, route.cells)
-    record_reliability('random maps through every planner (hypothesis)', 1,
+    record_reliability(f'random {size} maps through every planner (hypothesis)', 1,
                        'valid, complete, exact unreachable water, deterministic, honest metrics')

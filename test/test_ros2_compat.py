@@ -76,16 +76,20 @@ def test_lists_and_hz(graph, paper_lake):
     graph.start('planner')
     boat = graph.start('boat', '-p', 'rate_hz:=10.0', '-p', 'speed_mps:=0.2')
     boat.wait_for_log(r'sailing a new path')
-    listed = ros2(graph, 'node', 'list')
-    assert listed.returncode == 0, listed.stderr
-    nodes = listed.stdout.splitlines()
+    # The two lists each listen for 3 s, and hz for its rates: run the three side by side.
+    commands = (('node', 'list'), ('topic', 'list', '-t'), ('topic', 'hz', '/boat/pose'))
+    node_list, topic_list, hz = (
+        subprocess.Popen([ROS2, *arguments], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True, env=graph.environment)
+        for arguments in commands)
+    listed, errors = node_list.communicate(timeout=60)
+    assert node_list.returncode == 0, errors
+    nodes = listed.splitlines()
     assert {'/map_server', '/planner', '/boat'} <= set(nodes)
     assert not any(name.startswith('/_') for name in nodes)
-    topics = ros2(graph, 'topic', 'list', '-t').stdout.splitlines()
+    topics = topic_list.communicate(timeout=60)[0].splitlines()
     assert '/coverage_path [nav_msgs/msg/Path]' in topics
     assert '/map [nav_msgs/msg/OccupancyGrid]' in topics
-    hz = subprocess.Popen([ROS2, 'topic', 'hz', '/boat/pose'], stdout=subprocess.PIPE,
-                          stderr=subprocess.PIPE, text=True, env=graph.environment)
     lines = []
     deadline = time.monotonic() + 60
     while len([line for line in lines if line.startswith('average rate')]) < 2:
