@@ -21,6 +21,9 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-pil</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-shapely</exec_depend>
+  <!-- OMPL's Python module (Dubins curves) comes from PyPI: pip install ompl==2.0.1, as
+       requirements.txt pins it.  ROS's own ompl package is the C++ library. -->
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>

@@ -18,13 +18,19 @@ planner:
     # Start in the map frame, metres; .nan: the top-left cell of the largest body of water.
     start_x: .nan
     start_y: .nan
-    # waypoints: the points where the heading changes; cells: one pose per route cell.
+    # waypoints: the points where the heading changes; cells: one pose per route cell; sailed:
+    # the curve of the boat model below (turns within turn_radius_m, poses with headings).
     path_mode: waypoints
     # The boat, metres.  tool_width_m is the lane spacing and the coverage grid's cell; land is
     # inflated by hull_width_m / 2 + safety_margin_m.  0.0 for a width: the map's resolution.
     tool_width_m: 0.0
     hull_width_m: 0.0
     safety_margin_m: 0.0
+    # The boat model every route is sailed and timed with: cruise speed (m/s), minimum turning
+    # radius (m; 0: the boat pivots; .nan: half the tool width), highest turn rate (deg/s).
+    speed_mps: 1.5
+    turn_radius_m: .nan
+    yaw_rate_dps: 30.0
 
 boat:
   ros__parameters:

@@ -6,10 +6,11 @@ the forced minimum by ``bounds.forced_revisits``, planning time as the median of
 (``RouteMetrics.planning_time_s``: the planner alone, without loading or measuring), and peak
 memory as the resident-set high-water mark of a forked process that runs one whole
 ``plan_coverage`` (interpreter, libraries and the lake map included, so it over-counts what
-planning itself needs).
+planning itself needs).  The default planner's routes are also sailed by the boat model
+(``sailing.sail_route``), and the sailed paths get a table and targets of their own.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 import multiprocessing
 import os
 import platform
@@ -17,12 +18,14 @@ import resource
 import statistics
 import time
 
+from lake_coverage.boat_model import BoatModel
 from lake_coverage.bounds import forced_revisits
 from lake_coverage.coverage_grid import build_coverage_grid, require_sweepable
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.maps import load_map
 from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import prepare_problem
+from lake_coverage.sailing import sail_route
 from lake_coverage.synthetic import generate_rough_lake
 
 
@@ -131,6 +134,12 @@ class Result:
     #: SweepReport of the first run, and the map-preparation times of every run (seconds).
     sweep: object = None
     preparation_s: list = field(default_factory=list)
+    #: The route sailed by the boat model (``sailing.SailedPath``), the same route sailed by a
+    #: boat that pivots (radius 0), and how long the sailing stage took (seconds); for the
+    #: planners in ``run``'s ``sail``.
+    sailed: object = None
+    pivoting: object = None
+    sailing_s: float = 0.0
 
     @property
     def time_s(self):
@@ -151,7 +160,7 @@ BASELINES = ('zigzag', 'zigzag_turn')
 
 
 def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), baseline_repeat=1,
-        boat=None):
+        boat=None, model=None, sail=()):
     """
     Plan every lake with every planner and measure it.
 
@@ -166,6 +175,8 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
     :param baseline_repeat: timed runs per lake of the paper's planners (they are slow).
     :param progress: optional callable given one line of text per finished plan.
     :param keep: names of lakes whose maps and routes to keep on the results (for drawing).
+    :param model: the ``boat_model.BoatModel`` to sail the routes of the planners in ``sail``
+        with (``sailing.sail_route``); None for the default model.
     :returns: a list of Result.
     """
     results = []
@@ -195,6 +206,12 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
             result = Result(name, width, height, planner, reachable, forced, route.metrics,
                             times, peak, sweep=route.sweep,
                             preparation_s=[route.preparation_time_s for route in routes])
+            if planner in sail:
+                began = time.perf_counter()
+                result.sailed = sail_route(route, lake_map, model or BoatModel())
+                result.sailing_s = time.perf_counter() - began
+                result.pivoting = sail_route(route, lake_map, replace(
+                    model or BoatModel(), turn_radius_m=0.0))
             if name in keep:
                 result.lake_map, result.route = lake_map, route
             results.append(result)
@@ -309,6 +326,75 @@ def boat_table(results, planner):
     return _table(['lake', 'coverage grid', 'cell (m)', 'water (m2)', 'within clearance (m2)',
                    'no whole tool cell (m2)', 'unreachable (m2)', 'sweepable (m2)',
                    'swept (m2)', 'swept share', 'preparation (s)'], rows)
+
+
+def sailing_table(results):
+    """Per lake, the sailed path of each sailed route: time, turning, clearance, sweep."""
+    rows = []
+    for result in results:
+        sailed, pivoting = result.sailed, result.pivoting
+        if sailed is None:
+            continue
+        rows.append([
+            result.lake, result.planner, f'{sailed.estimated_time_s:,.0f}',
+            f'{pivoting.estimated_time_s:,.0f}', f'{sailed.time_floor_s:,.0f}',
+            f'{sailed.time_over_floor:.3f}', f'{result.metrics.turning_angle_deg:,.0f}',
+            f'{sailed.turning_deg:,.0f}',
+            f'{sailed.fillets} / {sailed.dubins_turns} / {sailed.pivots}',
+            f'{sailed.corners_cleared}', f'{sailed.repetition_rate:.2%}',
+            f'{sailed.clearance_m:g}', f'{sailed.lowest_clearance_m:.3f}',
+            f'{sailed.too_close_m:,.2f}', f'{sailed.swept_coverage:.2%}',
+            f'{sailed.swept_twice_m2:,.0f}', f'{result.sailing_s:.2f}'])
+    return _table(['lake', 'planner', 'time (s)', 'time pivoting (s)', 'floor (s)',
+                   'time / floor', 'route turning (deg)', 'sailed turning (deg)',
+                   'fillets / Dubins / pivots', 'corners cleared', 'sailed repetition',
+                   'clearance (m)', 'lowest clearance (m)', 'too close (m)', 'swept coverage',
+                   'swept twice (m2)', 'sailing (s)'], rows)
+
+
+def sailing_targets(results, million=1_000_000):
+    """Check the targets of the sailed path (issue 11) that this stage can be held to."""
+    sailed = [result for result in results if result.sailed is not None]
+    if not sailed:
+        return []
+    checks = []
+    too_close = [result for result in sailed if result.sailed.too_close_m > 0]
+    worst_close = max(sailed, key=lambda result: result.sailed.too_close_m)
+    checks.append(Target(
+        '0 m of path closer to land than the clearance, on every lake',
+        f'{len(too_close)} lakes with some; most {worst_close.sailed.too_close_m:,.2f} m '
+        f'({worst_close.lake})', not too_close))
+    coverage = [result.sailed.swept_coverage for result in sailed]
+    lowest = min(sailed, key=lambda result: result.sailed.swept_coverage)
+    checks.append(Target('swept coverage at least 99.0 % on every lake',
+                         f'lowest {lowest.sailed.swept_coverage:.2%} ({lowest.lake})',
+                         min(coverage) >= 0.99))
+    checks.append(Target('swept coverage at least 99.5 % on average',
+                         f'{statistics.mean(coverage):.2%}', statistics.mean(coverage) >= 0.995))
+    route_turning = sum(result.metrics.turning_angle_deg for result in sailed)
+    sailed_turning = sum(result.sailed.turning_deg for result in sailed)
+    checks.append(Target(
+        "total turning at most 60 % of today's routes'",
+        f'{sailed_turning:,.0f} deg against {route_turning:,.0f} '
+        f'({sailed_turning / route_turning:.0%})', sailed_turning <= 0.6 * route_turning))
+    ratio = statistics.mean(result.sailed.time_over_floor for result in sailed)
+    checks.append(Target('estimated time at most 1.05 x its floor on average',
+                         f'{ratio:.3f}', ratio <= 1.05))
+    slower = [result.lake for result in sailed
+              if result.sailed.estimated_time_s > result.pivoting.estimated_time_s]
+    checks.append(Target(
+        'no lake slower than the same route sailed by a boat that pivots',
+        f'{len(slower)} slower' + (f' ({", ".join(slower[:3])})' if slower else ''),
+        not slower))
+    big = [result for result in sailed if result.reachable >= million]
+    if big:
+        slowest = max(big, key=lambda r: (r.time_s + r.sailing_s) / r.reachable)
+        per_million = (slowest.time_s + slowest.sailing_s) / slowest.reachable * million
+        checks.append(Target(
+            f'planning and sailing at most 3 s per {million:,} reachable cells',
+            f'{per_million:.2f} s per million ({slowest.lake}: {slowest.time_s:.2f} s planning '
+            f'+ {slowest.sailing_s:.2f} s sailing)', per_million <= 3.0))
+    return checks
 
 
 def _pairs(results, ours, baseline):

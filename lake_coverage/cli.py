@@ -5,11 +5,13 @@ import json
 from pathlib import Path
 import sys
 
+from lake_coverage.boat_model import BoatModel, DEFAULT_SPEED_MPS, DEFAULT_YAW_RATE_DPS
 from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.errors import LakeCoverageError
 from lake_coverage.maps import DEFAULT_MAX_MAP_CELLS, load_map
 from lake_coverage.planners import DEFAULT_PLANNER, PLANNERS
 from lake_coverage.planning import plan_coverage
+from lake_coverage.sailing import sail_route
 
 PROGRAM = 'lake-coverage'
 EXIT_BAD_INPUT = 2
@@ -57,18 +59,49 @@ def format_metrics(route):
     return '\n'.join(lines)
 
 
+def format_sailing(sailed):
+    """Return the table of the sailed path that ``plan`` prints below the route's."""
+    model = sailed.model
+    radius = sailed.tightest_radius_m
+    rows = [
+        ('boat model', f'{model.speed_mps:g} m/s, turning radius {model.turn_radius_m:g} m, '
+                       f'yaw rate {model.yaw_rate_dps:g} deg/s'),
+        ('estimated time', f'{sailed.estimated_time_s:,.1f} s, {sailed.time_over_floor:.3f} x '
+                           f'the floor of {sailed.time_floor_s:,.1f} s (sweepable area / '
+                           '(tool width x speed))'),
+        ('sailed length', f'{sailed.length_m:,.2f} m ({len(sailed.poses)} poses)'),
+        ('sailed turning', f'{sailed.turning_deg:,.0f} deg: {sailed.fillets} fillets, '
+                           f'{sailed.dubins_turns} Dubins turns, {sailed.pivots} pivots'
+                           + (f'; tightest radius {radius:g} m' if radius is not None else '')),
+        ('lowest clearance', f'{sailed.lowest_clearance_m:.3f} m from land along the path '
+                             f'(needs {sailed.clearance_m:g} m); {sailed.too_close_m:,.2f} m '
+                             'of path closer'),
+        ('swept coverage', f'{sailed.swept_coverage:.2%} ({sailed.swept_m2:,.1f} of '
+                           f'{sailed.sweepable_m2:,.1f} m2) by the tool along the path; '
+                           f'{sailed.swept_twice_m2:,.1f} m2 swept twice'),
+    ]
+    return '\n'.join(f'{label:<18} {value}' for label, value in rows)
+
+
 def command_plan(arguments):
-    """Plan one route and print its metrics; write JSON and PNG when asked."""
+    """Plan one route, sail it and print its metrics; write JSON and PNG when asked."""
     lake_map = load_map(arguments.map, arguments.max_map_cells)
     boat = BoatGeometry(arguments.tool_width, arguments.hull_width, arguments.safety_margin)
+    model = BoatModel(arguments.speed, arguments.turn_radius, arguments.yaw_rate)
+    # Check the model before planning, so that a bad value costs no planning time.
+    model.resolved(boat.resolved(lake_map.resolution).tool_width_m)
     route = plan_coverage(lake_map, arguments.planner,
                           tuple(arguments.start) if arguments.start else None,
                           arguments.connectivity, boat=boat)
+    sailed = sail_route(route, lake_map, model)
     print(format_metrics(route))
+    print(format_sailing(sailed))
     if arguments.json:
         document = route.as_dict()
         document['map'] = str(arguments.map)
         document['resolution'] = lake_map.resolution
+        document['sailing'] = sailed.report()
+        document['path'] = sailed.as_dict()
         _write(arguments.json, json.dumps(document, indent=1) + '\n')
     if arguments.png:
         from lake_coverage.render import draw_route, route_title
@@ -119,11 +152,13 @@ def command_bench(arguments):
     boat = BoatGeometry(arguments.tool_width, arguments.hull_width, arguments.safety_margin)
     # Check the widths given before any lake is built; None stays the map's resolution.
     boat.resolved(1.0)
+    model = BoatModel(arguments.speed, arguments.turn_radius, arguments.yaw_rate)
+    model.resolved(1.0)
+    ours, baseline = DEFAULT_PLANNER, 'zigzag_turn'
     results = benchmark.run(lakes, arguments.planners, arguments.repeat,
                             progress=lambda line: print(line, file=sys.stderr, flush=True),
                             keep=keep, baseline_repeat=arguments.baseline_repeat,
-                            boat=boat if sized else None)
-    ours, baseline = DEFAULT_PLANNER, 'zigzag_turn'
+                            boat=boat if sized else None, model=model, sail=(ours,))
     boat_line = (f'  The boat: tool {_width(arguments.tool_width)}, hull '
                  f'{_width(arguments.hull_width)}, safety margin {arguments.safety_margin:g} m; '
                  'every lake is planned on its coverage grid, and the grid sizes and cells '
@@ -143,6 +178,14 @@ def command_bench(arguments):
     if sized:
         sections.append(f'## What {ours} sweeps with this boat\n\n'
                         + benchmark.boat_table(results, ours))
+    sailing = benchmark.sailing_targets(results)
+    if sailing:
+        sections.append(
+            f'## The sailed path of {ours}\n\nThe boat model: {model.speed_mps:g} m/s, '
+            f'turning radius {_radius(model.turn_radius_m)}, yaw rate {model.yaw_rate_dps:g} '
+            'deg/s (`sailing.sail_route`; times by `boat_model.estimated_time_s`).  "Time '
+            'pivoting" is the same route sailed with radius 0.  Targets of issue 11:\n\n'
+            + benchmark.targets_table(sailing) + '\n\n' + benchmark.sailing_table(results))
     text = '\n\n'.join(sections) + '\n'
     print(text, end='')
     if arguments.markdown:
@@ -155,6 +198,10 @@ def command_bench(arguments):
                            arguments.png_dir / f'{result.lake}_{result.planner}.png',
                            f'{result.lake}: ' + route_title(result.route))
     return 0
+
+
+def _radius(metres):
+    return 'half the tool width' if metres is None else f'{metres:g} m'
 
 
 def _width(metres):
@@ -187,6 +234,18 @@ def add_boat_arguments(parser):
                              '(default 0)')
 
 
+def add_boat_model_arguments(parser):
+    """Add --speed, --turn-radius and --yaw-rate (the boat model) to a command's parser."""
+    parser.add_argument('--speed', type=float, default=DEFAULT_SPEED_MPS, metavar='M/S',
+                        help=f'cruise speed, m/s (default {DEFAULT_SPEED_MPS:g})')
+    parser.add_argument('--turn-radius', type=float, metavar='M',
+                        help='minimum turning radius, metres; 0: the boat pivots on the spot '
+                             '(default: half the tool width)')
+    parser.add_argument('--yaw-rate', type=float, default=DEFAULT_YAW_RATE_DPS, metavar='DEG/S',
+                        help=f'highest turn rate, degrees per second '
+                             f'(default {DEFAULT_YAW_RATE_DPS:g})')
+
+
 def build_parser():
     """Return the argument parser of ``lake-coverage``."""
     parser = argparse.ArgumentParser(
@@ -203,6 +262,7 @@ def build_parser():
     plan.add_argument('--connectivity', type=int, choices=(4, 8),
                       help="neighbours per step (default: the planner's own)")
     add_boat_arguments(plan)
+    add_boat_model_arguments(plan)
     plan.add_argument('--max-map-cells', type=int, default=DEFAULT_MAX_MAP_CELLS, metavar='N',
                       help='largest map image accepted, width * height '
                            f'(default {DEFAULT_MAX_MAP_CELLS})')
@@ -226,6 +286,7 @@ def build_parser():
                        help="timed runs per lake of the paper's planners, which are slow "
                             '(default 1)')
     add_boat_arguments(bench)
+    add_boat_model_arguments(bench)
     bench.add_argument('--markdown', type=Path, metavar='OUT.md',
                        help='also write the tables to this file')
     bench.add_argument('--png-dir', type=Path, metavar='DIR',

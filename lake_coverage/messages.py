@@ -72,7 +72,8 @@ def occupancy_grid_to_lake_map(message):
     return LakeMap(data.reshape(height, width).copy(), resolution, origin)
 
 
-PATH_MODES = ('waypoints', 'cells')
+#: How the planner publishes a route: its waypoints, every cell, or the sailed path's poses.
+PATH_MODES = ('waypoints', 'cells', 'sailed')
 
 
 def route_to_path(cells, lake_map, frame_id, stamp, path_mode='cells'):
@@ -83,8 +84,8 @@ def route_to_path(cells, lake_map, frame_id, stamp, path_mode='cells'):
         'waypoints' for the first and last points and the points where the heading changes;
         straight 8-connected lines between waypoints give back every cell of the route.
     """
-    if path_mode not in PATH_MODES:
-        raise ValueError(f'path_mode must be one of {", ".join(PATH_MODES)}, got {path_mode!r}')
+    if path_mode not in PATH_MODES[:2]:
+        raise ValueError(f'path_mode must be waypoints or cells, got {path_mode!r}')
     route = merge_consecutive_duplicates(cells) if path_mode == 'cells' else waypoints_of(cells)
     points = cell_centres(route, lake_map)
     headings = travel_headings(points)
@@ -93,6 +94,15 @@ def route_to_path(cells, lake_map, frame_id, stamp, path_mode='cells'):
     message.header.stamp = stamp
     message.poses = [pose_stamped(x, y, yaw, frame_id, stamp)
                      for (x, y), yaw in zip(points.tolist(), headings.tolist())]
+    return message
+
+
+def poses_to_path(poses, frame_id, stamp):
+    """Return the nav_msgs/Path of (x, y, yaw) poses (metres, radians), in order."""
+    message = Path()
+    message.header.frame_id = frame_id
+    message.header.stamp = stamp
+    message.poses = [pose_stamped(x, y, yaw, frame_id, stamp) for x, y, yaw in poses.tolist()]
     return message
 
 

@@ -82,9 +82,17 @@ def test_bench_quick_prints_every_table_and_meets_coverage(tmp_path):
                     '## cell_boustrophedon against zigzag_turn'):
         assert heading in output
     assert markdown.read_text() == output
-    rows = [line.split(' | ') for line in output.splitlines()
+    planned, sailed = output.split('## The sailed path of cell_boustrophedon')
+    rows = [line.split(' | ') for line in planned.splitlines()
             if line.startswith('| ') and ' | cell_boustrophedon | ' in line]
     assert len(rows) == len(benchmark.QUICK_NAMES)
+    # The sailed path: one row per lake, and no path closer to land than the clearance.
+    sailed_rows = [line.split(' | ') for line in sailed.splitlines()
+                   if line.startswith('| ') and ' | cell_boustrophedon | ' in line]
+    assert [row[0][2:] for row in sailed_rows] == list(benchmark.QUICK_NAMES)
+    assert all(row[13] == '0.00' for row in sailed_rows)
+    assert '| 0 m of path closer to land than the clearance, on every lake | 0 lakes with ' \
+        'some; most 0.00 m (paper) | yes |' in sailed
     assert all(row[4] == '100.00%' for row in rows)
     paper = next(row for row in rows if row[0] == '| paper')
     assert paper[5] == '0.00%'

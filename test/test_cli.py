@@ -87,6 +87,12 @@ def test_boat_widths_make_the_coverage_grid_and_the_sweep_report(tmp_path):
     (['plan', 'no/such/map.yaml'], 'no/such/map.yaml: map file does not exist'),
     (['plan', PAPER_LAKE_YAML, '--start', '8', '0'], 'start (8, 0) is outside the map'),
     (['plan', PAPER_LAKE_YAML, '--start', '3', '4'], 'start (3, 4) is not water'),
+    (['plan', PAPER_LAKE_YAML, '--speed', '0'],
+     'speed (speed_mps) must be a positive number of m/s, got 0.0'),
+    (['plan', PAPER_LAKE_YAML, '--turn-radius', '-2'],
+     'turning radius (turn_radius_m) must be a number of metres, 0 or more, got -2.0'),
+    (['bench', '--quick', '--yaw-rate', 'nan'],
+     'yaw rate (yaw_rate_dps) must be a positive number of deg/s, got nan'),
 ])
 def test_bad_input_is_one_line_and_exit_2(arguments, message):
     result = run(*arguments)
@@ -95,6 +101,24 @@ def test_bad_input_is_one_line_and_exit_2(arguments, message):
     assert len(lines) == 1
     assert lines[0].startswith(f'lake-coverage: error: {message}')
     assert 'Traceback' not in result.stderr
+
+
+def test_plan_sails_the_route_and_writes_the_path_as_json(tmp_path):
+    result = run('plan', PAPER_LAKE_YAML.parent / 'demo_lake.yaml', '--tool-width', '6',
+                 '--hull-width', '3', '--safety-margin', '1.5', '--turn-radius', '3',
+                 '--json', tmp_path / 'route.json')
+    assert result.returncode == 0, result.stderr
+    document = json.loads((tmp_path / 'route.json').read_text())
+    sailing, path = document['sailing'], document['path']
+    assert path['frame'] == 'map' and len(path['points'][0]) == 3
+    assert sailing['boat_model'] == {'speed_mps': 1.5, 'turn_radius_m': 3.0,
+                                     'yaw_rate_dps': 30.0}
+    assert sailing['too_close_m'] == 0.0 and sailing['lowest_clearance_m'] >= 3.0
+    # The figures are the path's own: its length, and the time of the time model.
+    points = np.array(path['points'])
+    assert sailing['length_m'] == pytest.approx(np.hypot(*np.diff(points[:, :2], axis=0).T).sum())
+    assert f'estimated time     {sailing["estimated_time_s"]:,.1f} s' in result.stdout
+    assert f'lowest clearance   {sailing["lowest_clearance_m"]:.3f} m' in result.stdout
 
 
 def test_malformed_yaml_and_unreadable_image(tmp_path):

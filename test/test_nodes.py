@@ -7,6 +7,7 @@ import signal
 from builtin_interfaces.msg import Time
 from conftest import PAPER_LAKE_YAML, record_reliability, REPOSITORY
 from geometry_msgs.msg import PoseWithCovarianceStamped
+from lake_coverage.boat_model import BoatModel
 from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.geometry import cell_centres, points_to_cells
 from lake_coverage.maps import LakeMap, load_map
@@ -16,6 +17,7 @@ from lake_coverage.nodes.common import LATCHED_QOS
 from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
 from lake_coverage.route import cells_between_waypoints, measure_route, waypoints_of
+from lake_coverage.sailing import sail_route
 from nav_msgs.msg import OccupancyGrid, Path
 import numpy as np
 import pytest
@@ -102,6 +104,35 @@ def test_a_boat_with_a_size_is_planned_and_sailed_on_the_tool_width_grid(graph):
                           last_good)
     record_reliability('planner: hull too wide for any water', 1,
                        'one error line, last good path kept')
+
+
+def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(graph):
+    graph.start('map_server', '-p', f'yaml_filename:={DEMO_LAKE_YAML}')
+    planner = graph.start('planner', '-p', 'tool_width_m:=6.0', '-p', 'hull_width_m:=3.0',
+                          '-p', 'safety_margin_m:=1.5', '-p', 'turn_radius_m:=3.0',
+                          '-p', 'path_mode:=sailed')
+    boat = graph.start('boat', '-p', 'time_scale:=20000.0', '-p', 'speed_mps:=5.0')
+    lake_map = load_map(DEMO_LAKE_YAML)
+    sailed = sail_route(plan_coverage(lake_map, boat=BoatGeometry(6.0, 3.0, 1.5)), lake_map,
+                        BoatModel(turn_radius_m=3.0))
+    planner.wait_for_log(re.escape(
+        f'sailed path: estimated time {sailed.estimated_time_s:.1f} s, '
+        f'{sailed.time_over_floor:.3f} x its floor of {sailed.time_floor_s:.1f} s') + '.*'
+        + re.escape(f'lowest clearance {sailed.lowest_clearance_m:.3f} m of 3 m, 0.0 m of '
+                    'path closer'), timeout=120)
+    path = graph.receive(Path, '/coverage_path', LATCHED_QOS)
+    assert np.allclose(path_to_points(path), sailed.poses[:, :2])
+    yaws = [2.0 * math.atan2(pose.pose.orientation.z, pose.pose.orientation.w)
+            for pose in path.poses]
+    assert np.allclose(np.cos(yaws), np.cos(sailed.poses[:, 2]))
+    assert np.allclose(np.sin(yaws), np.sin(sailed.poses[:, 2]))
+    boat.wait_for_log(r'path done: coverage \d', timeout=120)
+    for name, value in (('turn_radius_m', -1.0), ('yaw_rate_dps', 0.0), ('speed_mps', 0.0)):
+        results = graph.set_parameters('planner', [Parameter(name, value=value)])
+        assert not results[0].successful, name
+    assert graph.get_parameters('planner', ['turn_radius_m']) == [3.0]
+    record_reliability('planner: turning radius, yaw rate or speed out of range', 3,
+                       'rejected with the reason, old value kept')
 
 
 def publish_map(graph, lake_map, frame_id='map'):

@@ -5,8 +5,10 @@ The start comes from the ``start_x`` / ``start_y`` parameters (map-frame metres;
 default, means the core's default start) or from ``/initialpose`` (RViz's "2D Pose Estimate"),
 which sets those parameters.  The route runs over the coverage grid of the boat's widths
 (``tool_width_m``, ``hull_width_m``, ``safety_margin_m``), which is published on
-``/coverage_grid`` before each path.  Bad input is logged and the last good path stays
-published.
+``/coverage_grid`` before each path.  Every route is also sailed by the boat model
+(``speed_mps``, ``turn_radius_m``, ``yaw_rate_dps``; ``lake_coverage.sailing``) and its time and
+clearance logged; ``path_mode: sailed`` publishes that curve.  Bad input is logged and the last
+good path stays published.
 """
 
 import math
@@ -14,21 +16,25 @@ import threading
 from typing import NamedTuple
 
 from geometry_msgs.msg import PoseWithCovarianceStamped
+from lake_coverage.boat_model import BoatModel, DEFAULT_SPEED_MPS, DEFAULT_YAW_RATE_DPS
 from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.errors import LakeCoverageError, PlanningCancelled, PlanningInputError
 from lake_coverage.geometry import points_to_cells
 from lake_coverage.messages import (
-    lake_map_to_occupancy_grid, occupancy_grid_to_lake_map, PATH_MODES, route_to_path)
+    lake_map_to_occupancy_grid, occupancy_grid_to_lake_map, PATH_MODES, poses_to_path,
+    route_to_path)
 from lake_coverage.nodes.common import (
     describe, exit_with, LakeCoverageNode, LATCHED_QOS, run_node)
 from lake_coverage.planners import DEFAULT_PLANNER, PLANNERS
 from lake_coverage.planning import plan_coverage
+from lake_coverage.sailing import sail_route
 from nav_msgs.msg import OccupancyGrid, Path
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, SetParametersResult
 from rclpy.parameter import Parameter
 
 PLAN_PARAMETERS = ('planner', 'connectivity', 'start_x', 'start_y', 'path_mode', 'tool_width_m',
-                   'hull_width_m', 'safety_margin_m')
+                   'hull_width_m', 'safety_margin_m', 'speed_mps', 'turn_radius_m',
+                   'yaw_rate_dps')
 
 
 def start_cell(lake_map, start_x, start_y):
@@ -49,6 +55,12 @@ def start_cell(lake_map, start_x, start_y):
     if not lake_map.water[y, x]:
         raise PlanningInputError(f'{where} is not water (it is land or unknown)')
     return x, y
+
+
+def boat_model(speed_mps, turn_radius_m, yaw_rate_dps):
+    """Return the BoatModel of the node's parameters, where a NaN radius is the default."""
+    return BoatModel(speed_mps, None if math.isnan(turn_radius_m) else turn_radius_m,
+                     yaw_rate_dps)
 
 
 def boat_geometry(tool_width_m, hull_width_m, safety_margin_m):
@@ -80,7 +92,8 @@ class Planner(LakeCoverageNode):
             'start y in the map frame, metres; NaN: the top-left cell of the largest water body'))
         self.declare_parameter('path_mode', 'waypoints', describe(
             'waypoints: only the points where the heading changes (straight 8-connected lines '
-            'between them give back every cell); cells: one pose per route cell',
+            'between them give back every cell); cells: one pose per route cell; sailed: the '
+            'curve the boat model sails, turns within turn_radius_m',
             additional_constraints='one of: ' + ', '.join(PATH_MODES)))
         widths = [FloatingPointRange(from_value=0.0, to_value=1.0e6)]
         self.declare_parameter('tool_width_m', 0.0, describe(
@@ -92,6 +105,14 @@ class Planner(LakeCoverageNode):
         self.declare_parameter('safety_margin_m', 0.0, describe(
             'clearance from land and islands beyond half the hull width, metres',
             floating_point_range=widths))
+        self.declare_parameter('speed_mps', DEFAULT_SPEED_MPS, describe(
+            'cruise speed of the boat model, m/s', floating_point_range=[
+                FloatingPointRange(from_value=0.01, to_value=1000.0)]))
+        self.declare_parameter('turn_radius_m', math.nan, describe(
+            'minimum turning radius, metres; 0: the boat pivots; NaN: half the tool width'))
+        self.declare_parameter('yaw_rate_dps', DEFAULT_YAW_RATE_DPS, describe(
+            'highest turn rate of the boat model, degrees per second', floating_point_range=[
+                FloatingPointRange(from_value=0.1, to_value=3600.0)]))
         self.add_on_set_parameters_callback(self._check_parameters)
         self.add_post_set_parameters_callback(self._parameters_set)
         self.lake_map = None
@@ -122,6 +143,11 @@ class Planner(LakeCoverageNode):
             if parameter.name in ('start_x', 'start_y') and math.isinf(parameter.value):
                 return SetParametersResult(successful=False,
                                            reason=f'{parameter.name} must be finite or NaN')
+            if parameter.name == 'turn_radius_m' and not (
+                    math.isnan(parameter.value) or 0.0 <= parameter.value < math.inf):
+                return SetParametersResult(
+                    successful=False, reason='turn_radius_m must be 0 or more metres, or NaN '
+                    f'(half the tool width), got {parameter.value}')
         return SetParametersResult(successful=True)
 
     def _parameters_set(self, parameters):
@@ -167,7 +193,10 @@ class Planner(LakeCoverageNode):
             self.get_parameter('path_mode').value, boat_geometry(
                 self.get_parameter('tool_width_m').value,
                 self.get_parameter('hull_width_m').value,
-                self.get_parameter('safety_margin_m').value))
+                self.get_parameter('safety_margin_m').value), boat_model(
+                self.get_parameter('speed_mps').value,
+                self.get_parameter('turn_radius_m').value,
+                self.get_parameter('yaw_rate_dps').value))
         with self._wake:
             self._pending = request
             self._cancel.set()
@@ -194,10 +223,14 @@ class Planner(LakeCoverageNode):
             route = plan_coverage(request.lake_map, request.planner, start,
                                   request.connectivity, should_stop=self._cancel.is_set,
                                   boat=request.boat, refuse_isolated_start=True)
+            sailed = sail_route(route, request.lake_map, request.model)
             stamp = self.get_clock().now().to_msg()
             grid = lake_map_to_occupancy_grid(route.grid.lake_map, request.frame_id, stamp)
-            path = route_to_path(route.cells, route.grid.lake_map, request.frame_id, stamp,
-                                 request.path_mode)
+            if request.path_mode == 'sailed':
+                path = poses_to_path(sailed.poses, request.frame_id, stamp)
+            else:
+                path = route_to_path(route.cells, route.grid.lake_map, request.frame_id, stamp,
+                                     request.path_mode)
         except PlanningCancelled:
             self.get_logger().info('abandoned a plan: a newer map or parameter arrived')
             return
@@ -228,6 +261,14 @@ class Planner(LakeCoverageNode):
             f'{sweep.areas.unsweepable_m2:.1f} of {sweep.areas.water_m2:.1f} m2 '
             f'({sweep.areas.clearance_m2:.1f} within the '
             f'clearance, {sweep.areas.footprint_m2:.1f} where no whole tool cell fits)')
+        self.get_logger().info(
+            f'sailed path: estimated time {sailed.estimated_time_s:.1f} s, '
+            f'{sailed.time_over_floor:.3f} x its floor of {sailed.time_floor_s:.1f} s; length '
+            f'{sailed.length_m:.1f} m, turning {sailed.turning_deg:.0f} deg ({sailed.fillets} '
+            f'fillets, {sailed.dubins_turns} Dubins turns, {sailed.pivots} pivots); lowest '
+            f'clearance {sailed.lowest_clearance_m:.3f} m of {sailed.clearance_m:g} m, '
+            f'{sailed.too_close_m:.1f} m of path closer; swept coverage '
+            f'{sailed.swept_coverage:.1%}, {sailed.swept_twice_m2:.1f} m2 swept twice')
 
     def destroy_node(self):
         """Stop the worker (abandoning any plan in progress), then destroy the node."""
@@ -250,6 +291,7 @@ class PlanRequest(NamedTuple):
     start_y: float
     path_mode: str
     boat: BoatGeometry
+    model: BoatModel
 
 
 def main(args=None):

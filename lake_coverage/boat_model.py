@@ -1,0 +1,112 @@
+"""
+The boat's motion limits, and the one time model every printed time uses.
+
+A path is a polyline of poses (x, y, yaw) in metres and radians.  Between two consecutive
+poses the boat covers the distance ``L`` between them while its heading changes by ``dpsi``
+(the wrapped difference of their yaws, at most pi).  Along the path its speed is at most
+``speed_mps`` and at most the yaw rate times the radius of curvature ``L / dpsi``, so that piece
+takes
+
+    max(L / speed_mps, dpsi / yaw_rate)
+
+seconds.  A pivot (two poses at one point) takes its angle divided by the yaw rate, which is the
+same formula with ``L = 0``.  A straight run of length L takes L / speed_mps.
+"""
+
+from dataclasses import asdict, dataclass
+import math
+
+from lake_coverage.errors import PlanningInputError
+import numpy as np
+
+#: Defaults of the boat model (issue 11): cruise speed, m/s, and highest turn rate, deg/s.
+DEFAULT_SPEED_MPS = 1.5
+DEFAULT_YAW_RATE_DPS = 30.0
+
+
+@dataclass(frozen=True)
+class BoatModel:
+    """
+    The boat's motion limits.
+
+    :ivar speed_mps: cruise speed, m/s.
+    :ivar turn_radius_m: minimum turning radius, m; 0 means the boat pivots on the spot; None
+        means half the tool width (``resolved``).
+    :ivar yaw_rate_dps: highest turn rate, degrees per second.
+    """
+
+    speed_mps: float = DEFAULT_SPEED_MPS
+    turn_radius_m: object = None
+    yaw_rate_dps: float = DEFAULT_YAW_RATE_DPS
+
+    def resolved(self, tool_width_m):
+        """
+        Return a BoatModel with the turning radius a number (half ``tool_width_m`` by default).
+
+        :raises PlanningInputError: naming the parameter, for a speed or yaw rate that is not a
+            positive finite number, or a radius that is negative or not finite.
+        """
+        for name, unit in (('speed_mps', 'm/s'), ('yaw_rate_dps', 'deg/s')):
+            value = getattr(self, name)
+            if not _is_number(value) or not value > 0:
+                raise PlanningInputError(
+                    f'{_LABELS[name]} must be a positive number of {unit}, got {value!r}')
+        radius = self.turn_radius_m
+        if radius is None:
+            radius = tool_width_m / 2.0
+        if not _is_number(radius) or not radius >= 0:
+            raise PlanningInputError(f'{_LABELS["turn_radius_m"]} must be a number of metres, '
+                                     f'0 or more, got {radius!r}')
+        return BoatModel(float(self.speed_mps), float(radius), float(self.yaw_rate_dps))
+
+    @property
+    def yaw_rate_rps(self):
+        """Highest turn rate, radians per second."""
+        return math.radians(self.yaw_rate_dps)
+
+    def as_dict(self):
+        """Return the model as a plain dictionary (for JSON)."""
+        return asdict(self)
+
+
+_LABELS = {'speed_mps': 'speed (speed_mps)', 'turn_radius_m': 'turning radius (turn_radius_m)',
+           'yaw_rate_dps': 'yaw rate (yaw_rate_dps)'}
+
+
+def _is_number(value):
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and \
+        math.isfinite(value)
+
+
+def piece_lengths_and_turns(poses):
+    """
+    Return the length (m) and the heading change (rad, 0..pi) of each piece of a pose path.
+
+    :param poses: float array (N, 3) of x, y, yaw.
+    :returns: two arrays of N - 1 values.
+    """
+    poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
+    steps = np.diff(poses, axis=0)
+    lengths = np.hypot(steps[:, 0], steps[:, 1])
+    turns = np.abs((steps[:, 2] + math.pi) % (2.0 * math.pi) - math.pi)
+    return lengths, turns
+
+
+def piece_times(poses, model):
+    """Return the seconds each piece of a pose path takes under the time model."""
+    lengths, turns = piece_lengths_and_turns(poses)
+    return np.maximum(lengths / model.speed_mps, turns / model.yaw_rate_rps)
+
+
+def estimated_time_s(poses, model):
+    """Return the time (s) the boat of ``model`` takes to sail a pose path; see the module."""
+    return float(piece_times(poses, model).sum())
+
+
+def time_floor_s(sweepable_m2, tool_width_m, model):
+    """
+    Return the physical floor on a coverage mission's time, seconds.
+
+    No route sweeps faster than the tool's width times the cruise speed, in m² per second.
+    """
+    return float(sweepable_m2) / (float(tool_width_m) * model.speed_mps)

@@ -1,0 +1,482 @@
+"""
+The sailed path: a planned route made into a curve the boat can sail, and measured.
+
+The stage after planning.  A route is a staircase of coverage-cell centres; its waypoints (where
+the heading changes) are the corners of a polyline.  ``sail_route`` replaces each corner by a
+turn the boat's turning radius allows:
+
+1. a *fillet*: a circular arc of the turning radius tangent to both legs, where its tangent
+   length ``r tan(angle / 2)`` fits in half of each leg (a U-turn between lanes one tool width
+   apart, at the default radius of half the tool width, is two fillets: a half circle);
+2. otherwise a *Dubins turn*: two corners too close for their fillets are taken together, and
+   the shortest curve of bounded curvature (OMPL's Dubins state space) joins the first corner,
+   heading in, to the last, heading out; a reversal becomes a bulb turn beyond its corner;
+3. a turn whose curve would come closer to land than the clearance or leave the navigable
+   coverage cells (the grid the boat counts its visits on), or a boat with radius 0, *pivots*
+   on the corner instead: two poses at one point.  Pivots are counted in the report.
+
+Clearance is measured along the whole path, exactly: the distance from every straight piece
+of the polyline to every square of a cell that is not water and to the map's edge (shapely's
+STRtree of the land squares next to water).  Curves are sampled at most a quarter of the tool
+width apart, and the polyline through the samples is the path.
+
+Lengths are metres and angles radians unless a name says otherwise.  Geometry is computed in
+the grid's own frame (origin at the map origin, axes along the grid) and returned in the map
+frame.
+"""
+
+from dataclasses import dataclass
+import math
+
+from lake_coverage.boat_model import (
+    estimated_time_s, piece_lengths_and_turns, time_floor_s)
+from lake_coverage.geometry import line_cells
+from lake_coverage.preparation import reachable_from
+from lake_coverage.route import measure_route, merge_consecutive_duplicates, waypoints_of
+import numpy as np
+from ompl import base as ompl_base
+import shapely
+
+# Lengths in metres are compared with this slack, so that a lane exactly the clearance from the
+# shore is not reported as closer by rounding.
+_SLACK_M = 1e-9
+# Turns smaller than this (radians) are straight.
+_STRAIGHT = 1e-9
+
+
+@dataclass(frozen=True)
+class SailedPath:
+    """
+    The path the boat sails and its figures.
+
+    :ivar poses: float array (N, 3): x, y (map frame, metres) and yaw (radians) of the path.
+    :ivar model: the resolved ``boat_model.BoatModel``.
+    :ivar clearance_m: the clearance the path must keep from land, metres.
+    :ivar length_m: the polyline's length.
+    :ivar turning_deg: the sum of the heading changes along the path, degrees.
+    :ivar estimated_time_s: ``boat_model.estimated_time_s`` of the poses.
+    :ivar time_floor_s: ``boat_model.time_floor_s`` of the sweepable area.
+    :ivar lowest_clearance_m: the smallest distance from the path to land or the map's edge.
+    :ivar too_close_m: metres of path closer to land than ``clearance_m``.
+    :ivar fillets: corners turned on an arc of the turning radius.
+    :ivar dubins_turns: groups of corners turned on a Dubins curve.
+    :ivar pivots: corners turned on the spot.
+    :ivar tightest_radius_m: the smallest radius of curvature of a curved piece, or None.
+    :ivar sweepable_m2: the navigable water reachable from the start (the route's).
+    :ivar swept_m2: the part of it the tool sweeps along the path (``swept_area``).
+    :ivar swept_twice_m2: area the tool sweeps more than once, counted as often as it is.
+    :ivar corners_cleared: diagonal steps of the route sailed round a land corner instead
+        (``clear_corners``).
+    :ivar cells: int array (N, 2): the coverage cells the path visits in order, the route's
+        with those detours.
+    :ivar revisits: visits beyond the first of ``cells``.
+    :ivar repetition_rate: ``revisits`` / the distinct cells of ``cells``.
+    """
+
+    poses: np.ndarray
+    model: object
+    clearance_m: float
+    length_m: float
+    turning_deg: float
+    estimated_time_s: float
+    time_floor_s: float
+    lowest_clearance_m: float
+    too_close_m: float
+    fillets: int
+    dubins_turns: int
+    pivots: int
+    tightest_radius_m: object
+    sweepable_m2: float
+    swept_m2: float
+    swept_twice_m2: float
+    corners_cleared: int
+    cells: np.ndarray
+    revisits: int
+    repetition_rate: float
+
+    @property
+    def swept_coverage(self):
+        """Return the share of the sweepable water the tool sweeps along the path."""
+        return self.swept_m2 / self.sweepable_m2 if self.sweepable_m2 else 0.0
+
+    @property
+    def time_over_floor(self):
+        """Return the estimated time over its floor (1 is the best any route can do)."""
+        return self.estimated_time_s / self.time_floor_s if self.time_floor_s else 0.0
+
+    def report(self):
+        """Return the figures (no poses) as a plain dictionary, for JSON and logs."""
+        return {
+            'boat_model': self.model.as_dict(),
+            'estimated_time_s': self.estimated_time_s,
+            'time_floor_s': self.time_floor_s,
+            'time_over_floor': self.time_over_floor,
+            'length_m': self.length_m,
+            'turning_deg': self.turning_deg,
+            'clearance_m': self.clearance_m,
+            'lowest_clearance_m': self.lowest_clearance_m,
+            'too_close_m': self.too_close_m,
+            'fillets': self.fillets,
+            'dubins_turns': self.dubins_turns,
+            'pivots': self.pivots,
+            'tightest_radius_m': self.tightest_radius_m,
+            'sweepable_m2': self.sweepable_m2,
+            'swept_m2': self.swept_m2,
+            'swept_coverage': self.swept_coverage,
+            'swept_twice_m2': self.swept_twice_m2,
+            'corners_cleared': self.corners_cleared,
+            'revisits': self.revisits,
+            'repetition_rate': self.repetition_rate,
+        }
+
+    def as_dict(self):
+        """Return the JSON ``path`` section: the frame and the points [x, y, yaw]."""
+        return {'frame': 'map', 'points': self.poses.tolist()}
+
+
+class LandClearance:
+    """
+    Exact distances from segments to land: the squares of the cells that are not water.
+
+    Only squares of land cells that touch water (by a side or a corner) are kept: the nearest
+    land to any point on water is one of them.  The map's edge counts as land.
+
+    :param water: bool [y, x], the map's water.
+    :param resolution: metres per map cell.
+    """
+
+    def __init__(self, water, resolution):
+        water = np.asarray(water, dtype=bool)
+        height, width = water.shape
+        self.resolution = float(resolution)
+        padded = np.pad(water, 1, constant_values=False)
+        near_water = np.zeros_like(water)
+        for dy in (0, 1, 2):
+            for dx in (0, 1, 2):
+                near_water |= padded[dy:dy + height, dx:dx + width]
+        rows, columns = np.nonzero(~water & near_water)
+        boxes = list(shapely.box(columns * resolution, rows * resolution,
+                                 (columns + 1) * resolution, (rows + 1) * resolution))
+        edge = shapely.LinearRing([(0, 0), (width * resolution, 0),
+                                   (width * resolution, height * resolution),
+                                   (0, height * resolution)])
+        self.land = np.array(boxes + [edge], dtype=object)
+        self.tree = shapely.STRtree(self.land)
+
+    def distances(self, points):
+        """Return the distance to land of each piece of the polyline ``points`` (M, 2)."""
+        points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        if len(points) == 1:
+            return self._nearest(shapely.points(points))
+        return self.segment_distances(points[:-1], points[1:])
+
+    def segment_distances(self, starts, ends):
+        """Return the distance to land of each segment from ``starts`` to ``ends`` (K, 2)."""
+        return self._nearest(shapely.linestrings(np.stack(
+            [np.asarray(starts, dtype=np.float64), np.asarray(ends, dtype=np.float64)], axis=1)))
+
+    def _nearest(self, pieces):
+        indices, found = self.tree.query_nearest(pieces, return_distance=True)
+        distance = np.full(len(pieces), np.inf)
+        np.minimum.at(distance, indices[0], found)
+        return distance
+
+    def too_close_m(self, points, clearance_m):
+        """Return the length of the polyline ``points`` closer to land than ``clearance_m``."""
+        points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        if len(points) < 2:
+            return 0.0
+        close = np.flatnonzero(self.distances(points) < clearance_m - _SLACK_M)
+        total = 0.0
+        for index in close:
+            piece = shapely.LineString(points[index:index + 2])
+            near = self.land[self.tree.query(piece, predicate='dwithin', distance=clearance_m)]
+            # The land's clearance zone; arcs of its corners in 64 chords a quarter circle.
+            zone = shapely.union_all(shapely.buffer(near, clearance_m, quad_segs=64))
+            total += shapely.length(shapely.intersection(piece, zone))
+        return float(total)
+
+    def clear(self, points, clearance_m):
+        """Tell whether the whole polyline ``points`` keeps ``clearance_m`` from land."""
+        return bool(np.all(self.distances(points) >= clearance_m - _SLACK_M))
+
+
+def sail_route(route, lake_map, model):
+    """
+    Return the SailedPath of a CoverageRoute for the boat of ``model``.
+
+    :param route: a ``route.CoverageRoute`` (its grid places the coverage cells on the map).
+    :param lake_map: the LakeMap the route was planned on: its water is what the path keeps
+        clear of.
+    :param model: a ``boat_model.BoatModel``; a turning radius of None is half the tool width.
+    :raises PlanningInputError: for a bad model (``BoatModel.resolved``).
+    """
+    tool_width = route.grid.boat.tool_width_m
+    model = model.resolved(tool_width)
+    clearance_m = route.grid.boat.clearance_m
+    land = LandClearance(lake_map.water, lake_map.resolution)
+    cells, corners_cleared = clear_corners(route.cells, route.grid.navigable, land, clearance_m,
+                                           tool_width)
+    sailed_metrics = measure_route(cells, route.grid.navigable, tool_width)
+    corners = (waypoints_of(cells) + 0.5) * tool_width
+    builder = _PathBuilder(corners, model.turn_radius_m, tool_width / 4.0, land, clearance_m,
+                           route.grid.navigable, tool_width)
+    local = builder.build()
+    lengths, turns = piece_lengths_and_turns(local)
+    curved = (lengths > 0) & (turns > _STRAIGHT)
+    sweepable = sweepable_water(route.grid.navigable, route.start, tool_width)
+    swept, swept_twice = swept_area(local, tool_width, sweepable)
+    radii = lengths[curved] / (2.0 * np.sin(turns[curved] / 2.0))
+    return SailedPath(
+        poses=_to_map_frame(local, lake_map.origin),
+        model=model,
+        clearance_m=clearance_m,
+        length_m=float(lengths.sum()),
+        turning_deg=float(np.degrees(turns.sum())),
+        estimated_time_s=estimated_time_s(local, model),
+        time_floor_s=time_floor_s(route.sweep.sweepable_m2, tool_width, model),
+        lowest_clearance_m=float(land.distances(local[:, :2]).min()),
+        too_close_m=land.too_close_m(local[:, :2], clearance_m),
+        fillets=builder.fillets,
+        dubins_turns=builder.dubins_turns,
+        pivots=builder.pivots,
+        tightest_radius_m=float(radii.min()) if len(radii) else None,
+        sweepable_m2=float(sweepable.area),
+        swept_m2=swept,
+        swept_twice_m2=swept_twice,
+        corners_cleared=corners_cleared,
+        cells=cells,
+        revisits=sailed_metrics.revisits,
+        repetition_rate=sailed_metrics.repetition_rate,
+    )
+
+
+def clear_corners(cells, navigable, land, clearance_m, cell_m):
+    """
+    Return the route with no diagonal step closer to land than the clearance, and their count.
+
+    A diagonal step between two cell centres passes the corner the four cells share; where one
+    of the two cells beside it is not navigable, that corner may be land's.  Such a step, when
+    it comes closer to land than ``clearance_m``, is sailed as two straight steps through the
+    other cell beside it (navigable, or the step would slip between two obstacles), the first of
+    the two whose steps keep the clearance.  A step with no such way round is kept, and shows in
+    ``too_close_m``.
+
+    :param cells: int array (N, 2) of (x, y) coverage cells of ``cell_m`` metres.
+    :returns: (cells, steps replaced); the cells visit each detour's cell, so that the boat's
+        count of visits is that of the path it sails.
+    """
+    cells = merge_consecutive_duplicates(cells)
+    steps = np.diff(cells, axis=0)
+    diagonal = np.flatnonzero((steps[:, 0] != 0) & (steps[:, 1] != 0)) if len(steps) else []
+    if len(diagonal) == 0:
+        return cells, 0
+    centres = (cells + 0.5) * cell_m
+    distance = land.segment_distances(centres[diagonal], centres[diagonal + 1])
+    detours = {}
+    for index in diagonal[distance < clearance_m - _SLACK_M]:
+        (x0, y0), (x1, y1) = cells[index], cells[index + 1]
+        for x, y in ((x1, y0), (x0, y1)):
+            if navigable[y, x] and land.clear(
+                    (np.array([[x0, y0], [x, y], [x1, y1]]) + 0.5) * cell_m, clearance_m):
+                detours[int(index)] = (x, y)
+                break
+    if not detours:
+        return cells, 0
+    pieces, begin = [], 0
+    for index, cell in sorted(detours.items()):
+        pieces += [cells[begin:index + 1], np.array([cell])]
+        begin = index + 1
+    pieces.append(cells[begin:])
+    return np.concatenate(pieces), len(detours)
+
+
+def sweepable_water(navigable, start, cell_m):
+    """
+    Return the navigable water reachable from ``start`` as one shapely geometry (grid frame).
+
+    :param navigable: bool [y, x] over coverage cells of ``cell_m`` metres.
+    """
+    reachable = reachable_from(navigable, tuple(start))
+    # One box per run of reachable cells along a row: far fewer boxes than cells.
+    padded = np.pad(reachable, ((0, 0), (1, 1)), constant_values=False).astype(np.int8)
+    edges = np.diff(padded, axis=1)
+    rows, begins = np.nonzero(edges == 1)
+    _, ends = np.nonzero(edges == -1)
+    boxes = shapely.box(begins * cell_m, rows * cell_m, ends * cell_m, (rows + 1) * cell_m)
+    return shapely.union_all(boxes)
+
+
+def swept_area(poses, tool_width, water):
+    """
+    Return what the tool sweeps of ``water`` along a pose path: (once or more, more than once).
+
+    The tool is a segment of ``tool_width``, across the heading and centred on the path.  Along
+    a piece between two poses it sweeps the quadrilateral between its positions at both ends;
+    on a pivot it sweeps the two sectors its halves turn through.  Areas are square metres; the
+    second counts area swept n times n - 1 times.
+    """
+    poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
+    half = tool_width / 2.0
+    normals = np.column_stack([-np.sin(poses[:, 2]), np.cos(poses[:, 2])]) * half
+    left, right = poses[:, :2] + normals, poses[:, :2] - normals
+    lengths, turns = piece_lengths_and_turns(poses)
+    moving = lengths > _SLACK_M
+    index = np.flatnonzero(moving)
+    quads = shapely.polygons(np.stack([left[index], left[index + 1], right[index + 1],
+                                       right[index]], axis=1))
+    # A quadrilateral whose tool positions cross (a curve tighter than half the tool) is valid
+    # as the two triangles it folds into.
+    pieces = list(shapely.make_valid(quads))
+    for at in np.flatnonzero(~moving & (turns > _STRAIGHT)):
+        centre, start, turn = poses[at, :2], poses[at, 2], _wrap(poses[at + 1, 2] - poses[at, 2])
+        angles = start + np.linspace(0.0, float(turn), max(2, math.ceil(abs(turn) * 16)))
+        rim = np.column_stack([-np.sin(angles), np.cos(angles)]) * half
+        for side in (1.0, -1.0):
+            pieces.append(shapely.Polygon(np.vstack([centre, centre + side * rim])))
+    if not pieces:
+        return 0.0, 0.0
+    pieces = shapely.intersection(np.array(pieces, dtype=object), water)
+    swept = float(shapely.area(shapely.union_all(pieces)))
+    return swept, max(0.0, float(shapely.area(pieces).sum()) - swept)
+
+
+def _to_map_frame(local, origin):
+    origin_x, origin_y, yaw = origin
+    cos_yaw, sin_yaw = math.cos(yaw), math.sin(yaw)
+    x, y = local[:, 0], local[:, 1]
+    return np.column_stack([origin_x + cos_yaw * x - sin_yaw * y,
+                            origin_y + sin_yaw * x + cos_yaw * y,
+                            _wrap(local[:, 2] + yaw)])
+
+
+def _wrap(angle):
+    return (np.asarray(angle) + math.pi) % (2.0 * math.pi) - math.pi
+
+
+class _PathBuilder:
+    """Turn the corners of a polyline into fillets, Dubins turns and pivots; count each."""
+
+    def __init__(self, corners, radius, spacing, land, clearance_m, navigable, cell_m):
+        self.corners = np.asarray(corners, dtype=np.float64).reshape(-1, 2)
+        self.radius = radius
+        self.spacing = spacing
+        self.land = land
+        self.clearance_m = clearance_m
+        self.navigable = navigable
+        self.cell_m = cell_m
+        self.fillets = self.dubins_turns = self.pivots = 0
+
+    def _sailable(self, curve):
+        """Tell whether a turn keeps the clearance and crosses only navigable coverage cells."""
+        if not self.land.clear(curve[:, :2], self.clearance_m):
+            return False
+        cells = np.floor(curve[:, :2] / self.cell_m).astype(np.int64)
+        height, width = self.navigable.shape
+        # The cells on the line between each two poses, as the boat counts them.
+        crossed = np.concatenate([cells[:1]] + [line_cells(tuple(a), tuple(b))
+                                                for a, b in zip(cells[:-1], cells[1:])])
+        inside = (crossed[:, 0] >= 0) & (crossed[:, 0] < width) & \
+            (crossed[:, 1] >= 0) & (crossed[:, 1] < height)
+        return bool(inside.all() and self.navigable[crossed[:, 1], crossed[:, 0]].all())
+
+    def build(self):
+        corners = self.corners
+        if len(corners) == 1:
+            return np.array([[*corners[0], 0.0]])
+        legs = np.diff(corners, axis=0)
+        lengths = np.hypot(legs[:, 0], legs[:, 1])
+        headings = np.arctan2(legs[:, 1], legs[:, 0])
+        # What each leg lends the turns at its ends: half, or all of it at the path's ends.
+        lend = lengths / 2.0
+        lend[0] = lengths[0] if len(lengths) > 1 else lend[0]
+        lend[-1] = lengths[-1] if len(lengths) > 1 else lend[-1]
+        angles = np.abs(_wrap(np.diff(headings)))
+        tangents = self.radius * np.tan(np.minimum(angles, math.pi - 1e-6) / 2.0)
+        poses = [[*corners[0], headings[0]]]
+        corner = 1
+        while corner < len(corners) - 1:
+            # Two corners whose fillets overlap on the leg between them (a U-turn between lanes
+            # closer than twice the radius) are turned as one; never more, so that a turn
+            # skips at most the one leg between its two corners.
+            last = corner
+            if corner + 1 < len(corners) - 1 and \
+                    tangents[corner - 1] + tangents[corner] > lengths[corner] + _SLACK_M:
+                last = corner + 1
+            poses.extend(self._turn(corner, last, headings, lend, angles, tangents))
+            corner = last + 1
+        poses.append([*corners[-1], headings[-1]])
+        return np.array(poses)
+
+    def _turn(self, first, last, headings, lend, angles, tangents):
+        """Return the poses of the turn at corners ``first`` to ``last`` (leg indices)."""
+        corners = self.corners
+        heading_in, heading_out = headings[first - 1], headings[last]
+        if self.radius > 0:
+            if first == last and angles[first - 1] < math.pi - 1e-6 and \
+                    tangents[first - 1] <= min(lend[first - 1], lend[first]) + _SLACK_M:
+                arc = _fillet(corners[first], heading_in, heading_out, self.radius,
+                              tangents[first - 1], self.spacing)
+                if self._sailable(arc):
+                    self.fillets += 1
+                    return arc
+            # From the first corner to the last: a Dubins curve that began before the corner
+            # would cut off the end of a lane, and the tool would leave it unswept.
+            curve = _dubins(corners[first], heading_in, corners[last], heading_out,
+                            self.radius, self.spacing)
+            if self._sailable(curve):
+                self.dubins_turns += 1
+                return curve
+        # Pivot on every corner of the group, sailing the legs between them straight.
+        poses = []
+        for corner in range(first, last + 1):
+            poses.append([*corners[corner], headings[corner - 1]])
+            poses.append([*corners[corner], headings[corner]])
+            self.pivots += 1
+        return poses
+
+
+def _fillet(corner, heading_in, heading_out, radius, tangent, spacing):
+    """
+    Return poses along the fillet of ``radius`` tangent to both legs of a corner.
+
+    The polyline is the arc's circumscribed polygon: each of its pieces is tangent to the arc,
+    so no point of it comes nearer the arc's centre than ``radius`` (an inscribed polygon's
+    chords would, and a fillet round a land corner would lose the clearance between them).  Its
+    vertices are at most ``spacing`` apart, and each piece turns no tighter than ``radius``.
+    """
+    turn = float(_wrap(heading_out - heading_in))
+    side = math.copysign(1.0, turn)
+    start = corner - tangent * np.array([math.cos(heading_in), math.sin(heading_in)])
+    end = corner + tangent * np.array([math.cos(heading_out), math.sin(heading_out)])
+    centre = start + radius * side * np.array([-math.sin(heading_in), math.cos(heading_in)])
+    # n tangent pieces of angle turn / n between the two tangent points; a middle piece is
+    # 2 r tan(turn / 2n) long.
+    pieces = max(1, math.ceil(abs(turn) / (2.0 * math.atan(spacing / (2.0 * radius)))))
+    half_step = turn / (2 * pieces)
+    # Vertex k is where the tangents at headings heading_in + k step and + (k + 1) step meet.
+    yaws = heading_in + (2 * np.arange(pieces) + 1) * half_step
+    reach = radius / math.cos(half_step)
+    xs = centre[0] + side * reach * np.sin(yaws)
+    ys = centre[1] - side * reach * np.cos(yaws)
+    middle = np.column_stack([xs, ys, yaws])
+    return np.vstack([[*start, heading_in], middle, [*end, heading_out]])
+
+
+def _dubins(begin, heading_in, end, heading_out, radius, spacing):
+    """Return poses along the shortest path of curvature at most 1 / radius (OMPL)."""
+    space = ompl_base.DubinsStateSpace(radius)
+    start, goal, state = space.allocState(), space.allocState(), space.allocState()
+    start.setXY(float(begin[0]), float(begin[1]))
+    start.setYaw(float(heading_in))
+    goal.setXY(float(end[0]), float(end[1]))
+    goal.setYaw(float(heading_out))
+    pieces = max(1, math.ceil(space.distance(start, goal) / spacing))
+    poses = []
+    for fraction in np.linspace(0.0, 1.0, pieces + 1):
+        space.interpolate(start, goal, float(fraction), state)
+        poses.append([state.getX(), state.getY(), state.getYaw()])
+    # The ends exactly on the legs, so that the straight pieces beside them stay straight.
+    poses[0] = [float(begin[0]), float(begin[1]), float(heading_in)]
+    poses[-1] = [float(end[0]), float(end[1]), float(heading_out)]
+    return np.array(poses)

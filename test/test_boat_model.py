@@ -1,0 +1,73 @@
+"""The time model on cases computed by hand, and the boat model's checks."""
+
+import math
+
+from lake_coverage.boat_model import (
+    BoatModel, estimated_time_s, piece_times, time_floor_s)
+from lake_coverage.errors import PlanningInputError
+import numpy as np
+import pytest
+
+# 1.5 m/s, and 30 deg/s = pi / 6 rad/s.
+MODEL = BoatModel(1.5, 1.0, 30.0)
+
+
+def half_circle(radius, pieces):
+    """Poses along a left half circle of ``radius`` from (0, 0) heading +x."""
+    yaws = np.linspace(0.0, math.pi, pieces + 1)
+    return np.column_stack([radius * np.sin(yaws), radius * (1.0 - np.cos(yaws)), yaws])
+
+
+def test_a_straight_run_takes_its_length_over_the_speed():
+    assert estimated_time_s([[0, 0, 0], [30, 0, 0]], MODEL) == pytest.approx(20.0)
+
+
+def test_a_pivot_takes_its_angle_over_the_yaw_rate():
+    # 90 degrees at 30 deg/s, on the spot.
+    assert estimated_time_s([[4, 2, 0], [4, 2, math.pi / 2]], MODEL) == pytest.approx(3.0)
+    # The wrapped angle: from +170 to -170 degrees is a 20 degree turn.
+    poses = [[0, 0, math.radians(170)], [0, 0, math.radians(-170)]]
+    assert estimated_time_s(poses, MODEL) == pytest.approx(20.0 / 30.0)
+
+
+def test_a_half_circle_is_limited_by_the_yaw_rate_when_the_radius_is_small():
+    # Radius 1 m: yaw rate x radius = 0.52 m/s < 1.5 m/s, so 180 deg at 30 deg/s = 6 s.
+    assert estimated_time_s(half_circle(1.0, 64), MODEL) == pytest.approx(6.0)
+
+
+def test_a_half_circle_is_limited_by_the_speed_when_the_radius_is_large():
+    # Radius 10 m: 5.24 m/s allowed by the yaw rate, so the speed limits it: the polyline's
+    # 64 chords of 2 r sin(pi / 128) each, at 1.5 m/s.
+    chords = 64 * 2 * 10.0 * math.sin(math.pi / 128)
+    assert estimated_time_s(half_circle(10.0, 64), MODEL) == pytest.approx(chords / 1.5)
+    assert chords / 1.5 == pytest.approx(10.0 * math.pi / 1.5, rel=1e-3)
+
+
+def test_piece_times_take_the_slower_limit_piece_by_piece():
+    poses = [[0, 0, 0], [3, 0, 0], [3, 0, math.pi], [0, 0, math.pi]]
+    assert piece_times(poses, MODEL).tolist() == pytest.approx([2.0, 6.0, 2.0])
+
+
+def test_the_floor_is_the_area_over_tool_width_times_speed():
+    assert time_floor_s(3000.0, 2.0, MODEL) == pytest.approx(1000.0)
+
+
+def test_the_turning_radius_defaults_to_half_the_tool_width():
+    assert BoatModel().resolved(3.0) == BoatModel(1.5, 1.5, 30.0)
+    assert BoatModel(turn_radius_m=0).resolved(3.0).turn_radius_m == 0.0
+
+
+@pytest.mark.parametrize('model, message', [
+    (BoatModel(speed_mps=0.0), 'speed (speed_mps) must be a positive number of m/s, got 0.0'),
+    (BoatModel(speed_mps=math.nan), 'speed (speed_mps) must be a positive number of m/s'),
+    (BoatModel(yaw_rate_dps=-3.0), 'yaw rate (yaw_rate_dps) must be a positive number of deg/s'),
+    (BoatModel(turn_radius_m=-1.0),
+     'turning radius (turn_radius_m) must be a number of metres, 0 or more, got -1.0'),
+    (BoatModel(turn_radius_m=math.inf), 'turning radius (turn_radius_m) must be a number'),
+    (BoatModel(speed_mps='fast'),
+     "speed (speed_mps) must be a positive number of m/s, got 'fast'"),
+])
+def test_bad_models_name_the_parameter(model, message):
+    with pytest.raises(PlanningInputError) as raised:
+        model.resolved(1.0)
+    assert str(raised.value).startswith(message)

@@ -1,0 +1,241 @@
+"""The sailed path: turns within the radius, exact clearance along the path, the swept area."""
+
+import math
+
+from conftest import example_count, PAPER_LAKE_YAML, record_reliability
+from hypothesis import given, settings, strategies as st
+from lake_coverage.boat_model import BoatModel, piece_lengths_and_turns
+from lake_coverage.coverage_grid import build_coverage_grid
+from lake_coverage.errors import PlanningInputError
+from lake_coverage.maps import LakeMap, load_map
+from lake_coverage.planners import DEFAULT_PLANNER
+from lake_coverage.planning import plan_coverage
+from lake_coverage.route import CoverageRoute, measure_route, measure_sweep
+from lake_coverage.sailing import LandClearance, sail_route
+import numpy as np
+import pytest
+import shapely
+from test_coverage_grid import boats_on_lakes
+
+
+def lake(rows):
+    """Return a LakeMap of 1 m cells from strings, the top row first; '.' water, '#' land."""
+    land = np.array([[ch == '#' for ch in row] for row in reversed(rows)])
+    return LakeMap(np.where(land, 100, 0).astype(np.int8), 1.0)
+
+
+def route_of(lake_map, cells, connectivity=8):
+    """Return a CoverageRoute over the map's own grid that sails ``cells`` as given."""
+    grid = build_coverage_grid(lake_map)
+    cells = np.array(cells, dtype=np.int64)
+    metrics = measure_route(cells, grid.navigable, 1.0)
+    return CoverageRoute('by hand', tuple(cells[0]), connectivity, cells, metrics,
+                         np.zeros((0, 2), dtype=np.int64), grid, measure_sweep(metrics, grid))
+
+
+TWO_LANES = lake(['........',
+                  '........'])
+U_TURN = [(x, 1) for x in range(8)] + [(x, 0) for x in range(7, -1, -1)]
+
+
+def test_a_u_turn_between_lanes_one_tool_apart_is_a_half_circle():
+    sailed = sail_route(route_of(TWO_LANES, U_TURN), TWO_LANES, BoatModel())
+    assert (sailed.fillets, sailed.dubins_turns, sailed.pivots) == (2, 0, 0)
+    assert 0.5 <= sailed.tightest_radius_m <= 0.51
+    # Straight to x = 7, a half circle of radius 0.5 round (7, 1), straight back.
+    assert sailed.poses[0].tolist() == [0.5, 1.5, 0.0]
+    assert sailed.poses[1].tolist() == pytest.approx([7.0, 1.5, 0.0])
+    assert sailed.poses[-2, :2].tolist() == pytest.approx([7.0, 0.5])
+    assert sailed.poses[-1, :2].tolist() == pytest.approx([0.5, 0.5])
+    assert np.cos(sailed.poses[-2:, 2]) == pytest.approx([-1.0, -1.0])
+    arc = sailed.poses[1:-1]
+    # Its polyline is tangent to the circle: no nearer the centre than 0.5 m, its corners a
+    # little farther, and at most a quarter of the tool apart.
+    assert shapely.distance(shapely.Point(7.0, 1.0), shapely.LineString(arc[:, :2])) == \
+        pytest.approx(0.5)
+    assert np.all(np.hypot(arc[:, 0] - 7.0, arc[:, 1] - 1.0) <= 0.52)
+    assert np.max(np.hypot(*np.diff(arc[:, :2], axis=0).T)) <= 0.25 + 1e-9
+    # 13 m straight at 1.5 m/s; 180 degrees at 30 deg/s, since 0.5 m x 30 deg/s < 1.5 m/s.
+    assert sailed.estimated_time_s == pytest.approx(13.0 / 1.5 + 6.0)
+    assert sailed.turning_deg == pytest.approx(180.0)
+    # The lanes keep 0.5 m from the map's edge, and so does the top of the half circle.
+    assert sailed.lowest_clearance_m == pytest.approx(0.5)
+    assert sailed.too_close_m == 0.0
+    assert sailed.time_floor_s == pytest.approx(16.0 / 1.5)
+
+
+def test_radius_zero_pivots_on_the_corners_of_the_route():
+    sailed = sail_route(route_of(TWO_LANES, U_TURN), TWO_LANES, BoatModel(turn_radius_m=0.0))
+    assert (sailed.fillets, sailed.dubins_turns, sailed.pivots) == (0, 0, 2)
+    assert sailed.poses[:, :2].tolist() == [
+        [0.5, 1.5], [7.5, 1.5], [7.5, 1.5], [7.5, 0.5], [7.5, 0.5], [0.5, 0.5]]
+    assert sailed.estimated_time_s == pytest.approx(15.0 / 1.5 + 6.0)
+    assert sailed.length_m == pytest.approx(15.0)
+    assert sailed.tightest_radius_m is None
+
+
+def test_a_reversal_with_no_room_for_a_bulb_pivots():
+    corridor = lake(['......'])
+    cells = [(x, 0) for x in range(6)] + [(x, 0) for x in range(4, -1, -1)]
+    sailed = sail_route(route_of(corridor, cells), corridor, BoatModel())
+    assert (sailed.fillets, sailed.dubins_turns, sailed.pivots) == (0, 0, 1)
+    assert sailed.lowest_clearance_m == pytest.approx(0.5)
+
+
+def test_a_reversal_in_open_water_is_a_bulb_turn_within_the_radius():
+    open_water = lake(['.' * 12] * 7)
+    cells = [(x, 3) for x in range(7)] + [(x, 3) for x in range(5, -1, -1)]
+    sailed = sail_route(route_of(open_water, cells), open_water, BoatModel(turn_radius_m=1.0))
+    assert (sailed.fillets, sailed.dubins_turns, sailed.pivots) == (0, 1, 0)
+    assert sailed.tightest_radius_m >= 1.0 - 1e-9
+    assert sailed.too_close_m == 0.0
+
+
+def test_a_diagonal_step_past_a_land_corner_is_sailed_round_it():
+    corner = lake(['..',
+                   '.#'])
+    sailed = sail_route(route_of(corner, [(0, 0), (1, 1)]), corner, BoatModel())
+    # The diagonal from (0.5, 0.5) to (1.5, 1.5) would touch the land square at (1, 1); the
+    # path goes through cell (0, 1) instead, a quarter circle of radius 0.5 round that corner.
+    assert sailed.corners_cleared == 1
+    assert sailed.cells.tolist() == [[0, 0], [0, 1], [1, 1]]
+    assert sailed.fillets == 1
+    assert sailed.lowest_clearance_m == pytest.approx(0.5)
+    assert sailed.too_close_m == 0.0
+    assert (sailed.revisits, sailed.repetition_rate) == (0, 0.0)
+
+
+def test_land_clearance_is_exact_along_a_segment():
+    corner = lake(['..',
+                   '.#'])
+    land = LandClearance(corner.water, 1.0)
+    # Through the land square's corner (1, 1): 0 m from land, and every point but the two ends
+    # is closer than 0.5 m.
+    assert land.segment_distances([[0.5, 0.5]], [[1.5, 1.5]]).tolist() == [0.0]
+    assert land.too_close_m([[0.5, 0.5], [1.5, 1.5]], 0.5) == pytest.approx(math.sqrt(2), abs=1e-3)
+    # Along the top row: 0.5 m from the map's top edge and from the square below.
+    assert land.distances([[0.5, 1.5], [1.5, 1.5]]).tolist() == [0.5]
+    assert land.clear([[0.5, 1.5], [1.5, 1.5]], 0.5)
+    assert not land.clear([[0.5, 1.5], [1.5, 1.5]], 0.51)
+
+
+def test_the_swept_area_of_a_straight_lane_is_its_rectangle():
+    corridor = lake(['......'])
+    cells = [(x, 0) for x in range(6)]
+    sailed = sail_route(route_of(corridor, cells), corridor, BoatModel())
+    # From centre to centre: 5 m of the 6 m lane, the tool 1 m wide.
+    assert sailed.swept_m2 == pytest.approx(5.0)
+    assert sailed.sweepable_m2 == pytest.approx(6.0)
+    assert sailed.swept_twice_m2 == pytest.approx(0.0)
+
+
+def test_a_pivot_sweeps_the_two_sectors_its_halves_turn_through():
+    corridor = lake(['......'])
+    cells = [(x, 0) for x in range(6)] + [(x, 0) for x in range(4, -1, -1)]
+    sailed = sail_route(route_of(corridor, cells), corridor, BoatModel(turn_radius_m=0.0))
+    # Out and back over the same 5 m x 1 m, and on the spot at (5.5, 0.5) a whole disc of
+    # radius 0.5 (two half discs), which fits in the corridor: its half beyond x = 5.5 is new.
+    assert sailed.swept_m2 == pytest.approx(5.0 + math.pi / 8, abs=1e-3)
+    # Swept with multiplicity: 5 + pi / 4 + 5, less the 5 + pi / 8 swept at all.
+    assert sailed.swept_twice_m2 == pytest.approx(5.0 + math.pi / 8, abs=1e-3)
+
+
+def test_the_json_path_is_in_the_map_frame_with_headings():
+    rotated = LakeMap(TWO_LANES.occupancy, 2.0, (10.0, -4.0, math.pi / 2))
+    sailed = sail_route(route_of(rotated, U_TURN), rotated, BoatModel(turn_radius_m=0.0))
+    path = sailed.as_dict()
+    assert path['frame'] == 'map'
+    # Cell (0, 1) centre (0.5, 1.5) cells = (1, 3) m, rotated by 90 degrees from (10, -4).
+    assert path['points'][0] == pytest.approx([10.0 - 3.0, -4.0 + 1.0, math.pi / 2])
+
+
+def test_a_bad_model_is_refused_before_anything_is_sailed():
+    with pytest.raises(PlanningInputError, match='yaw rate'):
+        sail_route(route_of(TWO_LANES, U_TURN), TWO_LANES, BoatModel(yaw_rate_dps=0.0))
+
+
+def land_distance(points, water, resolution):
+    """Brute force: the distance from each point to every land square and to the map's edge."""
+    height, width = water.shape
+    rows, columns = np.nonzero(~water)
+    x, y = points[:, :1], points[:, 1:2]
+    dx = np.maximum(np.maximum(columns * resolution - x, x - (columns + 1) * resolution), 0.0)
+    dy = np.maximum(np.maximum(rows * resolution - y, y - (rows + 1) * resolution), 0.0)
+    squares = np.hypot(dx, dy).min(axis=1) if len(rows) else np.full(len(points), np.inf)
+    edge = np.minimum.reduce([points[:, 0], points[:, 1], width * resolution - points[:, 0],
+                              height * resolution - points[:, 1]])
+    return np.minimum(squares, edge)
+
+
+def dense_samples(poses, spacing):
+    """Points along the polyline of ``poses`` at most ``spacing`` apart, the ends included."""
+    points = [poses[:1, :2]]
+    for start, end in zip(poses[:-1, :2], poses[1:, :2]):
+        count = max(1, math.ceil(np.hypot(*(end - start)) / spacing))
+        fractions = np.arange(1, count + 1)[:, None] / count
+        points.append(start + fractions * (end - start))
+    return np.concatenate(points)
+
+
+@st.composite
+def sailing_boats_on_lakes(draw):
+    """Draw a random lake and boat of test_coverage_grid, and a random turning radius."""
+    lake_map, boat = draw(boats_on_lakes())
+    radius = draw(st.sampled_from([None, 0.0, 0.5, 1.0, 3.0]))
+    tool_width = boat.resolved(lake_map.resolution).tool_width_m
+    model = BoatModel(turn_radius_m=None if radius is None else radius * tool_width)
+    return lake_map, boat, model
+
+
+@settings(max_examples=example_count(150))
+@given(case=sailing_boats_on_lakes())
+def test_sailed_paths_turn_within_the_radius_and_measure_their_clearance_exactly(case):
+    lake_map, boat, model = case
+    try:
+        route = plan_coverage(lake_map, DEFAULT_PLANNER, boat=boat)
+    except PlanningInputError:
+        return  # no sweepable water for this boat: test_coverage_grid covers the refusal
+    sailed = sail_route(route, lake_map, model)
+    radius = sailed.model.turn_radius_m
+    lengths, turns = piece_lengths_and_turns(sailed.poses)
+    # Every piece that turns while moving is an arc of at least the radius; every turn on the
+    # spot is a counted pivot.
+    curved = (lengths > 1e-9) & (turns > 1e-9)
+    assert np.all(lengths[curved] / (2 * np.sin(turns[curved] / 2)) >= radius * (1 - 1e-6))
+    assert np.count_nonzero((lengths <= 1e-9) & (turns > 1e-9)) == sailed.pivots
+    # The clearance against a brute-force distance at samples a tenth of a map cell apart:
+    # the reported lowest is exact, so no sample is below it and the nearest is within half
+    # the spacing above it (the distance changes by at most the distance moved).
+    spacing = lake_map.resolution / 10.0
+    sampled = land_distance(dense_samples(sailed.poses, spacing), lake_map.water,
+                            lake_map.resolution)
+    assert sampled.min() >= sailed.lowest_clearance_m - 1e-9
+    assert sampled.min() <= sailed.lowest_clearance_m + spacing / 2 + 1e-9
+    if sailed.too_close_m == 0.0:
+        assert sampled.min() >= sailed.clearance_m - 1e-9
+    else:
+        assert sampled.min() < sailed.clearance_m
+    # The time is at least what the speed and the yaw rate allow, and sweeps no more than is.
+    assert sailed.estimated_time_s >= sailed.length_m / model.speed_mps - 1e-9
+    assert sailed.estimated_time_s >= sailed.turning_deg / model.yaw_rate_dps - 1e-9
+    assert 0.0 <= sailed.swept_m2 <= sailed.sweepable_m2 + 1e-6
+    assert sailed.sweepable_m2 == pytest.approx(route.sweep.sweepable_m2)
+    # It starts and ends where the route does.
+    centres = (route.cells[[0, -1]] + 0.5) * route.grid.boat.tool_width_m
+    assert sailed.poses[[0, -1], :2] == pytest.approx(centres)
+    record_reliability('random boats sailed on random lakes (hypothesis)', 1,
+                       'turns within the radius or counted pivots, clearance measured exactly')
+
+
+def test_the_paper_lake_sailed_by_the_default_boat_clears_five_land_corners():
+    paper_lake = load_map(PAPER_LAKE_YAML)
+    route = plan_coverage(paper_lake)
+    sailed = sail_route(route, paper_lake, BoatModel())
+    # The route visits every cell once only by five diagonal steps past land corners, which a
+    # hull one cell wide cannot sail; round those corners the path keeps 0.5 m everywhere and
+    # sails five cells twice.  No route visits every cell once without such steps (an
+    # exhaustive search, docs/sailing.md).
+    assert route.metrics.revisits == 0
+    assert sailed.corners_cleared == 5
+    assert (sailed.revisits, sailed.too_close_m) == (5, 0.0)
+    assert sailed.lowest_clearance_m == pytest.approx(0.5)
