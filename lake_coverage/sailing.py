@@ -27,6 +27,7 @@ frame.
 
 from dataclasses import dataclass
 import math
+import time
 
 from lake_coverage.boat_model import (
     estimated_time_s, piece_lengths_and_turns, time_floor_s)
@@ -64,13 +65,17 @@ class SailedPath:
     :ivar tightest_radius_m: the smallest radius of curvature of a curved piece, or None.
     :ivar sweepable_m2: the navigable water reachable from the start (the route's).
     :ivar swept_m2: the part of it the tool sweeps along the path (``swept_area``).
-    :ivar swept_twice_m2: area the tool sweeps more than once, counted as often as it is.
+    :ivar swept_twice_m2: area the tool sweeps more than once, counted as often as it is
+        (``swept_area``).
     :ivar corners_cleared: diagonal steps of the route sailed round a land corner instead
         (``clear_corners``).
     :ivar cells: int array (N, 2): the coverage cells the path visits in order, the route's
         with those detours.
     :ivar revisits: visits beyond the first of ``cells``.
     :ivar repetition_rate: ``revisits`` / the distinct cells of ``cells``.
+    :ivar smoothing_time_s: wall time of making the path (the land index, clearing corners,
+        the turns), seconds.
+    :ivar measuring_time_s: wall time of measuring it (clearance, swept area), seconds.
     """
 
     poses: np.ndarray
@@ -93,6 +98,8 @@ class SailedPath:
     cells: np.ndarray
     revisits: int
     repetition_rate: float
+    smoothing_time_s: float = 0.0
+    measuring_time_s: float = 0.0
 
     @property
     def swept_coverage(self):
@@ -127,6 +134,8 @@ class SailedPath:
             'corners_cleared': self.corners_cleared,
             'revisits': self.revisits,
             'repetition_rate': self.repetition_rate,
+            'smoothing_time_s': self.smoothing_time_s,
+            'measuring_time_s': self.measuring_time_s,
         }
 
     def as_dict(self):
@@ -175,6 +184,15 @@ class LandClearance:
         return self._nearest(shapely.linestrings(np.stack(
             [np.asarray(starts, dtype=np.float64), np.asarray(ends, dtype=np.float64)], axis=1)))
 
+    def segments_within(self, starts, ends, clearance_m):
+        """Tell which segments from ``starts`` to ``ends`` come closer to land than that."""
+        segments = shapely.linestrings(np.stack(
+            [np.asarray(starts, dtype=np.float64), np.asarray(ends, dtype=np.float64)], axis=1))
+        found = np.zeros(len(segments), dtype=bool)
+        pairs = self.tree.query(segments, predicate='dwithin', distance=clearance_m - _SLACK_M)
+        found[pairs[0]] = True
+        return found
+
     def _nearest(self, pieces):
         indices, found = self.tree.query_nearest(pieces, return_distance=True)
         distance = np.full(len(pieces), np.inf)
@@ -198,7 +216,11 @@ class LandClearance:
 
     def clear(self, points, clearance_m):
         """Tell whether the whole polyline ``points`` keeps ``clearance_m`` from land."""
-        return bool(np.all(self.distances(points) >= clearance_m - _SLACK_M))
+        points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        line = shapely.points(points[0]) if len(points) == 1 else shapely.LineString(points)
+        # Land strictly within the clearance: a lane exactly the clearance away is clear.
+        return len(self.tree.query(line, predicate='dwithin',
+                                   distance=clearance_m - _SLACK_M)) == 0
 
 
 def sail_route(route, lake_map, model):
@@ -214,14 +236,16 @@ def sail_route(route, lake_map, model):
     tool_width = route.grid.boat.tool_width_m
     model = model.resolved(tool_width)
     clearance_m = route.grid.boat.clearance_m
+    began = time.perf_counter()
     land = LandClearance(lake_map.water, lake_map.resolution)
     cells, corners_cleared = clear_corners(route.cells, route.grid.navigable, land, clearance_m,
                                            tool_width)
-    sailed_metrics = measure_route(cells, route.grid.navigable, tool_width)
     corners = (waypoints_of(cells) + 0.5) * tool_width
     builder = _PathBuilder(corners, model.turn_radius_m, tool_width / 4.0, land, clearance_m,
                            route.grid.navigable, tool_width)
     local = builder.build()
+    smoothed = time.perf_counter()
+    sailed_metrics = measure_route(cells, route.grid.navigable, tool_width)
     lengths, turns = piece_lengths_and_turns(local)
     curved = (lengths > 0) & (turns > _STRAIGHT)
     sweepable = sweepable_water(route.grid.navigable, route.start, tool_width)
@@ -248,6 +272,8 @@ def sail_route(route, lake_map, model):
         cells=cells,
         revisits=sailed_metrics.revisits,
         repetition_rate=sailed_metrics.repetition_rate,
+        smoothing_time_s=smoothed - began,
+        measuring_time_s=time.perf_counter() - smoothed,
     )
 
 
@@ -271,16 +297,32 @@ def clear_corners(cells, navigable, land, clearance_m, cell_m):
     diagonal = np.flatnonzero((steps[:, 0] != 0) & (steps[:, 1] != 0)) if len(steps) else []
     if len(diagonal) == 0:
         return cells, 0
+    # Only a step with a cell beside it that is not navigable cuts a corner; the others keep
+    # to navigable squares, and the path's measured clearance covers them.
+    begin, end = cells[diagonal], cells[diagonal + 1]
+    beside = navigable[begin[:, 1], end[:, 0]] & navigable[end[:, 1], begin[:, 0]]
+    diagonal = diagonal[~beside]
+    if len(diagonal) == 0:
+        return cells, 0
     centres = (cells + 0.5) * cell_m
-    distance = land.segment_distances(centres[diagonal], centres[diagonal + 1])
-    detours = {}
-    for index in diagonal[distance < clearance_m - _SLACK_M]:
+    too_close = land.segments_within(centres[diagonal], centres[diagonal + 1], clearance_m)
+    # Both ways round each such step, checked together: two straight steps each.
+    steps_round = []
+    for index in diagonal[too_close]:
         (x0, y0), (x1, y1) = cells[index], cells[index + 1]
-        for x, y in ((x1, y0), (x0, y1)):
-            if navigable[y, x] and land.clear(
-                    (np.array([[x0, y0], [x, y], [x1, y1]]) + 0.5) * cell_m, clearance_m):
-                detours[int(index)] = (x, y)
-                break
+        steps_round += [(int(index), (x, y)) for x, y in ((x1, y0), (x0, y1))
+                        if navigable[y, x]]
+    detours = {}
+    if steps_round:
+        via = (np.array([cell for _, cell in steps_round]) + 0.5) * cell_m
+        before = centres[[index for index, _ in steps_round]]
+        after = centres[[index + 1 for index, _ in steps_round]]
+        blocked = land.segments_within(np.vstack([before, via]), np.vstack([via, after]),
+                                       clearance_m)
+        blocked = blocked[:len(via)] | blocked[len(via):]
+        for (index, cell), closed in zip(steps_round, blocked):
+            if not closed and index not in detours:
+                detours[index] = cell
     if not detours:
         return cells, 0
     pieces, begin = [], 0
@@ -313,8 +355,9 @@ def swept_area(poses, tool_width, water):
 
     The tool is a segment of ``tool_width``, across the heading and centred on the path.  Along
     a piece between two poses it sweeps the quadrilateral between its positions at both ends;
-    on a pivot it sweeps the two sectors its halves turn through.  Areas are square metres; the
-    second counts area swept n times n - 1 times.
+    on a pivot it sweeps the two sectors its halves turn through.  Areas are square metres: the
+    first is of ``water``; the second counts area swept n times n - 1 times, wherever the tool
+    sweeps it (over the water within the clearance too).
     """
     poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
     half = tool_width / 2.0
@@ -336,9 +379,12 @@ def swept_area(poses, tool_width, water):
             pieces.append(shapely.Polygon(np.vstack([centre, centre + side * rim])))
     if not pieces:
         return 0.0, 0.0
-    pieces = shapely.intersection(np.array(pieces, dtype=object), water)
-    swept = float(shapely.area(shapely.union_all(pieces)))
-    return swept, max(0.0, float(shapely.area(pieces).sum()) - swept)
+    # One union, then one intersection with the water: clipping every piece by a large water
+    # polygon first took most of the time.
+    union = shapely.union_all(np.array(pieces, dtype=object))
+    swept = float(shapely.area(shapely.intersection(union, water)))
+    twice = float(shapely.area(np.array(pieces, dtype=object)).sum()) - float(union.area)
+    return swept, max(0.0, twice)
 
 
 def _to_map_frame(local, origin):
@@ -355,7 +401,12 @@ def _wrap(angle):
 
 
 class _PathBuilder:
-    """Turn the corners of a polyline into fillets, Dubins turns and pivots; count each."""
+    """
+    Turn the corners of a polyline into fillets, Dubins turns and pivots; count each.
+
+    The candidate turns of all corners are made first and checked together (one query of the
+    land index for all of them), fillets before Dubins curves.
+    """
 
     def __init__(self, corners, radius, spacing, land, clearance_m, navigable, cell_m):
         self.corners = np.asarray(corners, dtype=np.float64).reshape(-1, 2)
@@ -367,18 +418,28 @@ class _PathBuilder:
         self.cell_m = cell_m
         self.fillets = self.dubins_turns = self.pivots = 0
 
-    def _sailable(self, curve):
-        """Tell whether a turn keeps the clearance and crosses only navigable coverage cells."""
-        if not self.land.clear(curve[:, :2], self.clearance_m):
-            return False
-        cells = np.floor(curve[:, :2] / self.cell_m).astype(np.int64)
+    def _sailable(self, curves):
+        """Tell which turns keep the clearance and cross only navigable coverage cells."""
+        if not curves:
+            return np.zeros(0, dtype=bool)
+        points = [curve[:, :2] for curve in curves]
+        owner = np.concatenate([np.full(len(curve) - 1, index)
+                                for index, curve in enumerate(points)])
+        starts = np.concatenate([curve[:-1] for curve in points])
+        ends = np.concatenate([curve[1:] for curve in points])
+        sailable = np.ones(len(curves), dtype=bool)
+        sailable[owner[self.land.segments_within(starts, ends, self.clearance_m)]] = False
         height, width = self.navigable.shape
-        # The cells on the line between each two poses, as the boat counts them.
-        crossed = np.concatenate([cells[:1]] + [line_cells(tuple(a), tuple(b))
-                                                for a, b in zip(cells[:-1], cells[1:])])
-        inside = (crossed[:, 0] >= 0) & (crossed[:, 0] < width) & \
-            (crossed[:, 1] >= 0) & (crossed[:, 1] < height)
-        return bool(inside.all() and self.navigable[crossed[:, 1], crossed[:, 0]].all())
+        for index in np.flatnonzero(sailable):
+            cells = np.floor(points[index] / self.cell_m).astype(np.int64)
+            # The cells on the line between each two poses, as the boat counts them.
+            crossed = np.concatenate([cells[:1]] + [line_cells(tuple(a), tuple(b))
+                                                    for a, b in zip(cells[:-1], cells[1:])])
+            inside = (crossed[:, 0] >= 0) & (crossed[:, 0] < width) & \
+                (crossed[:, 1] >= 0) & (crossed[:, 1] < height)
+            sailable[index] = inside.all() and \
+                self.navigable[crossed[:, 1], crossed[:, 0]].all()
+        return sailable
 
     def build(self):
         corners = self.corners
@@ -393,8 +454,7 @@ class _PathBuilder:
         lend[-1] = lengths[-1] if len(lengths) > 1 else lend[-1]
         angles = np.abs(_wrap(np.diff(headings)))
         tangents = self.radius * np.tan(np.minimum(angles, math.pi - 1e-6) / 2.0)
-        poses = [[*corners[0], headings[0]]]
-        corner = 1
+        groups, corner = [], 1
         while corner < len(corners) - 1:
             # Two corners whose fillets overlap on the leg between them (a U-turn between lanes
             # closer than twice the radius) are turned as one; never more, so that a turn
@@ -403,37 +463,43 @@ class _PathBuilder:
             if corner + 1 < len(corners) - 1 and \
                     tangents[corner - 1] + tangents[corner] > lengths[corner] + _SLACK_M:
                 last = corner + 1
-            poses.extend(self._turn(corner, last, headings, lend, angles, tangents))
+            groups.append((corner, last))
             corner = last + 1
-        poses.append([*corners[-1], headings[-1]])
-        return np.array(poses)
-
-    def _turn(self, first, last, headings, lend, angles, tangents):
-        """Return the poses of the turn at corners ``first`` to ``last`` (leg indices)."""
-        corners = self.corners
-        heading_in, heading_out = headings[first - 1], headings[last]
+        turns = [None] * len(groups)
         if self.radius > 0:
-            if first == last and angles[first - 1] < math.pi - 1e-6 and \
-                    tangents[first - 1] <= min(lend[first - 1], lend[first]) + _SLACK_M:
-                arc = _fillet(corners[first], heading_in, heading_out, self.radius,
-                              tangents[first - 1], self.spacing)
-                if self._sailable(arc):
+            fits = [index for index, (first, last) in enumerate(groups)
+                    if first == last and angles[first - 1] < math.pi - 1e-6
+                    and tangents[first - 1] <= min(lend[first - 1], lend[first]) + _SLACK_M]
+            arcs = [_fillet(corners[groups[i][0]], headings[groups[i][0] - 1],
+                            headings[groups[i][0]], self.radius, tangents[groups[i][0] - 1],
+                            self.spacing) for i in fits]
+            for index, arc, ok in zip(fits, arcs, self._sailable(arcs)):
+                if ok:
+                    turns[index] = arc
                     self.fillets += 1
-                    return arc
             # From the first corner to the last: a Dubins curve that began before the corner
             # would cut off the end of a lane, and the tool would leave it unswept.
-            curve = _dubins(corners[first], heading_in, corners[last], heading_out,
-                            self.radius, self.spacing)
-            if self._sailable(curve):
-                self.dubins_turns += 1
-                return curve
-        # Pivot on every corner of the group, sailing the legs between them straight.
-        poses = []
-        for corner in range(first, last + 1):
-            poses.append([*corners[corner], headings[corner - 1]])
-            poses.append([*corners[corner], headings[corner]])
-            self.pivots += 1
-        return poses
+            space = ompl_base.DubinsStateSpace(self.radius)
+            rest = [index for index, turn in enumerate(turns) if turn is None]
+            curves = [_dubins(space, corners[groups[i][0]], headings[groups[i][0] - 1],
+                              corners[groups[i][1]], headings[groups[i][1]], self.spacing)
+                      for i in rest]
+            for index, curve, ok in zip(rest, curves, self._sailable(curves)):
+                if ok:
+                    turns[index] = curve
+                    self.dubins_turns += 1
+        poses = [[*corners[0], headings[0]]]
+        for (first, last), turn in zip(groups, turns):
+            if turn is not None:
+                poses.extend(turn)
+                continue
+            # Pivot on every corner of the group, sailing the legs between them straight.
+            for corner in range(first, last + 1):
+                poses.append([*corners[corner], headings[corner - 1]])
+                poses.append([*corners[corner], headings[corner]])
+                self.pivots += 1
+        poses.append([*corners[-1], headings[-1]])
+        return np.array(poses)
 
 
 def _fillet(corner, heading_in, heading_out, radius, tangent, spacing):
@@ -463,9 +529,8 @@ def _fillet(corner, heading_in, heading_out, radius, tangent, spacing):
     return np.vstack([[*start, heading_in], middle, [*end, heading_out]])
 
 
-def _dubins(begin, heading_in, end, heading_out, radius, spacing):
-    """Return poses along the shortest path of curvature at most 1 / radius (OMPL)."""
-    space = ompl_base.DubinsStateSpace(radius)
+def _dubins(space, begin, heading_in, end, heading_out, spacing):
+    """Return poses along the shortest path of OMPL's Dubins ``space`` (its turning radius)."""
     start, goal, state = space.allocState(), space.allocState(), space.allocState()
     start.setXY(float(begin[0]), float(begin[1]))
     start.setYaw(float(heading_in))
