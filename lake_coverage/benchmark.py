@@ -206,9 +206,12 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
                             times, peak, sweep=route.sweep,
                             preparation_s=[route.preparation_time_s for route in routes])
             if planner in sail:
-                result.sailed = sail_route(route, lake_map, model or BoatModel())
-                result.pivoting = sail_route(route, lake_map, replace(
-                    model or BoatModel(), turn_radius_m=0.0))
+                # Only the figures are kept: the poses and cells of every lake would swell this
+                # process, and with it the peak memory measured in the processes it forks.
+                result.sailed, result.pivoting = (
+                    replace(sail_route(route, lake_map, sailing_model), poses=None, cells=None)
+                    for sailing_model in (model or BoatModel(),
+                                          replace(model or BoatModel(), turn_radius_m=0.0)))
             if name in keep:
                 result.lake_map, result.route = lake_map, route
             results.append(result)

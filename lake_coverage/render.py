@@ -117,3 +117,49 @@ def draw_cells(lake_map, cell_grid, cells, path, title):
         axes.plot(*route[0], marker='o', color='#10a010', markersize=8, linestyle='none')
         axes.plot(*route[-1], marker='X', color='#a01090', markersize=8, linestyle='none')
     _finish(figure, axes, title, path)
+
+
+def draw_sailed_path(lake_map, sailed, path, title, close_up):
+    """
+    Write a PNG of the sailed path over the map, beside a close-up of one part of it.
+
+    :param lake_map: the LakeMap the path keeps clear of (drawn in map-frame metres).
+    :param sailed: a ``sailing.SailedPath``.
+    :param close_up: (x0, y0, x1, y1) in map-frame metres: the window of the right panel, where
+        the tool's swath (the tool width across the path) is drawn too.
+    """
+    height, width = lake_map.occupancy.shape
+    resolution = lake_map.resolution
+    origin_x, origin_y, _ = lake_map.origin
+    extent = (origin_x, origin_x + width * resolution, origin_y, origin_y + height * resolution)
+    land = np.where(lake_map.water, 1.0, 0.0)
+    figure, (whole, near) = plt.subplots(1, 2, figsize=(12.0, 5.4), dpi=120,
+                                         gridspec_kw={'width_ratios': [1.45, 1.0]})
+    poses = sailed.poses
+    for axes in (whole, near):
+        axes.imshow(land, origin='lower', cmap=ListedColormap(['#4a4a4a', '#eef4fb']),
+                    vmin=0, vmax=1, interpolation='nearest', extent=extent)
+        axes.set_aspect('equal')
+    whole.plot(poses[:, 0], poses[:, 1], color='#d05a00', linewidth=0.4)
+    x0, y0, x1, y1 = close_up
+    whole.add_patch(plt.Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, color='#1060c0',
+                                  linewidth=1.2))
+    whole.set_title(title, fontsize=9)
+    tool = sailed.tool_width_m
+    normals = np.column_stack([-np.sin(poses[:, 2]), np.cos(poses[:, 2])]) * tool / 2.0
+    for side in (1.0, -1.0):
+        edge = poses[:, :2] + side * normals
+        near.plot(edge[:, 0], edge[:, 1], color='#6aa84f', linewidth=0.6)
+    near.plot(poses[:, 0], poses[:, 1], color='#d05a00', linewidth=1.4, marker='.',
+              markersize=3, label='sailed path (poses)')
+    near.plot([], [], color='#6aa84f', linewidth=0.6, label='edges of the tool swath')
+    near.set_xlim(x0, x1)
+    near.set_ylim(y0, y1)
+    near.legend(loc='upper left', fontsize=7, frameon=True)
+    near.set_title('close-up', fontsize=9)
+    for axes in (whole, near):
+        axes.set_xlabel('x (m)')
+        axes.set_ylabel('y (m)')
+    figure.tight_layout()
+    figure.savefig(path)
+    plt.close(figure)

@@ -2,8 +2,9 @@
 The sailed path: a planned route made into a curve the boat can sail, and measured.
 
 The stage after planning.  A route is a staircase of coverage-cell centres; its waypoints (where
-the heading changes) are the corners of a polyline.  ``sail_route`` replaces each corner by a
-turn the boat's turning radius allows:
+the heading changes) are the corners of a polyline.  ``sail_route`` first sails each diagonal
+step that would pass a land corner closer than the clearance round it, through the cell beside
+it (``clear_corners``), then replaces each corner by a turn the boat's turning radius allows:
 
 1. a *fillet*: a circular arc of the turning radius tangent to both legs, where its tangent
    length ``r tan(angle / 2)`` fits in half of each leg (a U-turn between lanes one tool width
@@ -52,6 +53,7 @@ class SailedPath:
 
     :ivar poses: float array (N, 3): x, y (map frame, metres) and yaw (radians) of the path.
     :ivar model: the resolved ``boat_model.BoatModel``.
+    :ivar tool_width_m: the width the tool sweeps across the path.
     :ivar clearance_m: the clearance the path must keep from land, metres.
     :ivar length_m: the polyline's length.
     :ivar turning_deg: the sum of the heading changes along the path, degrees.
@@ -80,6 +82,7 @@ class SailedPath:
 
     poses: np.ndarray
     model: object
+    tool_width_m: float
     clearance_m: float
     length_m: float
     turning_deg: float
@@ -254,6 +257,7 @@ def sail_route(route, lake_map, model):
     return SailedPath(
         poses=_to_map_frame(local, lake_map.origin),
         model=model,
+        tool_width_m=tool_width,
         clearance_m=clearance_m,
         length_m=float(lengths.sum()),
         turning_deg=float(np.degrees(turns.sum())),
