@@ -1,8 +1,9 @@
 """The sailed path: turns within the radius, exact clearance along the path, the swept area."""
 
 import math
+import sys
 
-from conftest import example_count, PAPER_LAKE_YAML, record_reliability
+from conftest import example_count, PAPER_LAKE_YAML, record_reliability, REPOSITORY
 from hypothesis import given, settings, strategies as st
 from lake_coverage.boat_model import BoatModel, piece_lengths_and_turns
 from lake_coverage.coverage_grid import build_coverage_grid
@@ -233,9 +234,22 @@ def test_the_paper_lake_sailed_by_the_default_boat_clears_five_land_corners():
     sailed = sail_route(route, paper_lake, BoatModel())
     # The route visits every cell once only by five diagonal steps past land corners, which a
     # hull one cell wide cannot sail; round those corners the path keeps 0.5 m everywhere and
-    # sails five cells twice.  No route visits every cell once without such steps (an
-    # exhaustive search, docs/sailing.md).
+    # sails five cells twice.  No route visits every cell once without such steps (the next
+    # test).
     assert route.metrics.revisits == 0
     assert sailed.corners_cleared == 5
     assert (sailed.revisits, sailed.too_close_m) == (5, 0.0)
     assert sailed.lowest_clearance_m == pytest.approx(0.5)
+
+
+def test_no_route_visits_every_paper_lake_cell_once_without_passing_a_land_corner():
+    sys.path.insert(0, str(REPOSITORY / 'tools'))
+    from strict_diagonal_search import search, strict_moves
+    paper_lake = load_map(PAPER_LAKE_YAML)
+    water = {(int(x), int(y)) for y, x in zip(*paper_lake.water.nonzero())}
+    route, nodes = search(strict_moves(water), (0, 4))
+    assert route is None and nodes == 319_841
+    # The search does find such a route where there is one: an open 3 x 2 pond.
+    pond = {(x, y) for x in range(3) for y in range(2)}
+    route, _ = search(strict_moves(pond), (0, 0))
+    assert sorted(route) == sorted(pond) and route[0] == (0, 0)
