@@ -79,6 +79,10 @@ def format_sailing(sailed):
         ('swept coverage', f'{sailed.swept_coverage:.2%} ({sailed.swept_m2:,.1f} of '
                            f'{sailed.sweepable_m2:,.1f} m2) by the tool along the path; '
                            f'{sailed.swept_twice_m2:,.1f} m2 swept twice'),
+        ('cells sailed', f'repetition {sailed.repetition_rate:.1%} with '
+                         f'{sailed.corners_cleared} land corners sailed round; as the boat '
+                         f'node counts the path: coverage {sailed.boat_coverage:.1%}, '
+                         f'repetition {sailed.boat_repetition_rate:.1%}'),
     ]
     return '\n'.join(f'{label:<18} {value}' for label, value in rows)
 

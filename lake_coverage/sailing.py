@@ -32,9 +32,11 @@ import time
 
 from lake_coverage.boat_model import (
     estimated_time_s, piece_lengths_and_turns, time_floor_s)
+from lake_coverage.errors import LakeCoverageError
 from lake_coverage.geometry import line_cells
 from lake_coverage.preparation import reachable_from
 from lake_coverage.route import measure_route, merge_consecutive_duplicates, waypoints_of
+from lake_coverage.simulation import BoatSimulation
 import numpy as np
 from ompl import base as ompl_base
 import shapely
@@ -75,6 +77,9 @@ class SailedPath:
         with those detours.
     :ivar revisits: visits beyond the first of ``cells``.
     :ivar repetition_rate: ``revisits`` / the distinct cells of ``cells``.
+    :ivar boat_coverage: the share of the reachable coverage cells the polyline of ``poses``
+        enters, counted as the boat node counts them (``simulation.BoatSimulation``).
+    :ivar boat_repetition_rate: its visits beyond the first over the cells it enters.
     :ivar smoothing_time_s: wall time of making the path (the land index, clearing corners,
         the turns), seconds.
     :ivar measuring_time_s: wall time of measuring it (clearance, swept area), seconds.
@@ -101,6 +106,8 @@ class SailedPath:
     cells: np.ndarray
     revisits: int
     repetition_rate: float
+    boat_coverage: float = 0.0
+    boat_repetition_rate: float = 0.0
     smoothing_time_s: float = 0.0
     measuring_time_s: float = 0.0
 
@@ -137,6 +144,8 @@ class SailedPath:
             'corners_cleared': self.corners_cleared,
             'revisits': self.revisits,
             'repetition_rate': self.repetition_rate,
+            'boat_coverage': self.boat_coverage,
+            'boat_repetition_rate': self.boat_repetition_rate,
             'smoothing_time_s': self.smoothing_time_s,
             'measuring_time_s': self.measuring_time_s,
         }
@@ -253,9 +262,18 @@ def sail_route(route, lake_map, model):
     curved = (lengths > 0) & (turns > _STRAIGHT)
     sweepable = sweepable_water(route.grid.navigable, route.start, tool_width)
     swept, swept_twice = swept_area(local, tool_width, sweepable)
+    poses = _to_map_frame(local, lake_map.origin)
+    # The cells the boat node counts along this path: the path crosses only navigable cells.
+    boat = BoatSimulation(route.grid.lake_map)
+    try:
+        boat.start_path(poses[:, :2])
+    except ValueError as error:
+        raise LakeCoverageError(f'the sailed path is not one the boat can count: {error} (a '
+                                'defect of the sailing stage; please report it)') from None
+    boat.advance(math.inf, 1.0)
     radii = lengths[curved] / (2.0 * np.sin(turns[curved] / 2.0))
     return SailedPath(
-        poses=_to_map_frame(local, lake_map.origin),
+        poses=poses,
         model=model,
         tool_width_m=tool_width,
         clearance_m=clearance_m,
@@ -276,6 +294,8 @@ def sail_route(route, lake_map, model):
         cells=cells,
         revisits=sailed_metrics.revisits,
         repetition_rate=sailed_metrics.repetition_rate,
+        boat_coverage=boat.progress(),
+        boat_repetition_rate=boat.repetition_rate(),
         smoothing_time_s=smoothed - began,
         measuring_time_s=time.perf_counter() - smoothed,
     )

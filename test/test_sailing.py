@@ -63,6 +63,8 @@ def test_a_u_turn_between_lanes_one_tool_apart_is_a_half_circle():
     assert sailed.lowest_clearance_m == pytest.approx(0.5)
     assert sailed.too_close_m == 0.0
     assert sailed.time_floor_s == pytest.approx(16.0 / 1.5)
+    # The boat node, counting the cells on the path, enters all 16 once.
+    assert (sailed.boat_coverage, sailed.boat_repetition_rate) == (1.0, 0.0)
 
 
 def test_radius_zero_pivots_on_the_corners_of_the_route():
@@ -239,6 +241,7 @@ def test_the_paper_lake_sailed_by_the_default_boat_clears_five_land_corners():
     assert route.metrics.revisits == 0
     assert sailed.corners_cleared == 5
     assert (sailed.revisits, sailed.too_close_m) == (5, 0.0)
+    assert sailed.boat_repetition_rate == pytest.approx(5 / 33)
     assert sailed.lowest_clearance_m == pytest.approx(0.5)
 
 
