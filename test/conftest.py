@@ -30,11 +30,15 @@ HYPOTHESIS_PROFILE = os.environ.get('HYPOTHESIS_PROFILE', 'ci')
 if HYPOTHESIS_PROFILE not in EXAMPLE_SCALE:
     raise pytest.UsageError(f'HYPOTHESIS_PROFILE={HYPOTHESIS_PROFILE!r} is not a profile; '
                             f'known profiles: {", ".join(EXAMPLE_SCALE)}')
+#: Under CI (the CI variable set, as CI sets it) every run tries the same examples, so that no
+#: landing waits on a new draw; on a desk every run draws new ones, which is where new
+#: failures show up.  Hypothesis's own ``ci`` profile derandomizes too; this says so here.
+DERANDOMIZE = bool(os.environ.get('CI'))
 for _name in EXAMPLE_SCALE:
-    # No deadline: a large random lake may take seconds, and no example database, so that
-    # every run draws new examples.
-    settings.register_profile(_name, deadline=None, database=None,
-                              suppress_health_check=[HealthCheck.too_slow])
+    # No deadline: a large random lake may take seconds.  No example database, so that
+    # nothing of hypothesis lands in the repository.  A failure prints the blob that replays it.
+    settings.register_profile(_name, deadline=None, database=None, derandomize=DERANDOMIZE,
+                              print_blob=True, suppress_health_check=[HealthCheck.too_slow])
 settings.load_profile(HYPOTHESIS_PROFILE)
 
 
@@ -123,4 +127,5 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
     wall_s = time.monotonic() - config.stash[_STARTED]
     terminalreporter.section('suite time')
     terminalreporter.line(f'wall time {wall_s:.0f} s with {workers} worker process(es), '
-                          f'hypothesis profile {HYPOTHESIS_PROFILE}')
+                          f'hypothesis profile {HYPOTHESIS_PROFILE}'
+                          + (', derandomized (CI)' if DERANDOMIZE else ', new examples'))
