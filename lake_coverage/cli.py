@@ -87,6 +87,24 @@ def format_sailing(sailed):
     return '\n'.join(f'{label:<18} {value}' for label, value in rows)
 
 
+def format_steering(steered, sailed):
+    """Return the table of the kinematic boat that ``plan --steer`` prints."""
+    state = 'reached the end' if steered.finished else f'stopped: {steered.stopped}'
+    cx, cy = steered.current
+    rows = [
+        ('steered boat', f'current ({cx:g}, {cy:g}) m/s; {state}'),
+        ('steered time', f'{steered.time_s:,.1f} s (the estimate: '
+                         f'{sailed.estimated_time_s:,.1f} s)'),
+        ('cross-track error', f'max {steered.max_cross_track_m:.3f} m, RMS '
+                              f'{steered.rms_cross_track_m:.3f} m (tool '
+                              f'{sailed.tool_width_m:g} m)'),
+        ('track clearance', f'{steered.lowest_clearance_m:.3f} m from land at the least'),
+        ('track sweeps', f'{steered.swept_coverage:.2%} of the sweepable water; cells: coverage '
+                         f'{steered.coverage:.1%}, repetition {steered.repetition_rate:.1%}'),
+    ]
+    return '\n'.join(f'{label:<18} {value}' for label, value in rows)
+
+
 def command_plan(arguments):
     """Plan one route, sail it and print its metrics; write JSON and PNG when asked."""
     lake_map = load_map(arguments.map, arguments.max_map_cells)
@@ -100,12 +118,19 @@ def command_plan(arguments):
     sailed = sail_route(route, lake_map, model)
     print(format_metrics(route))
     print(format_sailing(sailed))
+    steered = None
+    if arguments.steer:
+        from lake_coverage.steering import steer
+        steered = steer(route, lake_map, sailed, tuple(arguments.current))
+        print(format_steering(steered, sailed))
     if arguments.json:
         document = route.as_dict()
         document['map'] = str(arguments.map)
         document['resolution'] = lake_map.resolution
         document['sailing'] = sailed.report()
         document['path'] = sailed.as_dict()
+        if steered is not None:
+            document['steering'] = steered.as_dict()
         _write(arguments.json, json.dumps(document, indent=1) + '\n')
     if arguments.png:
         from lake_coverage.render import draw_route, route_title
@@ -267,6 +292,11 @@ def build_parser():
                       help="neighbours per step (default: the planner's own)")
     add_boat_arguments(plan)
     add_boat_model_arguments(plan)
+    plan.add_argument('--steer', action='store_true',
+                      help='also sail the path with the kinematic boat (lake_coverage.steering) '
+                           'and print what it did')
+    plan.add_argument('--current', nargs=2, type=float, default=(0.0, 0.0),
+                      metavar=('CX', 'CY'), help='steady water current for --steer, m/s')
     plan.add_argument('--max-map-cells', type=int, default=DEFAULT_MAX_MAP_CELLS, metavar='N',
                       help='largest map image accepted, width * height '
                            f'(default {DEFAULT_MAX_MAP_CELLS})')

@@ -91,6 +91,8 @@ def test_boat_widths_make_the_coverage_grid_and_the_sweep_report(tmp_path):
      'speed (speed_mps) must be a positive number of m/s, got 0.0'),
     (['plan', PAPER_LAKE_YAML, '--turn-radius', '-2'],
      'turning radius (turn_radius_m) must be a number of metres, 0 or more, got -2.0'),
+    (['plan', PAPER_LAKE_YAML, '--steer', '--current', 'inf', '0'],
+     'the current must be two finite numbers of m/s, got (inf, 0.0)'),
     (['bench', '--quick', '--yaw-rate', 'nan'],
      'yaw rate (yaw_rate_dps) must be a positive number of deg/s, got nan'),
 ])
@@ -119,6 +121,19 @@ def test_plan_sails_the_route_and_writes_the_path_as_json(tmp_path):
     assert sailing['length_m'] == pytest.approx(np.hypot(*np.diff(points[:, :2], axis=0).T).sum())
     assert f'estimated time     {sailing["estimated_time_s"]:,.1f} s' in result.stdout
     assert f'lowest clearance   {sailing["lowest_clearance_m"]:.3f} m' in result.stdout
+
+
+def test_plan_steer_sails_the_path_with_the_kinematic_boat(tmp_path):
+    result = run('plan', PAPER_LAKE_YAML.parent / 'demo_lake.yaml', '--tool-width', '6',
+                 '--hull-width', '4', '--safety-margin', '2', '--turn-radius', '6', '--steer',
+                 '--current', '0.3', '0', '--json', tmp_path / 'route.json')
+    assert result.returncode == 0, result.stderr
+    steering = json.loads((tmp_path / 'route.json').read_text())['steering']
+    assert steering['finished'] and steering['current'] == [0.3, 0.0]
+    # The hull keeps its 2 m from land along the real track.
+    assert steering['lowest_clearance_m'] >= 2.0
+    assert 'steered boat       current (0.3, 0) m/s; reached the end' in result.stdout
+    assert f'max {steering["max_cross_track_m"]:.3f} m' in result.stdout
 
 
 def test_malformed_yaml_and_unreadable_image(tmp_path):

@@ -1,0 +1,460 @@
+"""
+A kinematic boat that steers along a sailed path: line-of-sight guidance, limits, a current.
+
+The boat's state is its position (map frame, metres) and heading (radians).  Through the water
+it moves at speed ``v`` along its heading; over the ground it also drifts with a steady current
+``(cx, cy)`` m/s.  Its limits are the time model's (``boat_model``): ``v`` at most the cruise
+speed, and while it moves a yaw rate at most ``yaw_rate_dps`` and at most ``v / turn_radius_m``,
+so that it never turns tighter than its radius through the water.
+
+Guidance is line of sight (LOS), the marine form of pure pursuit: the boat aims at the point
+``lookahead_m`` along the path ahead of its projection, and crabs into the current so that its
+course over the ground, not its heading, points there.  It slows before the path's curves to the
+speed the yaw rate allows on them, and to a stop where the path pivots (two poses at one point):
+there it turns on the spot, holding its position against the current, as the time model charges
+a pivot.
+
+It never lets its hull touch land: before each step it checks that its centre keeps half the
+hull width from every land square.  A step that would not is retried slower and steered back
+onto the path; if that fails too, or the current is stronger than the boat, the boat stops and
+holds its position, and ``stopped`` says why.
+
+Visits are counted from the tool's footprint: the tool is a segment of the tool width across the
+heading, centred on the boat, and a cell is visited each time the tool starts to sweep over its
+centre.
+"""
+
+from dataclasses import asdict, dataclass
+import math
+
+from lake_coverage.errors import PlanningInputError
+from lake_coverage.geometry import points_to_cells
+from lake_coverage.preparation import reachable_from
+from lake_coverage.route import repetition_rate
+import numpy as np
+
+#: How far the boat moves in one integration step, in tool widths at most.
+STEP_TOOL_WIDTHS = 0.1
+#: How fast the heading closes on the guidance heading, per second (a proportional gain).
+HEADING_GAIN = 2.0
+#: Before a stop the speed is at most the distance left over this many seconds.
+STOPPING_S = 2.0
+#: On a pose (a pivot, the path's end) within this many metres of it.
+ARRIVED_M = 1e-3
+
+
+class SteeringBoat:
+    """
+    The boat: its state and limits, the path it follows, and what its tool has swept.
+
+    :param grid: the LakeMap visits are counted on (the coverage grid).
+    :param land_map: the LakeMap whose land the hull keeps clear of (the map).
+    :param model: a resolved ``boat_model.BoatModel``.
+    :param tool_width_m: the width of the tool's footprint.
+    :param hull_width_m: the boat's width; its centre keeps half of it from land.
+    :param current: (cx, cy), the steady current over the ground, m/s.
+    """
+
+    def __init__(self, grid, land_map, model, tool_width_m, hull_width_m,
+                 current=(0.0, 0.0)):
+        if land_map.origin[2] or grid.origin[2]:
+            raise ValueError('the kinematic boat needs maps whose origin is not rotated')
+        self.grid = grid
+        self.land_map = land_map
+        self.model = model
+        self.tool_width_m = float(tool_width_m)
+        self.half_hull_m = float(hull_width_m) / 2.0
+        self.current = (float(current[0]), float(current[1]))
+        self.lookahead_m = max(0.25 * self.tool_width_m, 0.25 * model.turn_radius_m)
+        self.visit_counts = np.zeros(grid.occupancy.shape, dtype=np.int64)
+        self._under_tool = set()
+        self.x = self.y = self.yaw = 0.0
+        self.speed = self.time_s = self.distance_m = 0.0
+        self.cross_track_m = self.max_cross_track_m = 0.0
+        self._square_sum, self._samples = 0.0, 0
+        self.stopped = None
+        self.finished = True
+        self.track = []
+        self._clear_for_m = 0.0
+
+    def start_path(self, poses):
+        """Begin following ``poses`` (N x 3: x, y, yaw, map frame) from its first pose."""
+        poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
+        if len(poses) == 0:
+            raise ValueError('the path has no poses')
+        self._points, self._yaws = poses[:, :2].copy(), poses[:, 2].copy()
+        self._lengths = np.hypot(*np.diff(self._points, axis=0).T) if len(poses) > 1 else \
+            np.zeros(0)
+        self.x, self.y, self.yaw = (float(value) for value in poses[0])
+        self.speed = 0.0
+        self._piece = 0
+        self._clear_for_m = 0.0
+        self.stopped = None
+        self.finished = len(poses) == 1
+        self.track = [(self.x, self.y, self.yaw)]
+        self._sweep(self.x, self.y, self.yaw)
+
+    @property
+    def rms_cross_track_m(self):
+        """Return the root mean square of the cross-track error over the steps so far."""
+        return math.sqrt(self._square_sum / self._samples) if self._samples else 0.0
+
+    def advance(self, seconds):
+        """Sail for ``seconds`` of boat time; return True when the path is done or stopped."""
+        step_s = STEP_TOOL_WIDTHS * self.tool_width_m / (
+            self.model.speed_mps + math.hypot(*self.current))
+        remaining = float(seconds)
+        while remaining > 1e-12 and not self.finished:
+            dt = min(step_s, remaining)
+            self._step(dt)
+            remaining -= dt
+        return self.finished
+
+    # One step.
+
+    def _step(self, dt):
+        self._pass_pieces()
+        if self.finished:
+            return
+        pivot = self._pivot_here()
+        if pivot is not None:
+            self._turn_on_the_spot(pivot, dt)
+            return
+        course, ground_speed = self._guidance(dt)
+        # The water velocity that gives that ground velocity against the current.
+        cx, cy = self.current
+        along = math.cos(course) * cx + math.sin(course) * cy
+        room = self.model.speed_mps ** 2 - (cx * cx + cy * cy) + along * along
+        if room < 0:
+            return self._stop('the current is stronger than the boat: it cannot hold its course')
+        # The fastest ground speed along the course the boat can make.
+        ground_speed = min(ground_speed, along + math.sqrt(room))
+        if ground_speed < 0:
+            return self._stop('the current is stronger than the boat: it cannot hold its course')
+        wx = ground_speed * math.cos(course) - cx
+        wy = ground_speed * math.sin(course) - cy
+        speed = math.hypot(wx, wy)
+        target = math.atan2(wy, wx) if speed > 1e-9 else self.yaw
+        x, y, yaw = self._moved(target, speed, dt)
+        if not self._keeps_clear(x, y):
+            for fraction in (0.5, 0.2):
+                foot = self._foot()
+                back = math.atan2(foot[1] - self.y, foot[0] - self.x) \
+                    if math.hypot(foot[0] - self.x, foot[1] - self.y) > 1e-6 else target
+                x, y, yaw = self._moved(back, speed * fraction, dt)
+                if self._keeps_clear(x, y):
+                    speed *= fraction
+                    break
+            else:
+                return self._stop(f'the next step would bring its hull within '
+                                  f'{self.half_hull_m:g} m of land at ({self.x:.1f}, '
+                                  f'{self.y:.1f})')
+        self.speed = speed
+        self._go(x, y, yaw, dt)
+
+    def _moved(self, target_yaw, speed, dt):
+        """Return the pose after ``dt`` turning toward ``target_yaw`` at ``speed``."""
+        limit = self.model.yaw_rate_rps
+        if self.model.turn_radius_m > 0:
+            limit = min(limit, speed / self.model.turn_radius_m)
+        error = _wrap(target_yaw - self.yaw)
+        yaw = self.yaw + max(-limit, min(limit, HEADING_GAIN * error)) * dt
+        x = self.x + (speed * math.cos(yaw) + self.current[0]) * dt
+        y = self.y + (speed * math.sin(yaw) + self.current[1]) * dt
+        return x, y, yaw
+
+    def _turn_on_the_spot(self, yaw, dt):
+        """Turn toward ``yaw`` at the yaw rate, holding position against the current."""
+        turn = self.model.yaw_rate_rps * dt
+        error = _wrap(yaw - self.yaw)
+        self.speed = math.hypot(*self.current)
+        self._go(self.x, self.y, yaw if abs(error) <= turn else
+                 self.yaw + math.copysign(turn, error), dt)
+
+    def _go(self, x, y, yaw, dt):
+        self._sweep(x, y, yaw)
+        self.distance_m += math.hypot(x - self.x, y - self.y)
+        self.x, self.y, self.yaw = x, y, _wrap(yaw)
+        self.time_s += dt
+        self.track.append((self.x, self.y, self.yaw))
+        error = self._cross_track()
+        self.cross_track_m = error
+        self.max_cross_track_m = max(self.max_cross_track_m, abs(error))
+        self._square_sum += error * error
+        self._samples += 1
+
+    def _stop(self, reason):
+        """Hold position (heading into the current), and say why."""
+        self.stopped = reason
+        self.finished = True
+        self.speed = math.hypot(*self.current)
+
+    # The path.
+
+    def _pass_pieces(self):
+        """Move on past pieces the boat has sailed, and pivots it has turned; end the path."""
+        last = len(self._points) - 1
+        while self._piece < last:
+            start, end = self._points[self._piece], self._points[self._piece + 1]
+            length = self._lengths[self._piece]
+            if length < 1e-9:
+                # A pivot: passed once the heading is that of the piece after it.
+                if abs(_wrap(self._yaws[self._piece + 1] - self.yaw)) > 1e-9:
+                    return
+            else:
+                along = ((self.x - start[0]) * (end[0] - start[0])
+                         + (self.y - start[1]) * (end[1] - start[1])) / length
+                near_end = math.hypot(end[0] - self.x, end[1] - self.y) < ARRIVED_M
+                if not (near_end or along >= length - 1e-9):
+                    return
+            self._piece += 1
+        self.finished = True
+
+    def _pivot_here(self):
+        """Return the heading to turn to when the boat stands on a pivot of the path."""
+        index = self._piece
+        if index < len(self._lengths) and self._lengths[index] < 1e-9:
+            return float(self._yaws[index + 1])
+        return None
+
+    def _guidance(self, dt):
+        """Return (course, speed) over the ground toward the lookahead point."""
+        target = self._lookahead_point()
+        speed = min(self.model.speed_mps, self._curve_speed())
+        # Slow to a stop on a pivot or the path's end, and land on it, never past it.
+        distance = self._distance_to_stop()
+        if distance is not None:
+            speed = min(max(distance / STOPPING_S, 0.05 * self.model.speed_mps), distance / dt,
+                        speed)
+        return math.atan2(target[1] - self.y, target[0] - self.x), speed
+
+    def _lookahead_point(self):
+        """Return the point ``lookahead_m`` along the path from the projection, or a pivot."""
+        points, lengths = self._points, self._lengths
+        left = self.lookahead_m + self._along()
+        for index in range(self._piece, len(lengths)):
+            length = lengths[index]
+            if length < 1e-9:
+                return points[index]
+            if left <= length:
+                return points[index] + (points[index + 1] - points[index]) * (left / length)
+            left -= length
+        return points[-1]
+
+    def _curve_speed(self):
+        """Return the speed the yaw rate allows on the path's curves just ahead."""
+        speed, ahead = self.model.speed_mps, -self._along()
+        reach = self.lookahead_m + self.model.speed_mps * STOPPING_S
+        for index in range(self._piece, len(self._lengths)):
+            length = self._lengths[index]
+            if length < 1e-9 or ahead > reach:
+                break
+            turn = abs(_wrap(self._yaws[index + 1] - self._yaws[index]))
+            if turn > 1e-9:
+                speed = min(speed, self.model.yaw_rate_rps * length / turn)
+            ahead += length
+        return speed
+
+    def _distance_to_stop(self):
+        """Return the distance along the path to the next pivot or the end, if near."""
+        distance = -self._along()
+        for index in range(self._piece, len(self._lengths)):
+            if self._lengths[index] < 1e-9:
+                return max(distance, 0.0)
+            distance += self._lengths[index]
+            if distance > self.model.speed_mps * STOPPING_S * 4:
+                return None
+        return max(distance, 0.0)
+
+    def _along(self):
+        """Return how far along its current piece the boat's projection is, metres."""
+        index = self._piece
+        if index >= len(self._lengths) or self._lengths[index] < 1e-9:
+            return 0.0
+        start, end = self._points[index], self._points[index + 1]
+        length = self._lengths[index]
+        return max(0.0, min(length, ((self.x - start[0]) * (end[0] - start[0])
+                                     + (self.y - start[1]) * (end[1] - start[1])) / length))
+
+    def _foot(self):
+        """Return the point of the current piece nearest the boat."""
+        index = min(self._piece, len(self._lengths) - 1)
+        start, end = self._points[index], self._points[index + 1]
+        length = self._lengths[index]
+        if length < 1e-9:
+            return start
+        return start + (end - start) * (self._along() / length)
+
+    def _cross_track(self):
+        """Return the signed distance from the boat to the current piece (left positive)."""
+        index = min(self._piece, len(self._lengths) - 1)
+        if index < 0:
+            return 0.0
+        start, end = self._points[index], self._points[index + 1]
+        length = self._lengths[index]
+        if length < 1e-9:
+            return math.hypot(self.x - start[0], self.y - start[1])
+        return ((end[0] - start[0]) * (self.y - start[1])
+                - (end[1] - start[1]) * (self.x - start[0])) / length
+
+    # Land.
+
+    def _keeps_clear(self, x, y):
+        """Tell whether the hull centred at (x, y) keeps clear of every land square."""
+        moved = math.hypot(x - self.x, y - self.y)
+        if moved < self._clear_for_m:
+            # The distance to land shrinks by at most the distance moved.
+            self._clear_for_m -= moved
+            return True
+        self._clear_for_m = self.land_distance(x, y) - self.half_hull_m
+        return self._clear_for_m >= -1e-9
+
+    def land_distance(self, x, y):
+        """Return the distance from (x, y) to the nearest land square or the map's edge."""
+        land = self.land_map
+        resolution = land.resolution
+        local_x, local_y = x - land.origin[0], y - land.origin[1]
+        height, width = land.occupancy.shape
+        edge = min(local_x, local_y, width * resolution - local_x, height * resolution - local_y)
+        if edge <= 0:
+            return 0.0
+        reach = int(math.ceil((self.half_hull_m + self.tool_width_m) / resolution)) + 1
+        column, row = int(local_x // resolution), int(local_y // resolution)
+        rows = slice(max(row - reach, 0), min(row + reach + 1, height))
+        columns = slice(max(column - reach, 0), min(column + reach + 1, width))
+        ys, xs = np.nonzero(~land.water[rows, columns])
+        far = reach * resolution
+        if len(xs) == 0:
+            return min(edge, far)
+        xs = (xs + columns.start) * resolution
+        ys = (ys + rows.start) * resolution
+        dx = np.maximum(np.maximum(xs - local_x, local_x - xs - resolution), 0.0)
+        dy = np.maximum(np.maximum(ys - local_y, local_y - ys - resolution), 0.0)
+        return float(min(edge, np.hypot(dx, dy).min(), far))
+
+    # The tool.
+
+    def _sweep(self, x, y, yaw):
+        """Count a visit for each cell whose centre the tool starts sweeping this step."""
+        half = self.tool_width_m / 2.0
+        x0, y0, yaw0 = self.track[-1] if self.track else (x, y, yaw)
+        corners = np.array([
+            [x0 - half * math.sin(yaw0), y0 + half * math.cos(yaw0)],
+            [x - half * math.sin(yaw), y + half * math.cos(yaw)],
+            [x + half * math.sin(yaw), y - half * math.cos(yaw)],
+            [x0 + half * math.sin(yaw0), y0 - half * math.cos(yaw0)]])
+        grid = self.grid
+        cells = points_to_cells(corners, grid)
+        low, high = cells.min(axis=0), cells.max(axis=0)
+        height, width = self.visit_counts.shape
+        xs = np.arange(max(low[0], 0), min(high[0], width - 1) + 1)
+        ys = np.arange(max(low[1], 0), min(high[1], height - 1) + 1)
+        under = set()
+        if len(xs) and len(ys):
+            grid_x, grid_y = np.meshgrid(xs, ys)
+            candidates = np.column_stack([grid_x.ravel(), grid_y.ravel()])
+            centres = (candidates + 0.5) * grid.resolution + np.array(grid.origin[:2])
+            inside = _in_quadrilateral(centres, corners)
+            water = grid.water[candidates[:, 1], candidates[:, 0]]
+            under = {tuple(cell) for cell in candidates[inside & water].tolist()}
+        for cx, cy in under - self._under_tool:
+            self.visit_counts[cy, cx] += 1
+        self._under_tool = under
+
+
+def _in_quadrilateral(points, corners):
+    """Tell which points lie in the quadrilateral ``corners`` (either winding, or folded)."""
+    inside = np.zeros(len(points), dtype=bool)
+    for a, b, c in ((0, 1, 2), (0, 2, 3)):
+        inside |= _in_triangle(points, corners[a], corners[b], corners[c])
+    # A triangle of no area (the tool standing still) holds its segment, not the whole line.
+    low, high = corners.min(axis=0) - 1e-12, corners.max(axis=0) + 1e-12
+    return inside & np.all((points >= low) & (points <= high), axis=1)
+
+
+def _in_triangle(points, a, b, c):
+    def side(p, q):
+        return (q[0] - p[0]) * (points[:, 1] - p[1]) - (q[1] - p[1]) * (points[:, 0] - p[0])
+    first, second, third = side(a, b), side(b, c), side(c, a)
+    return ((first >= 0) & (second >= 0) & (third >= 0)) | \
+        ((first <= 0) & (second <= 0) & (third <= 0))
+
+
+def _wrap(angle):
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+@dataclass(frozen=True)
+class SteeringReport:
+    """
+    What the kinematic boat did on a sailed path: its figures, measured on its real track.
+
+    :ivar current: (cx, cy) m/s.
+    :ivar finished: whether it reached the path's end (False: it stopped, see ``stopped``).
+    :ivar stopped: why it stopped, or None.
+    :ivar time_s: boat time it sailed, seconds.
+    :ivar max_cross_track_m, rms_cross_track_m: its distance from the path.
+    :ivar lowest_clearance_m: the smallest distance from its track to land (exact, polyline).
+    :ivar swept_coverage: the share of the sweepable water its tool swept along its track.
+    :ivar coverage, repetition_rate: of the coverage cells, visits counted from the tool's
+        footprint.
+    """
+
+    current: tuple
+    finished: bool
+    stopped: object
+    time_s: float
+    max_cross_track_m: float
+    rms_cross_track_m: float
+    lowest_clearance_m: float
+    swept_coverage: float
+    coverage: float
+    repetition_rate: float
+
+    def as_dict(self):
+        """Return the figures as a plain dictionary, for JSON."""
+        return asdict(self)
+
+
+def steer(route, lake_map, sailed, current=(0.0, 0.0)):
+    """
+    Sail a SailedPath with the kinematic boat and measure what it did.
+
+    :param route: the CoverageRoute the path was made from (its grid and boat).
+    :param lake_map: the LakeMap whose land the hull keeps clear of.
+    :param sailed: the ``sailing.SailedPath``.
+    :param current: (cx, cy), m/s over the ground.
+    :raises PlanningInputError: for a current that is not two finite numbers.
+    """
+    from lake_coverage.sailing import LandClearance, swept_area, sweepable_water
+    if len(current) != 2 or not all(math.isfinite(value) for value in current):
+        raise PlanningInputError(f'the current must be two finite numbers of m/s, got '
+                                 f'{tuple(current)}')
+    boat = route.grid.boat
+    steering = SteeringBoat(route.grid.lake_map, lake_map, sailed.model, boat.tool_width_m,
+                            boat.hull_width_m, current)
+    steering.start_path(sailed.poses)
+    # Bounded: a boat that cannot make progress stops on its own, but never sail for more
+    # than ten times the estimate.
+    steering.advance(10.0 * sailed.estimated_time_s + 60.0)
+    if not steering.finished:
+        steering.stopped = 'it did not reach the end in ten times the estimated time'
+    track = np.array(steering.track)
+    local = track - np.array([lake_map.origin[0], lake_map.origin[1], 0.0])
+    water = sweepable_water(route.grid.navigable, route.start, boat.tool_width_m)
+    swept, _ = swept_area(local, boat.tool_width_m, water)
+    land = LandClearance(lake_map.water, lake_map.resolution)
+    counts = steering.visit_counts
+    reachable = reachable_from(route.grid.navigable, tuple(route.start))
+    distinct = int((counts > 0).sum())
+    return SteeringReport(
+        current=tuple(float(value) for value in current),
+        finished=steering.stopped is None,
+        stopped=steering.stopped,
+        time_s=steering.time_s,
+        max_cross_track_m=steering.max_cross_track_m,
+        rms_cross_track_m=steering.rms_cross_track_m,
+        lowest_clearance_m=float(land.distances(local[:, :2]).min()),
+        swept_coverage=swept / water.area if water.area else 0.0,
+        coverage=float(((counts > 0) & reachable).sum() / reachable.sum()),
+        repetition_rate=repetition_rate(int(counts.sum()), distinct))

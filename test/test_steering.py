@@ -1,0 +1,109 @@
+"""The kinematic boat: it follows a sailed path within its limits, against a current, off land."""
+
+import math
+
+from conftest import PAPER_LAKE_YAML
+from lake_coverage.boat_model import BoatModel
+from lake_coverage.coverage_grid import BoatGeometry
+from lake_coverage.errors import PlanningInputError
+from lake_coverage.maps import LakeMap, load_map
+from lake_coverage.planning import plan_coverage
+from lake_coverage.sailing import sail_route
+from lake_coverage.steering import steer, SteeringBoat
+import numpy as np
+import pytest
+
+
+def open_lake(width, height, resolution=1.0):
+    return LakeMap(np.zeros((height, width), dtype=np.int8), resolution)
+
+
+def boat_on(lake_map, model=BoatModel(1.5, 0.0, 30.0), tool=1.0, hull=1.0, current=(0.0, 0.0)):
+    return SteeringBoat(lake_map, lake_map, model, tool, hull, current)
+
+
+def test_a_straight_run_is_followed_exactly_and_ends_on_its_last_pose():
+    boat = boat_on(open_lake(20, 5))
+    boat.start_path([[2.5, 2.5, 0.0], [17.5, 2.5, 0.0]])
+    assert boat.advance(1000.0)
+    assert boat.stopped is None
+    assert (boat.x, boat.y) == pytest.approx((17.5, 2.5), abs=1e-3)
+    assert boat.max_cross_track_m < 1e-9
+    # 15 m at 1.5 m/s is 10 s; slowing to a stop on the last pose (at most the distance left
+    # over 2 s) adds the rest.
+    assert 10.0 < boat.time_s < 17.0
+    # The tool swept the centres of the 16 cells from x = 2 to x = 17, once each.
+    assert boat.visit_counts[2, 2:18].tolist() == [1] * 16
+    assert boat.visit_counts.sum() == 16
+
+
+def test_a_pivot_stops_the_boat_and_turns_it_on_the_spot():
+    boat = boat_on(open_lake(10, 6))
+    boat.start_path([[1.5, 1.5, 0.0], [6.5, 1.5, 0.0], [6.5, 1.5, math.pi / 2],
+                     [6.5, 4.5, math.pi / 2]])
+    assert boat.advance(1000.0) and boat.stopped is None
+    assert (boat.x, boat.y) == pytest.approx((6.5, 4.5), abs=1e-3)
+    assert boat.max_cross_track_m < 1e-6
+    # Turning on the spot, it never left the corner: every track point is on one of the legs.
+    track = np.array(boat.track)
+    on_legs = np.isclose(track[:, 1], 1.5) | np.isclose(track[:, 0], 6.5)
+    assert on_legs.all()
+
+
+def test_a_cross_current_is_crabbed_against_and_the_line_held():
+    boat = boat_on(open_lake(40, 9), current=(0.0, 0.3))
+    boat.start_path([[2.5, 4.5, 0.0], [37.5, 4.5, 0.0]])
+    assert boat.advance(1000.0) and boat.stopped is None
+    # It starts on the path's heading and turns into the current: a few centimetres of drift.
+    assert boat.max_cross_track_m < 0.1
+    assert abs(boat.cross_track_m) < 1e-3
+    # At cruise speed the heading points into the current by asin(0.3 / 1.5).
+    yaws = [yaw for _, _, yaw in boat.track]
+    assert np.median(yaws) == pytest.approx(-math.asin(0.3 / 1.5), abs=1e-3)
+
+
+def test_a_current_stronger_than_the_boat_stops_it_and_says_so():
+    boat = boat_on(open_lake(20, 5), current=(0.0, 2.0))
+    boat.start_path([[2.5, 2.5, 0.0], [17.5, 2.5, 0.0]])
+    assert boat.advance(100.0)
+    assert boat.stopped == 'the current is stronger than the boat: it cannot hold its course'
+
+
+def test_the_hull_never_touches_land_and_the_boat_stops_instead():
+    # A lane exactly half the hull from the map's edge, and a current pushing to the edge.
+    boat = boat_on(open_lake(20, 3), current=(0.0, -0.2), hull=1.0)
+    boat.start_path([[0.5, 0.5, 0.0], [19.5, 0.5, 0.0]])
+    boat.advance(1000.0)
+    assert boat.stopped is None or 'within 0.5 m of land' in boat.stopped
+    assert min(boat.land_distance(x, y) for x, y, _ in boat.track) >= 0.5 - 1e-9
+
+
+def test_steer_sails_a_lake_with_a_current_and_stays_off_land():
+    lake_map = load_map(PAPER_LAKE_YAML.parent / 'demo_lake.yaml')
+    boat = BoatGeometry(6.0, 4.0, 2.0)
+    route = plan_coverage(lake_map, boat=boat)
+    sailed = sail_route(route, lake_map, BoatModel(turn_radius_m=6.0))
+    report = steer(route, lake_map, sailed, (0.3, 0.0))
+    assert report.finished and report.stopped is None
+    # The hull keeps its 2 m from land along the whole track, with the margin to spare.
+    assert report.lowest_clearance_m >= 2.0
+    assert report.rms_cross_track_m < 1.5
+    assert report.swept_coverage > 0.95
+    assert report.time_s > sailed.time_floor_s
+
+
+def test_the_paper_lake_stops_a_boat_with_no_margin_before_its_hull_touches():
+    paper_lake = load_map(PAPER_LAKE_YAML)
+    route = plan_coverage(paper_lake)
+    sailed = sail_route(route, paper_lake, BoatModel())
+    report = steer(route, paper_lake, sailed)
+    # Lanes exactly half the hull from land leave no room for any tracking error.
+    assert not report.finished and 'within 0.5 m of land' in report.stopped
+    assert report.lowest_clearance_m >= 0.5 - 1e-9
+
+
+def test_a_bad_current_is_refused():
+    paper_lake = load_map(PAPER_LAKE_YAML)
+    route = plan_coverage(paper_lake)
+    with pytest.raises(PlanningInputError, match='the current must be two finite numbers'):
+        steer(route, paper_lake, sail_route(route, paper_lake, BoatModel()), (math.nan, 0.0))
