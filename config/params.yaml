@@ -38,3 +38,14 @@ boat:
     rate_hz: 10.0
     # Boat seconds per wall-clock second.
     time_scale: 1.0
+    # true: the kinematic boat (lake_coverage.steering), with the limits and current below;
+    # steer the planner's path_mode: sailed.  Read at start-up.
+    steer: false
+    # Minimum turning radius (m; .nan: half the tool width) and highest turn rate (deg/s).
+    turn_radius_m: .nan
+    yaw_rate_dps: 30.0
+    # Hull width kept off land, metres; 0.0: the coverage grid's cell.
+    hull_width_m: 0.0
+    # Steady water current over the ground, m/s, along the map's x and y axes.
+    current_x_mps: 0.0
+    current_y_mps: 0.0

@@ -8,7 +8,7 @@ from lake_coverage.errors import PlanningInputError
 from lake_coverage.geometry import cell_centres, travel_headings
 from lake_coverage.maps import LakeMap
 from lake_coverage.route import merge_consecutive_duplicates, waypoints_of
-from nav_msgs.msg import GridCells, OccupancyGrid, Path
+from nav_msgs.msg import GridCells, OccupancyGrid, Odometry, Path
 import numpy as np
 
 
@@ -103,6 +103,33 @@ def poses_to_path(poses, frame_id, stamp):
     message.header.frame_id = frame_id
     message.header.stamp = stamp
     message.poses = [pose_stamped(x, y, yaw, frame_id, stamp) for x, y, yaw in poses.tolist()]
+    return message
+
+
+def path_to_poses(message):
+    """Return float array (N, 3) of the map-frame x, y (metres) and yaw (radians) of a Path."""
+    return np.array([[pose.pose.position.x, pose.pose.position.y,
+                      quaternion_to_yaw(pose.pose.orientation)] for pose in message.poses],
+                    dtype=np.float64).reshape(-1, 3)
+
+
+def odometry(x, y, yaw, velocity, yaw_rate, frame_id, stamp, child_frame_id='base_link'):
+    """
+    Return a nav_msgs/Odometry at (x, y, yaw), moving at ``velocity`` over the ground.
+
+    :param velocity: (vx, vy) in the map frame, m/s; the twist holds it in the boat's frame,
+        as REP 105 has it.
+    :param yaw_rate: rad/s.
+    """
+    message = Odometry()
+    message.header.frame_id = frame_id
+    message.header.stamp = stamp
+    message.child_frame_id = child_frame_id
+    message.pose.pose = pose_stamped(x, y, yaw, frame_id, stamp).pose
+    cos_yaw, sin_yaw = math.cos(yaw), math.sin(yaw)
+    message.twist.twist.linear.x = float(cos_yaw * velocity[0] + sin_yaw * velocity[1])
+    message.twist.twist.linear.y = float(-sin_yaw * velocity[0] + cos_yaw * velocity[1])
+    message.twist.twist.angular.z = float(yaw_rate)
     return message
 
 

@@ -70,6 +70,8 @@ class SteeringBoat:
         self._under_tool = set()
         self.x = self.y = self.yaw = 0.0
         self.speed = self.time_s = self.distance_m = 0.0
+        #: Over the ground in the last step: (vx, vy) m/s and the yaw rate, rad/s.
+        self.velocity, self.yaw_rate = (0.0, 0.0), 0.0
         self.cross_track_m = self.max_cross_track_m = 0.0
         self._square_sum, self._samples = 0.0, 0
         self.stopped = None
@@ -92,7 +94,57 @@ class SteeringBoat:
         self.stopped = None
         self.finished = len(poses) == 1
         self.track = [(self.x, self.y, self.yaw)]
+        (column, row), = points_to_cells(self._points[:1], self.grid).tolist()
+        height, width = self.grid.occupancy.shape
+        self._reachable = reachable_from(self.grid.water, (column, row)) \
+            if 0 <= column < width and 0 <= row < height else None
         self._sweep(self.x, self.y, self.yaw)
+
+    # What the boat node reads, as it reads a simulation.BoatSimulation.
+
+    @property
+    def lake_map(self):
+        """Return the grid visits are counted on."""
+        return self.grid
+
+    @property
+    def visits(self):
+        """All visits so far."""
+        return int(self.visit_counts.sum())
+
+    def pose(self):
+        """Return (x, y, yaw), metres and radians."""
+        return self.x, self.y, self.yaw
+
+    def is_current_path(self, points):
+        """Tell whether ``points`` (N x 2 metres) are those of the path being followed."""
+        points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        return hasattr(self, '_points') and np.array_equal(points, self._points)
+
+    def progress(self):
+        """Return the share of the grid's water reachable from the path's start visited."""
+        reachable = getattr(self, '_reachable', None)
+        if reachable is None or not reachable.any():
+            return 0.0
+        return float(((self.visit_counts > 0) & reachable).sum() / reachable.sum())
+
+    def repetition_rate(self):
+        """Return (visits beyond the first) / (distinct cells visited), as the core defines it."""
+        return repetition_rate(self.visits, int((self.visit_counts > 0).sum()))
+
+    def visited_cells(self):
+        """Return int array (M, 2) of the (x, y) cells visited so far."""
+        ys, xs = np.nonzero(self.visit_counts)
+        return np.column_stack([xs, ys])
+
+    def summary(self):
+        """Return one line: coverage, repetition, distance, time, cross-track error, stop."""
+        state = f'; stopped: {self.stopped}' if self.stopped else ''
+        return (f'coverage {self.progress():.1%} of the reachable cells of '
+                f'{self.grid.resolution:g} m (from the tool footprint), repetition rate '
+                f'{self.repetition_rate():.1%}, sailed {self.distance_m:.1f} m in '
+                f'{self.time_s:.1f} s of boat time, cross-track error max '
+                f'{self.max_cross_track_m:.3f} m, RMS {self.rms_cross_track_m:.3f} m{state}')
 
     @property
     def rms_cross_track_m(self):
@@ -172,6 +224,8 @@ class SteeringBoat:
                  self.yaw + math.copysign(turn, error), dt)
 
     def _go(self, x, y, yaw, dt):
+        self.velocity = ((x - self.x) / dt, (y - self.y) / dt)
+        self.yaw_rate = _wrap(yaw - self.yaw) / dt
         self._sweep(x, y, yaw)
         self.distance_m += math.hypot(x - self.x, y - self.y)
         self.x, self.y, self.yaw = x, y, _wrap(yaw)
@@ -188,6 +242,7 @@ class SteeringBoat:
         self.stopped = reason
         self.finished = True
         self.speed = math.hypot(*self.current)
+        self.velocity, self.yaw_rate = (0.0, 0.0), 0.0
 
     # The path.
 

@@ -17,8 +17,8 @@ from lake_coverage.nodes.common import LATCHED_QOS
 from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
 from lake_coverage.route import cells_between_waypoints, measure_route, waypoints_of
-from lake_coverage.sailing import sail_route
-from nav_msgs.msg import OccupancyGrid, Path
+from lake_coverage.sailing import LandClearance, sail_route
+from nav_msgs.msg import OccupancyGrid, Odometry, Path
 import numpy as np
 import pytest
 from rclpy.parameter import Parameter
@@ -133,6 +133,36 @@ def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(g
     assert graph.get_parameters('planner', ['turn_radius_m']) == [3.0]
     record_reliability('planner: turning radius, yaw rate or speed out of range', 3,
                        'rejected with the reason, old value kept')
+
+
+def test_the_kinematic_boat_sails_a_lake_in_a_current_off_land_and_reports_its_error(graph):
+    graph.start('map_server', '-p', f'yaml_filename:={DEMO_LAKE_YAML}')
+    graph.start('planner', '-p', 'tool_width_m:=6.0', '-p', 'hull_width_m:=4.0',
+                '-p', 'safety_margin_m:=2.0', '-p', 'turn_radius_m:=6.0',
+                '-p', 'path_mode:=sailed')
+    boat = graph.start('boat', '-p', 'steer:=true', '-p', 'hull_width_m:=4.0',
+                       '-p', 'turn_radius_m:=6.0', '-p', 'current_x_mps:=0.3',
+                       '-p', 'time_scale:=5000.0')
+    poses = []
+    subscription = graph.node.create_subscription(
+        Odometry, '/boat/odom', lambda message: poses.append(message), 10)
+    errors = [graph.receive(Float32, '/boat/cross_track_error', 10, timeout=120).data]
+    done = boat.wait_for_log(r'path done: .*', timeout=240)
+    graph.spin_until(lambda: len(poses) >= 20, 30)
+    graph.node.destroy_subscription(subscription)
+    assert 'stopped' not in done
+    found = re.search(r'cross-track error max ([0-9.]+) m, RMS ([0-9.]+) m', done)
+    assert found, done
+    maximum, rms = (float(value) for value in found.groups())
+    assert 0.0 < rms <= maximum and abs(errors[0]) <= maximum + 1e-6
+    assert poses[0].child_frame_id == 'base_link' and poses[0].header.frame_id == 'map'
+    # Every pose the boat reported keeps its hull (2 m either side) off land.
+    lake_map = load_map(DEMO_LAKE_YAML)
+    land = LandClearance(lake_map.water, lake_map.resolution)
+    points = np.array([[m.pose.pose.position.x, m.pose.pose.position.y] for m in poses])
+    assert min(land.distances(point[None, :])[0] for point in points) >= 2.0
+    record_reliability('boat: kinematic, in a 0.3 m/s current', 1,
+                       'sails the lake off land, reports its cross-track error')
 
 
 def publish_map(graph, lake_map, frame_id='map'):

@@ -7,19 +7,30 @@ pose, the cells it visited, their visit counts, its progress and its repetition 
 one summary line when the path is done.  A new path replaces the old one at once (sailed from
 its first pose); visit counts carry on, since they are what the boat really did.  They start
 afresh only when the grid changes, and the current path is then sailed again on the new grid.
+
+With ``steer: true`` the boat is the kinematic boat of ``lake_coverage.steering``: limited by
+``speed_mps``, ``turn_radius_m`` and ``yaw_rate_dps``, in a steady current (``current_x_mps``,
+``current_y_mps``), keeping its hull (``hull_width_m``) off the land of ``/map``, counting visits
+from its tool's footprint.  It then also publishes ``/boat/odom`` and its cross-track error.
+Steer the sailed path (the planner's ``path_mode: sailed``): its poses carry the headings and
+pivots the boat follows.
 """
+
+import math
 
 import time
 
 from geometry_msgs.msg import PoseStamped
+from lake_coverage.boat_model import BoatModel
 from lake_coverage.errors import LakeCoverageError
 from lake_coverage.messages import (
-    occupancy_grid_to_lake_map, path_to_points, pose_stamped, visit_count_grid,
-    visited_grid_cells)
+    occupancy_grid_to_lake_map, odometry, path_to_points, path_to_poses, pose_stamped,
+    visit_count_grid, visited_grid_cells)
 from lake_coverage.nodes.common import (
     describe, exit_with, LakeCoverageNode, LATCHED_QOS, run_node)
 from lake_coverage.simulation import BoatSimulation
-from nav_msgs.msg import GridCells, OccupancyGrid, Path
+from lake_coverage.steering import SteeringBoat
+from nav_msgs.msg import GridCells, OccupancyGrid, Odometry, Path
 import numpy as np
 from rcl_interfaces.msg import FloatingPointRange
 from std_msgs.msg import Float32
@@ -48,7 +59,24 @@ class Boat(LakeCoverageNode):
         self.declare_parameter('time_scale', 1.0, describe(
             'boat seconds per wall-clock second (a faster-than-real-time simulation)',
             floating_point_range=[FloatingPointRange(from_value=0.01, to_value=100000.0)]))
+        self.declare_parameter('steer', False, describe(
+            'sail as the kinematic boat (turning radius, yaw rate, current) instead of sliding '
+            'along the path; read at start-up', read_only=True))
+        self.declare_parameter('turn_radius_m', math.nan, describe(
+            'kinematic boat: minimum turning radius, metres; NaN: half the tool width'))
+        self.declare_parameter('yaw_rate_dps', 30.0, describe(
+            'kinematic boat: highest turn rate, degrees per second',
+            floating_point_range=[FloatingPointRange(from_value=0.1, to_value=3600.0)]))
+        self.declare_parameter('hull_width_m', 0.0, describe(
+            "kinematic boat: hull width, metres, kept off land; 0: the grid's cell",
+            floating_point_range=[FloatingPointRange(from_value=0.0, to_value=1.0e6)]))
+        for axis in ('x', 'y'):
+            self.declare_parameter(f'current_{axis}_mps', 0.0, describe(
+                f'kinematic boat: steady current along the map {axis} axis, m/s',
+                floating_point_range=[FloatingPointRange(from_value=-100.0, to_value=100.0)]))
+        self.add_on_set_parameters_callback(self._check_parameters)
         self.add_post_set_parameters_callback(self._parameters_set)
+        self.steer = self.get_parameter('steer').value
         self.simulation = None
         self.frame_id = 'map'
         # The newest good grid from each topic, as (LakeMap, frame id).
@@ -63,6 +91,10 @@ class Boat(LakeCoverageNode):
         self.progress_publisher = self.create_publisher(Float32, 'coverage/progress', 10)
         self.repetition_publisher = self.create_publisher(
             Float32, 'coverage/repetition_rate', 10)
+        if self.steer:
+            self.odom_publisher = self.create_publisher(Odometry, 'boat/odom', 10)
+            self.cross_track_publisher = self.create_publisher(
+                Float32, 'boat/cross_track_error', 10)
         self.create_subscription(OccupancyGrid, 'map',
                                  lambda message: self._on_grid('map', message), LATCHED_QOS)
         self.create_subscription(OccupancyGrid, 'coverage_grid',
@@ -74,6 +106,31 @@ class Boat(LakeCoverageNode):
         self._counts_dirty = False
         self.timer = self.create_timer(1.0 / self.get_parameter('rate_hz').value, self._tick)
         self.get_logger().info('waiting for /map and /coverage_path')
+
+    def _check_parameters(self, parameters):
+        from rcl_interfaces.msg import SetParametersResult
+        for parameter in parameters:
+            if parameter.name == 'turn_radius_m' and not (
+                    math.isnan(parameter.value) or 0.0 <= parameter.value < math.inf):
+                return SetParametersResult(
+                    successful=False, reason='turn_radius_m must be 0 or more metres, or NaN '
+                    f'(half the tool width), got {parameter.value}')
+        return SetParametersResult(successful=True)
+
+    def _new_simulation(self, lake_map):
+        """Return the boat for a grid: the kinematic one with ``steer``, else the sliding one."""
+        if not self.steer:
+            return BoatSimulation(lake_map)
+        land = self.grids['map'][0] if self.grids['map'] else lake_map
+        radius = self.get_parameter('turn_radius_m').value
+        model = BoatModel(self.get_parameter('speed_mps').value,
+                          None if math.isnan(radius) else radius,
+                          self.get_parameter('yaw_rate_dps').value).resolved(
+                              lake_map.resolution)
+        hull = self.get_parameter('hull_width_m').value or lake_map.resolution
+        return SteeringBoat(lake_map, land, model, lake_map.resolution, hull,
+                            (self.get_parameter('current_x_mps').value,
+                             self.get_parameter('current_y_mps').value))
 
     def _parameters_set(self, parameters):
         if any(parameter.name == 'rate_hz' for parameter in parameters):
@@ -97,7 +154,12 @@ class Boat(LakeCoverageNode):
             f'counting visits on /{source}: {lake_map.width} x {lake_map.height} cells of '
             f'{lake_map.resolution:g} m' + ('; visit counts start afresh'
                                             if self.simulation is not None else ''))
-        self.simulation = BoatSimulation(lake_map)
+        try:
+            self.simulation = self._new_simulation(lake_map)
+        except (ValueError, LakeCoverageError) as error:
+            self.get_logger().error(f'cannot steer on this grid: {error}; sliding along the '
+                                    'path instead')
+            self.simulation = BoatSimulation(lake_map)
         self.frame_id = frame_id
         # Nothing to sail or publish on the new grid until a path starts on it.
         self._last_tick = None
@@ -120,7 +182,13 @@ class Boat(LakeCoverageNode):
             self.get_logger().info('got the path being sailed again; sailing on')
             return
         try:
-            self.simulation.start_path(points)
+            if isinstance(self.simulation, SteeringBoat):
+                if not np.isfinite(path_to_poses(message)).all():
+                    raise ValueError('the path has poses that are not finite numbers')
+                # A steered boat starts on a fresh grid state for the new path's land checks.
+                self.simulation.start_path(path_to_poses(message))
+            else:
+                self.simulation.start_path(points)
         except ValueError as error:
             self.get_logger().error(f'ignored path: {error}; keeping the current path')
             return
@@ -139,8 +207,11 @@ class Boat(LakeCoverageNode):
         elapsed, self._last_tick = now - self._last_tick, now
         visits_before = simulation.visits
         if not simulation.finished:
-            simulation.advance(elapsed * self.get_parameter('time_scale').value,
-                               self.get_parameter('speed_mps').value)
+            seconds = elapsed * self.get_parameter('time_scale').value
+            if isinstance(simulation, SteeringBoat):
+                simulation.advance(seconds)
+            else:
+                simulation.advance(seconds, self.get_parameter('speed_mps').value)
         self._counts_dirty |= simulation.visits != visits_before
         self._publish(simulation)
         if simulation.finished and not self.reported:
@@ -154,6 +225,12 @@ class Boat(LakeCoverageNode):
         self.pose_publisher.publish(pose_stamped(x, y, yaw, self.frame_id, stamp))
         self.progress_publisher.publish(Float32(data=simulation.progress()))
         self.repetition_publisher.publish(Float32(data=simulation.repetition_rate()))
+        if isinstance(simulation, SteeringBoat):
+            moving = not simulation.finished
+            self.odom_publisher.publish(odometry(
+                x, y, yaw, simulation.velocity if moving else (0.0, 0.0),
+                simulation.yaw_rate if moving else 0.0, self.frame_id, stamp))
+            self.cross_track_publisher.publish(Float32(data=float(simulation.cross_track_m)))
         if self._counts_dirty:
             self._counts_dirty = False
             lake_map = simulation.lake_map
