@@ -27,12 +27,12 @@ from lake_coverage.messages import (
     occupancy_grid_to_lake_map, odometry, path_to_points, path_to_poses, pose_stamped,
     visit_count_grid, visited_grid_cells)
 from lake_coverage.nodes.common import (
-    describe, exit_with, LakeCoverageNode, LATCHED_QOS, run_node)
+    describe, exit_with, LakeCoverageNode, LATCHED_QOS, run_node, turn_radius_refused)
 from lake_coverage.simulation import BoatSimulation
 from lake_coverage.steering import SteeringBoat
 from nav_msgs.msg import GridCells, OccupancyGrid, Odometry, Path
 import numpy as np
-from rcl_interfaces.msg import FloatingPointRange
+from rcl_interfaces.msg import FloatingPointRange, SetParametersResult
 from std_msgs.msg import Float32
 
 
@@ -108,13 +108,10 @@ class Boat(LakeCoverageNode):
         self.get_logger().info('waiting for /map and /coverage_path')
 
     def _check_parameters(self, parameters):
-        from rcl_interfaces.msg import SetParametersResult
         for parameter in parameters:
-            if parameter.name == 'turn_radius_m' and not (
-                    math.isnan(parameter.value) or 0.0 <= parameter.value < math.inf):
-                return SetParametersResult(
-                    successful=False, reason='turn_radius_m must be 0 or more metres, or NaN '
-                    f'(half the tool width), got {parameter.value}')
+            refused = turn_radius_refused(parameter)
+            if refused is not None:
+                return refused
         return SetParametersResult(successful=True)
 
     def _new_simulation(self, lake_map):

@@ -1,11 +1,12 @@
 """What the three nodes share: the latched QoS, parameter descriptors and ``main``."""
 
+import math
 import os
 import signal
 import sys
 
 from ament_index_python.packages import get_package_share_directory, PackageNotFoundError
-from rcl_interfaces.msg import ParameterDescriptor
+from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
@@ -19,6 +20,21 @@ SIGNAL_POLL_SECONDS = 0.2
 LATCHED_QOS = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
                          reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def turn_radius_refused(parameter):
+    """
+    Return the refusal of a ``turn_radius_m`` change that is not 0 or more metres or NaN.
+
+    Returns None for a good value or another parameter.  A NaN default cannot carry a range
+    constraint, so the planner and the boat check the radius here.
+    """
+    if parameter.name == 'turn_radius_m' and not (
+            math.isnan(parameter.value) or 0.0 <= parameter.value < math.inf):
+        return SetParametersResult(
+            successful=False, reason='turn_radius_m must be 0 or more metres, or NaN (half '
+            f'the tool width), got {parameter.value}')
+    return None
 
 
 def describe(description, **constraints):

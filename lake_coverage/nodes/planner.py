@@ -24,7 +24,7 @@ from lake_coverage.messages import (
     lake_map_to_occupancy_grid, occupancy_grid_to_lake_map, PATH_MODES, poses_to_path,
     route_to_path)
 from lake_coverage.nodes.common import (
-    describe, exit_with, LakeCoverageNode, LATCHED_QOS, run_node)
+    describe, exit_with, LakeCoverageNode, LATCHED_QOS, run_node, turn_radius_refused)
 from lake_coverage.planners import DEFAULT_PLANNER, PLANNERS
 from lake_coverage.planning import plan_coverage
 from lake_coverage.sailing import sail_route
@@ -143,11 +143,9 @@ class Planner(LakeCoverageNode):
             if parameter.name in ('start_x', 'start_y') and math.isinf(parameter.value):
                 return SetParametersResult(successful=False,
                                            reason=f'{parameter.name} must be finite or NaN')
-            if parameter.name == 'turn_radius_m' and not (
-                    math.isnan(parameter.value) or 0.0 <= parameter.value < math.inf):
-                return SetParametersResult(
-                    successful=False, reason='turn_radius_m must be 0 or more metres, or NaN '
-                    f'(half the tool width), got {parameter.value}')
+            refused = turn_radius_refused(parameter)
+            if refused is not None:
+                return refused
         return SetParametersResult(successful=True)
 
     def _parameters_set(self, parameters):
