@@ -17,6 +17,7 @@ from dataclasses import asdict, dataclass
 import math
 
 from lake_coverage.errors import PlanningInputError
+from lake_coverage.geometry import wrap_angle
 import numpy as np
 
 #: Defaults of the boat model (issue 11): cruise speed, m/s, and highest turn rate, deg/s.
@@ -88,7 +89,7 @@ def piece_lengths_and_turns(poses):
     poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
     steps = np.diff(poses, axis=0)
     lengths = np.hypot(steps[:, 0], steps[:, 1])
-    turns = np.abs((steps[:, 2] + math.pi) % (2.0 * math.pi) - math.pi)
+    turns = np.abs(wrap_angle(steps[:, 2]))
     return lengths, turns
 
 

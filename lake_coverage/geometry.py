@@ -56,6 +56,11 @@ def travel_headings(points):
     return headings
 
 
+def wrap_angle(angle):
+    """Return ``angle`` (radians, a number or an array) wrapped into [-pi, pi)."""
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
 def line_cells(start, end):
     """
     Return the cells (x, y) a straight step sequence passes from ``start`` to ``end``.

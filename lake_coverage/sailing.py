@@ -33,7 +33,7 @@ import time
 from lake_coverage.boat_model import (
     estimated_time_s, piece_lengths_and_turns, time_floor_s)
 from lake_coverage.errors import LakeCoverageError
-from lake_coverage.geometry import line_cells
+from lake_coverage.geometry import line_cells, wrap_angle
 from lake_coverage.preparation import reachable_from
 from lake_coverage.route import measure_route, merge_consecutive_duplicates, waypoints_of
 from lake_coverage.simulation import BoatSimulation
@@ -193,13 +193,15 @@ class LandClearance:
 
     def segment_distances(self, starts, ends):
         """Return the distance to land of each segment from ``starts`` to ``ends`` (K, 2)."""
-        return self._nearest(shapely.linestrings(np.stack(
-            [np.asarray(starts, dtype=np.float64), np.asarray(ends, dtype=np.float64)], axis=1)))
+        return self._nearest(_segments(starts, ends))
 
     def segments_within(self, starts, ends, clearance_m):
-        """Tell which segments from ``starts`` to ``ends`` come closer to land than that."""
-        segments = shapely.linestrings(np.stack(
-            [np.asarray(starts, dtype=np.float64), np.asarray(ends, dtype=np.float64)], axis=1))
+        """
+        Tell which segments from ``starts`` to ``ends`` come closer to land than the clearance.
+
+        A segment exactly ``clearance_m`` away (a lane along the shore) keeps it.
+        """
+        segments = _segments(starts, ends)
         found = np.zeros(len(segments), dtype=bool)
         pairs = self.tree.query(segments, predicate='dwithin', distance=clearance_m - _SLACK_M)
         found[pairs[0]] = True
@@ -229,10 +231,15 @@ class LandClearance:
     def clear(self, points, clearance_m):
         """Tell whether the whole polyline ``points`` keeps ``clearance_m`` from land."""
         points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-        line = shapely.points(points[0]) if len(points) == 1 else shapely.LineString(points)
-        # Land strictly within the clearance: a lane exactly the clearance away is clear.
-        return len(self.tree.query(line, predicate='dwithin',
-                                   distance=clearance_m - _SLACK_M)) == 0
+        if len(points) == 1:
+            points = np.vstack([points, points])
+        return not self.segments_within(points[:-1], points[1:], clearance_m).any()
+
+
+def _segments(starts, ends):
+    """Return shapely LineStrings from each of ``starts`` to each of ``ends`` (K, 2)."""
+    return shapely.linestrings(np.stack(
+        [np.asarray(starts, dtype=np.float64), np.asarray(ends, dtype=np.float64)], axis=1))
 
 
 def sail_route(route, lake_map, model):
@@ -396,7 +403,8 @@ def swept_area(poses, tool_width, water):
     # as the two triangles it folds into.
     pieces = list(shapely.make_valid(quads))
     for at in np.flatnonzero(~moving & (turns > _STRAIGHT)):
-        centre, start, turn = poses[at, :2], poses[at, 2], _wrap(poses[at + 1, 2] - poses[at, 2])
+        centre, start = poses[at, :2], poses[at, 2]
+        turn = wrap_angle(poses[at + 1, 2] - start)
         angles = start + np.linspace(0.0, float(turn), max(2, math.ceil(abs(turn) * 16)))
         rim = np.column_stack([-np.sin(angles), np.cos(angles)]) * half
         for side in (1.0, -1.0):
@@ -417,11 +425,7 @@ def _to_map_frame(local, origin):
     x, y = local[:, 0], local[:, 1]
     return np.column_stack([origin_x + cos_yaw * x - sin_yaw * y,
                             origin_y + sin_yaw * x + cos_yaw * y,
-                            _wrap(local[:, 2] + yaw)])
-
-
-def _wrap(angle):
-    return (np.asarray(angle) + math.pi) % (2.0 * math.pi) - math.pi
+                            wrap_angle(local[:, 2] + yaw)])
 
 
 class _PathBuilder:
@@ -476,7 +480,7 @@ class _PathBuilder:
         lend = lengths / 2.0
         lend[0] = lengths[0] if len(lengths) > 1 else lend[0]
         lend[-1] = lengths[-1] if len(lengths) > 1 else lend[-1]
-        angles = np.abs(_wrap(np.diff(headings)))
+        angles = np.abs(wrap_angle(np.diff(headings)))
         tangents = self.radius * np.tan(np.minimum(angles, math.pi - 1e-6) / 2.0)
         groups, corner = [], 1
         while corner < len(corners) - 1:
@@ -535,7 +539,7 @@ def _fillet(corner, heading_in, heading_out, radius, tangent, spacing):
     chords would, and a fillet round a land corner would lose the clearance between them).  Its
     vertices are at most ``spacing`` apart, and each piece turns no tighter than ``radius``.
     """
-    turn = float(_wrap(heading_out - heading_in))
+    turn = float(wrap_angle(heading_out - heading_in))
     side = math.copysign(1.0, turn)
     start = corner - tangent * np.array([math.cos(heading_in), math.sin(heading_in)])
     end = corner + tangent * np.array([math.cos(heading_out), math.sin(heading_out)])

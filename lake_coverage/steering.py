@@ -28,7 +28,7 @@ from dataclasses import asdict, dataclass
 import math
 
 from lake_coverage.errors import PlanningInputError
-from lake_coverage.geometry import points_to_cells
+from lake_coverage.geometry import points_to_cells, wrap_angle
 from lake_coverage.preparation import reachable_from
 from lake_coverage.route import repetition_rate
 import numpy as np
@@ -53,10 +53,12 @@ class SteeringBoat:
     :param tool_width_m: the width of the tool's footprint.
     :param hull_width_m: the boat's width; its centre keeps half of it from land.
     :param current: (cx, cy), the steady current over the ground, m/s.
+    :param keep_track: keep every pose sailed in ``track`` (for measuring the track); a node
+        that sails for hours passes False.
     """
 
     def __init__(self, grid, land_map, model, tool_width_m, hull_width_m,
-                 current=(0.0, 0.0)):
+                 current=(0.0, 0.0), keep_track=True):
         if land_map.origin[2] or grid.origin[2]:
             raise ValueError('the kinematic boat needs maps whose origin is not rotated')
         self.grid = grid
@@ -67,6 +69,10 @@ class SteeringBoat:
         self.current = (float(current[0]), float(current[1]))
         self.lookahead_m = max(0.25 * self.tool_width_m, 0.25 * model.turn_radius_m)
         self.visit_counts = np.zeros(grid.occupancy.shape, dtype=np.int64)
+        # Kept as the tool sweeps, so that a node's tick never sums the whole grid.
+        self.visits = self._distinct_cells = self._covered_reachable_cells = 0
+        self._reachable = np.zeros(grid.occupancy.shape, dtype=bool)
+        self._points = np.zeros((0, 2))
         self._under_tool = set()
         self.x = self.y = self.yaw = 0.0
         self.speed = self.time_s = self.distance_m = 0.0
@@ -76,6 +82,7 @@ class SteeringBoat:
         self._square_sum, self._samples = 0.0, 0
         self.stopped = None
         self.finished = True
+        self.keep_track = keep_track
         self.track = []
         self._clear_for_m = 0.0
 
@@ -84,6 +91,8 @@ class SteeringBoat:
         poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
         if len(poses) == 0:
             raise ValueError('the path has no poses')
+        if not np.isfinite(poses).all():
+            raise ValueError('the path has poses that are not finite numbers')
         self._points, self._yaws = poses[:, :2].copy(), poses[:, 2].copy()
         self._lengths = np.hypot(*np.diff(self._points, axis=0).T) if len(poses) > 1 else \
             np.zeros(0)
@@ -97,7 +106,8 @@ class SteeringBoat:
         (column, row), = points_to_cells(self._points[:1], self.grid).tolist()
         height, width = self.grid.occupancy.shape
         self._reachable = reachable_from(self.grid.water, (column, row)) \
-            if 0 <= column < width and 0 <= row < height else None
+            if 0 <= column < width and 0 <= row < height else np.zeros_like(self._reachable)
+        self._covered_reachable_cells = int(((self.visit_counts > 0) & self._reachable).sum())
         self._sweep(self.x, self.y, self.yaw)
 
     # What the boat node reads, as it reads a simulation.BoatSimulation.
@@ -107,11 +117,6 @@ class SteeringBoat:
         """Return the grid visits are counted on."""
         return self.grid
 
-    @property
-    def visits(self):
-        """All visits so far."""
-        return int(self.visit_counts.sum())
-
     def pose(self):
         """Return (x, y, yaw), metres and radians."""
         return self.x, self.y, self.yaw
@@ -119,18 +124,16 @@ class SteeringBoat:
     def is_current_path(self, points):
         """Tell whether ``points`` (N x 2 metres) are those of the path being followed."""
         points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-        return hasattr(self, '_points') and np.array_equal(points, self._points)
+        return len(self._points) > 0 and np.array_equal(points, self._points)
 
     def progress(self):
         """Return the share of the grid's water reachable from the path's start visited."""
-        reachable = getattr(self, '_reachable', None)
-        if reachable is None or not reachable.any():
-            return 0.0
-        return float(((self.visit_counts > 0) & reachable).sum() / reachable.sum())
+        reachable = int(self._reachable.sum())
+        return self._covered_reachable_cells / reachable if reachable else 0.0
 
     def repetition_rate(self):
         """Return (visits beyond the first) / (distinct cells visited), as the core defines it."""
-        return repetition_rate(self.visits, int((self.visit_counts > 0).sum()))
+        return repetition_rate(self.visits, self._distinct_cells)
 
     def visited_cells(self):
         """Return int array (M, 2) of the (x, y) cells visited so far."""
@@ -209,7 +212,7 @@ class SteeringBoat:
         limit = self.model.yaw_rate_rps
         if self.model.turn_radius_m > 0:
             limit = min(limit, speed / self.model.turn_radius_m)
-        error = _wrap(target_yaw - self.yaw)
+        error = wrap_angle(target_yaw - self.yaw)
         yaw = self.yaw + max(-limit, min(limit, HEADING_GAIN * error)) * dt
         x = self.x + (speed * math.cos(yaw) + self.current[0]) * dt
         y = self.y + (speed * math.sin(yaw) + self.current[1]) * dt
@@ -218,19 +221,20 @@ class SteeringBoat:
     def _turn_on_the_spot(self, yaw, dt):
         """Turn toward ``yaw`` at the yaw rate, holding position against the current."""
         turn = self.model.yaw_rate_rps * dt
-        error = _wrap(yaw - self.yaw)
+        error = wrap_angle(yaw - self.yaw)
         self.speed = math.hypot(*self.current)
         self._go(self.x, self.y, yaw if abs(error) <= turn else
                  self.yaw + math.copysign(turn, error), dt)
 
     def _go(self, x, y, yaw, dt):
         self.velocity = ((x - self.x) / dt, (y - self.y) / dt)
-        self.yaw_rate = _wrap(yaw - self.yaw) / dt
+        self.yaw_rate = wrap_angle(yaw - self.yaw) / dt
         self._sweep(x, y, yaw)
         self.distance_m += math.hypot(x - self.x, y - self.y)
-        self.x, self.y, self.yaw = x, y, _wrap(yaw)
+        self.x, self.y, self.yaw = x, y, wrap_angle(yaw)
         self.time_s += dt
-        self.track.append((self.x, self.y, self.yaw))
+        if self.keep_track:
+            self.track.append((self.x, self.y, self.yaw))
         error = self._cross_track()
         self.cross_track_m = error
         self.max_cross_track_m = max(self.max_cross_track_m, abs(error))
@@ -254,7 +258,7 @@ class SteeringBoat:
             length = self._lengths[self._piece]
             if length < 1e-9:
                 # A pivot: passed once the heading is that of the piece after it.
-                if abs(_wrap(self._yaws[self._piece + 1] - self.yaw)) > 1e-9:
+                if abs(wrap_angle(self._yaws[self._piece + 1] - self.yaw)) > 1e-9:
                     return
             else:
                 along = ((self.x - start[0]) * (end[0] - start[0])
@@ -304,7 +308,7 @@ class SteeringBoat:
             length = self._lengths[index]
             if length < 1e-9 or ahead > reach:
                 break
-            turn = abs(_wrap(self._yaws[index + 1] - self._yaws[index]))
+            turn = abs(wrap_angle(self._yaws[index + 1] - self._yaws[index]))
             if turn > 1e-9:
                 speed = min(speed, self.model.yaw_rate_rps * length / turn)
             ahead += length
@@ -392,7 +396,8 @@ class SteeringBoat:
     def _sweep(self, x, y, yaw):
         """Count a visit for each cell whose centre the tool starts sweeping this step."""
         half = self.tool_width_m / 2.0
-        x0, y0, yaw0 = self.track[-1] if self.track else (x, y, yaw)
+        # From where it is (not yet moved) to (x, y, yaw).
+        x0, y0, yaw0 = self.x, self.y, self.yaw
         corners = np.array([
             [x0 - half * math.sin(yaw0), y0 + half * math.cos(yaw0)],
             [x - half * math.sin(yaw), y + half * math.cos(yaw)],
@@ -414,6 +419,10 @@ class SteeringBoat:
             under = {tuple(cell) for cell in candidates[inside & water].tolist()}
         for cx, cy in under - self._under_tool:
             self.visit_counts[cy, cx] += 1
+            self.visits += 1
+            if self.visit_counts[cy, cx] == 1:
+                self._distinct_cells += 1
+                self._covered_reachable_cells += int(self._reachable[cy, cx])
         self._under_tool = under
 
 
@@ -433,10 +442,6 @@ def _in_triangle(points, a, b, c):
     first, second, third = side(a, b), side(b, c), side(c, a)
     return ((first >= 0) & (second >= 0) & (third >= 0)) | \
         ((first <= 0) & (second <= 0) & (third <= 0))
-
-
-def _wrap(angle):
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
 @dataclass(frozen=True)
@@ -499,9 +504,6 @@ def steer(route, lake_map, sailed, current=(0.0, 0.0)):
     water = sweepable_water(route.grid.navigable, route.start, boat.tool_width_m)
     swept, _ = swept_area(local, boat.tool_width_m, water)
     land = LandClearance(lake_map.water, lake_map.resolution)
-    counts = steering.visit_counts
-    reachable = reachable_from(route.grid.navigable, tuple(route.start))
-    distinct = int((counts > 0).sum())
     return SteeringReport(
         current=tuple(float(value) for value in current),
         finished=steering.stopped is None,
@@ -511,5 +513,5 @@ def steer(route, lake_map, sailed, current=(0.0, 0.0)):
         rms_cross_track_m=steering.rms_cross_track_m,
         lowest_clearance_m=float(land.distances(local[:, :2]).min()),
         swept_coverage=swept / water.area if water.area else 0.0,
-        coverage=float(((counts > 0) & reachable).sum() / reachable.sum()),
-        repetition_rate=repetition_rate(int(counts.sum()), distinct))
+        coverage=steering.progress(),
+        repetition_rate=steering.repetition_rate())
