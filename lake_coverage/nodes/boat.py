@@ -17,17 +17,16 @@ pivots the boat follows.
 """
 
 import math
-
 import time
 
 from geometry_msgs.msg import PoseStamped
-from lake_coverage.boat_model import BoatModel
 from lake_coverage.errors import LakeCoverageError
 from lake_coverage.messages import (
     occupancy_grid_to_lake_map, odometry, path_to_points, path_to_poses, pose_stamped,
     visit_count_grid, visited_grid_cells)
 from lake_coverage.nodes.common import (
-    describe, exit_with, LakeCoverageNode, LATCHED_QOS, run_node, turn_radius_refused)
+    boat_model, describe, exit_with, LakeCoverageNode, LATCHED_QOS, run_node,
+    turn_radius_refused)
 from lake_coverage.simulation import BoatSimulation
 from lake_coverage.steering import SteeringBoat
 from nav_msgs.msg import GridCells, OccupancyGrid, Odometry, Path
@@ -119,15 +118,12 @@ class Boat(LakeCoverageNode):
         if not self.steer:
             return BoatSimulation(lake_map)
         land = self.grids['map'][0] if self.grids['map'] else lake_map
-        radius = self.get_parameter('turn_radius_m').value
-        model = BoatModel(self.get_parameter('speed_mps').value,
-                          None if math.isnan(radius) else radius,
-                          self.get_parameter('yaw_rate_dps').value).resolved(
-                              lake_map.resolution)
+        model = boat_model(*(self.get_parameter(name).value for name in (
+            'speed_mps', 'turn_radius_m', 'yaw_rate_dps'))).resolved(lake_map.resolution)
         hull = self.get_parameter('hull_width_m').value or lake_map.resolution
         return SteeringBoat(lake_map, land, model, lake_map.resolution, hull,
                             (self.get_parameter('current_x_mps').value,
-                             self.get_parameter('current_y_mps').value))
+                             self.get_parameter('current_y_mps').value), keep_track=False)
 
     def _parameters_set(self, parameters):
         if any(parameter.name == 'rate_hz' for parameter in parameters):
@@ -180,9 +176,7 @@ class Boat(LakeCoverageNode):
             return
         try:
             if isinstance(self.simulation, SteeringBoat):
-                if not np.isfinite(path_to_poses(message)).all():
-                    raise ValueError('the path has poses that are not finite numbers')
-                # A steered boat starts on a fresh grid state for the new path's land checks.
+                # The steered boat follows the headings and pivots of the poses.
                 self.simulation.start_path(path_to_poses(message))
             else:
                 self.simulation.start_path(points)

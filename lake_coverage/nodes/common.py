@@ -1,4 +1,4 @@
-"""What the three nodes share: the latched QoS, parameter descriptors and ``main``."""
+"""What the nodes share: the latched QoS, parameter descriptors and checks, and ``main``."""
 
 import math
 import os
@@ -6,6 +6,7 @@ import signal
 import sys
 
 from ament_index_python.packages import get_package_share_directory, PackageNotFoundError
+from lake_coverage.boat_model import BoatModel
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
@@ -20,6 +21,12 @@ SIGNAL_POLL_SECONDS = 0.2
 LATCHED_QOS = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
                          reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def boat_model(speed_mps, turn_radius_m, yaw_rate_dps):
+    """Return the BoatModel of a node's parameters, where a NaN radius is the default."""
+    return BoatModel(speed_mps, None if math.isnan(turn_radius_m) else turn_radius_m,
+                     yaw_rate_dps)
 
 
 def turn_radius_refused(parameter):

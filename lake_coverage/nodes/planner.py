@@ -24,7 +24,8 @@ from lake_coverage.messages import (
     lake_map_to_occupancy_grid, occupancy_grid_to_lake_map, PATH_MODES, poses_to_path,
     route_to_path)
 from lake_coverage.nodes.common import (
-    describe, exit_with, LakeCoverageNode, LATCHED_QOS, run_node, turn_radius_refused)
+    boat_model, describe, exit_with, LakeCoverageNode, LATCHED_QOS, run_node,
+    turn_radius_refused)
 from lake_coverage.planners import DEFAULT_PLANNER, PLANNERS
 from lake_coverage.planning import plan_coverage
 from lake_coverage.sailing import sail_route
@@ -55,12 +56,6 @@ def start_cell(lake_map, start_x, start_y):
     if not lake_map.water[y, x]:
         raise PlanningInputError(f'{where} is not water (it is land or unknown)')
     return x, y
-
-
-def boat_model(speed_mps, turn_radius_m, yaw_rate_dps):
-    """Return the BoatModel of the node's parameters, where a NaN radius is the default."""
-    return BoatModel(speed_mps, None if math.isnan(turn_radius_m) else turn_radius_m,
-                     yaw_rate_dps)
 
 
 def boat_geometry(tool_width_m, hull_width_m, safety_margin_m):
