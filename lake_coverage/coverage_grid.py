@@ -22,6 +22,7 @@ import math
 
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.maps import FREE, LakeMap, OCCUPIED
+from lake_coverage.shore import shore_safe
 import numpy as np
 from scipy import ndimage
 
@@ -211,11 +212,17 @@ def build_coverage_grid(lake_map, boat=None, max_cells=MAX_COVERAGE_CELLS):
             f'{max_cells:,} allowed; use a wider tool or a coarser map')
     water = lake_map.water
     safe = inflate_obstacles(water, boat.clearance_m / resolution)
+    if lake_map.shore is not None:
+        safe = shore_safe(safe, lake_map.shore, boat.clearance_m, resolution)
     if _is_one_map_cell(ratio):
         # Coverage cells are the map's cells: each overlaps only itself.
         navigable = safe
     else:
         navigable = _fully_safe_cells(safe, ratio, columns, rows)
+        if lake_map.shore is not None:
+            # Lanes join the coverage cells' centres, which map cells' stars do not hold.
+            navigable = shore_safe(navigable, lake_map.shore, boat.clearance_m,
+                                   boat.tool_width_m)
     occupancy = np.where(navigable, FREE, OCCUPIED).astype(np.int8)
     areas = _sweep_areas(water, safe, navigable, resolution, boat.tool_width_m)
     return CoverageGrid(navigable, LakeMap(occupancy, boat.tool_width_m, lake_map.origin), safe,

@@ -20,13 +20,18 @@ def cell_centres(cells, lake_map):
                             origin_y + sin_yaw * local[:, 0] + cos_yaw * local[:, 1]])
 
 
-def points_to_cells(points, lake_map):
-    """Return int array (N, 2): the (x, y) cell containing each map-frame point (metres)."""
+def map_to_grid(points, origin):
+    """Return float array (N, 2): grid metres of map-frame points, for an origin (x, y, yaw)."""
     points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    origin_x, origin_y, yaw = lake_map.origin
+    origin_x, origin_y, yaw = origin
     dx, dy = points[:, 0] - origin_x, points[:, 1] - origin_y
     cos_yaw, sin_yaw = math.cos(yaw), math.sin(yaw)
-    local = np.column_stack([cos_yaw * dx + sin_yaw * dy, -sin_yaw * dx + cos_yaw * dy])
+    return np.column_stack([cos_yaw * dx + sin_yaw * dy, -sin_yaw * dx + cos_yaw * dy])
+
+
+def points_to_cells(points, lake_map):
+    """Return int array (N, 2): the (x, y) cell containing each map-frame point (metres)."""
+    local = map_to_grid(points, lake_map.origin)
     return np.floor(local / lake_map.resolution).astype(np.int64)
 
 

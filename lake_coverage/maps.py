@@ -45,11 +45,16 @@ class LakeMap:
     :ivar resolution: edge length of one cell, metres.
     :ivar origin: (x, y, yaw) of the lower-left corner of cell (0, 0) in the map frame, metres and
         radians, as in a Nav2 map YAML.
+    :ivar shore: None, or the surveyed open water the grid was rasterised from (a shapely
+        Polygon or MultiPolygon in grid metres: (0, 0) is the lower-left corner of cell (0, 0)).
+        With it, land is everything outside that polygon as well as every cell that is not
+        water: the clearance holds from the real shoreline, not only from the cells' squares.
     """
 
     occupancy: np.ndarray
     resolution: float
     origin: tuple = (0.0, 0.0, 0.0)
+    shore: object = None
 
     def __post_init__(self):
         occupancy = np.asarray(self.occupancy)
@@ -284,6 +289,9 @@ def load_map(yaml_path, max_cells=DEFAULT_MAX_MAP_CELLS):
     """
     Load a Nav2 map-server map (YAML plus PGM, PNG or another image Pillow reads).
 
+    A map made by ``lake-coverage import`` comes back with its surveyed shoreline
+    (``LakeMap.shore``), read from the files beside the YAML.
+
     :param max_cells: largest image (width * height) accepted; checked from the image header
         before any pixel is decoded, so a file claiming a huge size costs no memory.
     :raises MapLoadError: naming the file and what is wrong with it.
@@ -294,7 +302,9 @@ def load_map(yaml_path, max_cells=DEFAULT_MAX_MAP_CELLS):
         _load_parameters(document, yaml_path)
     shade, alpha = _read_pixels(image_path, max_cells)
     occupancy = occupancy_from_pixels(shade, alpha, mode, negate, free_thresh, occupied_thresh)
-    return LakeMap(occupancy, resolution, origin)
+    lake_map = LakeMap(occupancy, resolution, origin)
+    from lake_coverage.geo import attach_shore
+    return attach_shore(lake_map, yaml_path)
 
 
 def save_map(lake_map, yaml_path, image_format='pgm', free_thresh=0.196, occupied_thresh=0.65):

@@ -36,6 +36,7 @@ from lake_coverage.errors import LakeCoverageError
 from lake_coverage.geometry import line_cells, wrap_angle
 from lake_coverage.preparation import reachable_from
 from lake_coverage.route import measure_route, merge_consecutive_duplicates, waypoints_of
+from lake_coverage.shore import shore_segments
 from lake_coverage.simulation import BoatSimulation
 import numpy as np
 from ompl import base as ompl_base
@@ -164,9 +165,11 @@ class LandClearance:
 
     :param water: bool [y, x], the map's water.
     :param resolution: metres per map cell.
+    :param shore: None, or the surveyed open water in grid metres (``LakeMap.shore``): its
+        shoreline's segments count as land too.
     """
 
-    def __init__(self, water, resolution):
+    def __init__(self, water, resolution, shore=None):
         water = np.asarray(water, dtype=bool)
         height, width = water.shape
         self.resolution = float(resolution)
@@ -181,7 +184,8 @@ class LandClearance:
         edge = shapely.LinearRing([(0, 0), (width * resolution, 0),
                                    (width * resolution, height * resolution),
                                    (0, height * resolution)])
-        self.land = np.array(boxes + [edge], dtype=object)
+        shoreline = [] if shore is None else list(shore_segments(shore))
+        self.land = np.array(boxes + [edge] + shoreline, dtype=object)
         self.tree = shapely.STRtree(self.land)
 
     def distances(self, points):
@@ -256,7 +260,7 @@ def sail_route(route, lake_map, model):
     model = model.resolved(tool_width)
     clearance_m = route.grid.boat.clearance_m
     began = time.perf_counter()
-    land = LandClearance(lake_map.water, lake_map.resolution)
+    land = LandClearance(lake_map.water, lake_map.resolution, lake_map.shore)
     cells, corners_cleared = clear_corners(route.cells, route.grid.navigable, land, clearance_m,
                                            tool_width)
     corners = (waypoints_of(cells) + 0.5) * tool_width

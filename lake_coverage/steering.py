@@ -503,7 +503,7 @@ def steer(route, lake_map, sailed, current=(0.0, 0.0)):
     local = track - np.array([lake_map.origin[0], lake_map.origin[1], 0.0])
     water = sweepable_water(route.grid.navigable, route.start, boat.tool_width_m)
     swept, _ = swept_area(local, boat.tool_width_m, water)
-    land = LandClearance(lake_map.water, lake_map.resolution)
+    land = LandClearance(lake_map.water, lake_map.resolution, lake_map.shore)
     return SteeringReport(
         current=tuple(float(value) for value in current),
         finished=steering.stopped is None,

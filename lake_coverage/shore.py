@@ -1,0 +1,73 @@
+"""
+The surveyed shoreline as land: its segments, and the cells whose centres keep clear of it.
+
+A map made by ``lake-coverage import`` is a raster of a polygon: a cell is water when its centre
+is in the water, so a water cell's square may reach past the shoreline.  ``LakeMap.shore`` keeps
+the polygon, and with it the clearance is measured from the real shoreline as well as from the
+land cells' squares.
+"""
+
+import math
+
+import numpy as np
+from scipy import ndimage
+import shapely
+
+
+def shore_segments(shore):
+    """Return the shoreline's segments (exteriors and holes) as an array of LineStrings."""
+    pieces = []
+    for polygon in getattr(shore, 'geoms', [shore]):
+        for ring in [polygon.exterior, *polygon.interiors]:
+            points = np.asarray(ring.coords)[:, :2]
+            pieces.append(np.stack([points[:-1], points[1:]], axis=1))
+    if not pieces:
+        return np.array([], dtype=object)
+    return shapely.linestrings(np.concatenate(pieces))
+
+
+def shore_safe(safe, shore, clearance_m, resolution):
+    """
+    Return ``safe`` less the cells whose star leaves ``shore`` or comes within the clearance.
+
+    A cell's star is the four lines through its centre to the middles of its sides and to its
+    corners: a route steps between neighbouring cells along them, so a route over the cells
+    kept keeps the clearance from the shoreline between the centres too, not only at them.
+    Only the cells near the shoreline are measured: every shoreline point lies in a cell
+    touched by a sample of the shoreline at a quarter cell or in a neighbour of one, and a star
+    lies in its cell, so a star within the clearance is within reach of such a cell.
+
+    :param safe: bool [y, x], the cells that keep the clearance from the land cells.
+    :param shore: shapely (Multi)Polygon in grid metres.
+    :param resolution: the cells' edge, metres: the map's, or the coverage grid's tool width.
+    """
+    height, width = safe.shape
+    dense = shapely.get_coordinates(shapely.segmentize(shore.boundary, resolution / 4.0))
+    touched = np.zeros((height + 2, width + 2), dtype=bool)
+    cells = np.floor(dense / resolution).astype(np.int64) + 1
+    inside = (cells[:, 0] >= 0) & (cells[:, 0] < width + 2) & (cells[:, 1] >= 0) \
+        & (cells[:, 1] < height + 2)
+    touched[cells[inside, 1], cells[inside, 0]] = True
+    touched = ndimage.binary_dilation(touched, np.ones((3, 3), dtype=bool))[1:-1, 1:-1]
+    reach = int(math.ceil(clearance_m / resolution)) + 1
+    near = ndimage.binary_dilation(touched, np.ones((2 * reach + 1, 2 * reach + 1), dtype=bool))
+    rows, columns = np.nonzero(safe & near)
+    if not len(rows):
+        return safe
+    x, y = (columns + 0.5) * resolution, (rows + 0.5) * resolution
+    half = resolution / 2.0
+    # The star of a cell: the four lines through its centre to the middles of its sides and to
+    # its corners.  A step to any of the 8 neighbours runs along two half stars.
+    arms = np.array([[[-half, 0.0], [half, 0.0]], [[0.0, -half], [0.0, half]],
+                     [[-half, -half], [half, half]], [[-half, half], [half, -half]]])
+    centres = np.column_stack([x, y])
+    stars = shapely.linestrings((centres[:, None, None, :] + arms[None]).reshape(-1, 2, 2))
+    tree = shapely.STRtree(shore_segments(shore))
+    found, distance = tree.query_nearest(stars, return_distance=True)
+    nearest = np.full(len(stars), np.inf)
+    np.minimum.at(nearest, found[0], distance)
+    nearest = nearest.reshape(-1, 4).min(axis=1)
+    keep = (nearest >= clearance_m - 1e-9) & shapely.contains_xy(shore, x, y)
+    result = safe.copy()
+    result[rows[~keep], columns[~keep]] = False
+    return result
