@@ -22,12 +22,16 @@
   <exec_depend>python3-pil</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-shapely</exec_depend>
+  <exec_depend>python3-pyproj</exec_depend>
+  <!-- pyogrio (GDAL for shoreline files) has no rosdep key: pip install pyogrio==0.13.0. -->
   <!-- OMPL's Python module (Dubins curves) comes from PyPI: pip install ompl==2.0.1, as
        requirements.txt pins it.  ROS's own ompl package is the C++ library. -->
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-gpxpy</test_depend>
+  <!-- pymavlink (the mission reader of the export tests) comes from PyPI. -->
   <test_depend>python3-hypothesis</test_depend>
 
   <export>

@@ -136,7 +136,104 @@ def command_plan(arguments):
         from lake_coverage.render import draw_route, route_title
         _ensure_folder(arguments.png)
         draw_route(route.grid.lake_map, route.cells, arguments.png, route_title(route))
+    if arguments.export:
+        export_route(arguments, lake_map, route, sailed, model)
     return 0
+
+
+def export_route(arguments, lake_map, route, sailed, model):
+    """Write the route in latitude and longitude to every ``--export`` file; print the mission."""
+    from lake_coverage import geo, missions
+    for path in arguments.export:
+        missions.export_format(path)
+    reference = geo.load_geo_reference(arguments.map)
+    if reference is None:
+        raise LakeCoverageError(
+            f'{arguments.map}: has no geographic reference '
+            f'({geo.geo_reference_path(arguments.map)} is missing), so the route cannot be given '
+            'in latitude and longitude; make the map with lake-coverage import')
+    mission = missions.build_mission(sailed, lake_map, reference, arguments.max_deviation,
+                                     arguments.acceptance_radius)
+    boat = route.sweep.boat
+    properties = {'name': Path(arguments.map).stem, 'planner': route.planner,
+                  'crs': reference.crs, 'datum': reference.as_dict(),
+                  'metrics': route.metrics.as_dict(), 'sailing': sailed.report(),
+                  'boat': {'tool_width_m': boat.tool_width_m, 'hull_width_m': boat.hull_width_m,
+                           'safety_margin_m': boat.safety_margin_m},
+                  'boat_model': model.as_dict(), 'mission': mission.report()}
+    texts = missions.export_texts(arguments.export, mission, properties, model.speed_mps,
+                                  arguments.max_items)
+    missions.write_texts(texts)
+    print(format_mission(mission))
+    for path in texts:
+        print(f'{"exported":<18} {path}')
+
+
+def format_mission(mission):
+    """Return the table of the exported mission that ``plan --export`` prints."""
+    shore = 'no surveyed shoreline beside the map' if mission.shore_clearance_m is None else (
+        f'{mission.shore_clearance_m:.3f} m from the surveyed shoreline, legs '
+        + ('inside the water' if mission.legs_in_water else 'NOT all inside the water'))
+    rows = [
+        ('mission', f'{mission.mission_items} items: home and {len(mission.waypoints_map)} '
+                    f'waypoints, acceptance radius {mission.acceptance_radius_m:g} m'),
+        ('thinning', f'legs at most {mission.max_deviation_m:g} m from the sailed path, split '
+                     'further where a leg would come closer to land than the path'),
+        ('mission clearance', f"{mission.lowest_clearance_m:.3f} m from the map's land (needs "
+                              f'{mission.clearance_m:g} m); {shore}'),
+    ]
+    lines = [f'{label:<18} {value}' for label, value in rows]
+    if mission.shore_clearance_m is not None and \
+            (mission.shore_clearance_m < mission.clearance_m or not mission.legs_in_water):
+        lines.append(f'{"warning":<18} the legs come closer to the surveyed shoreline than the '
+                     'clearance, or leave the water: check the map and its shoreline files')
+    return '\n'.join(lines)
+
+
+def command_import(arguments):
+    """Rasterise a shoreline into a Nav2 map with its geo reference; print what was found."""
+    from lake_coverage import geo
+    where = None
+    if arguments.no_go_where is not None:
+        key, equals, value = arguments.no_go_where.partition('=')
+        if not equals or not key:
+            raise LakeCoverageError(f'--no-go-where must be KEY=VALUE, got '
+                                    f'{arguments.no_go_where!r}')
+        where = (key, value)
+    if arguments.output.suffix != '.yaml':
+        raise LakeCoverageError(f'{arguments.output}: the map to write must end in .yaml')
+    shoreline = geo.read_shoreline(arguments.shoreline, arguments.no_go, where,
+                                   arguments.source_crs)
+    result = geo.import_shoreline(shoreline, arguments.resolution, arguments.crs,
+                                  arguments.max_map_cells)
+    written = geo.write_import(result, arguments.output)
+    print(format_import(result))
+    for path in written:
+        print(f'{"wrote":<16} {path}')
+    return 0
+
+
+def format_import(result):
+    """Return the table that ``import`` prints."""
+    report = result.report()
+    latitude, longitude = report['datum']
+    rows = [
+        ('shoreline', f'{report["source"]} ({report["source_crs"]})'),
+        ('projected to', f'{report["crs"]}; map origin at ({latitude:.7f}, {longitude:.7f})'),
+        ('grid', f'{report["width"]} x {report["height"]} = {report["cells"]:,} cells of '
+                 f'{report["resolution_m"]:g} m; {report["water_cells"]:,} water cells'),
+        ('water area', f'{report["geodesic_area_m2"] / 1e6:,.4f} km2 geodesic (WGS 84), '
+                       f'{report["raster_area_m2"] / 1e6:,.4f} km2 in the raster '
+                       f'({report["area_error"]:+.2%})'),
+        ('islands', f'{report["islands"]}'
+                    + ''.join(f'; {island.area_m2:,.0f} m2 ({island.land_cells} cells)'
+                              for island in result.islands[:8])
+                    + ('; ...' if len(result.islands) > 8 else '')),
+        ('bodies of water', f'{report["water_bodies"]}'),
+    ]
+    lines = [f'{label:<16} {value}' for label, value in rows]
+    lines += [f'{"warning":<16} {warning}' for warning in result.warnings]
+    return '\n'.join(lines)
 
 
 def command_planners(_arguments):
@@ -304,7 +401,43 @@ def build_parser():
                       help='write planner, start, route cells and metrics as JSON')
     plan.add_argument('--png', type=Path, metavar='OUT.png',
                       help='draw the route coloured by visit count, as the paper does')
+    plan.add_argument('--export', type=Path, action='append', default=[], metavar='FILE',
+                      help='write the route in latitude and longitude; the format comes from '
+                           'the extension: .geojson, .gpx, .waypoints (QGC WPL 110), .plan '
+                           '(QGroundControl); repeatable; needs a map made by import')
+    plan.add_argument('--max-deviation', type=float, metavar='M',
+                      help='mission waypoints: the farthest the legs may pass from the sailed '
+                           'path, metres (default: a quarter of the tool width)')
+    plan.add_argument('--acceptance-radius', type=float, metavar='M',
+                      help='mission waypoints: acceptance radius written into each item '
+                           '(default: the --max-deviation used)')
+    plan.add_argument('--max-items', type=int, metavar='N',
+                      help='refuse a .waypoints or .plan mission of more items than this '
+                           '(home included)')
     plan.set_defaults(handler=command_plan)
+
+    shoreline = commands.add_parser(
+        'import', help='rasterise a shoreline (GeoJSON, KML, Shapefile, GeoPackage) into a '
+                       'Nav2 map with its geographic reference')
+    shoreline.add_argument('shoreline', type=Path, help='the lake: polygons, holes are islands')
+    shoreline.add_argument('--resolution', type=float, required=True, metavar='M',
+                           help='cell edge, metres')
+    shoreline.add_argument('-o', '--output', type=Path, required=True, metavar='OUT.yaml',
+                           help='the Nav2 map YAML to write; OUT.pgm, OUT.geo.yaml and '
+                                'OUT.shore.geojson are written beside it')
+    shoreline.add_argument('--crs', metavar='EPSG:N',
+                           help='projected CRS in metres (default: the UTM zone of the lake)')
+    shoreline.add_argument('--source-crs', metavar='CRS',
+                           help='the CRS of files that declare none')
+    shoreline.add_argument('--no-go', type=Path, action='append', default=[], metavar='FILE',
+                           help='polygons the boat must not enter (repeatable)')
+    shoreline.add_argument('--no-go-where', metavar='KEY=VALUE',
+                           help='features of the shoreline file whose property KEY is VALUE are '
+                                'no-go zones')
+    shoreline.add_argument('--max-map-cells', type=int, default=DEFAULT_MAX_MAP_CELLS,
+                           metavar='N', help='largest grid accepted, width * height '
+                                             f'(default {DEFAULT_MAX_MAP_CELLS})')
+    shoreline.set_defaults(handler=command_import)
 
     planners = commands.add_parser('planners', help='list the registered planners')
     planners.set_defaults(handler=command_planners)
