@@ -7,7 +7,7 @@ OUT ?= out
 # pytest-xdist worker processes for `make test` and `make check`: one per core by default.
 JOBS ?= auto
 
-.PHONY: venv demo paper bench figures test check clean
+.PHONY: venv demo geo-demo paper bench figures test check clean
 
 venv: $(STAMP)
 
@@ -31,6 +31,17 @@ $(STAMP): requirements.txt constraints.txt setup.py setup.cfg package.xml tools/
 demo: venv
 	@mkdir -p $(OUT)
 	OUT=$(OUT) $(BIN)/python tools/demo.py
+
+# A real lake from its shoreline in latitude and longitude to an autopilot's mission: import,
+# plan for a 20 m boat, export every format and draw the route over the shoreline.
+GEO_OUT := $(OUT)/geo
+geo-demo: venv
+	@mkdir -p $(GEO_OUT)
+	$(BIN)/lake-coverage import config/lakes/labrador_lake.geojson --resolution 10 \
+		-o $(GEO_OUT)/labrador_lake.yaml
+	$(BIN)/lake-coverage plan $(GEO_OUT)/labrador_lake.yaml --tool-width 20 --hull-width 10 \
+		--safety-margin 5 --json $(GEO_OUT)/route.json \
+		$(foreach format,geojson gpx waypoints plan png,--export $(GEO_OUT)/route.$(format))
 
 paper: venv
 	@mkdir -p $(OUT)

@@ -110,8 +110,9 @@ def command_plan(arguments):
     lake_map = load_map(arguments.map, arguments.max_map_cells)
     boat = BoatGeometry(arguments.tool_width, arguments.hull_width, arguments.safety_margin)
     model = BoatModel(arguments.speed, arguments.turn_radius, arguments.yaw_rate)
-    # Check the model before planning, so that a bad value costs no planning time.
+    # Check the model and the exports before planning, so that a bad value costs no planning.
     model.resolved(boat.resolved(lake_map.resolution).tool_width_m)
+    reference = export_reference(arguments) if arguments.export else None
     route = plan_coverage(lake_map, arguments.planner,
                           tuple(arguments.start) if arguments.start else None,
                           arguments.connectivity, boat=boat)
@@ -137,12 +138,12 @@ def command_plan(arguments):
         _ensure_folder(arguments.png)
         draw_route(route.grid.lake_map, route.cells, arguments.png, route_title(route))
     if arguments.export:
-        export_route(arguments, lake_map, route, sailed, model)
+        export_route(arguments, lake_map, route, sailed, model, reference)
     return 0
 
 
-def export_route(arguments, lake_map, route, sailed, model):
-    """Write the route in latitude and longitude to every ``--export`` file; print the mission."""
+def export_reference(arguments):
+    """Return the map's GeoReference, once every ``--export`` name has a known format."""
     from lake_coverage import geo, missions
     for path in arguments.export:
         missions.export_format(path)
@@ -152,17 +153,19 @@ def export_route(arguments, lake_map, route, sailed, model):
             f'{arguments.map}: has no geographic reference '
             f'({geo.geo_reference_path(arguments.map)} is missing), so the route cannot be given '
             'in latitude and longitude; make the map with lake-coverage import')
+    return reference
+
+
+def export_route(arguments, lake_map, route, sailed, model, reference):
+    """Write the route in latitude and longitude to every ``--export`` file; print the mission."""
+    from lake_coverage import geo, missions
     mission = missions.build_mission(sailed, lake_map, reference, arguments.max_deviation,
                                      arguments.acceptance_radius)
-    boat = route.sweep.boat
-    properties = {'name': Path(arguments.map).stem, 'planner': route.planner,
-                  'crs': reference.crs, 'datum': reference.as_dict(),
-                  'metrics': route.metrics.as_dict(), 'sailing': sailed.report(),
-                  'boat': {'tool_width_m': boat.tool_width_m, 'hull_width_m': boat.hull_width_m,
-                           'safety_margin_m': boat.safety_margin_m},
-                  'boat_model': model.as_dict(), 'mission': mission.report()}
+    properties = missions.route_properties(Path(arguments.map).stem, route, sailed, model,
+                                           reference, mission)
+    shoreline = None if lake_map.shore is None else geo.shore_lonlat(lake_map, reference)
     texts = missions.export_texts(arguments.export, mission, properties, model.speed_mps,
-                                  arguments.max_items)
+                                  arguments.max_items, shoreline)
     missions.write_texts(texts)
     print(format_mission(mission))
     for path in texts:
@@ -404,7 +407,8 @@ def build_parser():
     plan.add_argument('--export', type=Path, action='append', default=[], metavar='FILE',
                       help='write the route in latitude and longitude; the format comes from '
                            'the extension: .geojson, .gpx, .waypoints (QGC WPL 110), .plan '
-                           '(QGroundControl); repeatable; needs a map made by import')
+                           '(QGroundControl), .png (a picture in longitude and latitude); '
+                           'repeatable; needs a map made by import')
     plan.add_argument('--max-deviation', type=float, metavar='M',
                       help='mission waypoints: the farthest the legs may pass from the sailed '
                            'path, metres (default: a quarter of the tool width)')

@@ -14,17 +14,19 @@ and y are the projected CRS's easting and northing less that corner's: no rotati
 """
 
 from dataclasses import dataclass, field
+import functools
 import json
 import math
 from pathlib import Path
 
 from lake_coverage.errors import LakeCoverageError, MapLoadError
 from lake_coverage.files import all_or_nothing, temporary_name
-from lake_coverage.geometry import map_to_grid
+from lake_coverage.geometry import grid_to_map, map_to_grid
 from lake_coverage.maps import FREE, LakeMap, OCCUPIED, save_map
 import numpy as np
 from scipy import ndimage
 import shapely
+from shapely.geometry import mapping, shape
 import yaml
 
 #: The file beside ``NAME.yaml`` that holds its geographic reference; Nav2 never opens it.
@@ -56,9 +58,8 @@ class GeoReference:
     northing: float
 
     def _transformer(self, direction):
-        from pyproj import Transformer
-        return Transformer.from_crs(self.crs, WGS84, always_xy=True) if direction == 'to' \
-            else Transformer.from_crs(WGS84, self.crs, always_xy=True)
+        return _transformer(self.crs, WGS84) if direction == 'to' \
+            else _transformer(WGS84, self.crs)
 
     def to_lonlat(self, points):
         """Return (N, 2) longitudes and latitudes, degrees, of map-frame points (N, 2) in m."""
@@ -84,6 +85,13 @@ class GeoReference:
         latitude, longitude = self.datum
         return {'format': GEO_FORMAT, 'crs': self.crs, 'easting': self.easting,
                 'northing': self.northing, 'latitude': latitude, 'longitude': longitude}
+
+
+@functools.lru_cache(maxsize=16)
+def _transformer(source, target):
+    # Building a transformer costs milliseconds; a boat converts its pose many times a second.
+    from pyproj import Transformer
+    return Transformer.from_crs(source, target, always_xy=True)
 
 
 def geo_reference_path(yaml_path):
@@ -125,7 +133,7 @@ def _shore_document(result):
         if geometry is not None and not geometry.is_empty:
             lonlat = _reproject(geometry, result.geo_reference.crs, WGS84, result.source)
             features.append({'type': 'Feature', 'properties': {'kind': kind},
-                             'geometry': shapely.geometry.mapping(lonlat)})
+                             'geometry': mapping(lonlat)})
     return {'type': 'FeatureCollection', 'features': features}
 
 
@@ -140,7 +148,7 @@ def load_shoreline(yaml_path, reference):
         return None
     try:
         document = json.loads(path.read_text(encoding='utf-8'))
-        shapes = {feature['properties']['kind']: shapely.geometry.shape(feature['geometry'])
+        shapes = {feature['properties']['kind']: shape(feature['geometry'])
                   for feature in document['features']}
     except (OSError, ValueError, KeyError, TypeError, AttributeError) as error:
         raise GeoInputError(f'{path}: cannot read the shoreline ({error})') from None
@@ -177,6 +185,78 @@ def attach_shore(lake_map, yaml_path):
         raise MapLoadError(str(error)) from None
     return LakeMap(lake_map.occupancy, lake_map.resolution, lake_map.origin,
                    shore_in_grid(water, no_go, lake_map.origin))
+
+
+def geo_message(reference, lake_map):
+    """
+    Return the JSON text that map_server publishes beside the map: where it lies on the Earth.
+
+    It holds the reference (``GeoReference.as_dict``), the grid it belongs to (so that a
+    subscriber pairs it with the right ``/map``), and the surveyed shoreline as GeoJSON in
+    longitude and latitude, or null.
+    """
+    document = reference.as_dict()
+    document['grid'] = {'width': lake_map.width, 'height': lake_map.height,
+                        'resolution': lake_map.resolution, 'origin': list(lake_map.origin)}
+    shoreline = shore_lonlat(lake_map, reference)
+    document['shoreline'] = None if shoreline is None else mapping(shoreline)
+    return json.dumps(document)
+
+
+def shore_lonlat(lake_map, reference):
+    """Return the map's surveyed open water (``LakeMap.shore``) in longitude and latitude."""
+    if lake_map.shore is None:
+        return None
+    return shapely.transform(lake_map.shore, lambda xy: reference.to_lonlat(
+        grid_to_map(xy, lake_map.origin)))
+
+
+@dataclass(frozen=True)
+class GeoMessage:
+    """A parsed ``geo_message``: the reference, its grid's key, the shoreline in lon/lat."""
+
+    reference: GeoReference
+    grid: tuple
+    shoreline: object
+
+    def matches(self, lake_map):
+        """Tell whether this message belongs to ``lake_map`` (same size, cells and origin)."""
+        return self.grid == _grid_key(lake_map)
+
+    def attach_shore(self, lake_map):
+        """Return ``lake_map`` with this message's shoreline (unchanged when it has none)."""
+        if self.shoreline is None:
+            return lake_map
+        water = shapely.transform(self.shoreline, self.reference.from_lonlat)
+        return LakeMap(lake_map.occupancy, lake_map.resolution, lake_map.origin,
+                       shore_in_grid(water, None, lake_map.origin))
+
+
+def _grid_key(lake_map):
+    return (lake_map.width, lake_map.height, float(lake_map.resolution),
+            tuple(float(value) for value in lake_map.origin))
+
+
+def parse_geo_message(text):
+    """
+    Return the GeoMessage of a ``geo_message`` text.
+
+    :raises GeoInputError: saying what is wrong with it.
+    """
+    try:
+        document = json.loads(text)
+    except ValueError as error:
+        raise GeoInputError(f'geo reference message: not JSON ({error})') from None
+    reference = parse_geo_reference(document, 'geo reference message')
+    grid = document.get('grid')
+    try:
+        key = (int(grid['width']), int(grid['height']), float(grid['resolution']),
+               tuple(float(value) for value in grid['origin']))
+        shoreline = None if document.get('shoreline') is None else \
+            shape(document['shoreline'])
+    except (TypeError, KeyError, ValueError, AttributeError) as error:
+        raise GeoInputError(f'geo reference message: bad grid or shoreline ({error})') from None
+    return GeoMessage(reference, key, shoreline)
 
 
 def load_geo_reference(yaml_path):

@@ -13,11 +13,7 @@ import numpy as np
 def cell_centres(cells, lake_map):
     """Return float array (N, 2): map-frame metres of the centres of (x, y) cells."""
     cells = np.asarray(cells, dtype=np.float64).reshape(-1, 2)
-    origin_x, origin_y, yaw = lake_map.origin
-    local = (cells + 0.5) * lake_map.resolution
-    cos_yaw, sin_yaw = math.cos(yaw), math.sin(yaw)
-    return np.column_stack([origin_x + cos_yaw * local[:, 0] - sin_yaw * local[:, 1],
-                            origin_y + sin_yaw * local[:, 0] + cos_yaw * local[:, 1]])
+    return grid_to_map((cells + 0.5) * lake_map.resolution, lake_map.origin)
 
 
 def map_to_grid(points, origin):
@@ -27,6 +23,15 @@ def map_to_grid(points, origin):
     dx, dy = points[:, 0] - origin_x, points[:, 1] - origin_y
     cos_yaw, sin_yaw = math.cos(yaw), math.sin(yaw)
     return np.column_stack([cos_yaw * dx + sin_yaw * dy, -sin_yaw * dx + cos_yaw * dy])
+
+
+def grid_to_map(points, origin):
+    """Return float array (N, 2): map-frame metres of grid-metre points (map_to_grid inverted)."""
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    origin_x, origin_y, yaw = origin
+    cos_yaw, sin_yaw = math.cos(yaw), math.sin(yaw)
+    return np.column_stack([origin_x + cos_yaw * points[:, 0] - sin_yaw * points[:, 1],
+                            origin_y + sin_yaw * points[:, 0] + cos_yaw * points[:, 1]])
 
 
 def points_to_cells(points, lake_map):

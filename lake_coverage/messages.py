@@ -10,6 +10,7 @@ from lake_coverage.maps import LakeMap
 from lake_coverage.route import merge_consecutive_duplicates, waypoints_of
 from nav_msgs.msg import GridCells, OccupancyGrid, Odometry, Path
 import numpy as np
+from sensor_msgs.msg import NavSatFix, NavSatStatus
 
 
 def yaw_to_quaternion(yaw):
@@ -166,3 +167,15 @@ def visit_count_grid(visit_counts, lake_map, frame_id, stamp):
     values = np.where(lake_map.water, np.minimum(visit_counts, 100), -1).astype(np.int8)
     counts_map = LakeMap(values, lake_map.resolution, lake_map.origin)
     return lake_map_to_occupancy_grid(counts_map, frame_id, stamp)
+
+
+def navsat_fix(latitude, longitude, frame_id, stamp):
+    """Return a sensor_msgs/NavSatFix at (latitude, longitude), degrees, at altitude 0."""
+    message = NavSatFix()
+    message.header.frame_id = frame_id
+    message.header.stamp = stamp
+    message.status.status = NavSatStatus.STATUS_FIX
+    message.status.service = NavSatStatus.SERVICE_GPS
+    message.latitude, message.longitude, message.altitude = float(latitude), float(longitude), 0.0
+    message.position_covariance_type = NavSatFix.COVARIANCE_TYPE_UNKNOWN
+    return message

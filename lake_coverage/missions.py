@@ -9,7 +9,9 @@ writes it in the formats its file names ask for:
 - ``.gpx``: the whole path as a track and the waypoints as a route (GPX 1.1);
 - ``.waypoints``: a QGC WPL 110 mission (ArduPilot, Mission Planner): a home item, then one
   MAV_CMD_NAV_WAYPOINT per waypoint with the acceptance radius as its second parameter;
-- ``.plan``: the same mission as a QGroundControl plan file (JSON).
+- ``.plan``: the same mission as a QGroundControl plan file (JSON);
+- ``.png``: a picture of the path and the waypoints over the shoreline, in longitude and
+  latitude.
 
 Coordinates are written with 9 decimals (0.1 mm); a MAVLink autopilot stores them as
 integers of 1e-7 degrees (about 1 cm), which is its rounding, not ours.
@@ -28,7 +30,7 @@ from lake_coverage.sailing import LandClearance
 import numpy as np
 import shapely
 
-EXPORT_FORMATS = ('.geojson', '.gpx', '.waypoints', '.plan')
+EXPORT_FORMATS = ('.geojson', '.gpx', '.waypoints', '.plan', '.png')
 
 MAV_CMD_NAV_WAYPOINT = 16
 MAV_FRAME_GLOBAL = 0
@@ -177,6 +179,17 @@ def build_mission(sailed, lake_map, reference, max_deviation_m=None, acceptance_
                    float(asked), radius, sailed.clearance_m, lowest, shore_clearance, in_water)
 
 
+def route_properties(name, route, sailed, model, reference, mission):
+    """Return the properties of the path's GeoJSON feature: what was planned, with what boat."""
+    boat = route.grid.boat
+    return {'name': name, 'planner': route.planner, 'crs': reference.crs,
+            'datum': reference.as_dict(), 'metrics': route.metrics.as_dict(),
+            'sailing': sailed.report(),
+            'boat': {'tool_width_m': boat.tool_width_m, 'hull_width_m': boat.hull_width_m,
+                     'safety_margin_m': boat.safety_margin_m},
+            'boat_model': model.as_dict(), 'mission': mission.report()}
+
+
 def export_format(path):
     """Return the export format of a file name, from its extension."""
     suffix = Path(path).suffix.lower()
@@ -276,9 +289,11 @@ def qgc_plan_document(mission, speed_mps):
     }
 
 
-def export_texts(paths, mission, properties, speed_mps, max_items=None):
+def export_texts(paths, mission, properties, speed_mps, max_items=None, shoreline=None):
     """
-    Return {path: text} of every export asked for, checked before any file is written.
+    Return {path: text or bytes} of every export asked for, checked before any file is written.
+
+    :param shoreline: the open water in longitude and latitude, drawn under a ``.png``.
 
     :raises ExportError: for an unknown extension, a missing folder, or a MAVLink mission with
         more items than ``max_items``.
@@ -301,9 +316,25 @@ def export_texts(paths, mission, properties, speed_mps, max_items=None):
             texts[path] = gpx_text(mission, properties.get('name', 'lake_coverage'))
         elif kind == '.waypoints':
             texts[path] = waypoints_text(mission)
+        elif kind == '.png':
+            texts[path] = _picture(mission, properties, shoreline)
         else:
             texts[path] = json.dumps(qgc_plan_document(mission, speed_mps), indent=1) + '\n'
     return texts
+
+
+def _picture(mission, properties, shoreline):
+    from io import BytesIO
+    from lake_coverage.render import draw_geo_route
+    sailing = properties.get('sailing', {})
+    title = (f'{properties.get("name", "")}: {properties.get("planner", "")} in '
+             f'{properties.get("crs", "")}\n{sailing.get("length_m", 0.0) / 1000.0:,.1f} km, '
+             f'{sailing.get("estimated_time_s", 0.0) / 3600.0:,.1f} h, swept '
+             f'{sailing.get("swept_coverage", 0.0):.1%}; {mission.mission_items} mission items; '
+             f'{mission.lowest_clearance_m:.1f} m from land at the least')
+    picture = BytesIO()
+    draw_geo_route(shoreline, mission.path_lonlat, mission.waypoints_lonlat, picture, title)
+    return picture.getvalue()
 
 
 def write_texts(texts):
@@ -312,4 +343,7 @@ def write_texts(texts):
         for path, text in texts.items():
             temporary = temporary_name(path)
             staged[temporary] = Path(path)
-            temporary.write_text(text, encoding='utf-8')
+            if isinstance(text, bytes):
+                temporary.write_bytes(text)
+            else:
+                temporary.write_text(text, encoding='utf-8')

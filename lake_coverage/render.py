@@ -163,3 +163,40 @@ def draw_sailed_path(lake_map, sailed, path, title, close_up):
     figure.tight_layout()
     figure.savefig(path)
     plt.close(figure)
+
+
+def draw_geo_route(shoreline, path_lonlat, waypoints_lonlat, out, title):
+    """
+    Write a PNG of the route over the surveyed shoreline, in longitude and latitude.
+
+    :param shoreline: shapely (Multi)Polygon of the open water in longitude and latitude, or
+        None (then the route alone is drawn).
+    :param path_lonlat: (N, 2) the sailed path; ``waypoints_lonlat``: (K, 2) the mission's.
+    :param out: a path or a binary file object.
+    """
+    figure, axes = plt.subplots(figsize=(9.0, 6.5), dpi=120)
+    axes.set_facecolor('#8a7f6a')
+    if shoreline is not None:
+        for polygon in getattr(shoreline, 'geoms', [shoreline]):
+            axes.fill(*polygon.exterior.xy, color='#d7e8f7', zorder=1)
+            for hole in polygon.interiors:
+                axes.fill(*hole.xy, color='#8a7f6a', zorder=2)
+                axes.plot(*hole.xy, color='#3c3c3c', linewidth=0.6, zorder=3)
+            axes.plot(*polygon.exterior.xy, color='#3c3c3c', linewidth=0.6, zorder=3)
+    axes.plot(path_lonlat[:, 0], path_lonlat[:, 1], color='#d05a00', linewidth=0.35, zorder=4,
+              label=f'sailed path ({len(path_lonlat)} points)')
+    axes.plot(waypoints_lonlat[:, 0], waypoints_lonlat[:, 1], linestyle='none', marker='.',
+              markersize=1.5, color='#1060c0', zorder=5,
+              label=f'mission waypoints ({len(waypoints_lonlat)})')
+    axes.plot(*path_lonlat[0], marker='*', markersize=11, color='#ffd000',
+              markeredgecolor='black', zorder=6, label='start (home)')
+    # Degrees of longitude shrink with the cosine of the latitude: keep metres square.
+    axes.set_aspect(1.0 / np.cos(np.radians(float(np.mean(path_lonlat[:, 1])))))
+    axes.set_xlabel('longitude (degrees east)')
+    axes.set_ylabel('latitude (degrees north)')
+    axes.ticklabel_format(useOffset=False)
+    axes.legend(loc='lower right', fontsize=7, frameon=True)
+    axes.set_title(title, fontsize=9)
+    figure.tight_layout()
+    figure.savefig(out, format='png')
+    plt.close(figure)

@@ -262,7 +262,7 @@ def sail_route(route, lake_map, model):
     began = time.perf_counter()
     land = LandClearance(lake_map.water, lake_map.resolution, lake_map.shore)
     cells, corners_cleared = clear_corners(route.cells, route.grid.navigable, land, clearance_m,
-                                           tool_width)
+                                           tool_width, lake_map.shore is not None)
     corners = (waypoints_of(cells) + 0.5) * tool_width
     builder = _PathBuilder(corners, model.turn_radius_m, tool_width / 4.0, land, clearance_m,
                            route.grid.navigable, tool_width)
@@ -312,7 +312,7 @@ def sail_route(route, lake_map, model):
     )
 
 
-def clear_corners(cells, navigable, land, clearance_m, cell_m):
+def clear_corners(cells, navigable, land, clearance_m, cell_m, every_diagonal=False):
     """
     Return the route with no diagonal step closer to land than the clearance, and their count.
 
@@ -324,6 +324,8 @@ def clear_corners(cells, navigable, land, clearance_m, cell_m):
     ``too_close_m``.
 
     :param cells: int array (N, 2) of (x, y) coverage cells of ``cell_m`` metres.
+    :param every_diagonal: measure every diagonal step, not only those beside a cell that is not
+        navigable: on a map with a surveyed shoreline, whose corners are anywhere.
     :returns: (cells, steps replaced); the cells visit each detour's cell, so that the boat's
         count of visits is that of the path it sails.
     """
@@ -336,7 +338,8 @@ def clear_corners(cells, navigable, land, clearance_m, cell_m):
     # to navigable squares, and the path's measured clearance covers them.
     begin, end = cells[diagonal], cells[diagonal + 1]
     beside = navigable[begin[:, 1], end[:, 0]] & navigable[end[:, 1], begin[:, 0]]
-    diagonal = diagonal[~beside]
+    if not every_diagonal:
+        diagonal = diagonal[~beside]
     if len(diagonal) == 0:
         return cells, 0
     centres = (cells + 0.5) * cell_m

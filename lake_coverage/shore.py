@@ -28,14 +28,15 @@ def shore_segments(shore):
 
 def shore_safe(safe, shore, clearance_m, resolution):
     """
-    Return ``safe`` less the cells whose star leaves ``shore`` or comes within the clearance.
+    Return ``safe`` less the cells whose cross leaves ``shore`` or comes within the clearance.
 
-    A cell's star is the four lines through its centre to the middles of its sides and to its
-    corners: a route steps between neighbouring cells along them, so a route over the cells
-    kept keeps the clearance from the shoreline between the centres too, not only at them.
+    A cell's cross is the two lines through its centre to the middles of its sides: a route
+    steps to a side neighbour along two half crosses, so its straight runs over the cells kept
+    keep the clearance from the shoreline between the centres too, not only at them.  (Diagonal
+    steps are measured by ``sailing.clear_corners``, and sailed round where they come closer.)
     Only the cells near the shoreline are measured: every shoreline point lies in a cell
-    touched by a sample of the shoreline at a quarter cell or in a neighbour of one, and a star
-    lies in its cell, so a star within the clearance is within reach of such a cell.
+    touched by a sample of the shoreline at a quarter cell or in a neighbour of one, and a cross
+    lies in its cell, so a cross within the clearance is within reach of such a cell.
 
     :param safe: bool [y, x], the cells that keep the clearance from the land cells.
     :param shore: shapely (Multi)Polygon in grid metres.
@@ -56,17 +57,17 @@ def shore_safe(safe, shore, clearance_m, resolution):
         return safe
     x, y = (columns + 0.5) * resolution, (rows + 0.5) * resolution
     half = resolution / 2.0
-    # The star of a cell: the four lines through its centre to the middles of its sides and to
-    # its corners.  A step to any of the 8 neighbours runs along two half stars.
-    arms = np.array([[[-half, 0.0], [half, 0.0]], [[0.0, -half], [0.0, half]],
-                     [[-half, -half], [half, half]], [[-half, half], [half, -half]]])
+    # The cross of a cell: the two lines through its centre to the middles of its sides.  A
+    # step to a side neighbour runs along two half crosses; a diagonal step is checked on its
+    # own by ``sailing.clear_corners``.
+    arms = np.array([[[-half, 0.0], [half, 0.0]], [[0.0, -half], [0.0, half]]])
     centres = np.column_stack([x, y])
-    stars = shapely.linestrings((centres[:, None, None, :] + arms[None]).reshape(-1, 2, 2))
+    crosses = shapely.linestrings((centres[:, None, None, :] + arms[None]).reshape(-1, 2, 2))
     tree = shapely.STRtree(shore_segments(shore))
-    found, distance = tree.query_nearest(stars, return_distance=True)
-    nearest = np.full(len(stars), np.inf)
+    found, distance = tree.query_nearest(crosses, return_distance=True)
+    nearest = np.full(len(crosses), np.inf)
     np.minimum.at(nearest, found[0], distance)
-    nearest = nearest.reshape(-1, 4).min(axis=1)
+    nearest = nearest.reshape(-1, 2).min(axis=1)
     keep = (nearest >= clearance_m - 1e-9) & shapely.contains_xy(shore, x, y)
     result = safe.copy()
     result[rows[~keep], columns[~keep]] = False

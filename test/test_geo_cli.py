@@ -23,7 +23,7 @@ from test_geo import lonlat_square, write_geojson
 
 SHIPPED_SHORELINE = REPOSITORY / 'config' / 'lakes' / 'labrador_lake.geojson'
 RESOLUTION_M = 25.0
-FORMATS = ('geojson', 'gpx', 'waypoints', 'plan')
+FORMATS = ('geojson', 'gpx', 'waypoints', 'plan', 'png')
 
 
 @pytest.fixture(scope='module')
@@ -271,3 +271,15 @@ def test_export_and_reimport_of_a_route_on_a_southern_lake(tmp_path):
     reference = geo.load_geo_reference(tmp_path / 'l.yaml')
     line = np.asarray(shapely.from_wkb(geometries[0]).coords)
     np.testing.assert_allclose(reference.from_lonlat(line), planned_points(tmp_path), atol=0.01)
+
+
+def test_the_picture_shows_the_route_in_longitude_and_latitude(exported):
+    folder, _, printed = exported
+    from PIL import Image
+    with Image.open(folder / 'route.png') as picture:
+        assert picture.format == 'PNG' and picture.size == (1080, 780)
+        pixels = np.asarray(picture.convert('RGB')).reshape(-1, 3)
+    # Water, land (the islands and round the lake) and the path are all drawn.
+    colours = {tuple(colour) for colour in pixels[::7]}
+    assert {(0xd7, 0xe8, 0xf7), (0x8a, 0x7f, 0x6a), (0xd0, 0x5a, 0x00)} <= colours
+    assert 'exported           ' + str(folder / 'route.png') in printed

@@ -14,6 +14,9 @@ With ``steer: true`` the boat is the kinematic boat of ``lake_coverage.steering`
 from its tool's footprint.  It then also publishes ``/boat/odom`` and its cross-track error.
 Steer the sailed path (the planner's ``path_mode: sailed``): its poses carry the headings and
 pivots the boat follows.
+
+When ``/map_geo_reference`` places ``/map`` on the Earth, the boat also reports its position as
+a GPS would, on ``/boat/fix`` (sensor_msgs/NavSatFix), with every pose.
 """
 
 import math
@@ -21,9 +24,10 @@ import time
 
 from geometry_msgs.msg import PoseStamped
 from lake_coverage.errors import LakeCoverageError
+from lake_coverage.geo import parse_geo_message
 from lake_coverage.messages import (
-    occupancy_grid_to_lake_map, odometry, path_to_points, path_to_poses, pose_stamped,
-    visit_count_grid, visited_grid_cells)
+    navsat_fix, occupancy_grid_to_lake_map, odometry, path_to_points, path_to_poses,
+    pose_stamped, visit_count_grid, visited_grid_cells)
 from lake_coverage.nodes.common import (
     boat_model, describe, exit_with, LakeCoverageNode, LATCHED_QOS, run_node,
     turn_radius_refused)
@@ -32,7 +36,8 @@ from lake_coverage.steering import SteeringBoat
 from nav_msgs.msg import GridCells, OccupancyGrid, Odometry, Path
 import numpy as np
 from rcl_interfaces.msg import FloatingPointRange, SetParametersResult
-from std_msgs.msg import Float32
+from sensor_msgs.msg import NavSatFix
+from std_msgs.msg import Float32, String
 
 
 def same_grid(first, second):
@@ -100,6 +105,9 @@ class Boat(LakeCoverageNode):
                                  lambda message: self._on_grid('coverage_grid', message),
                                  LATCHED_QOS)
         self.create_subscription(Path, 'coverage_path', self._on_path, LATCHED_QOS)
+        self.geo = None
+        self.fix_publisher = self.create_publisher(NavSatFix, 'boat/fix', 10)
+        self.create_subscription(String, 'map_geo_reference', self._on_geo, LATCHED_QOS)
         self._last_tick = None
         self._started_wall = None
         self._counts_dirty = False
@@ -159,6 +167,15 @@ class Boat(LakeCoverageNode):
         if self.path_message is not None:
             self._on_path(self.path_message)
 
+    def _on_geo(self, message):
+        if message.data.strip() in ('', '{}'):
+            self.geo = None
+            return
+        try:
+            self.geo = parse_geo_message(message.data)
+        except LakeCoverageError as error:
+            self.get_logger().error(f'ignored /map_geo_reference: {error}')
+
     def _on_path(self, message):
         if self.simulation is None:
             self.path_message = message
@@ -214,6 +231,10 @@ class Boat(LakeCoverageNode):
         stamp = self.get_clock().now().to_msg()
         x, y, yaw = simulation.pose()
         self.pose_publisher.publish(pose_stamped(x, y, yaw, self.frame_id, stamp))
+        geo, land = self.geo, self.grids['map']
+        if geo is not None and land is not None and geo.matches(land[0]):
+            (longitude, latitude), = geo.reference.to_lonlat([[x, y]])
+            self.fix_publisher.publish(navsat_fix(latitude, longitude, 'base_link', stamp))
         self.progress_publisher.publish(Float32(data=simulation.progress()))
         self.repetition_publisher.publish(Float32(data=simulation.repetition_rate()))
         if isinstance(simulation, SteeringBoat):

@@ -9,8 +9,15 @@ which sets those parameters.  The route runs over the coverage grid of the boat'
 (``speed_mps``, ``turn_radius_m``, ``yaw_rate_dps``; ``lake_coverage.sailing``) and its time and
 clearance logged; ``path_mode: sailed`` publishes that curve.  Bad input is logged and the last
 good path stays published.
+
+When ``/map_geo_reference`` (from map_server) places the map on the Earth, the plan keeps the
+clearance from the surveyed shoreline too, and two more latched topics follow each path:
+``/datum`` (sensor_msgs/NavSatFix: the latitude and longitude of the map frame's origin) and
+``/coverage_path_geo`` (std_msgs/String: the sailed path as GeoJSON in longitude and latitude,
+with the CRS, the datum, the figures and the mission's waypoint count in its properties).
 """
 
+import json
 import math
 import threading
 from typing import NamedTuple
@@ -19,10 +26,12 @@ from geometry_msgs.msg import PoseWithCovarianceStamped
 from lake_coverage.boat_model import BoatModel, DEFAULT_SPEED_MPS, DEFAULT_YAW_RATE_DPS
 from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.errors import LakeCoverageError, PlanningCancelled, PlanningInputError
+from lake_coverage.geo import parse_geo_message
 from lake_coverage.geometry import points_to_cells
 from lake_coverage.messages import (
-    lake_map_to_occupancy_grid, occupancy_grid_to_lake_map, PATH_MODES, poses_to_path,
-    route_to_path)
+    lake_map_to_occupancy_grid, navsat_fix, occupancy_grid_to_lake_map, PATH_MODES,
+    poses_to_path, route_to_path)
+from lake_coverage.missions import build_mission, geojson_document, route_properties
 from lake_coverage.nodes.common import (
     boat_model, describe, exit_with, LakeCoverageNode, LATCHED_QOS, run_node,
     turn_radius_refused)
@@ -32,6 +41,8 @@ from lake_coverage.sailing import sail_route
 from nav_msgs.msg import OccupancyGrid, Path
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, SetParametersResult
 from rclpy.parameter import Parameter
+from sensor_msgs.msg import NavSatFix
+from std_msgs.msg import String
 
 PLAN_PARAMETERS = ('planner', 'connectivity', 'start_x', 'start_y', 'path_mode', 'tool_width_m',
                    'hull_width_m', 'safety_margin_m', 'speed_mps', 'turn_radius_m',
@@ -111,10 +122,15 @@ class Planner(LakeCoverageNode):
         self.add_on_set_parameters_callback(self._check_parameters)
         self.add_post_set_parameters_callback(self._parameters_set)
         self.lake_map = None
+        self.geo = None
         self.frame_id = 'map'
         self.path_publisher = self.create_publisher(Path, 'coverage_path', LATCHED_QOS)
         self.grid_publisher = self.create_publisher(OccupancyGrid, 'coverage_grid', LATCHED_QOS)
+        self.datum_publisher = self.create_publisher(NavSatFix, 'datum', LATCHED_QOS)
+        self.geo_path_publisher = self.create_publisher(String, 'coverage_path_geo',
+                                                        LATCHED_QOS)
         self.create_subscription(OccupancyGrid, 'map', self._on_map, LATCHED_QOS)
+        self.create_subscription(String, 'map_geo_reference', self._on_geo, LATCHED_QOS)
         self.create_subscription(PoseWithCovarianceStamped, 'initialpose',
                                  self._on_initial_pose, 10)
         self._wake = threading.Condition()
@@ -157,6 +173,22 @@ class Planner(LakeCoverageNode):
         self.frame_id = message.header.frame_id or 'map'
         self._schedule()
 
+    def _on_geo(self, message):
+        if message.data.strip() in ('', '{}'):
+            geo = None
+        else:
+            try:
+                geo = parse_geo_message(message.data)
+            except LakeCoverageError as error:
+                self.get_logger().error(f'ignored /map_geo_reference: {error}')
+                return
+        changed = geo != self.geo
+        self.geo = geo
+        if changed and self.lake_map is not None and geo is not None and geo.matches(
+                self.lake_map):
+            # The map came first and was planned without its shoreline: plan it again.
+            self._schedule()
+
     def _on_initial_pose(self, message):
         frame = message.header.frame_id
         if frame and frame != self.frame_id:
@@ -179,8 +211,10 @@ class Planner(LakeCoverageNode):
 
     def _schedule(self):
         """Hand the newest map and parameters to the worker, abandoning any older plan."""
+        geo = self.geo if self.geo is not None and self.geo.matches(self.lake_map) else None
         request = PlanRequest(
-            self.lake_map, self.frame_id, self.get_parameter('planner').value,
+            self.lake_map if geo is None else geo.attach_shore(self.lake_map), geo,
+            self.frame_id, self.get_parameter('planner').value,
             self.get_parameter('connectivity').value or None,
             self.get_parameter('start_x').value, self.get_parameter('start_y').value,
             self.get_parameter('path_mode').value, boat_geometry(
@@ -224,6 +258,12 @@ class Planner(LakeCoverageNode):
             else:
                 path = route_to_path(route.cells, route.grid.lake_map, request.frame_id, stamp,
                                      request.path_mode)
+            geo_path = None
+            if request.geo is not None:
+                reference = request.geo.reference
+                mission = build_mission(sailed, request.lake_map, reference)
+                geo_path = json.dumps(geojson_document(mission, route_properties(
+                    'coverage_path', route, sailed, request.model, reference, mission)))
         except PlanningCancelled:
             self.get_logger().info('abandoned a plan: a newer map or parameter arrived')
             return
@@ -236,6 +276,15 @@ class Planner(LakeCoverageNode):
         # The grid first: a boat that counts visits on it should have it before the path.
         self.grid_publisher.publish(grid)
         self.path_publisher.publish(path)
+        if geo_path is not None:
+            latitude, longitude = request.geo.reference.datum
+            self.datum_publisher.publish(navsat_fix(latitude, longitude, request.frame_id, stamp))
+            self.geo_path_publisher.publish(String(data=geo_path))
+            shore = 'the surveyed shoreline' if request.lake_map.shore is not None else \
+                'no surveyed shoreline: clearance from the map cells only'
+            self.get_logger().info(
+                f'published /datum ({latitude:.7f}, {longitude:.7f}) and /coverage_path_geo '
+                f'({mission.mission_items} mission items, {request.geo.reference.crs}); {shore}')
         metrics, sweep, boat = route.metrics, route.sweep, route.grid.boat
         coverage_map = route.grid.lake_map
         self.get_logger().info(
@@ -277,6 +326,7 @@ class PlanRequest(NamedTuple):
     """What one plan needs, taken from the node at the moment it was asked for."""
 
     lake_map: object
+    geo: object
     frame_id: str
     planner: str
     connectivity: object
