@@ -47,6 +47,8 @@ import shapely
 _SLACK_M = 1e-9
 # Turns smaller than this (radians) are straight.
 _STRAIGHT = 1e-9
+# The edge of the square tiles swept_area unites pieces in, in tool widths.
+_SWEEP_TILE = 128
 
 
 @dataclass(frozen=True)
@@ -217,12 +219,18 @@ class LandClearance:
         np.minimum.at(distance, indices[0], found)
         return distance
 
-    def too_close_m(self, points, clearance_m):
-        """Return the length of the polyline ``points`` closer to land than ``clearance_m``."""
+    def too_close_m(self, points, clearance_m, distances=None):
+        """
+        Return the length of the polyline ``points`` closer to land than ``clearance_m``.
+
+        :param distances: ``self.distances(points)``, when the caller has them already.
+        """
         points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
         if len(points) < 2:
             return 0.0
-        close = np.flatnonzero(self.distances(points) < clearance_m - _SLACK_M)
+        if distances is None:
+            distances = self.distances(points)
+        close = np.flatnonzero(distances < clearance_m - _SLACK_M)
         total = 0.0
         for index in close:
             piece = shapely.LineString(points[index:index + 2])
@@ -282,6 +290,7 @@ def sail_route(route, lake_map, model):
         raise LakeCoverageError(f'the sailed path is not one the boat can count: {error} (a '
                                 'defect of the sailing stage; please report it)') from None
     boat.advance(math.inf, 1.0)
+    distances = land.distances(local[:, :2])
     radii = lengths[curved] / (2.0 * np.sin(turns[curved] / 2.0))
     return SailedPath(
         poses=poses,
@@ -292,8 +301,8 @@ def sail_route(route, lake_map, model):
         turning_deg=float(np.degrees(turns.sum())),
         estimated_time_s=estimated_time_s(local, model),
         time_floor_s=time_floor_s(route.sweep.sweepable_m2, tool_width, model),
-        lowest_clearance_m=float(land.distances(local[:, :2]).min()),
-        too_close_m=land.too_close_m(local[:, :2], clearance_m),
+        lowest_clearance_m=float(distances.min()),
+        too_close_m=land.too_close_m(local[:, :2], clearance_m, distances),
         fillets=builder.fillets,
         dubins_turns=builder.dubins_turns,
         pivots=builder.pivots,
@@ -418,11 +427,25 @@ def swept_area(poses, tool_width, water):
             pieces.append(shapely.Polygon(np.vstack([centre, centre + side * rim])))
     if not pieces:
         return 0.0, 0.0
-    # One union, then one intersection with the water: clipping every piece by a large water
-    # polygon first took most of the time.
-    union = shapely.union_all(np.array(pieces, dtype=object))
-    swept = float(shapely.area(shapely.intersection(union, water)))
-    twice = float(shapely.area(np.array(pieces, dtype=object)).sum()) - float(union.area)
+    pieces = np.array(pieces, dtype=object)
+    # The union of every piece, tile by tile: square tiles of _SWEEP_TILE tool widths part the
+    # plane, so the areas add up exactly, and many small unions cost less than one large one.
+    tile = _SWEEP_TILE * tool_width
+    minx, miny, maxx, maxy = shapely.total_bounds(pieces)
+    corners_x, corners_y = np.meshgrid(np.arange(minx, maxx, tile), np.arange(miny, maxy, tile))
+    corners_x, corners_y = corners_x.ravel(), corners_y.ravel()
+    tiles = shapely.box(corners_x, corners_y, corners_x + tile, corners_y + tile)
+    tile_of, piece_of = shapely.STRtree(pieces).query(tiles, predicate='intersects')
+    order = np.argsort(tile_of, kind='stable')
+    tile_of, piece_of = tile_of[order], piece_of[order]
+    starts = np.flatnonzero(np.r_[True, np.diff(tile_of) != 0])
+    tiles = tiles[tile_of[starts]]
+    unions = np.array([shapely.union_all(pieces[group])
+                       for group in np.split(piece_of, starts[1:])], dtype=object)
+    unions = shapely.intersection(unions, tiles)
+    water_in_tiles = shapely.intersection(water, tiles)
+    swept = float(shapely.area(shapely.intersection(unions, water_in_tiles)).sum())
+    twice = float(shapely.area(pieces).sum()) - float(shapely.area(unions).sum())
     return swept, max(0.0, twice)
 
 

@@ -7,9 +7,9 @@ cell's point on the segment, and every entry is one visit.  On a path of cell ce
 exactly the route's visits, so the boat's repetition rate equals the planner's.
 """
 
-from lake_coverage.geometry import line_cells, points_to_cells, travel_headings
+from lake_coverage.geometry import points_to_cells, travel_headings
 from lake_coverage.preparation import reachable_from
-from lake_coverage.route import repetition_rate
+from lake_coverage.route import distinct_values, repetition_rate
 import numpy as np
 
 
@@ -35,7 +35,8 @@ class BoatSimulation:
         self._points = np.zeros((0, 2))
         self._headings = np.zeros(0)
         self._cumulative = np.zeros(1)
-        self._entries = []
+        # (how far along the path, x, y) of every cell the path enters, in order.
+        self._entries = (np.zeros(0), np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64))
         self._next_entry = 0
         self._along = 0.0
         self._current_cell = None
@@ -61,26 +62,30 @@ class BoatSimulation:
             raise ValueError(f'pose {index} at ({points[index, 0]:.2f}, {points[index, 1]:.2f}) m '
                              f'is outside the map')
         water = self.lake_map.water
-        entries = []
-        segment_lengths = np.hypot(*np.diff(points, axis=0).T) if len(points) > 1 else []
+        segment_lengths = np.hypot(*np.diff(points, axis=0).T) if len(points) > 1 \
+            else np.zeros(0)
         cumulative = np.concatenate([[0.0], np.cumsum(segment_lengths)])
-        for index in range(len(points) - 1):
-            crossed = line_cells(tuple(cells[index]), tuple(cells[index + 1]))[1:]
-            for step, cell in enumerate(crossed, start=1):
-                fraction = step / len(crossed)
-                entries.append((cumulative[index] + fraction * segment_lengths[index],
-                                int(cell[0]), int(cell[1])))
-        on_land = [entry for entry in entries if not water[entry[2], entry[1]]]
+        # Every cell each segment enters (geometry.line_cells, its first cell left out), and
+        # how far along the path the boat is when it enters it: all segments at once.
+        steps = np.diff(cells, axis=0)
+        counts = np.abs(steps).max(axis=1) if len(steps) else np.zeros(0, dtype=np.int64)
+        segment = np.repeat(np.arange(len(counts)), counts)
+        step = np.arange(len(segment)) - np.repeat(np.cumsum(counts) - counts, counts) + 1
+        fraction = step / counts[segment] if len(segment) else np.zeros(0)
+        entry_x = np.rint(cells[segment, 0] + fraction * steps[segment, 0]).astype(np.int64)
+        entry_y = np.rint(cells[segment, 1] + fraction * steps[segment, 1]).astype(np.int64)
+        entry_along = cumulative[segment] + fraction * segment_lengths[segment]
         if not water[cells[0, 1], cells[0, 0]]:
             raise ValueError(f'the path starts on cell ({cells[0, 0]}, {cells[0, 1]}), '
                              f'which is not water')
-        if on_land:
-            raise ValueError(f'the path crosses cell ({on_land[0][1]}, {on_land[0][2]}), '
-                             f'which is not water')
+        on_land = np.flatnonzero(~water[entry_y, entry_x])
+        if len(on_land):
+            raise ValueError(f'the path crosses cell ({entry_x[on_land[0]]}, '
+                             f'{entry_y[on_land[0]]}), which is not water')
         self._points = points
         self._headings = travel_headings(points)
         self._cumulative = cumulative
-        self._entries = entries
+        self._entries = (entry_along, entry_x, entry_y)
         self._next_entry = 0
         self._along = 0.0
         self.finished = False
@@ -104,6 +109,23 @@ class BoatSimulation:
             self._covered_reachable_cells += int(self.reachable[y, x])
         self._current_cell = (x, y)
 
+    def _enter_all(self, xs, ys):
+        """Enter the cells (xs[i], ys[i]) in turn: ``_enter`` for many cells at once."""
+        if len(xs) < 8:
+            for x, y in zip(xs.tolist(), ys.tolist()):
+                self._enter(x, y)
+            return
+        width = self.visit_counts.shape[1]
+        flat = ys * width + xs
+        cells = distinct_values(flat)
+        counts = self.visit_counts.reshape(-1)
+        new = cells[counts[cells] == 0]
+        np.add.at(counts, flat, 1)
+        self.visits += len(flat)
+        self._distinct_cells += len(new)
+        self._covered_reachable_cells += int(self.reachable.reshape(-1)[new].sum())
+        self._current_cell = (int(xs[-1]), int(ys[-1]))
+
     def advance(self, seconds, speed_mps):
         """Sail for ``seconds`` of boat time at ``speed_mps``; return True when the path ends."""
         if self.finished:
@@ -113,11 +135,11 @@ class BoatSimulation:
         self._along += step
         self.distance_m += step
         self.time_s += step / speed_mps if speed_mps > 0 else 0.0
-        while self._next_entry < len(self._entries) and \
-                self._entries[self._next_entry][0] <= self._along + 1e-9:
-            _, x, y = self._entries[self._next_entry]
-            self._enter(x, y)
-            self._next_entry += 1
+        along, xs, ys = self._entries
+        reached = int(np.searchsorted(along, self._along + 1e-9, side='right'))
+        if reached > self._next_entry:
+            self._enter_all(xs[self._next_entry:reached], ys[self._next_entry:reached])
+            self._next_entry = reached
         if self._along >= total - 1e-9:
             self.finished = True
         return self.finished
