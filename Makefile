@@ -7,7 +7,7 @@ OUT ?= out
 # pytest-xdist worker processes for `make test` and `make check`: one per core by default.
 JOBS ?= auto
 
-.PHONY: venv demo geo-demo paper bench figures test check clean
+.PHONY: venv demo geo-demo geo-bench paper bench figures test check clean
 
 venv: $(STAMP)
 
@@ -42,6 +42,10 @@ geo-demo: venv
 	$(BIN)/lake-coverage plan $(GEO_OUT)/labrador_lake.yaml --tool-width 20 --hull-width 10 \
 		--safety-margin 5 --json $(GEO_OUT)/route.json \
 		$(foreach format,geojson gpx waypoints plan png,--export $(GEO_OUT)/route.$(format))
+
+# Import plus plan of a 10 km2 lake at 2 m (2.5 M cells), timed, with peak memory.
+geo-bench: venv
+	OUT=$(OUT) $(BIN)/python tools/geo_bench.py
 
 paper: venv
 	@mkdir -p $(OUT)

@@ -27,6 +27,7 @@ from lake_coverage.errors import LakeCoverageError
 from lake_coverage.files import all_or_nothing, temporary_name
 from lake_coverage.geometry import map_to_grid
 from lake_coverage.sailing import LandClearance
+from lake_coverage.shore import shore_segments
 import numpy as np
 import shapely
 
@@ -99,14 +100,15 @@ def distinct_points(poses):
     return points[keep]
 
 
-def thin(points, tolerance_m, segment_clear):
+def thin(points, tolerance_m, legs_clear):
     """
     Return the indices of the vertices of ``points`` kept as waypoints, the ends included.
 
     Douglas-Peucker with one more test: a leg is kept only when every path point between its
-    ends lies within ``tolerance_m`` of it and ``segment_clear(start, end)`` accepts it;
-    otherwise it is split at its farthest point.  A leg between two neighbouring vertices is a
-    piece of the path itself and is always kept.
+    ends lies within ``tolerance_m`` of it and ``legs_clear`` accepts it; otherwise it is split
+    at its farthest point.  A leg between two neighbouring vertices is a piece of the path
+    itself and is always kept.  The legs of one round of splits are checked together:
+    ``legs_clear(starts, ends)`` takes (K, 2) arrays and returns K booleans.
     """
     points = np.asarray(points, dtype=np.float64)
     count = len(points)
@@ -116,26 +118,36 @@ def thin(points, tolerance_m, segment_clear):
     kept[[0, count - 1]] = True
     spans = [(0, count - 1)]
     while spans:
-        first, last = spans.pop()
-        if last - first < 2:
-            continue
-        inner = points[first + 1:last]
-        start, end = points[first], points[last]
-        along = end - start
-        length = math.hypot(along[0], along[1])
-        if length > 0.0:
-            offset = inner - start
-            projected = np.clip((offset @ along) / length ** 2, 0.0, 1.0)
-            deviation = np.hypot(*(offset - projected[:, None] * along).T)
-        else:
-            deviation = np.hypot(*(inner - start).T)
-        farthest = int(np.argmax(deviation))
-        if deviation[farthest] <= tolerance_m and segment_clear(start, end):
-            continue
-        split = first + 1 + farthest
-        kept[split] = True
-        spans += [(first, split), (split, last)]
+        close_enough, splits = [], []
+        for first, last in spans:
+            farthest, deviation = _farthest(points, first, last)
+            (close_enough if deviation <= tolerance_m else splits).append(
+                (first, last, farthest))
+        if close_enough:
+            ends = np.array([(first, last) for first, last, _ in close_enough])
+            clear = legs_clear(points[ends[:, 0]], points[ends[:, 1]])
+            splits += [span for span, ok in zip(close_enough, clear) if not ok]
+        spans = []
+        for first, last, farthest in splits:
+            kept[farthest] = True
+            spans += [(low, high) for low, high in ((first, farthest), (farthest, last))
+                      if high - low >= 2]
     return np.flatnonzero(kept)
+
+
+def _farthest(points, first, last):
+    """Return (index, distance) of the inner point farthest from the leg first-last."""
+    inner = points[first + 1:last]
+    start, end = points[first], points[last]
+    along = end - start
+    length_squared = float(along @ along)
+    offset = inner - start
+    if length_squared > 0.0:
+        projected = np.clip((offset @ along) / length_squared, 0.0, 1.0)
+        offset = offset - projected[:, None] * along
+    deviation = np.hypot(offset[:, 0], offset[:, 1])
+    farthest = int(np.argmax(deviation))
+    return first + 1 + farthest, float(deviation[farthest])
 
 
 def build_mission(sailed, lake_map, reference, max_deviation_m=None, acceptance_radius_m=None):
@@ -159,21 +171,26 @@ def build_mission(sailed, lake_map, reference, max_deviation_m=None, acceptance_
             raise ExportError(f'{name} must be a finite number of metres >= 0, got {value!r}')
     land = LandClearance(lake_map.water, lake_map.resolution, lake_map.shore)
     path = distinct_points(sailed.poses)
-    grid_path = map_to_grid(path, lake_map.origin)
     # A leg may come no closer to land than the path itself does: the clearance, or the
     # path's own lowest distance where the path is closer (the report says so).
-    clearance = min(sailed.clearance_m, float(land.distances(grid_path).min()))
+    clearance = min(sailed.clearance_m, sailed.lowest_clearance_m)
 
-    def segment_clear(start, end):
-        return land.clear(map_to_grid(np.array([start, end]), lake_map.origin), clearance)
-    waypoints = path[thin(path, asked, segment_clear)]
+    def legs_clear(starts, ends):
+        return ~land.segments_within(map_to_grid(starts, lake_map.origin),
+                                     map_to_grid(ends, lake_map.origin), clearance)
+    waypoints = path[thin(path, asked, legs_clear)]
     legs = map_to_grid(waypoints, lake_map.origin)
     lowest = float(land.distances(legs).min())
     shore_clearance = in_water = None
     if lake_map.shore is not None:
-        line = shapely.LineString(legs) if len(legs) > 1 else shapely.Point(legs[0])
-        shore_clearance = float(shapely.distance(line, lake_map.shore.boundary))
-        in_water = bool(shapely.covered_by(line, lake_map.shore))
+        pieces = shapely.points(legs) if len(legs) == 1 else \
+            shapely.linestrings(np.stack([legs[:-1], legs[1:]], axis=1))
+        _, found = shapely.STRtree(shore_segments(lake_map.shore)).query_nearest(
+            pieces, return_distance=True)
+        shore_clearance = float(found.min())
+        # Every waypoint inside, and no leg meeting the shoreline: every leg inside.
+        in_water = bool(shore_clearance > 0.0
+                        and shapely.contains_xy(lake_map.shore, legs[:, 0], legs[:, 1]).all())
     radius = float(asked if acceptance_radius_m is None else acceptance_radius_m)
     return Mission(path, reference.to_lonlat(path), waypoints, reference.to_lonlat(waypoints),
                    float(asked), radius, sailed.clearance_m, lowest, shore_clearance, in_water)

@@ -147,12 +147,15 @@ class WaterGraph:
         water = np.asarray(water, dtype=bool)
         self.shape = water.shape
         height, width = water.shape
-        index = np.arange(height * width).reshape(height, width)
+        # 32-bit indices where they fit: scipy's graph routines take them without a copy.
+        kind = np.int32 if height * width < 2 ** 31 else np.int64
         sources, targets, costs = [], [], []
-        for dx, dy, here, there, allowed in allowed_moves(water, connectivity):
-            sources.append(index[here][allowed])
-            targets.append(index[there][allowed])
-            costs.append(np.full(int(allowed.sum()), SQRT2 if dx and dy else 1.0))
+        for dx, dy, (ys, xs), _there, allowed in allowed_moves(water, connectivity):
+            rows, columns = np.nonzero(allowed)
+            source = (rows.astype(kind) + ys.start) * width + (columns.astype(kind) + xs.start)
+            sources.append(source)
+            targets.append(source + (dy * width + dx))
+            costs.append(np.full(len(source), SQRT2 if dx and dy else 1.0))
         self.matrix = csr_matrix(
             (np.concatenate(costs), (np.concatenate(sources), np.concatenate(targets))),
             shape=(height * width, height * width))
