@@ -3,7 +3,7 @@
 import json
 from pathlib import Path
 
-from conftest import example_count, REPOSITORY
+from conftest import example_count, record_reliability, REPOSITORY
 from hypothesis import assume, given, settings, strategies as st
 from lake_coverage import geo
 from lake_coverage.maps import load_map
@@ -107,6 +107,8 @@ def test_rasterise_agrees_with_shapely_on_random_polygons_with_holes(polygon, re
     on_shore = shapely.distance(shapely.points(x.ravel(), y.ravel()), polygon.boundary) < 1e-9
     inside = shapely.contains_xy(polygon, x.ravel(), y.ravel())
     np.testing.assert_array_equal(cells.ravel()[~on_shore], inside[~on_shore])
+    record_reliability('import: random polygons with holes rasterised', 1,
+                       'water cells exactly those whose centre is inside')
 
 
 # --- CRS, UTM zones and the geo reference ----------------------------------------------------

@@ -9,7 +9,7 @@ QGroundControl plan's documented fields for ``.plan``.
 import json
 from pathlib import Path
 
-from conftest import REPOSITORY
+from conftest import record_reliability, REPOSITORY
 import gpxpy
 from lake_coverage import geo
 from lake_coverage.maps import load_map
@@ -180,6 +180,8 @@ def test_a_mission_over_max_items_is_refused_and_nothing_written(exported, tmp_p
     assert 'more than --max-items 10' in result.stderr
     assert 'm.waypoints' in result.stderr
     assert list(tmp_path.iterdir()) == []
+    record_reliability('plan --export: a mission over --max-items', 1,
+                       'refused before writing, exit 2')
 
 
 def test_export_needs_a_map_with_a_geo_reference(tmp_path):
@@ -231,7 +233,8 @@ def bad_inputs(folder):
 def test_bad_shorelines_end_in_one_clear_message_and_leave_no_files(tmp_path):
     inputs = tmp_path / 'in'
     inputs.mkdir()
-    for name, path, extra, message in list(bad_inputs(inputs)):
+    cases = list(bad_inputs(inputs))
+    for name, path, extra, message in cases:
         out = tmp_path / f'out_{name.replace(" ", "_")}'
         out.mkdir()
         arguments = ['import', path, '--resolution', 5, '-o', out / 'lake.yaml', *extra]
@@ -244,6 +247,8 @@ def test_bad_shorelines_end_in_one_clear_message_and_leave_no_files(tmp_path):
         assert message in lines[0], (name, lines[0])
         assert str(Path(path).name) in lines[0] or name in ('bad resolution', 'geographic --crs')
         assert list(out.iterdir()) == [], name
+    record_reliability('import: bad shoreline files (13 kinds)', len(cases),
+                       'one error line naming the file, exit 2, no file written')
 
 
 def test_import_refuses_an_output_that_is_not_yaml_or_in_no_folder(tmp_path):
