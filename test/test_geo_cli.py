@@ -9,10 +9,15 @@ QGroundControl plan's documented fields for ``.plan``.
 import json
 from pathlib import Path
 
-from conftest import record_reliability, REPOSITORY
+from conftest import example_count, record_reliability, REPOSITORY
 import gpxpy
-from lake_coverage import geo
+from hypothesis import given, settings, strategies as st
+from lake_coverage import geo, missions
+from lake_coverage.boat_model import BoatModel
+from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.maps import load_map
+from lake_coverage.planning import plan_coverage
+from lake_coverage.sailing import sail_route
 import numpy as np
 from pymavlink import mavutil, mavwp
 import pyogrio
@@ -288,3 +293,35 @@ def test_the_picture_shows_the_route_in_longitude_and_latitude(exported):
     colours = {tuple(colour) for colour in pixels[::7]}
     assert {(0xd7, 0xe8, 0xf7), (0x8a, 0x7f, 0x6a), (0xd0, 0x5a, 0x00)} <= colours
     assert 'exported           ' + str(folder / 'route.png') in printed
+
+
+@settings(max_examples=example_count(40))
+@given(lon=st.floats(-179.0, 179.0), lat=st.floats(-70.0, 70.0), side=st.floats(150.0, 600.0),
+       island=st.floats(0.0, 0.3), tool=st.sampled_from([1.0, 2.0, 3.0]))
+def test_random_routes_exported_and_reimported_come_back_to_their_points(
+        tmp_path_factory, lon, lat, side, island, tool):
+    folder = tmp_path_factory.mktemp('route')
+    lake = lonlat_square(lon, lat, side, hole_m=island * side if island > 0.05 else 0.0)
+    result = geo.import_shoreline(geo.read_shoreline(write_geojson(folder / 'l.geojson',
+                                                                   [lake])), side / 40.0)
+    geo.write_import(result, folder / 'l.yaml')
+    lake_map = load_map(folder / 'l.yaml')
+    resolution = lake_map.resolution
+    route = plan_coverage(lake_map, boat=BoatGeometry(tool * resolution, resolution, 0.0))
+    sailed = sail_route(route, lake_map, BoatModel())
+    reference = geo.load_geo_reference(folder / 'l.yaml')
+    mission = missions.build_mission(sailed, lake_map, reference)
+    properties = missions.route_properties('l', route, sailed, BoatModel(), reference, mission)
+    missions.write_texts(missions.export_texts(
+        [folder / 'r.geojson', folder / 'r.waypoints'], mission, properties, 1.5))
+    _, _, geometries, _ = pyogrio.raw.read(folder / 'r.geojson')
+    line = np.asarray(shapely.from_wkb(geometries[0]).coords)
+    np.testing.assert_allclose(reference.from_lonlat(line), mission.path_map, atol=0.01)
+    loader = mavwp.MAVWPLoader()
+    count = loader.load(str(folder / 'r.waypoints'))
+    waypoints = reference.from_lonlat([[loader.wp(i).y, loader.wp(i).x] for i in range(1, count)])
+    np.testing.assert_allclose(waypoints, mission.waypoints_map, atol=0.01)
+    # The legs keep the clearance from the surveyed shore, and stay in the water.
+    legs = shapely.LineString(waypoints) if len(waypoints) > 1 else shapely.Point(waypoints[0])
+    assert shapely.covered_by(legs, lake_map.shore)
+    assert shapely.distance(legs, lake_map.shore.boundary) >= sailed.clearance_m - 1e-6
