@@ -26,8 +26,10 @@ the grid's own frame (origin at the map origin, axes along the grid) and returne
 frame.
 """
 
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 import math
+import os
 import time
 
 from lake_coverage.boat_model import (
@@ -440,8 +442,10 @@ def swept_area(poses, tool_width, water):
     tile_of, piece_of = tile_of[order], piece_of[order]
     starts = np.flatnonzero(np.r_[True, np.diff(tile_of) != 0])
     tiles = tiles[tile_of[starts]]
-    unions = np.array([shapely.union_all(pieces[group])
-                       for group in np.split(piece_of, starts[1:])], dtype=object)
+    # GEOS runs without the GIL: the tiles' unions run on every core, in order.
+    with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+        unions = np.array(list(pool.map(lambda group: shapely.union_all(pieces[group]),
+                                        np.split(piece_of, starts[1:]))), dtype=object)
     unions = shapely.intersection(unions, tiles)
     water_in_tiles = shapely.intersection(water, tiles)
     swept = float(shapely.area(shapely.intersection(unions, water_in_tiles)).sum())
