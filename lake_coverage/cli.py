@@ -147,6 +147,8 @@ def export_reference(arguments):
     from lake_coverage import geo, missions
     for path in arguments.export:
         missions.export_format(path)
+    missions.check_mission_options(arguments.max_deviation, arguments.acceptance_radius,
+                                   arguments.max_items)
     reference = geo.load_geo_reference(arguments.map)
     if reference is None:
         raise LakeCoverageError(

@@ -414,6 +414,7 @@ def read_shoreline(path, no_go_paths=(), no_go_where=None, source_crs=None):
     for other in no_go_paths:
         other_crs, other_features = _read_features(other, source_crs or crs)
         union = _polygons(other, other_features, 'no-go')
+        _check_lonlat(union, other_crs, other)
         union = _reproject(union, other_crs, crs, other)
         zone_union = union if zone_union is None else shapely.union(zone_union, union)
     _check_lonlat(water_union, crs, path)

@@ -169,12 +169,16 @@ def visit_count_grid(visit_counts, lake_map, frame_id, stamp):
     return lake_map_to_occupancy_grid(counts_map, frame_id, stamp)
 
 
-def navsat_fix(latitude, longitude, frame_id, stamp):
-    """Return a sensor_msgs/NavSatFix at (latitude, longitude), degrees, at altitude 0."""
+def navsat_fix(latitude, longitude, frame_id, stamp, fixed=True):
+    """
+    Return a sensor_msgs/NavSatFix at (latitude, longitude), degrees, at altitude 0.
+
+    ``fixed=False`` makes a NO_FIX message (its position is then meaningless, NaN by custom).
+    """
     message = NavSatFix()
     message.header.frame_id = frame_id
     message.header.stamp = stamp
-    message.status.status = NavSatStatus.STATUS_FIX
+    message.status.status = NavSatStatus.STATUS_FIX if fixed else NavSatStatus.STATUS_NO_FIX
     message.status.service = NavSatStatus.SERVICE_GPS
     message.latitude, message.longitude, message.altitude = float(latitude), float(longitude), 0.0
     message.position_covariance_type = NavSatFix.COVARIANCE_TYPE_UNKNOWN

@@ -150,6 +150,21 @@ def _farthest(points, first, last):
     return first + 1 + farthest, float(deviation[farthest])
 
 
+def check_mission_options(max_deviation_m=None, acceptance_radius_m=None, max_items=None):
+    """
+    Refuse a deviation or radius that is not a finite length >= 0, or fewer than 2 items.
+
+    :raises ExportError: naming the option.
+    """
+    for name, value in (('--max-deviation', max_deviation_m),
+                        ('--acceptance-radius', acceptance_radius_m)):
+        if value is not None and (not math.isfinite(value) or value < 0.0):
+            raise ExportError(f'{name} must be a finite number of metres >= 0, got {value!r}')
+    if max_items is not None and max_items < 2:
+        raise ExportError(f'--max-items must be at least 2 (home and one waypoint), got '
+                          f'{max_items}')
+
+
 def build_mission(sailed, lake_map, reference, max_deviation_m=None, acceptance_radius_m=None):
     """
     Thin a SailedPath into a mission whose legs keep its clearance from the map's land.
@@ -164,11 +179,8 @@ def build_mission(sailed, lake_map, reference, max_deviation_m=None, acceptance_
         acceptance radius leaves them by up to that radius.
     :raises ExportError: for a negative or non-finite tolerance or radius.
     """
-    tool = sailed.tool_width_m
-    asked = tool / 4.0 if max_deviation_m is None else max_deviation_m
-    for name, value in (('--max-deviation', asked), ('--acceptance-radius', acceptance_radius_m)):
-        if value is not None and (not math.isfinite(value) or value < 0.0):
-            raise ExportError(f'{name} must be a finite number of metres >= 0, got {value!r}')
+    check_mission_options(max_deviation_m, acceptance_radius_m)
+    asked = sailed.tool_width_m / 4.0 if max_deviation_m is None else max_deviation_m
     land = LandClearance(lake_map.water, lake_map.resolution, lake_map.shore)
     path = distinct_points(sailed.poses)
     # A leg may come no closer to land than the path itself does: the clearance, or the

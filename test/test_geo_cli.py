@@ -198,6 +198,14 @@ def test_export_needs_a_map_with_a_geo_reference(tmp_path):
     result = run('plan', REPOSITORY / 'config' / 'maps' / 'paper_lake.yaml', '--export',
                  tmp_path / 'r.kmz')
     assert result.returncode == 2 and "unknown export format '.kmz'" in result.stderr
+    lake = REPOSITORY / 'config' / 'maps' / 'labrador_lake.yaml'
+    for option, value, message in (('--max-deviation', '-1', '--max-deviation must be'),
+                                   ('--acceptance-radius', 'nan', '--acceptance-radius must be'),
+                                   ('--max-items', '1', '--max-items must be at least 2')):
+        result = run('plan', lake, '--export', tmp_path / 'r.gpx', option, value)
+        assert result.returncode == 2 and message in result.stderr, result.stderr
+        # Refused before planning: no route table was printed.
+        assert 'coverage  ' not in result.stdout
     assert list(tmp_path.iterdir()) == []
 
 

@@ -11,6 +11,7 @@ from lake_coverage.nodes.common import LATCHED_QOS
 from nav_msgs.msg import Path
 import numpy as np
 import pytest
+from rclpy.parameter import Parameter
 from sensor_msgs.msg import NavSatFix
 import shapely
 from std_msgs.msg import String
@@ -60,4 +61,13 @@ def test_a_bad_geo_reference_is_logged_and_the_last_path_kept(graph):
     publisher.publish(String(data='{"format": "lake_coverage geo reference 1", "crs": 5}'))
     planner.wait_for_log(r'ignored /map_geo_reference: geo reference message: ', timeout=30)
     assert planner.alive()
-    assert graph.receive(String, '/coverage_path_geo', LATCHED_QOS).data.startswith('{')
+    assert graph.receive(String, '/coverage_path_geo', LATCHED_QOS).data.startswith('{"type"')
+    # A map without a reference: the latched datum and route say so, not the last lake's.
+    results = graph.set_parameters('map_server', [Parameter('yaml_filename', value=str(
+        REPOSITORY / 'config' / 'maps' / 'demo_lake.yaml'))])
+    assert results[0].successful
+    planner.wait_for_log(r'no geographic reference: /datum is NO_FIX', timeout=120)
+    assert graph.receive(String, '/coverage_path_geo', LATCHED_QOS,
+                         condition=lambda message: message.data == '{}').data == '{}'
+    datum = graph.receive(NavSatFix, '/datum', LATCHED_QOS)
+    assert datum.status.status == datum.status.STATUS_NO_FIX

@@ -123,6 +123,7 @@ class Planner(LakeCoverageNode):
         self.add_post_set_parameters_callback(self._parameters_set)
         self.lake_map = None
         self.geo = None
+        self._geo_published = False
         self.frame_id = 'map'
         self.path_publisher = self.create_publisher(Path, 'coverage_path', LATCHED_QOS)
         self.grid_publisher = self.create_publisher(OccupancyGrid, 'coverage_grid', LATCHED_QOS)
@@ -276,7 +277,17 @@ class Planner(LakeCoverageNode):
         # The grid first: a boat that counts visits on it should have it before the path.
         self.grid_publisher.publish(grid)
         self.path_publisher.publish(path)
+        if geo_path is None and self._geo_published:
+            # The map is no longer placed on the Earth: say so on the latched topics rather
+            # than leave the last map's datum and route there.
+            self._geo_published = False
+            self.datum_publisher.publish(navsat_fix(math.nan, math.nan, request.frame_id, stamp,
+                                                    fixed=False))
+            self.geo_path_publisher.publish(String(data='{}'))
+            self.get_logger().info('this map has no geographic reference: /datum is NO_FIX and '
+                                   '/coverage_path_geo is {}')
         if geo_path is not None:
+            self._geo_published = True
             latitude, longitude = request.geo.reference.datum
             self.datum_publisher.publish(navsat_fix(latitude, longitude, request.frame_id, stamp))
             self.geo_path_publisher.publish(String(data=geo_path))
