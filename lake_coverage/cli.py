@@ -8,6 +8,7 @@ import sys
 from lake_coverage.boat_model import BoatModel, DEFAULT_SPEED_MPS, DEFAULT_YAW_RATE_DPS
 from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.errors import LakeCoverageError
+from lake_coverage.lanes import align_lanes, aligned_start, parse_lane_angle
 from lake_coverage.maps import DEFAULT_MAX_MAP_CELLS, load_map
 from lake_coverage.planners import DEFAULT_PLANNER, PLANNERS
 from lake_coverage.planning import plan_coverage
@@ -57,6 +58,18 @@ def format_metrics(route):
         more = f' and {unreachable - 8} more' if unreachable > 8 else ''
         lines.append(f'{"":<18} at {cells}{more}')
     return '\n'.join(lines)
+
+
+def format_lanes(angle, chosen, lake_map):
+    """Return the line that says at which angle the lanes run, and why."""
+    if chosen is None:
+        why = 'as asked (--lane-angle)'
+    else:
+        why = (f'auto: the least estimated time per m2 swept, {chosen.lanes} lanes '
+               f'(lake_coverage.lanes.choose_angle)')
+    grid = '' if angle == 0.0 else (f'; planned on a {lake_map.width} x {lake_map.height} grid '
+                                    f'turned by {angle:g} deg')
+    return f'{"lane angle":<18} {angle:g} deg from the map x axis, {why}{grid}'
 
 
 def format_sailing(sailed):
@@ -113,10 +126,15 @@ def command_plan(arguments):
     # Check the model and the exports before planning, so that a bad value costs no planning.
     model.resolved(boat.resolved(lake_map.resolution).tool_width_m)
     reference = export_reference(arguments) if arguments.export else None
-    route = plan_coverage(lake_map, arguments.planner,
-                          tuple(arguments.start) if arguments.start else None,
-                          arguments.connectivity, boat=boat)
+    map_frame_map = lake_map
+    lake_map, angle, chosen = align_lanes(map_frame_map, parse_lane_angle(arguments.lane_angle),
+                                          boat, model)
+    start = aligned_start(map_frame_map, lake_map,
+                          tuple(arguments.start) if arguments.start else None)
+    route = plan_coverage(lake_map, arguments.planner, start, arguments.connectivity,
+                          boat=boat)
     sailed = sail_route(route, lake_map, model)
+    print(format_lanes(angle, chosen, lake_map))
     print(format_metrics(route))
     print(format_sailing(sailed))
     steered = None
@@ -128,6 +146,9 @@ def command_plan(arguments):
         document = route.as_dict()
         document['map'] = str(arguments.map)
         document['resolution'] = lake_map.resolution
+        document['lane_angle_deg'] = angle
+        # Where the lanes' grid lies in the map frame: its cells are those of "cells".
+        document['lane_grid_origin'] = list(lake_map.origin)
         document['sailing'] = sailed.report()
         document['path'] = sailed.as_dict()
         if steered is not None:
@@ -392,6 +413,10 @@ def build_parser():
                            'default: the top-left cell of the largest body of water')
     plan.add_argument('--connectivity', type=int, choices=(4, 8),
                       help="neighbours per step (default: the planner's own)")
+    plan.add_argument('--lane-angle', default='auto', metavar='auto|DEG',
+                      help='angle of the lanes from the map x axis, degrees; 0 and 90 give '
+                           'lanes along x and y; auto (the default): the angle of the least '
+                           'estimated time')
     add_boat_arguments(plan)
     add_boat_model_arguments(plan)
     plan.add_argument('--steer', action='store_true',

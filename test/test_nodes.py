@@ -320,3 +320,19 @@ def test_boat_ignores_bad_paths_and_keeps_sailing(graph, paper_lake):
                        'refused with the reason, current path kept')
     progress = graph.receive(Float32, '/coverage/progress', 10, lambda m: m.data > 0.05)
     assert progress.data <= 1.0
+
+
+def test_the_planner_sails_lanes_at_the_angle_asked_and_keeps_off_land(graph):
+    graph.start('map_server', '-p', f'yaml_filename:={DEMO_LAKE_YAML}')
+    planner = graph.start('planner', '-p', 'tool_width_m:=4.0', '-p', 'hull_width_m:=2.0',
+                          '-p', 'lane_angle_deg:=30.0', '-p', 'path_mode:=sailed')
+    planner.wait_for_log(r'lane angle 30 deg \(as set in lane_angle_deg\)', timeout=120)
+    grid = graph.receive(OccupancyGrid, '/coverage_grid', LATCHED_QOS)
+    yaw = 2.0 * math.atan2(grid.info.origin.orientation.z, grid.info.origin.orientation.w)
+    assert yaw == pytest.approx(math.radians(30.0))
+    path = path_to_points(graph.receive(Path, '/coverage_path', LATCHED_QOS))
+    lake_map = load_map(DEMO_LAKE_YAML)
+    land = LandClearance(lake_map.water, lake_map.resolution)
+    assert land.distances(path).min() >= 1.0 - 1e-6
+    assert not graph.set_parameters('planner', [Parameter('lane_angle_deg',
+                                                          value=math.inf)])[0].successful

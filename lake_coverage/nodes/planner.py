@@ -28,6 +28,7 @@ from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.errors import LakeCoverageError, PlanningCancelled, PlanningInputError
 from lake_coverage.geo import parse_geo_message
 from lake_coverage.geometry import points_to_cells
+from lake_coverage.lanes import align_lanes
 from lake_coverage.messages import (
     lake_map_to_occupancy_grid, navsat_fix, occupancy_grid_to_lake_map, PATH_MODES,
     poses_to_path, route_to_path)
@@ -46,7 +47,7 @@ from std_msgs.msg import String
 
 PLAN_PARAMETERS = ('planner', 'connectivity', 'start_x', 'start_y', 'path_mode', 'tool_width_m',
                    'hull_width_m', 'safety_margin_m', 'speed_mps', 'turn_radius_m',
-                   'yaw_rate_dps')
+                   'yaw_rate_dps', 'lane_angle_deg')
 
 
 def start_cell(lake_map, start_x, start_y):
@@ -119,6 +120,9 @@ class Planner(LakeCoverageNode):
         self.declare_parameter('yaw_rate_dps', DEFAULT_YAW_RATE_DPS, describe(
             'highest turn rate of the boat model, degrees per second', floating_point_range=[
                 FloatingPointRange(from_value=0.1, to_value=3600.0)]))
+        self.declare_parameter('lane_angle_deg', math.nan, describe(
+            'angle of the lanes from the map x axis, degrees (0 and 90: along x and y); NaN: '
+            'auto, the angle of the least estimated time'))
         self.add_on_set_parameters_callback(self._check_parameters)
         self.add_post_set_parameters_callback(self._parameters_set)
         self.lake_map = None
@@ -152,7 +156,8 @@ class Planner(LakeCoverageNode):
                 return SetParametersResult(
                     successful=False, reason=f'path_mode must be one of '
                     f'{", ".join(PATH_MODES)}, got {parameter.value!r}')
-            if parameter.name in ('start_x', 'start_y') and math.isinf(parameter.value):
+            if parameter.name in ('start_x', 'start_y', 'lane_angle_deg') \
+                    and math.isinf(parameter.value):
                 return SetParametersResult(successful=False,
                                            reason=f'{parameter.name} must be finite or NaN')
             refused = turn_radius_refused(parameter)
@@ -224,7 +229,8 @@ class Planner(LakeCoverageNode):
                 self.get_parameter('safety_margin_m').value), boat_model(
                 self.get_parameter('speed_mps').value,
                 self.get_parameter('turn_radius_m').value,
-                self.get_parameter('yaw_rate_dps').value))
+                self.get_parameter('yaw_rate_dps').value),
+            self.get_parameter('lane_angle_deg').value)
         with self._wake:
             self._pending = request
             self._cancel.set()
@@ -247,11 +253,14 @@ class Planner(LakeCoverageNode):
         self.get_logger().info(f'planning {request.planner} on a {lake_map.width} x '
                                f'{lake_map.height} map')
         try:
-            start = start_cell(request.lake_map, request.start_x, request.start_y)
-            route = plan_coverage(request.lake_map, request.planner, start,
+            angle = None if math.isnan(request.lane_angle_deg) else request.lane_angle_deg
+            lanes_map, angle, chosen = align_lanes(request.lake_map, angle, request.boat,
+                                                   request.model)
+            start = start_cell(lanes_map, request.start_x, request.start_y)
+            route = plan_coverage(lanes_map, request.planner, start,
                                   request.connectivity, should_stop=self._cancel.is_set,
                                   boat=request.boat, refuse_isolated_start=True)
-            sailed = sail_route(route, request.lake_map, request.model)
+            sailed = sail_route(route, lanes_map, request.model)
             stamp = self.get_clock().now().to_msg()
             grid = lake_map_to_occupancy_grid(route.grid.lake_map, request.frame_id, stamp)
             if request.path_mode == 'sailed':
@@ -262,7 +271,7 @@ class Planner(LakeCoverageNode):
             geo_path = None
             if request.geo is not None:
                 reference = request.geo.reference
-                mission = build_mission(sailed, request.lake_map, reference)
+                mission = build_mission(sailed, lanes_map, reference)
                 geo_path = json.dumps(geojson_document(mission, route_properties(
                     'coverage_path', route, sailed, request.model, reference, mission)))
         except PlanningCancelled:
@@ -315,6 +324,10 @@ class Planner(LakeCoverageNode):
             f'({sweep.areas.clearance_m2:.1f} within the '
             f'clearance, {sweep.areas.footprint_m2:.1f} where no whole tool cell fits)')
         self.get_logger().info(
+            f'lane angle {angle:g} deg ('
+            + ('as set in lane_angle_deg' if chosen is None else
+               f'auto: {chosen.lanes} lanes, the least estimated time per m2 swept') + ')')
+        self.get_logger().info(
             f'sailed path: estimated time {sailed.estimated_time_s:.1f} s, '
             f'{sailed.time_over_floor:.3f} x its floor of {sailed.time_floor_s:.1f} s; length '
             f'{sailed.length_m:.1f} m, turning {sailed.turning_deg:.0f} deg ({sailed.fillets} '
@@ -346,6 +359,7 @@ class PlanRequest(NamedTuple):
     path_mode: str
     boat: BoatGeometry
     model: BoatModel
+    lane_angle_deg: float
 
 
 def main(args=None):

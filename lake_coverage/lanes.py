@@ -1,0 +1,274 @@
+"""
+Lanes at any angle: the map resampled on a grid turned by the lane angle, and the angle chosen.
+
+The stage between the map and the coverage grid.  The planners sweep lanes along their grid's x
+axis; ``aligned_map`` returns the lake on a grid turned by ``angle`` (its origin's yaw), so the
+same planners sweep lanes at that angle in the map frame, and coverage and repetition are
+counted on a coverage grid aligned with the lanes.  A turned grid's cell is water when its
+centre lies on a water cell of the map; its ``shore`` is the map's own water (the union of the
+water cells' squares, or the map's surveyed shoreline), so the clearance is still kept from the
+map's land, measured exactly (``shore.shore_safe``, ``sailing.LandClearance``).
+
+``choose_angle`` estimates the mission time of the lanes at every candidate angle from the
+map's safe water sampled at the tool width, and keeps the fastest.
+"""
+
+from dataclasses import dataclass
+import math
+
+from lake_coverage.boat_model import BoatModel
+from lake_coverage.coverage_grid import BoatGeometry, build_coverage_grid, inflate_obstacles
+from lake_coverage.errors import PlanningInputError
+from lake_coverage.geometry import grid_to_map, map_to_grid, points_to_cells
+from lake_coverage.maps import FREE, LakeMap, OCCUPIED
+import numpy as np
+import shapely
+
+#: The angles ``choose_angle`` tries, degrees: every 5 degrees of a half turn.
+CANDIDATE_ANGLES_DEG = tuple(range(0, 180, 5))
+#: A turned grid loses and gains cells along the shore: turn only for a clear gain, this
+#: share of the best axis-aligned estimate.
+TURN_GAIN = 0.03
+#: ... and only when it keeps this share of the best axis-aligned angle's sweepable area: the
+#: turned grid's cells must keep the clearance from the map's stair-stepped land.
+AREA_KEPT = 0.97
+
+
+def _axis_quarter_turns(angle_deg):
+    """Return k when the angle is k quarter turns (0, 90, 180, 270 degrees), else None."""
+    quarters = angle_deg / 90.0
+    return int(round(quarters)) % 4 if abs(quarters - round(quarters)) < 1e-9 else None
+
+
+def aligned_map(lake_map, angle_deg, shift_cells=0):
+    """
+    Return the LakeMap of ``lake_map`` on a grid whose x axis runs at ``angle_deg`` in the map.
+
+    Angle 0 is the map itself.  A quarter turn maps cells onto cells exactly; any other angle
+    samples the map at the turned cells' centres and keeps the map's water as ``shore``.
+    ``shift_cells`` moves a turned grid that many cells across the lanes, so that the coverage
+    grid laid from its origin puts its lanes elsewhere (``choose_angle`` tries each).
+    """
+    if not math.isfinite(angle_deg):
+        raise PlanningInputError(f'the lane angle must be a finite number of degrees, '
+                                 f'got {angle_deg!r}')
+    quarter_turns = _axis_quarter_turns(angle_deg)
+    if quarter_turns == 0:
+        return lake_map
+    resolution = lake_map.resolution
+    height, width = lake_map.occupancy.shape
+    theta = math.radians(angle_deg)
+    u = np.array([math.cos(theta), math.sin(theta)])
+    v = np.array([-math.sin(theta), math.cos(theta)])
+    corners = np.array([[0.0, 0.0], [width, 0.0], [width, height], [0.0, height]]) * resolution
+    along, across = corners @ u, corners @ v
+    if quarter_turns is not None:
+        # Whole cells: the turned grid's corner is a corner of the map, its size the map's.
+        along, across = np.round(along / resolution) * resolution, \
+            np.round(across / resolution) * resolution
+    shift = 0 if quarter_turns is not None else int(shift_cells)
+    new_width = int(math.ceil((along.max() - along.min()) / resolution - 1e-9))
+    new_height = int(math.ceil((across.max() - across.min()) / resolution - 1e-9)) + shift
+    corner = along.min() * u + (across.min() - shift * resolution) * v
+    rows, columns = np.indices((new_height, new_width))
+    centres = corner + ((columns.ravel() + 0.5) * resolution)[:, None] * u \
+        + ((rows.ravel() + 0.5) * resolution)[:, None] * v
+    cells = np.floor(centres / resolution).astype(np.int64)
+    inside = (cells[:, 0] >= 0) & (cells[:, 0] < width) & (cells[:, 1] >= 0) \
+        & (cells[:, 1] < height)
+    occupancy = np.full(len(centres), OCCUPIED, dtype=np.int8)
+    occupancy[inside] = lake_map.occupancy[cells[inside, 1], cells[inside, 0]]
+    origin_x, origin_y = grid_to_map(corner[None, :], lake_map.origin)[0]
+    origin = (float(origin_x), float(origin_y), float(lake_map.origin[2] + theta))
+    occupancy = occupancy.reshape(new_height, new_width)
+    if quarter_turns is not None and lake_map.shore is None:
+        return LakeMap(occupancy, resolution, origin)
+    water = lake_map.shore if lake_map.shore is not None else water_polygon(lake_map.water,
+                                                                            resolution)
+    # The map's water, from the map's grid metres to the turned grid's.
+    turned = shapely.transform(water, lambda xy: map_to_grid(
+        grid_to_map(xy, lake_map.origin), origin))
+    return LakeMap(np.where(occupancy == FREE, FREE, OCCUPIED).astype(np.int8), resolution,
+                   origin, turned)
+
+
+def water_polygon(water, resolution):
+    """Return the union of the squares of the water cells, in grid metres, as a polygon."""
+    water = np.asarray(water, dtype=bool)
+    padded = np.pad(water, ((0, 0), (1, 1)), constant_values=False).astype(np.int8)
+    changes = np.diff(padded, axis=1)
+    rows, starts = np.nonzero(changes == 1)
+    _, ends = np.nonzero(changes == -1)
+    boxes = shapely.box(starts * resolution, rows * resolution, ends * resolution,
+                        (rows + 1) * resolution)
+    return shapely.union_all(boxes)
+
+
+def aligned_start(lake_map, aligned, cell):
+    """
+    Return the cell of ``aligned`` that holds the centre of ``lake_map``'s cell, or None.
+
+    :raises PlanningInputError: when that cell of the turned grid is not water (the map cell
+        is water, but the turned cell over its centre takes its water from a land cell).
+    """
+    if cell is None or aligned is lake_map:
+        return cell
+    centre = grid_to_map((np.array([cell], dtype=np.float64) + 0.5) * lake_map.resolution,
+                         lake_map.origin)
+    (x, y), = points_to_cells(centre, aligned).tolist()
+    if not (0 <= x < aligned.width and 0 <= y < aligned.height and aligned.water[y, x]):
+        raise PlanningInputError(f'start {tuple(cell)} falls on cell ({x}, {y}) of the grid '
+                                 'turned to the lane angle, which is not water; move the start '
+                                 'or choose another --lane-angle')
+    return x, y
+
+
+@dataclass(frozen=True)
+class AngleEstimate:
+    """
+    The estimated sweep of one lane angle.
+
+    :ivar lanes: runs of sweepable cells along the lanes, one turn each.
+    :ivar length_m: the lanes' length.
+    :ivar area_m2: the sweepable area, the tool width times ``length_m``.
+    :ivar time_s: the lanes' length at the cruise speed plus one turn per lane.
+    :ivar on_grid: True when measured on the turned coverage grid itself, False when on the
+        map's safe water sampled at the tool width (the first, cheap round).
+    :ivar shift_cells: the grid's shift across the lanes (``aligned_map``).
+    """
+
+    angle_deg: float
+    lanes: int
+    length_m: float
+    area_m2: float
+    time_s: float
+    on_grid: bool
+    shift_cells: int = 0
+
+    @property
+    def seconds_per_m2(self):
+        """Return the time per square metre swept (infinite when nothing is sweepable)."""
+        return self.time_s / self.area_m2 if self.area_m2 > 0 else math.inf
+
+
+def _lanes_of(rows_of_cells):
+    """Return the number of runs of True along the rows of a bool grid."""
+    padded = np.pad(rows_of_cells, ((0, 0), (1, 0)), constant_values=False).astype(np.int8)
+    return int((np.diff(padded, axis=1) == 1).sum())
+
+
+def _estimate(angle_deg, sweepable, tool_width_m, turn_time_s, speed_mps, on_grid, shift=0):
+    lanes = _lanes_of(sweepable)
+    length = float(sweepable.sum()) * tool_width_m
+    return AngleEstimate(float(angle_deg), lanes, length, length * tool_width_m,
+                         length / speed_mps + lanes * turn_time_s, on_grid, shift)
+
+
+def sampled_estimate(safe, resolution, tool_width_m, angle_deg, turn_time_s, speed_mps):
+    """
+    Return the cheap AngleEstimate of ``angle_deg``: the map's safe water, sampled.
+
+    The safe water (map cells whose centre keeps the clearance) is sampled at the centres of a
+    grid of tool-width cells turned by the angle; each run of safe samples along a row is one
+    lane.
+    """
+    height, width = safe.shape
+    theta = math.radians(angle_deg)
+    u = np.array([math.cos(theta), math.sin(theta)])
+    v = np.array([-math.sin(theta), math.cos(theta)])
+    corners = np.array([[0.0, 0.0], [width, 0.0], [width, height], [0.0, height]]) * resolution
+    along, across = corners @ u, corners @ v
+    columns = np.arange(along.min() + tool_width_m / 2.0, along.max(), tool_width_m)
+    rows = np.arange(across.min() + tool_width_m / 2.0, across.max(), tool_width_m)
+    points = columns[None, :, None] * u + rows[:, None, None] * v
+    cells = np.floor(points / resolution).astype(np.int64)
+    inside = (cells[..., 0] >= 0) & (cells[..., 0] < width) & (cells[..., 1] >= 0) \
+        & (cells[..., 1] < height)
+    sampled = np.zeros(inside.shape, dtype=bool)
+    sampled[inside] = safe[cells[..., 1][inside], cells[..., 0][inside]]
+    return _estimate(angle_deg, sampled, tool_width_m, turn_time_s, speed_mps, False)
+
+
+def choose_angle(lake_map, boat=None, model=None, candidates=CANDIDATE_ANGLES_DEG,
+                 shortlist=3):
+    """
+    Return (the chosen AngleEstimate, [every AngleEstimate]) of the fastest lanes.
+
+    Two rounds.  Every candidate is first estimated on the map's safe water sampled at the
+    tool width (``sampled_estimate``); the ``shortlist`` fastest turned angles and 0 and 90
+    degrees are then measured on their own coverage grids (``build_coverage_grid`` of
+    ``aligned_map``), which see what turning loses along the shore.  Of those, the least
+    time per square metre swept wins, but a turned angle only when it sweeps at least
+    ``AREA_KEPT`` of the best axis angle's area and beats its time per square metre by
+    ``TURN_GAIN``.  A lane turn is taken as a half circle at the turning radius, or two quarter
+    pivots at the yaw rate, whichever is slower.
+    """
+    boat = (boat or BoatGeometry()).resolved(lake_map.resolution)
+    model = (model or BoatModel()).resolved(boat.tool_width_m)
+    safe = inflate_obstacles(lake_map.water, boat.clearance_m / lake_map.resolution)
+    turn_time = max(math.pi * model.turn_radius_m / model.speed_mps,
+                    math.pi / model.yaw_rate_rps)
+    sampled = [sampled_estimate(safe, lake_map.resolution, boat.tool_width_m, angle, turn_time,
+                                model.speed_mps) for angle in candidates]
+    turned = sorted((estimate for estimate in sampled
+                     if _axis_quarter_turns(estimate.angle_deg) is None),
+                    key=lambda estimate: (estimate.seconds_per_m2, estimate.angle_deg))
+    measured = {}
+    ratio = max(1, int(round(boat.tool_width_m / lake_map.resolution)))
+    for angle in [0.0, 90.0] + [estimate.angle_deg for estimate in turned[:shortlist]]:
+        # A turned grid is tried at up to four shifts across the lanes: where the outermost
+        # lanes fall against the shore decides what they sweep.
+        shifts = [0] if _axis_quarter_turns(angle) is not None else \
+            sorted({ratio * k // 4 for k in range(4)})
+        for shift in shifts:
+            try:
+                grid = build_coverage_grid(aligned_map(lake_map, angle, shift), boat)
+            except PlanningInputError:
+                continue
+            estimate = _estimate(angle, grid.navigable, boat.tool_width_m, turn_time,
+                                 model.speed_mps, True, shift)
+            if angle not in measured or (estimate.seconds_per_m2, -estimate.area_m2) < \
+                    (measured[angle].seconds_per_m2, -measured[angle].area_m2):
+                measured[angle] = estimate
+    axis = [measured[angle] for angle in (0.0, 90.0) if angle in measured]
+    if not axis:
+        return _estimate(0.0, np.zeros((1, 1), dtype=bool), boat.tool_width_m, turn_time,
+                         model.speed_mps, False), sampled
+    best_axis = min(axis, key=lambda estimate: (estimate.seconds_per_m2, estimate.angle_deg))
+    best = best_axis
+    for estimate in measured.values():
+        if estimate.area_m2 >= AREA_KEPT * best_axis.area_m2 and estimate.seconds_per_m2 < \
+                min(best.seconds_per_m2, best_axis.seconds_per_m2 * (1.0 - TURN_GAIN)):
+            best = estimate
+    return best, sampled + list(measured.values())
+
+
+def parse_lane_angle(text):
+    """
+    Return the lane angle of ``--lane-angle``: None for ``auto``, else degrees.
+
+    :raises PlanningInputError: for text that is neither ``auto`` nor a finite number.
+    """
+    if str(text).strip().lower() == 'auto':
+        return None
+    try:
+        angle = float(text)
+    except ValueError:
+        angle = math.nan
+    if not math.isfinite(angle):
+        raise PlanningInputError(f'--lane-angle must be auto or a number of degrees, got '
+                                 f'{text!r}')
+    return angle
+
+
+def align_lanes(lake_map, lane_angle_deg, boat=None, model=None):
+    """
+    Return (the map on the lanes' grid, the lane angle in degrees, its AngleEstimate or None).
+
+    :param lane_angle_deg: degrees, or None to choose it (``choose_angle``).
+    """
+    if lane_angle_deg is None:
+        chosen, _ = choose_angle(lake_map, boat, model)
+        return aligned_map(lake_map, chosen.angle_deg, chosen.shift_cells), \
+            chosen.angle_deg, chosen
+    return aligned_map(lake_map, lane_angle_deg), float(lane_angle_deg), None

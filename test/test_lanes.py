@@ -1,0 +1,182 @@
+"""Lanes at any angle (lake_coverage.lanes): the turned grid, the clearance kept, the angle chosen."""
+
+from conftest import example_count, PAPER_LAKE_YAML, record_reliability
+from hypothesis import given, settings, strategies as st
+from lake_coverage import geo, lanes
+from lake_coverage.boat_model import BoatModel
+from lake_coverage.coverage_grid import BoatGeometry
+from lake_coverage.errors import PlanningInputError
+from lake_coverage.geometry import cell_centres, points_to_cells
+from lake_coverage.maps import FREE, LakeMap, load_map, OCCUPIED
+from lake_coverage.planning import plan_coverage
+from lake_coverage.sailing import LandClearance, sail_route
+import numpy as np
+import pytest
+import shapely
+from shapely import affinity
+from test_cli import run
+
+
+def lake_from(polygon, width, height, resolution=1.0, origin=(0.0, 0.0, 0.0)):
+    """Return the LakeMap of a polygon (grid metres) by cell centres."""
+    water = geo.rasterise(polygon, (0.0, 0.0), resolution, width, height)
+    return LakeMap(np.where(water, FREE, OCCUPIED).astype(np.int8), resolution, origin)
+
+
+def long_lake(angle_deg=40.0, resolution=1.0):
+    """A 400 m x 60 m lake whose long side runs at ``angle_deg``."""
+    lake = affinity.rotate(shapely.box(-200, -30, 200, 30), angle_deg, origin=(0, 0))
+    return lake_from(affinity.translate(lake, 200, 160), int(400 / resolution),
+                     int(320 / resolution), resolution)
+
+
+def test_angle_zero_is_the_map_itself():
+    lake_map = load_map(PAPER_LAKE_YAML)
+    assert lanes.aligned_map(lake_map, 0.0) is lake_map
+    assert lanes.aligned_map(lake_map, 360.0) is lake_map
+
+
+@pytest.mark.parametrize('angle', [90.0, 180.0, 270.0, -90.0])
+def test_quarter_turns_map_cells_onto_cells(angle):
+    lake_map = LakeMap(np.where(np.random.default_rng(3).random((7, 11)) < 0.7, FREE,
+                                OCCUPIED).astype(np.int8), 2.0, (5.0, -3.0, 0.0))
+    turned = lanes.aligned_map(lake_map, angle)
+    assert sorted(turned.occupancy.shape) == sorted(lake_map.occupancy.shape)
+    assert turned.shore is None
+    # Every turned cell's centre is the centre of one map cell, with its occupancy.
+    rows, columns = np.indices(turned.occupancy.shape)
+    cells = np.column_stack([columns.ravel(), rows.ravel()])
+    back = points_to_cells(cell_centres(cells, turned), lake_map)
+    np.testing.assert_allclose(cell_centres(back, lake_map), cell_centres(cells, turned),
+                               atol=1e-9)
+    np.testing.assert_array_equal(turned.occupancy.ravel(),
+                                  lake_map.occupancy[back[:, 1], back[:, 0]])
+
+
+def test_a_turned_grid_samples_the_map_and_keeps_its_water_as_shore():
+    lake_map = long_lake()
+    turned = lanes.aligned_map(lake_map, 40.0)
+    assert turned.origin[2] == pytest.approx(np.radians(40.0))
+    rows, columns = np.nonzero(turned.water)
+    under = points_to_cells(cell_centres(np.column_stack([columns, rows]), turned), lake_map)
+    assert lake_map.water[under[:, 1], under[:, 0]].all()
+    # The shore is the map's water squares, in the turned grid's metres: same area.
+    assert turned.shore.area == pytest.approx(lake_map.water.sum() * 1.0, rel=1e-9)
+
+
+def test_water_polygon_is_the_union_of_the_water_squares():
+    water = np.array([[1, 1, 0, 1], [0, 1, 1, 1], [0, 0, 0, 1]], dtype=bool)
+    polygon = lanes.water_polygon(water, 2.0)
+    assert polygon.area == water.sum() * 4.0
+    assert polygon.contains(shapely.Point(7.0, 5.0)) and not polygon.contains(
+        shapely.Point(5.0, 1.0))
+
+
+def test_lanes_along_a_lake_at_40_degrees_are_chosen_and_sail_faster():
+    lake_map = long_lake()
+    boat = BoatGeometry(4.0, 2.0, 0.5)
+    chosen, estimates = lanes.choose_angle(lake_map, boat)
+    assert chosen.angle_deg == 40.0 and chosen.on_grid
+    assert {estimate.angle_deg for estimate in estimates if estimate.on_grid} >= {0.0, 90.0}
+    results = {}
+    for angle in (0.0, 40.0):
+        turned = lanes.aligned_map(lake_map, angle)
+        route = plan_coverage(turned, boat=boat)
+        results[angle] = sail_route(route, turned, BoatModel())
+        assert route.metrics.coverage == 1.0
+    along, across = results[40.0], results[0.0]
+    assert along.estimated_time_s < 0.9 * across.estimated_time_s
+    assert along.turning_deg < 0.25 * across.turning_deg
+    assert along.too_close_m == 0.0
+
+
+def test_the_paper_lake_keeps_its_axis_lanes_and_0_revisits():
+    lake_map = load_map(PAPER_LAKE_YAML)
+    chosen, _ = lanes.choose_angle(lake_map)
+    assert chosen.angle_deg == 0.0
+    turned, angle, _ = lanes.align_lanes(lake_map, None)
+    assert turned is lake_map and angle == 0.0
+    assert plan_coverage(turned).metrics.revisits == 0
+
+
+def test_parse_lane_angle():
+    assert lanes.parse_lane_angle('auto') is None
+    assert lanes.parse_lane_angle(' AUTO ') is None
+    assert lanes.parse_lane_angle('42.5') == 42.5
+    for bad in ('north', 'nan', 'inf', ''):
+        with pytest.raises(PlanningInputError, match='--lane-angle must be auto or a number'):
+            lanes.parse_lane_angle(bad)
+
+
+def test_a_start_on_the_turned_grid():
+    lake_map = long_lake()
+    turned = lanes.aligned_map(lake_map, 40.0)
+    x, y = lanes.aligned_start(lake_map, turned, (200, 160))
+    assert turned.water[y, x]
+    with pytest.raises(PlanningInputError, match='turned to the lane angle, which is not water'):
+        lanes.aligned_start(lake_map, turned, (5, 5))
+    assert lanes.aligned_start(lake_map, lake_map, (5, 5)) == (5, 5)
+
+
+@st.composite
+def lakes_boats_and_angles(draw):
+    width, height = draw(st.integers(12, 40)), draw(st.integers(12, 40))
+    rng = np.random.default_rng(draw(st.integers(0, 2 ** 32 - 1)))
+    water = np.ones((height, width), dtype=bool)
+    for _ in range(draw(st.integers(0, 6))):
+        x, y = rng.integers(0, width), rng.integers(0, height)
+        water[max(0, y - 2):y + rng.integers(1, 4), max(0, x - 2):x + rng.integers(1, 4)] = False
+    water[[0, -1], :] = False
+    water[:, [0, -1]] = False
+    resolution = draw(st.sampled_from([0.5, 1.0, 2.0]))
+    lake_map = LakeMap(np.where(water, FREE, OCCUPIED).astype(np.int8), resolution,
+                       (draw(st.floats(-50, 50)), draw(st.floats(-50, 50)),
+                        draw(st.floats(-np.pi, np.pi))))
+    ratio = draw(st.integers(1, 3))
+    boat = BoatGeometry(ratio * resolution, resolution * draw(st.sampled_from([1.0, 1.5])),
+                        draw(st.sampled_from([0.0, 0.25 * resolution])))
+    return lake_map, boat, draw(st.floats(0.0, 180.0))
+
+
+@settings(max_examples=example_count(60))
+@given(case=lakes_boats_and_angles())
+def test_turned_lanes_keep_the_clearance_from_the_maps_own_land(case):
+    lake_map, boat, angle = case
+    turned = lanes.aligned_map(lake_map, angle)
+    try:
+        route = plan_coverage(turned, boat=boat)
+    except PlanningInputError:
+        record_reliability('lanes: random lakes, boats and angles', 1,
+                           'refused with a reason, or sailed clear of the map\'s land')
+        return
+    sailed = sail_route(route, turned, BoatModel())
+    # Measured against the map's own land squares, not the turned grid's: samples of at most
+    # a tenth of a cell along the path.
+    land = LandClearance(lake_map.water, lake_map.resolution)
+    points = sailed.poses[:, :2]
+    pieces = []
+    for start, end in zip(points[:-1], points[1:]):
+        count = max(1, int(np.ceil(np.hypot(*(end - start)) / (0.1 * lake_map.resolution))))
+        pieces.append(start + np.linspace(0.0, 1.0, count + 1)[:, None] * (end - start))
+    samples = np.vstack(pieces) if pieces else points
+    from lake_coverage.geometry import map_to_grid
+    local = map_to_grid(samples, lake_map.origin)
+    distances = land._nearest(shapely.points(local))
+    assert distances.min() >= sailed.clearance_m - 1e-6
+    assert sailed.too_close_m == 0.0 or sailed.lowest_clearance_m < sailed.clearance_m
+    record_reliability('lanes: random lakes, boats and angles', 1,
+                       'refused with a reason, or sailed clear of the map\'s land')
+
+
+def test_plan_cli_prints_the_lane_angle_and_refuses_a_bad_one(tmp_path):
+    result = run('plan', PAPER_LAKE_YAML, '--lane-angle', '90', '--json', tmp_path / 'r.json')
+    assert result.returncode == 0, result.stderr
+    assert 'lane angle         90 deg from the map x axis, as asked (--lane-angle)' \
+        in result.stdout
+    import json
+    document = json.loads((tmp_path / 'r.json').read_text())
+    assert document['lane_angle_deg'] == 90.0
+    assert document['lane_grid_origin'][2] == pytest.approx(np.pi / 2)
+    result = run('plan', PAPER_LAKE_YAML, '--lane-angle', 'sideways')
+    assert result.returncode == 2
+    assert "--lane-angle must be auto or a number of degrees, got 'sideways'" in result.stderr
