@@ -196,8 +196,12 @@ class LandClearance:
         """Return the distance to land of each piece of the polyline ``points`` (M, 2)."""
         points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
         if len(points) == 1:
-            return self._nearest(shapely.points(points))
+            return self.point_distances(points)
         return self.segment_distances(points[:-1], points[1:])
+
+    def point_distances(self, points):
+        """Return the distance to land of each point (K, 2)."""
+        return self._nearest(shapely.points(np.asarray(points, dtype=np.float64).reshape(-1, 2)))
 
     def segment_distances(self, starts, ends):
         """Return the distance to land of each segment from ``starts`` to ``ends`` (K, 2)."""

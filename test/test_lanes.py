@@ -1,4 +1,4 @@
-"""Lanes at any angle (lake_coverage.lanes): the turned grid, the clearance kept, the angle chosen."""
+"""Lanes at any angle (lake_coverage.lanes): the turned grid, the clearance kept, the angle."""
 
 from conftest import example_count, PAPER_LAKE_YAML, record_reliability
 from hypothesis import given, settings, strategies as st
@@ -6,7 +6,7 @@ from lake_coverage import geo, lanes
 from lake_coverage.boat_model import BoatModel
 from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.errors import PlanningInputError
-from lake_coverage.geometry import cell_centres, points_to_cells
+from lake_coverage.geometry import cell_centres, map_to_grid, points_to_cells
 from lake_coverage.maps import FREE, LakeMap, load_map, OCCUPIED
 from lake_coverage.planning import plan_coverage
 from lake_coverage.sailing import LandClearance, sail_route
@@ -24,7 +24,7 @@ def lake_from(polygon, width, height, resolution=1.0, origin=(0.0, 0.0, 0.0)):
 
 
 def long_lake(angle_deg=40.0, resolution=1.0):
-    """A 400 m x 60 m lake whose long side runs at ``angle_deg``."""
+    """Return a 400 m x 60 m lake whose long side runs at ``angle_deg``."""
     lake = affinity.rotate(shapely.box(-200, -30, 200, 30), angle_deg, origin=(0, 0))
     return lake_from(affinity.translate(lake, 200, 160), int(400 / resolution),
                      int(320 / resolution), resolution)
@@ -147,7 +147,7 @@ def test_turned_lanes_keep_the_clearance_from_the_maps_own_land(case):
         route = plan_coverage(turned, boat=boat)
     except PlanningInputError:
         record_reliability('lanes: random lakes, boats and angles', 1,
-                           'refused with a reason, or sailed clear of the map\'s land')
+                           "refused with a reason, or sailed clear of the map's land")
         return
     sailed = sail_route(route, turned, BoatModel())
     # Measured against the map's own land squares, not the turned grid's: samples of at most
@@ -159,13 +159,11 @@ def test_turned_lanes_keep_the_clearance_from_the_maps_own_land(case):
         count = max(1, int(np.ceil(np.hypot(*(end - start)) / (0.1 * lake_map.resolution))))
         pieces.append(start + np.linspace(0.0, 1.0, count + 1)[:, None] * (end - start))
     samples = np.vstack(pieces) if pieces else points
-    from lake_coverage.geometry import map_to_grid
-    local = map_to_grid(samples, lake_map.origin)
-    distances = land._nearest(shapely.points(local))
+    distances = land.point_distances(map_to_grid(samples, lake_map.origin))
     assert distances.min() >= sailed.clearance_m - 1e-6
     assert sailed.too_close_m == 0.0 or sailed.lowest_clearance_m < sailed.clearance_m
     record_reliability('lanes: random lakes, boats and angles', 1,
-                       'refused with a reason, or sailed clear of the map\'s land')
+                       "refused with a reason, or sailed clear of the map's land")
 
 
 def test_plan_cli_prints_the_lane_angle_and_refuses_a_bad_one(tmp_path):

@@ -1,22 +1,27 @@
 """
 Draw the pictures of the README and docs/.
 
-The cells of a suite lake and its route (README), and the demo lake's sailed path with one
-stretch of it up close (docs/sailing.md).
+The cells of a suite lake and its route (README), the demo lake's sailed path with one
+stretch of it up close (docs/sailing.md), and a lake at 40 degrees swept in lanes at the angle
+``--lane-angle auto`` chooses, with one end of it up close.
 """
 
 import os
 from pathlib import Path
 
+from lake_coverage import geo, lanes
 from lake_coverage.benchmark import SUITE
 from lake_coverage.boat_model import BoatModel
 from lake_coverage.coverage_grid import BoatGeometry
-from lake_coverage.maps import load_map
+from lake_coverage.maps import FREE, LakeMap, load_map, OCCUPIED
 from lake_coverage.planners.cell_boustrophedon import CellBoustrophedonPlanner
 from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import prepare_problem
 from lake_coverage.render import draw_cells, draw_route, draw_sailed_path, route_title
-from lake_coverage.sailing import sail_route
+from lake_coverage.sailing import sail_route, swept_area
+import numpy as np
+import shapely
+from shapely import affinity
 
 LAKE = 'reservoir-160'
 DEMO_LAKE = Path(__file__).resolve().parents[1] / 'config' / 'maps' / 'demo_lake.yaml'
@@ -24,6 +29,21 @@ DEMO_LAKE = Path(__file__).resolve().parents[1] / 'config' / 'maps' / 'demo_lake
 SAILED_BOAT = BoatGeometry(6.0, 3.0, 1.5)
 SAILED_MODEL = BoatModel(turn_radius_m=3.0)
 CLOSE_UP = (330.0, 240.0, 400.0, 290.0)
+#: The lake at an angle: 400 m x 60 m at 40 degrees, 1 m cells, and the same kind of boat.
+ANGLED_BOAT = BoatGeometry(4.0, 2.0, 0.5)
+ANGLED_CLOSE_UP = (310.0, 245.0, 370.0, 290.0)
+
+
+def angled_lake():
+    """Return the 400 m x 60 m lake whose long side runs at 40 degrees, on 1 m cells."""
+    water = geo.rasterise(angled_polygon(), (0.0, 0.0), 1.0, 400, 320)
+    return LakeMap(np.where(water, FREE, OCCUPIED).astype(np.int8), 1.0)
+
+
+def angled_polygon():
+    """Return the polygon of the lake at 40 degrees, in metres."""
+    lake = affinity.rotate(shapely.box(-200, -30, 200, 30), 40.0, origin=(0, 0))
+    return affinity.translate(lake, 200, 160)
 
 
 def main():
@@ -48,6 +68,23 @@ def main():
         f'{sailed.fillets} fillets, {sailed.dubins_turns} Dubins turns, {sailed.pivots} pivots; '
         f'swept coverage {sailed.swept_coverage:.1%}', CLOSE_UP)
     print(f'wrote {out / "demo_lake_sailed_path.png"}')
+    lake_map = angled_lake()
+    turned, angle, chosen = lanes.align_lanes(lake_map, None, ANGLED_BOAT)
+    sailed = sail_route(plan_coverage(turned, boat=ANGLED_BOAT), turned, BoatModel())
+    across = sail_route(plan_coverage(lake_map, boat=ANGLED_BOAT), lake_map, BoatModel())
+    draw_sailed_path(
+        lake_map, sailed, out / 'angled_lake_lanes.png',
+        f'a lake at 40 deg, tool 4 m, hull 2 m, margin 0.5 m; lanes at {angle:g} deg (auto): '
+        f'{sailed.estimated_time_s:,.0f} s, turning {sailed.turning_deg:,.0f} deg\n'
+        f'(lanes along x: {across.estimated_time_s:,.0f} s, turning '
+        f'{across.turning_deg:,.0f} deg); lowest clearance {sailed.lowest_clearance_m:.2f} m '
+        f'of {sailed.clearance_m:g} m', ANGLED_CLOSE_UP)
+    print(f'wrote {out / "angled_lake_lanes.png"}')
+    polygon = angled_polygon()
+    for name, path in ((f'lanes at {angle:g} deg', sailed), ('lanes along x', across)):
+        swept, _ = swept_area(path.poses, ANGLED_BOAT.tool_width_m, polygon)
+        print(f'{name}: {path.estimated_time_s:,.0f} s, turning {path.turning_deg:,.0f} deg, '
+              f'sweeps {swept / polygon.area:.1%} of the lake polygon')
 
 
 if __name__ == '__main__':
