@@ -45,9 +45,10 @@ def aligned_map(lake_map, angle_deg, shift_cells=0):
     Return the LakeMap of ``lake_map`` on a grid whose x axis runs at ``angle_deg`` in the map.
 
     Angle 0 is the map itself.  A quarter turn maps cells onto cells exactly; any other angle
-    samples the map at the turned cells' centres and keeps the map's water as ``shore``.
-    ``shift_cells`` moves a turned grid that many cells across the lanes, so that the coverage
-    grid laid from its origin puts its lanes elsewhere (``choose_angle`` tries each).
+    samples the map at the turned cells' centres and keeps the map's water (its water squares,
+    within its ``shore`` if it has one) as the turned map's ``shore``.  ``shift_cells`` moves a
+    turned grid that many cells across the lanes, so that the coverage grid laid from its
+    origin puts its lanes elsewhere (``choose_angle`` tries each).
     """
     if not math.isfinite(angle_deg):
         raise PlanningInputError(f'the lane angle must be a finite number of degrees, '
@@ -83,8 +84,11 @@ def aligned_map(lake_map, angle_deg, shift_cells=0):
     occupancy = occupancy.reshape(new_height, new_width)
     if quarter_turns is not None and lake_map.shore is None:
         return LakeMap(occupancy, resolution, origin)
-    water = lake_map.shore if lake_map.shore is not None else water_polygon(lake_map.water,
-                                                                            resolution)
+    # The map's water: its water squares, and inside its surveyed shoreline when it has one
+    # (land is then both the land cells and everything outside the shoreline).
+    water = water_polygon(lake_map.water, resolution)
+    if lake_map.shore is not None:
+        water = shapely.intersection(water, lake_map.shore)
     # The map's water, from the map's grid metres to the turned grid's.
     turned = shapely.transform(water, lambda xy: map_to_grid(
         grid_to_map(xy, lake_map.origin), origin))
