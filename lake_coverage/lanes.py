@@ -18,7 +18,7 @@ import math
 
 from lake_coverage.boat_model import BoatModel
 from lake_coverage.coverage_grid import BoatGeometry, build_coverage_grid, inflate_obstacles
-from lake_coverage.errors import PlanningInputError
+from lake_coverage.errors import PlanningCancelled, PlanningInputError
 from lake_coverage.geometry import grid_to_map, map_to_grid, points_to_cells
 from lake_coverage.maps import FREE, LakeMap, OCCUPIED
 import numpy as np
@@ -26,6 +26,12 @@ import shapely
 
 #: The angles ``choose_angle`` tries, degrees: every 5 degrees of a half turn.
 CANDIDATE_ANGLES_DEG = tuple(range(0, 180, 5))
+#: The first round samples at most this many points per angle: on a large map, rows further
+#: apart than the tool width, and the lanes counted scaled up to the tool width.
+SAMPLES_PER_ANGLE = 250_000
+#: The second round (each shortlisted angle on its own coverage grid) runs on maps of at most
+#: this many cells; larger maps are chosen for on the first round alone.
+MEASURED_MAX_CELLS = 4_000_000
 #: A turned grid loses and gains cells along the shore: turn only for a clear gain, this
 #: share of the best axis-aligned estimate.
 TURN_GAIN = 0.03
@@ -173,8 +179,8 @@ def sampled_estimate(safe, resolution, tool_width_m, angle_deg, turn_time_s, spe
     Return the cheap AngleEstimate of ``angle_deg``: the map's safe water, sampled.
 
     The safe water (map cells whose centre keeps the clearance) is sampled at the centres of a
-    grid of tool-width cells turned by the angle; each run of safe samples along a row is one
-    lane.
+    grid of tool-width cells turned by the angle (coarser on a large map: ``SAMPLES_PER_ANGLE``);
+    each run of safe samples along a row is one lane.
     """
     height, width = safe.shape
     theta = math.radians(angle_deg)
@@ -182,19 +188,26 @@ def sampled_estimate(safe, resolution, tool_width_m, angle_deg, turn_time_s, spe
     v = np.array([-math.sin(theta), math.cos(theta)])
     corners = np.array([[0.0, 0.0], [width, 0.0], [width, height], [0.0, height]]) * resolution
     along, across = corners @ u, corners @ v
-    columns = np.arange(along.min() + tool_width_m / 2.0, along.max(), tool_width_m)
-    rows = np.arange(across.min() + tool_width_m / 2.0, across.max(), tool_width_m)
+    spacing = max(tool_width_m, math.sqrt((along.max() - along.min())
+                                          * (across.max() - across.min()) / SAMPLES_PER_ANGLE))
+    columns = np.arange(along.min() + spacing / 2.0, along.max(), spacing)
+    rows = np.arange(across.min() + spacing / 2.0, across.max(), spacing)
     points = columns[None, :, None] * u + rows[:, None, None] * v
     cells = np.floor(points / resolution).astype(np.int64)
     inside = (cells[..., 0] >= 0) & (cells[..., 0] < width) & (cells[..., 1] >= 0) \
         & (cells[..., 1] < height)
     sampled = np.zeros(inside.shape, dtype=bool)
     sampled[inside] = safe[cells[..., 1][inside], cells[..., 0][inside]]
-    return _estimate(angle_deg, sampled, tool_width_m, turn_time_s, speed_mps, False)
+    # Rows ``spacing`` apart stand for spacing / tool width lanes each, of spacing-long cells.
+    scale = spacing / tool_width_m
+    lanes = int(round(_lanes_of(sampled) * scale))
+    length = float(sampled.sum()) * spacing * scale
+    return AngleEstimate(float(angle_deg), lanes, length, length * tool_width_m,
+                         length / speed_mps + lanes * turn_time_s, False)
 
 
 def choose_angle(lake_map, boat=None, model=None, candidates=CANDIDATE_ANGLES_DEG,
-                 shortlist=3):
+                 shortlist=3, should_stop=None):
     """
     Return (the chosen AngleEstimate, [every AngleEstimate]) of the fastest lanes.
 
@@ -212,19 +225,33 @@ def choose_angle(lake_map, boat=None, model=None, candidates=CANDIDATE_ANGLES_DE
     safe = inflate_obstacles(lake_map.water, boat.clearance_m / lake_map.resolution)
     turn_time = max(math.pi * model.turn_radius_m / model.speed_mps,
                     math.pi / model.yaw_rate_rps)
-    sampled = [sampled_estimate(safe, lake_map.resolution, boat.tool_width_m, angle, turn_time,
-                                model.speed_mps) for angle in candidates]
+
+    def check():
+        if should_stop is not None and should_stop():
+            raise PlanningCancelled('lane angle abandoned')
+    sampled = []
+    for angle in candidates:
+        check()
+        sampled.append(sampled_estimate(safe, lake_map.resolution, boat.tool_width_m, angle,
+                                        turn_time, model.speed_mps))
     turned = sorted((estimate for estimate in sampled
                      if _axis_quarter_turns(estimate.angle_deg) is None),
                     key=lambda estimate: (estimate.seconds_per_m2, estimate.angle_deg))
     measured = {}
     ratio = max(1, int(round(boat.tool_width_m / lake_map.resolution)))
-    for angle in [0.0, 90.0] + [estimate.angle_deg for estimate in turned[:shortlist]]:
+    if lake_map.width * lake_map.height > MEASURED_MAX_CELLS:
+        measured = {estimate.angle_deg: estimate for estimate in sampled
+                    if estimate.angle_deg in (0.0, 90.0)}
+        measured.update((estimate.angle_deg, estimate) for estimate in turned[:shortlist])
+        shortlist = 0
+    for angle in ([0.0, 90.0] if shortlist else []) + [
+            estimate.angle_deg for estimate in turned[:shortlist]]:
         # A turned grid is tried at up to four shifts across the lanes: where the outermost
         # lanes fall against the shore decides what they sweep.
         shifts = [0] if _axis_quarter_turns(angle) is not None else \
             sorted({ratio * k // 4 for k in range(4)})
         for shift in shifts:
+            check()
             try:
                 grid = build_coverage_grid(aligned_map(lake_map, angle, shift), boat)
             except PlanningInputError:
@@ -265,14 +292,15 @@ def parse_lane_angle(text):
     return angle
 
 
-def align_lanes(lake_map, lane_angle_deg, boat=None, model=None):
+def align_lanes(lake_map, lane_angle_deg, boat=None, model=None, should_stop=None):
     """
     Return (the map on the lanes' grid, the lane angle in degrees, its AngleEstimate or None).
 
     :param lane_angle_deg: degrees, or None to choose it (``choose_angle``).
+    :param should_stop: passed to ``choose_angle``.
     """
     if lane_angle_deg is None:
-        chosen, _ = choose_angle(lake_map, boat, model)
+        chosen, _ = choose_angle(lake_map, boat, model, should_stop=should_stop)
         return aligned_map(lake_map, chosen.angle_deg, chosen.shift_cells), \
             chosen.angle_deg, chosen
     return aligned_map(lake_map, lane_angle_deg), float(lane_angle_deg), None

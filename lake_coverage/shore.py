@@ -51,7 +51,9 @@ def shore_safe(safe, shore, clearance_m, resolution):
     touched[cells[inside, 1], cells[inside, 0]] = True
     touched = ndimage.binary_dilation(touched, np.ones((3, 3), dtype=bool))[1:-1, 1:-1]
     reach = int(math.ceil(clearance_m / resolution)) + 1
-    near = ndimage.binary_dilation(touched, np.ones((2 * reach + 1, 2 * reach + 1), dtype=bool))
+    # Within ``reach`` cells of a touched cell (a distance transform: a dilation by a square
+    # of 2 * reach + 1 cells took gigabytes for a 500 m margin).
+    near = ndimage.distance_transform_edt(~touched) <= reach * math.sqrt(2.0)
     rows, columns = np.nonzero(safe & near)
     if not len(rows):
         return safe

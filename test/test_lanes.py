@@ -5,7 +5,7 @@ from hypothesis import given, settings, strategies as st
 from lake_coverage import geo, lanes
 from lake_coverage.boat_model import BoatModel
 from lake_coverage.coverage_grid import BoatGeometry
-from lake_coverage.errors import PlanningInputError
+from lake_coverage.errors import PlanningCancelled, PlanningInputError
 from lake_coverage.geometry import cell_centres, map_to_grid, points_to_cells
 from lake_coverage.maps import FREE, LakeMap, load_map, OCCUPIED
 from lake_coverage.planning import plan_coverage
@@ -178,3 +178,19 @@ def test_plan_cli_prints_the_lane_angle_and_refuses_a_bad_one(tmp_path):
     result = run('plan', PAPER_LAKE_YAML, '--lane-angle', 'sideways')
     assert result.returncode == 2
     assert "--lane-angle must be auto or a number of degrees, got 'sideways'" in result.stderr
+
+
+def test_large_maps_are_chosen_for_on_the_sampled_round_and_a_choice_can_be_abandoned(
+        monkeypatch):
+    lake_map = long_lake()
+    boat = BoatGeometry(4.0, 2.0, 0.5)
+    monkeypatch.setattr(lanes, 'MEASURED_MAX_CELLS', 0)
+    chosen, estimates = lanes.choose_angle(lake_map, boat)
+    assert chosen.angle_deg == 40.0 and not chosen.on_grid
+    assert not any(estimate.on_grid for estimate in estimates)
+    # 500 samples an angle: rows 7 m apart stand for lanes 4 m apart, near enough.
+    monkeypatch.setattr(lanes, 'SAMPLES_PER_ANGLE', 500)
+    coarse, _ = lanes.choose_angle(lake_map, boat)
+    assert 35.0 <= coarse.angle_deg <= 45.0
+    with pytest.raises(PlanningCancelled):
+        lanes.choose_angle(lake_map, boat, should_stop=lambda: True)

@@ -255,7 +255,7 @@ class Planner(LakeCoverageNode):
         try:
             angle = None if math.isnan(request.lane_angle_deg) else request.lane_angle_deg
             lanes_map, angle, chosen = align_lanes(request.lake_map, angle, request.boat,
-                                                   request.model)
+                                                   request.model, self._cancel.is_set)
             start = start_cell(lanes_map, request.start_x, request.start_y)
             route = plan_coverage(lanes_map, request.planner, start,
                                   request.connectivity, should_stop=self._cancel.is_set,
