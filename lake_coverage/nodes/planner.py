@@ -246,7 +246,14 @@ class Planner(LakeCoverageNode):
                     return
                 request, self._pending = self._pending, None
                 self._cancel.clear()
-            self._plan(request)
+            try:
+                self._plan(request)
+            except (MemoryError, ValueError, RuntimeError) as error:
+                # A defect or an exhausted machine must not end the planning thread: the node
+                # keeps its last good path and plans the next request.
+                self.get_logger().error(
+                    f'planning failed ({type(error).__name__}: {error}); keeping the last good '
+                    'path; please report this')
 
     def _plan(self, request):
         lake_map = request.lake_map
