@@ -159,7 +159,7 @@ def command_plan(arguments):
         _ensure_folder(arguments.png)
         draw_route(route.grid.lake_map, route.cells, arguments.png, route_title(route))
     if arguments.export:
-        export_route(arguments, lake_map, route, sailed, model, reference)
+        export_route(arguments, lake_map, route, sailed, model, reference, map_frame_map)
     return 0
 
 
@@ -179,14 +179,19 @@ def export_reference(arguments):
     return reference
 
 
-def export_route(arguments, lake_map, route, sailed, model, reference):
-    """Write the route in latitude and longitude to every ``--export`` file; print the mission."""
+def export_route(arguments, lake_map, route, sailed, model, reference, map_frame_map):
+    """
+    Write the route in latitude and longitude to every ``--export`` file; print the mission.
+
+    ``lake_map`` is the map the route was planned on (turned to the lanes), ``map_frame_map``
+    the map as loaded, whose surveyed shoreline the picture draws.
+    """
     from lake_coverage import geo, missions
     mission = missions.build_mission(sailed, lake_map, reference, arguments.max_deviation,
                                      arguments.acceptance_radius)
     properties = missions.route_properties(Path(arguments.map).stem, route, sailed, model,
                                            reference, mission)
-    shoreline = None if lake_map.shore is None else geo.shore_lonlat(lake_map, reference)
+    shoreline = geo.shore_lonlat(map_frame_map, reference)
     texts = missions.export_texts(arguments.export, mission, properties, model.speed_mps,
                                   arguments.max_items, shoreline)
     missions.write_texts(texts)
