@@ -220,7 +220,7 @@ def build_coverage_grid(lake_map, boat=None, max_cells=MAX_COVERAGE_CELLS):
     else:
         navigable = _fully_safe_cells(safe, ratio, columns, rows)
         if lake_map.shore is not None:
-            # Lanes join the coverage cells' centres, which map cells' stars do not hold.
+            # Lanes join the coverage cells' centres, which the map cells' crosses do not hold.
             navigable = shore_safe(navigable, lake_map.shore, boat.clearance_m,
                                    boat.tool_width_m)
     occupancy = np.where(navigable, FREE, OCCUPIED).astype(np.int8)
