@@ -194,3 +194,12 @@ def test_large_maps_are_chosen_for_on_the_sampled_round_and_a_choice_can_be_aban
     assert 35.0 <= coarse.angle_deg <= 45.0
     with pytest.raises(PlanningCancelled):
         lanes.choose_angle(lake_map, boat, should_stop=lambda: True)
+
+
+def test_steer_keeps_lanes_along_x_and_refuses_a_turned_angle():
+    result = run('plan', PAPER_LAKE_YAML, '--steer')
+    assert result.returncode == 0, result.stderr
+    assert 'lane angle         0 deg from the map x axis, for --steer' in result.stdout
+    result = run('plan', PAPER_LAKE_YAML, '--steer', '--lane-angle', '30')
+    assert result.returncode == 2
+    assert '--steer sails lanes along the map x axis only' in result.stderr
