@@ -473,7 +473,9 @@ def build_parser():
     shoreline.add_argument('--crs', metavar='EPSG:N',
                            help='projected CRS in metres (default: the UTM zone of the lake)')
     shoreline.add_argument('--source-crs', metavar='CRS',
-                           help='the CRS of files that declare none')
+                           help='the CRS to read the files in, over what they declare: for a '
+                                'file that declares none, or a wrong one (a GeoJSON file is '
+                                'WGS 84 unless it says otherwise)')
     shoreline.add_argument('--no-go', type=Path, action='append', default=[], metavar='FILE',
                            help='polygons the boat must not enter (repeatable)')
     shoreline.add_argument('--no-go-where', metavar='KEY=VALUE',
