@@ -60,11 +60,9 @@ def format_metrics(route):
     return '\n'.join(lines)
 
 
-def format_lanes(angle, chosen, lake_map, reason=None):
+def format_lanes(angle, chosen, lake_map):
     """Return the line that says at which angle the lanes run, and why."""
-    if reason is not None:
-        why = reason
-    elif chosen is None:
+    if chosen is None:
         why = 'as asked (--lane-angle)'
     else:
         why = (f'auto: the least estimated time per m2 swept, {chosen.lanes} lanes '
@@ -129,27 +127,20 @@ def command_plan(arguments):
     model.resolved(boat.resolved(lake_map.resolution).tool_width_m)
     reference = export_reference(arguments) if arguments.export else None
     map_frame_map = lake_map
-    asked_angle = parse_lane_angle(arguments.lane_angle)
-    if arguments.steer:
-        # The kinematic boat steers over maps whose grid is not turned (steering.SteeringBoat).
-        if asked_angle not in (None, 0.0):
-            raise LakeCoverageError(f'--steer sails lanes along the map x axis only; got '
-                                    f'--lane-angle {arguments.lane_angle}: use 0 or auto')
-        asked_angle = 0.0
-    lake_map, angle, chosen = align_lanes(map_frame_map, asked_angle, boat, model)
+    lake_map, angle, chosen = align_lanes(map_frame_map, parse_lane_angle(arguments.lane_angle),
+                                          boat, model)
     start = aligned_start(map_frame_map, lake_map,
                           tuple(arguments.start) if arguments.start else None)
     route = plan_coverage(lake_map, arguments.planner, start, arguments.connectivity,
                           boat=boat)
     sailed = sail_route(route, lake_map, model)
-    print(format_lanes(angle, chosen, lake_map, 'for --steer, whose kinematic boat steers on '
-                       'lanes along x' if arguments.steer else None))
+    print(format_lanes(angle, chosen, lake_map))
     print(format_metrics(route))
     print(format_sailing(sailed))
     steered = None
     if arguments.steer:
         from lake_coverage.steering import steer
-        steered = steer(route, lake_map, sailed, tuple(arguments.current))
+        steered = steer(route, map_frame_map, sailed, tuple(arguments.current))
         print(format_steering(steered, sailed))
     if arguments.json:
         document = route.as_dict()

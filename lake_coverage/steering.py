@@ -28,7 +28,7 @@ from dataclasses import asdict, dataclass
 import math
 
 from lake_coverage.errors import PlanningInputError
-from lake_coverage.geometry import points_to_cells, wrap_angle
+from lake_coverage.geometry import cell_centres, map_to_grid, points_to_cells, wrap_angle
 from lake_coverage.preparation import reachable_from
 from lake_coverage.route import repetition_rate
 import numpy as np
@@ -59,8 +59,6 @@ class SteeringBoat:
 
     def __init__(self, grid, land_map, model, tool_width_m, hull_width_m,
                  current=(0.0, 0.0), keep_track=True):
-        if land_map.origin[2] or grid.origin[2]:
-            raise ValueError('the kinematic boat needs maps whose origin is not rotated')
         self.grid = grid
         self.land_map = land_map
         self.model = model
@@ -372,7 +370,8 @@ class SteeringBoat:
         """Return the distance from (x, y) to the nearest land square or the map's edge."""
         land = self.land_map
         resolution = land.resolution
-        local_x, local_y = x - land.origin[0], y - land.origin[1]
+        # In the map's grid frame: its origin may be turned (lanes at an angle).
+        (local_x, local_y), = map_to_grid([[x, y]], land.origin)
         height, width = land.occupancy.shape
         edge = min(local_x, local_y, width * resolution - local_x, height * resolution - local_y)
         if edge <= 0:
@@ -413,7 +412,7 @@ class SteeringBoat:
         if len(xs) and len(ys):
             grid_x, grid_y = np.meshgrid(xs, ys)
             candidates = np.column_stack([grid_x.ravel(), grid_y.ravel()])
-            centres = (candidates + 0.5) * grid.resolution + np.array(grid.origin[:2])
+            centres = cell_centres(candidates, grid)
             inside = _in_quadrilateral(centres, corners)
             water = grid.water[candidates[:, 1], candidates[:, 0]]
             under = {tuple(cell) for cell in candidates[inside & water].tolist()}
@@ -481,7 +480,8 @@ def steer(route, lake_map, sailed, current=(0.0, 0.0)):
     Sail a SailedPath with the kinematic boat and measure what it did.
 
     :param route: the CoverageRoute the path was made from (its grid and boat).
-    :param lake_map: the LakeMap whose land the hull keeps clear of.
+    :param lake_map: the LakeMap whose land the hull keeps clear of: the map as loaded, also
+        when the route was planned on a grid turned to the lanes.
     :param sailed: the ``sailing.SailedPath``.
     :param current: (cx, cy), m/s over the ground.
     :raises PlanningInputError: for a current that is not two finite numbers.
@@ -500,10 +500,14 @@ def steer(route, lake_map, sailed, current=(0.0, 0.0)):
     if not steering.finished:
         steering.stopped = 'it did not reach the end in ten times the estimated time'
     track = np.array(steering.track)
-    local = track - np.array([lake_map.origin[0], lake_map.origin[1], 0.0])
+    # The swept area in the coverage grid's frame, the clearance in the map's.
+    grid_origin = route.grid.lake_map.origin
+    on_grid = np.column_stack([map_to_grid(track[:, :2], grid_origin),
+                               track[:, 2] - grid_origin[2]])
     water = sweepable_water(route.grid.navigable, route.start, boat.tool_width_m)
-    swept, _ = swept_area(local, boat.tool_width_m, water)
+    swept, _ = swept_area(on_grid, boat.tool_width_m, water)
     land = LandClearance(lake_map.water, lake_map.resolution, lake_map.shore)
+    local = map_to_grid(track[:, :2], lake_map.origin)
     return SteeringReport(
         current=tuple(float(value) for value in current),
         finished=steering.stopped is None,
@@ -511,7 +515,7 @@ def steer(route, lake_map, sailed, current=(0.0, 0.0)):
         time_s=steering.time_s,
         max_cross_track_m=steering.max_cross_track_m,
         rms_cross_track_m=steering.rms_cross_track_m,
-        lowest_clearance_m=float(land.distances(local[:, :2]).min()),
+        lowest_clearance_m=float(land.distances(local).min()),
         swept_coverage=swept / water.area if water.area else 0.0,
         coverage=steering.progress(),
         repetition_rate=steering.repetition_rate())

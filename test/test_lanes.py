@@ -10,6 +10,7 @@ from lake_coverage.geometry import cell_centres, map_to_grid, points_to_cells
 from lake_coverage.maps import FREE, LakeMap, load_map, OCCUPIED
 from lake_coverage.planning import plan_coverage
 from lake_coverage.sailing import LandClearance, sail_route
+from lake_coverage.steering import steer
 import numpy as np
 import pytest
 import shapely
@@ -196,10 +197,16 @@ def test_large_maps_are_chosen_for_on_the_sampled_round_and_a_choice_can_be_aban
         lanes.choose_angle(lake_map, boat, should_stop=lambda: True)
 
 
-def test_steer_keeps_lanes_along_x_and_refuses_a_turned_angle():
-    result = run('plan', PAPER_LAKE_YAML, '--steer')
-    assert result.returncode == 0, result.stderr
-    assert 'lane angle         0 deg from the map x axis, for --steer' in result.stdout
-    result = run('plan', PAPER_LAKE_YAML, '--steer', '--lane-angle', '30')
-    assert result.returncode == 2
-    assert '--steer sails lanes along the map x axis only' in result.stderr
+def test_the_kinematic_boat_steers_turned_lanes_off_the_maps_land():
+    lake_map = long_lake()
+    boat = BoatGeometry(4.0, 2.0, 0.5)
+    turned = lanes.aligned_map(lake_map, 40.0)
+    route = plan_coverage(turned, boat=boat)
+    sailed = sail_route(route, turned, BoatModel())
+    steered = steer(route, lake_map, sailed)
+    assert steered.finished
+    # The hull (1 m either side) keeps off the map's own land; the track follows the lanes.
+    assert steered.lowest_clearance_m >= 1.0
+    assert steered.max_cross_track_m <= 4.0 / 4.0
+    assert steered.swept_coverage >= 0.98
+    assert steered.coverage >= 0.99
