@@ -13,7 +13,69 @@ from lake_coverage.route import distinct_values, repetition_rate
 import numpy as np
 
 
-class BoatSimulation:
+class VisitCounts:
+    """
+    Visit counts on a grid and the figures read from them: progress and repetition rate.
+
+    Shared by the boats that count visits (``BoatSimulation`` and ``steering.SteeringBoat``).
+    The running counts are kept as cells are entered, so that a node's timer tick never sums
+    the whole grid.
+    """
+
+    def __init__(self, shape):
+        self.visit_counts = np.zeros(shape, dtype=np.int64)
+        self.reachable = np.zeros(shape, dtype=bool)
+        self.visits = 0
+        self._distinct_cells = 0
+        self._reachable_cells = 0
+        self._covered_reachable_cells = 0
+
+    def _count_reachable(self, reachable):
+        """Take the water reachable from a new path's start, which progress is a share of."""
+        self.reachable = reachable
+        self._reachable_cells = int(reachable.sum())
+        self._covered_reachable_cells = int(((self.visit_counts > 0) & reachable).sum())
+
+    def _enter(self, x, y):
+        self.visit_counts[y, x] += 1
+        self.visits += 1
+        if self.visit_counts[y, x] == 1:
+            self._distinct_cells += 1
+            self._covered_reachable_cells += int(self.reachable[y, x])
+
+    def _enter_all(self, xs, ys):
+        """Enter the cells (xs[i], ys[i]) in turn: ``_enter`` for many cells at once."""
+        if len(xs) < 8:
+            for x, y in zip(xs.tolist(), ys.tolist()):
+                self._enter(x, y)
+            return
+        width = self.visit_counts.shape[1]
+        flat = ys * width + xs
+        cells = distinct_values(flat)
+        counts = self.visit_counts.reshape(-1)
+        new = cells[counts[cells] == 0]
+        np.add.at(counts, flat, 1)
+        self.visits += len(flat)
+        self._distinct_cells += len(new)
+        self._covered_reachable_cells += int(self.reachable.reshape(-1)[new].sum())
+
+    def progress(self):
+        """Return the covered fraction (0..1) of the water reachable from the path's start."""
+        if self._reachable_cells == 0:
+            return 0.0
+        return self._covered_reachable_cells / self._reachable_cells
+
+    def repetition_rate(self):
+        """Return (visits beyond the first) / (distinct cells visited), as the core defines it."""
+        return repetition_rate(self.visits, self._distinct_cells)
+
+    def visited_cells(self):
+        """Return int array (M, 2) of the (x, y) cells visited so far."""
+        ys, xs = np.nonzero(self.visit_counts)
+        return np.column_stack([xs, ys])
+
+
+class BoatSimulation(VisitCounts):
     """
     The boat's state on one map: visit counts, distance and time sailed, and the current path.
 
@@ -22,16 +84,10 @@ class BoatSimulation:
     """
 
     def __init__(self, lake_map):
+        super().__init__(lake_map.occupancy.shape)
         self.lake_map = lake_map
-        self.visit_counts = np.zeros(lake_map.occupancy.shape, dtype=np.int64)
         self.distance_m = 0.0
         self.time_s = 0.0
-        self.reachable = np.zeros(lake_map.occupancy.shape, dtype=bool)
-        # Kept as the boat enters cells, so a timer tick never sums the whole grid.
-        self.visits = 0
-        self._distinct_cells = 0
-        self._reachable_cells = 0
-        self._covered_reachable_cells = 0
         self._points = np.zeros((0, 2))
         self._headings = np.zeros(0)
         self._cumulative = np.zeros(1)
@@ -89,9 +145,7 @@ class BoatSimulation:
         self._next_entry = 0
         self._along = 0.0
         self.finished = False
-        self.reachable = reachable_from(water, (int(cells[0, 0]), int(cells[0, 1])))
-        self._reachable_cells = int(self.reachable.sum())
-        self._covered_reachable_cells = int(((self.visit_counts > 0) & self.reachable).sum())
+        self._count_reachable(reachable_from(water, (int(cells[0, 0]), int(cells[0, 1]))))
         first = (int(cells[0, 0]), int(cells[0, 1]))
         if first != self._current_cell:
             self._enter(*first)
@@ -102,29 +156,13 @@ class BoatSimulation:
         return len(self._points) > 0 and np.array_equal(points, self._points)
 
     def _enter(self, x, y):
-        self.visit_counts[y, x] += 1
-        self.visits += 1
-        if self.visit_counts[y, x] == 1:
-            self._distinct_cells += 1
-            self._covered_reachable_cells += int(self.reachable[y, x])
+        super()._enter(x, y)
         self._current_cell = (x, y)
 
     def _enter_all(self, xs, ys):
-        """Enter the cells (xs[i], ys[i]) in turn: ``_enter`` for many cells at once."""
-        if len(xs) < 8:
-            for x, y in zip(xs.tolist(), ys.tolist()):
-                self._enter(x, y)
-            return
-        width = self.visit_counts.shape[1]
-        flat = ys * width + xs
-        cells = distinct_values(flat)
-        counts = self.visit_counts.reshape(-1)
-        new = cells[counts[cells] == 0]
-        np.add.at(counts, flat, 1)
-        self.visits += len(flat)
-        self._distinct_cells += len(new)
-        self._covered_reachable_cells += int(self.reachable.reshape(-1)[new].sum())
-        self._current_cell = (int(xs[-1]), int(ys[-1]))
+        super()._enter_all(xs, ys)
+        if len(xs):
+            self._current_cell = (int(xs[-1]), int(ys[-1]))
 
     def advance(self, seconds, speed_mps):
         """Sail for ``seconds`` of boat time at ``speed_mps``; return True when the path ends."""
@@ -157,21 +195,6 @@ class BoatSimulation:
         fraction = (self._along - self._cumulative[index]) / segment if segment > 0 else 0.0
         x, y = self._points[index] + fraction * (self._points[index + 1] - self._points[index])
         return float(x), float(y), float(self._headings[index])
-
-    def progress(self):
-        """Return the covered fraction (0..1) of the water reachable from the path's start."""
-        if self._reachable_cells == 0:
-            return 0.0
-        return self._covered_reachable_cells / self._reachable_cells
-
-    def repetition_rate(self):
-        """Return (visits beyond the first) / (distinct cells visited), as the core defines it."""
-        return repetition_rate(self.visits, self._distinct_cells)
-
-    def visited_cells(self):
-        """Return int array (M, 2) of the (x, y) cells visited so far."""
-        ys, xs = np.nonzero(self.visit_counts)
-        return np.column_stack([xs, ys])
 
     def summary(self):
         """Return one line: coverage, repetition rate, distance and time sailed."""

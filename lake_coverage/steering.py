@@ -30,7 +30,7 @@ import math
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.geometry import cell_centres, map_to_grid, points_to_cells, wrap_angle
 from lake_coverage.preparation import reachable_from
-from lake_coverage.route import repetition_rate
+from lake_coverage.simulation import VisitCounts
 import numpy as np
 
 #: How far the boat moves in one integration step, in tool widths at most.
@@ -43,7 +43,7 @@ STOPPING_S = 2.0
 ARRIVED_M = 1e-3
 
 
-class SteeringBoat:
+class SteeringBoat(VisitCounts):
     """
     The boat: its state and limits, the path it follows, and what its tool has swept.
 
@@ -66,10 +66,7 @@ class SteeringBoat:
         self.half_hull_m = float(hull_width_m) / 2.0
         self.current = (float(current[0]), float(current[1]))
         self.lookahead_m = max(0.25 * self.tool_width_m, 0.25 * model.turn_radius_m)
-        self.visit_counts = np.zeros(grid.occupancy.shape, dtype=np.int64)
-        # Kept as the tool sweeps, so that a node's tick never sums the whole grid.
-        self.visits = self._distinct_cells = self._covered_reachable_cells = 0
-        self._reachable = np.zeros(grid.occupancy.shape, dtype=bool)
+        super().__init__(grid.occupancy.shape)
         self._points = np.zeros((0, 2))
         self._under_tool = set()
         self.x = self.y = self.yaw = 0.0
@@ -103,9 +100,9 @@ class SteeringBoat:
         self.track = [(self.x, self.y, self.yaw)]
         (column, row), = points_to_cells(self._points[:1], self.grid).tolist()
         height, width = self.grid.occupancy.shape
-        self._reachable = reachable_from(self.grid.water, (column, row)) \
-            if 0 <= column < width and 0 <= row < height else np.zeros_like(self._reachable)
-        self._covered_reachable_cells = int(((self.visit_counts > 0) & self._reachable).sum())
+        self._count_reachable(reachable_from(self.grid.water, (column, row))
+                              if 0 <= column < width and 0 <= row < height
+                              else np.zeros_like(self.reachable))
         self._sweep(self.x, self.y, self.yaw)
 
     # What the boat node reads, as it reads a simulation.BoatSimulation.
@@ -123,20 +120,6 @@ class SteeringBoat:
         """Tell whether ``points`` (N x 2 metres) are those of the path being followed."""
         points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
         return len(self._points) > 0 and np.array_equal(points, self._points)
-
-    def progress(self):
-        """Return the share of the grid's water reachable from the path's start visited."""
-        reachable = int(self._reachable.sum())
-        return self._covered_reachable_cells / reachable if reachable else 0.0
-
-    def repetition_rate(self):
-        """Return (visits beyond the first) / (distinct cells visited), as the core defines it."""
-        return repetition_rate(self.visits, self._distinct_cells)
-
-    def visited_cells(self):
-        """Return int array (M, 2) of the (x, y) cells visited so far."""
-        ys, xs = np.nonzero(self.visit_counts)
-        return np.column_stack([xs, ys])
 
     def summary(self):
         """Return one line: coverage, repetition, distance, time, cross-track error, stop."""
@@ -416,12 +399,8 @@ class SteeringBoat:
             inside = _in_quadrilateral(centres, corners)
             water = grid.water[candidates[:, 1], candidates[:, 0]]
             under = {tuple(cell) for cell in candidates[inside & water].tolist()}
-        for cx, cy in under - self._under_tool:
-            self.visit_counts[cy, cx] += 1
-            self.visits += 1
-            if self.visit_counts[cy, cx] == 1:
-                self._distinct_cells += 1
-                self._covered_reachable_cells += int(self._reachable[cy, cx])
+        entered = np.array(sorted(under - self._under_tool), dtype=np.int64).reshape(-1, 2)
+        self._enter_all(entered[:, 0], entered[:, 1])
         self._under_tool = under
 
 
