@@ -34,6 +34,8 @@ GEO_SUFFIX = '.geo.yaml'
 #: The file beside it that keeps the surveyed shoreline (GeoJSON, WGS 84) the map was cut from.
 SHORE_SUFFIX = '.shore.geojson'
 GEO_FORMAT = 'lake_coverage geo reference 1'
+#: The geo reference message of a map that has none.
+NO_GEO_REFERENCE = '{}'
 WGS84 = 'EPSG:4326'
 
 _POLYGON_TYPES = ('Polygon', 'MultiPolygon')
@@ -193,8 +195,11 @@ def geo_message(reference, lake_map):
 
     It holds the reference (``GeoReference.as_dict``), the grid it belongs to (so that a
     subscriber pairs it with the right ``/map``), and the surveyed shoreline as GeoJSON in
-    longitude and latitude, or null.
+    longitude and latitude, or null.  A map without a reference (``reference`` None) gives
+    ``NO_GEO_REFERENCE``.
     """
+    if reference is None:
+        return NO_GEO_REFERENCE
     document = reference.as_dict()
     document['grid'] = {'width': lake_map.width, 'height': lake_map.height,
                         'resolution': lake_map.resolution, 'origin': list(lake_map.origin)}
@@ -239,10 +244,12 @@ def _grid_key(lake_map):
 
 def parse_geo_message(text):
     """
-    Return the GeoMessage of a ``geo_message`` text.
+    Return the GeoMessage of a ``geo_message`` text, or None for a map without a reference.
 
     :raises GeoInputError: saying what is wrong with it.
     """
+    if text.strip() in ('', NO_GEO_REFERENCE):
+        return None
     try:
         document = json.loads(text)
     except ValueError as error:

@@ -314,3 +314,11 @@ def test_a_rename_that_fails_takes_back_the_files_it_made(tmp_path, monkeypatch)
     # What it wrote is gone, and the image it had replaced is back.
     assert [path.name for path in tmp_path.iterdir()] == ['lake.pgm']
     assert (tmp_path / 'lake.pgm').read_text() == "the user's own file"
+
+
+def test_a_map_without_a_reference_has_the_empty_geo_message():
+    assert geo.geo_message(None, load_map(SHIPPED_MAP)) == geo.NO_GEO_REFERENCE == '{}'
+    assert geo.parse_geo_message('{}') is None and geo.parse_geo_message(' ') is None
+    reference = geo.load_geo_reference(SHIPPED_MAP)
+    message = geo.parse_geo_message(geo.geo_message(reference, load_map(SHIPPED_MAP)))
+    assert message.reference == reference and message.matches(load_map(SHIPPED_MAP))

@@ -168,9 +168,6 @@ class Boat(LakeCoverageNode):
             self._on_path(self.path_message)
 
     def _on_geo(self, message):
-        if message.data.strip() in ('', '{}'):
-            self.geo = None
-            return
         try:
             self.geo = parse_geo_message(message.data)
         except LakeCoverageError as error:

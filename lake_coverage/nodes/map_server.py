@@ -101,8 +101,7 @@ class MapServer(LakeCoverageNode):
     def _publish(self, source):
         # The reference first: a planner that gets the map can already place it on the Earth.
         reference = self.geo_reference
-        self.geo_publisher.publish(String(data='{}' if reference is None else geo_message(
-            reference, self.lake_map)))
+        self.geo_publisher.publish(String(data=geo_message(reference, self.lake_map)))
         self.publisher.publish(self._message())
         lake_map = self.lake_map
         if reference is not None:

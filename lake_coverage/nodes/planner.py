@@ -26,7 +26,7 @@ from geometry_msgs.msg import PoseWithCovarianceStamped
 from lake_coverage.boat_model import BoatModel, DEFAULT_SPEED_MPS, DEFAULT_YAW_RATE_DPS
 from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.errors import LakeCoverageError, PlanningCancelled, PlanningInputError
-from lake_coverage.geo import parse_geo_message
+from lake_coverage.geo import NO_GEO_REFERENCE, parse_geo_message
 from lake_coverage.geometry import points_to_cells
 from lake_coverage.lanes import align_lanes
 from lake_coverage.messages import (
@@ -180,14 +180,11 @@ class Planner(LakeCoverageNode):
         self._schedule()
 
     def _on_geo(self, message):
-        if message.data.strip() in ('', '{}'):
-            geo = None
-        else:
-            try:
-                geo = parse_geo_message(message.data)
-            except LakeCoverageError as error:
-                self.get_logger().error(f'ignored /map_geo_reference: {error}')
-                return
+        try:
+            geo = parse_geo_message(message.data)
+        except LakeCoverageError as error:
+            self.get_logger().error(f'ignored /map_geo_reference: {error}')
+            return
         changed = geo != self.geo
         self.geo = geo
         if changed and self.lake_map is not None and geo is not None and geo.matches(
@@ -299,7 +296,7 @@ class Planner(LakeCoverageNode):
             self._geo_published = False
             self.datum_publisher.publish(navsat_fix(math.nan, math.nan, request.frame_id, stamp,
                                                     fixed=False))
-            self.geo_path_publisher.publish(String(data='{}'))
+            self.geo_path_publisher.publish(String(data=NO_GEO_REFERENCE))
             self.get_logger().info('this map has no geographic reference: /datum is NO_FIX and '
                                    '/coverage_path_geo is {}')
         if geo_path is not None:
