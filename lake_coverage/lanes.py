@@ -46,6 +46,22 @@ def _axis_quarter_turns(angle_deg):
     return int(round(quarters)) % 4 if abs(quarters - round(quarters)) < 1e-9 else None
 
 
+def _turned_axes(shape, resolution, angle_deg):
+    """
+    Return (u, v, along, across): the turned grid's axes, and the map's corners on them.
+
+    ``u`` and ``v`` are the unit x and y axes of a grid turned by ``angle_deg``, in the map's
+    grid metres; ``along`` and ``across`` the coordinates on them of the four corners of a map
+    of ``shape`` [height, width] cells.
+    """
+    height, width = shape
+    theta = math.radians(angle_deg)
+    u = np.array([math.cos(theta), math.sin(theta)])
+    v = np.array([-math.sin(theta), math.cos(theta)])
+    corners = np.array([[0.0, 0.0], [width, 0.0], [width, height], [0.0, height]]) * resolution
+    return u, v, corners @ u, corners @ v
+
+
 def aligned_map(lake_map, angle_deg, shift_cells=0):
     """
     Return the LakeMap of ``lake_map`` on a grid whose x axis runs at ``angle_deg`` in the map.
@@ -65,10 +81,7 @@ def aligned_map(lake_map, angle_deg, shift_cells=0):
     resolution = lake_map.resolution
     height, width = lake_map.occupancy.shape
     theta = math.radians(angle_deg)
-    u = np.array([math.cos(theta), math.sin(theta)])
-    v = np.array([-math.sin(theta), math.cos(theta)])
-    corners = np.array([[0.0, 0.0], [width, 0.0], [width, height], [0.0, height]]) * resolution
-    along, across = corners @ u, corners @ v
+    u, v, along, across = _turned_axes(lake_map.occupancy.shape, resolution, angle_deg)
     if quarter_turns is not None:
         # Whole cells: the turned grid's corner is a corner of the map, its size the map's.
         along, across = np.round(along / resolution) * resolution, \
@@ -183,11 +196,7 @@ def sampled_estimate(safe, resolution, tool_width_m, angle_deg, turn_time_s, spe
     each run of safe samples along a row is one lane.
     """
     height, width = safe.shape
-    theta = math.radians(angle_deg)
-    u = np.array([math.cos(theta), math.sin(theta)])
-    v = np.array([-math.sin(theta), math.cos(theta)])
-    corners = np.array([[0.0, 0.0], [width, 0.0], [width, height], [0.0, height]]) * resolution
-    along, across = corners @ u, corners @ v
+    u, v, along, across = _turned_axes(safe.shape, resolution, angle_deg)
     spacing = max(tool_width_m, math.sqrt((along.max() - along.min())
                                           * (across.max() - across.min()) / SAMPLES_PER_ANGLE))
     columns = np.arange(along.min() + spacing / 2.0, along.max(), spacing)
