@@ -52,3 +52,6 @@ boat:
     # Steady water current over the ground, m/s, along the map's x and y axes.
     current_x_mps: 0.0
     current_y_mps: 0.0
+    # A new directory for a rosbag2 recording (MCAP) of the run; "": no recording.  Read at
+    # start-up; a directory that exists is refused.
+    record_path: ""

@@ -126,6 +126,9 @@ def command_plan(arguments):
     # Check the model and the exports before planning, so that a bad value costs no planning.
     model.resolved(boat.resolved(lake_map.resolution).tool_width_m)
     reference = export_reference(arguments) if arguments.export else None
+    if arguments.bag:
+        from lake_coverage.recording import refuse_existing
+        refuse_existing(arguments.bag)
     map_frame_map = lake_map
     lake_map, angle, chosen = align_lanes(map_frame_map, parse_lane_angle(arguments.lane_angle),
                                           boat, model)
@@ -160,6 +163,31 @@ def command_plan(arguments):
         draw_route(route.grid.lake_map, route.cells, arguments.png, route_title(route))
     if arguments.export:
         export_route(arguments, lake_map, route, sailed, model, reference, map_frame_map)
+    if arguments.bag:
+        record_run(arguments.bag, map_frame_map, route, model.speed_mps)
+    return 0
+
+
+def record_run(path, map_frame_map, route, speed_mps):
+    """Write the run of ``route`` as a rosbag2 recording; a failure is an error."""
+    from lake_coverage.recording import RecordingError
+    from lake_coverage.run_bags import record_planned_run
+    recorder = record_planned_run(path, map_frame_map, route, speed_mps)
+    if recorder.failure is not None:
+        raise RecordingError(recorder.failure)
+    counts = recorder.counts
+    print(f'recorded {sum(counts.values())} messages on {len(counts)} topics to {path}')
+
+
+def command_replay(arguments):
+    """Draw the picture of a recorded run and print what the recording holds."""
+    from lake_coverage.run_bags import replay_picture
+    _ensure_folder(arguments.png)
+    title, counts = replay_picture(arguments.recording, arguments.png)
+    for topic, count in sorted(counts.items()):
+        print(f'{topic:<32} {count:>7} messages')
+    print(title.replace('\n', '; '))
+    print(f'wrote {arguments.png}')
     return 0
 
 
@@ -450,7 +478,19 @@ def build_parser():
     plan.add_argument('--max-items', type=int, metavar='N',
                       help='refuse a .waypoints or .plan mission of more items than this '
                            '(home included)')
+    plan.add_argument('--bag', type=Path, metavar='DIR',
+                      help='write the run as a rosbag2 recording (MCAP) into this new '
+                           'directory: the map, grid and path the nodes publish, and the boat '
+                           'sailing the path at --speed')
     plan.set_defaults(handler=command_plan)
+
+    replay = commands.add_parser(
+        'replay', help='redraw the picture of a run from its rosbag2 recording')
+    replay.add_argument('recording', type=Path, metavar='DIR',
+                        help="a rosbag2 directory (the boat's record_path, or plan --bag)")
+    replay.add_argument('--png', type=Path, required=True, metavar='OUT.png',
+                        help='the picture to write')
+    replay.set_defaults(handler=command_replay)
 
     shoreline = commands.add_parser(
         'import', help='rasterise a shoreline (GeoJSON, KML, Shapefile, GeoPackage) into a '

@@ -13,6 +13,11 @@ import numpy as np
 from sensor_msgs.msg import NavSatFix, NavSatStatus
 
 
+def message_type_name(message_class):
+    """Return the ROS 2 type name of a generated message class: ``nav_msgs/msg/Path``."""
+    return f'{message_class.__module__.split(".")[0]}/msg/{message_class.__name__}'
+
+
 def yaw_to_quaternion(yaw):
     """Return the Quaternion of a rotation by ``yaw`` radians about z."""
     return Quaternion(x=0.0, y=0.0, z=math.sin(yaw / 2.0), w=math.cos(yaw / 2.0))

@@ -15,6 +15,11 @@ from its tool's footprint.  It then also publishes ``/boat/odom`` and its cross-
 Steer the sailed path (the planner's ``path_mode: sailed``): its poses carry the headings and
 pivots the boat follows.
 
+With ``record_path``, the boat writes a rosbag2 directory in MCAP storage: every message it
+publishes, and the latched map, grid and path topics it hears (``lake_coverage.nodes.recording``).
+A directory that exists is refused at start-up; a recording that fails later (a full disk) is
+reported once and the boat sails on.
+
 When ``/map_geo_reference`` places ``/map`` on the Earth, the boat also reports its position as
 a GPS would, on ``/boat/fix`` (sensor_msgs/NavSatFix), with every pose.
 """
@@ -29,8 +34,10 @@ from lake_coverage.messages import (
     navsat_fix, occupancy_grid_to_lake_map, odometry, path_to_points, path_to_poses,
     pose_stamped, visit_count_grid, visited_grid_cells)
 from lake_coverage.nodes.common import (
-    boat_model, describe, exit_with, LakeCoverageNode, LATCHED_QOS, run_node,
+    boat_model, describe, exit_with, LakeCoverageNode, LATCHED_QOS, run_node, StartupError,
     turn_radius_refused)
+from lake_coverage.nodes.recording import NodeRecording
+from lake_coverage.recording import RecordingError
 from lake_coverage.simulation import BoatSimulation
 from lake_coverage.steering import SteeringBoat
 from nav_msgs.msg import GridCells, OccupancyGrid, Odometry, Path
@@ -78,6 +85,9 @@ class Boat(LakeCoverageNode):
             self.declare_parameter(f'current_{axis}_mps', 0.0, describe(
                 f'kinematic boat: steady current along the map {axis} axis, m/s',
                 floating_point_range=[FloatingPointRange(from_value=-100.0, to_value=100.0)]))
+        self.declare_parameter('record_path', '', describe(
+            'write a rosbag2 recording (MCAP) of the run into this new directory; empty: none; '
+            'read at start-up', read_only=True))
         self.add_on_set_parameters_callback(self._check_parameters)
         self.add_post_set_parameters_callback(self._parameters_set)
         self.steer = self.get_parameter('steer').value
@@ -88,17 +98,23 @@ class Boat(LakeCoverageNode):
         # The path being sailed, or waiting for a grid: sailed again when the grid changes.
         self.path_message = None
         self.reported = True
-        self.pose_publisher = self.create_publisher(PoseStamped, 'boat/pose', 10)
-        self.cells_publisher = self.create_publisher(GridCells, 'coverage/visited_cells', 1)
-        self.counts_publisher = self.create_publisher(
+        self.recording = None
+        if self.get_parameter('record_path').value:
+            try:
+                self.recording = NodeRecording(self, self.get_parameter('record_path').value)
+            except RecordingError as error:
+                raise StartupError(str(error)) from None
+        # Every message the boat publishes is recorded as it is published.
+        create_publisher = self.recording.publisher if self.recording else self.create_publisher
+        self.pose_publisher = create_publisher(PoseStamped, 'boat/pose', 10)
+        self.cells_publisher = create_publisher(GridCells, 'coverage/visited_cells', 1)
+        self.counts_publisher = create_publisher(
             OccupancyGrid, 'coverage/visit_counts', LATCHED_QOS)
-        self.progress_publisher = self.create_publisher(Float32, 'coverage/progress', 10)
-        self.repetition_publisher = self.create_publisher(
-            Float32, 'coverage/repetition_rate', 10)
+        self.progress_publisher = create_publisher(Float32, 'coverage/progress', 10)
+        self.repetition_publisher = create_publisher(Float32, 'coverage/repetition_rate', 10)
         if self.steer:
-            self.odom_publisher = self.create_publisher(Odometry, 'boat/odom', 10)
-            self.cross_track_publisher = self.create_publisher(
-                Float32, 'boat/cross_track_error', 10)
+            self.odom_publisher = create_publisher(Odometry, 'boat/odom', 10)
+            self.cross_track_publisher = create_publisher(Float32, 'boat/cross_track_error', 10)
         self.create_subscription(OccupancyGrid, 'map',
                                  lambda message: self._on_grid('map', message), LATCHED_QOS)
         self.create_subscription(OccupancyGrid, 'coverage_grid',
@@ -106,13 +122,19 @@ class Boat(LakeCoverageNode):
                                  LATCHED_QOS)
         self.create_subscription(Path, 'coverage_path', self._on_path, LATCHED_QOS)
         self.geo = None
-        self.fix_publisher = self.create_publisher(NavSatFix, 'boat/fix', 10)
+        self.fix_publisher = create_publisher(NavSatFix, 'boat/fix', 10)
         self.create_subscription(String, 'map_geo_reference', self._on_geo, LATCHED_QOS)
         self._last_tick = None
         self._started_wall = None
         self._counts_dirty = False
         self.timer = self.create_timer(1.0 / self.get_parameter('rate_hz').value, self._tick)
         self.get_logger().info('waiting for /map and /coverage_path')
+
+    def destroy_node(self):
+        """Finish the recording, if any, then destroy the node."""
+        if self.recording is not None:
+            self.recording.close()
+        super().destroy_node()
 
     def _check_parameters(self, parameters):
         for parameter in parameters:

@@ -1,0 +1,82 @@
+"""
+A node's recording: what it publishes, as it publishes it, and the package's latched topics.
+
+``NodeRecording`` writes a rosbag2 directory (``lake_coverage.recording``) for one node.  The
+node's own messages are recorded when it publishes them, so that the bag holds every one of
+them, in order, from the first.  The package's latched topics that other nodes publish come
+through raw subscriptions (the CDR bytes as received, never decoded and encoded again).
+"""
+
+from lake_coverage.messages import message_type_name
+from lake_coverage.nodes.common import LATCHED_QOS
+from lake_coverage.recording import BagRecorder
+from nav_msgs.msg import OccupancyGrid, Path
+from rclpy.qos import DurabilityPolicy
+from rclpy.serialization import serialize_message
+from sensor_msgs.msg import NavSatFix
+from std_msgs.msg import String
+
+#: The package's latched topics that the map server and the planner publish.
+LATCHED_INPUTS = (('/map', OccupancyGrid), ('/coverage_grid', OccupancyGrid),
+                  ('/coverage_path', Path), ('/map_geo_reference', String),
+                  ('/datum', NavSatFix), ('/coverage_path_geo', String))
+
+
+class RecordedPublisher:
+    """A publisher whose every message is also written to the node's recording."""
+
+    def __init__(self, publisher, recording, latched):
+        self.publisher = publisher
+        self.recording = recording
+        self.latched = latched
+
+    def publish(self, message):
+        """Publish ``message``, then record it."""
+        self.publisher.publish(message)
+        self.recording.record(self.publisher.topic_name, message, self.latched)
+
+
+class NodeRecording:
+    """The recording of one node into ``path``; failures are logged once, never raised."""
+
+    def __init__(self, node, path):
+        """
+        Start recording into ``path``.
+
+        :raises RecordingError: when ``path`` exists: nothing is overwritten.
+        """
+        self.node = node
+        self.recorder = BagRecorder(path, on_failure=node.get_logger().error)
+        for topic, message_class in LATCHED_INPUTS:
+            node.create_subscription(
+                message_class, topic, lambda data, t=topic, c=message_class: self.write(
+                    t, message_type_name(c), data, latched=True), LATCHED_QOS, raw=True)
+        if self.recorder.recording:
+            node.get_logger().info(f'recording to {path}')
+
+    def publisher(self, message_class, topic, qos):
+        """Return a publisher of ``node`` whose messages are recorded as well."""
+        publisher = self.node.create_publisher(message_class, topic, qos)
+        latched = getattr(qos, 'durability', None) == DurabilityPolicy.TRANSIENT_LOCAL
+        return RecordedPublisher(publisher, self, latched)
+
+    def record(self, topic, message, latched=False):
+        """Record a message the node publishes."""
+        if self.recorder.recording:
+            self.write(topic, message_type_name(type(message)), serialize_message(message),
+                       latched)
+
+    def write(self, topic, message_type, data, latched=False):
+        """Record serialized message ``data`` on ``topic``, stamped with the node's clock."""
+        self.recorder.write(topic, message_type, data,
+                            self.node.get_clock().now().nanoseconds, latched)
+
+    def close(self):
+        """Finish the recording and log what it holds."""
+        was_recording = self.recorder.recording
+        self.recorder.close()
+        if was_recording and self.recorder.failure is None:
+            counts = self.recorder.counts
+            self.node.get_logger().info(
+                f'recorded {sum(counts.values())} messages on {len(counts)} topics to '
+                f'{self.recorder.path}')

@@ -1,0 +1,169 @@
+"""
+Recordings of a run as rosbag2 directories: written by ``plan --bag``, read back by ``replay``.
+
+A run is what the three nodes publish: the map, the coverage grid and the path, then the boat's
+pose, progress, repetition rate and visit counts as it sails.  ``record_planned_run`` writes the
+same topics for a run without nodes, from the route and a simulated boat.  ``sailed_picture``
+draws what a boat sailed from a run's last messages; ``make demo`` draws it live and
+``replay_picture`` draws it from a recording, so that the two pictures are the same.
+
+Messages are those of ``lake_coverage.messages``, serialized by rclpy: the bytes a node
+publishes.  No ROS graph is needed.
+"""
+
+import importlib
+import time
+
+from lake_coverage.geometry import points_to_cells
+from lake_coverage.messages import (
+    lake_map_to_occupancy_grid, message_type_name, occupancy_grid_to_lake_map, path_to_points,
+    pose_stamped, route_to_path, visit_count_grid)
+from lake_coverage.recording import BagRecorder, read_bag, RecordingError
+from lake_coverage.render import draw_route
+from lake_coverage.simulation import BoatSimulation
+import numpy as np
+from rclpy.serialization import deserialize_message, serialize_message
+from std_msgs.msg import Float32
+
+#: The topics a picture of the run is drawn from.
+PICTURE_TOPICS = ('/map', '/coverage_grid', '/coverage_path', '/coverage/visit_counts',
+                  '/coverage/progress', '/coverage/repetition_rate')
+#: The latched topics of a run: a recording offers them to late subscribers on replay.
+LATCHED_TOPICS = ('/map', '/coverage_grid', '/coverage_path', '/coverage/visit_counts')
+#: The simulated boat's pose rate, Hz of boat time, and the most poses a recording holds.
+POSE_RATE_HZ = 1.0
+MAX_POSES = 20000
+#: Visit-count snapshots in a recording, besides the last: each is a whole grid.
+VISIT_COUNT_SNAPSHOTS = 100
+
+
+def message_class(name):
+    """Return the rclpy class of a ROS 2 type name such as ``nav_msgs/msg/Path``."""
+    package, _, kind = name.split('/')
+    return getattr(importlib.import_module(f'{package}.msg'), kind)
+
+
+def _stamp(time_ns):
+    from builtin_interfaces.msg import Time
+    return Time(sec=time_ns // 1_000_000_000, nanosec=time_ns % 1_000_000_000)
+
+
+def record_planned_run(path, map_frame_map, route, speed_mps, frame_id='map', on_failure=None):
+    """
+    Write the run of a planned route to a new rosbag2 directory ``path``; return its counts.
+
+    The route is published as the planner node does by default (waypoints), and sailed by the
+    sliding boat of ``lake_coverage.simulation`` at ``speed_mps`` from now on: its pose,
+    progress and repetition rate every ``1 / POSE_RATE_HZ`` boat seconds (at most
+    ``MAX_POSES`` poses), its visit counts ``VISIT_COUNT_SNAPSHOTS`` times and at the end.
+
+    :raises RecordingError: when ``path`` exists.
+    """
+    recorder = BagRecorder(path, on_failure)
+    start_ns = time.time_ns()
+
+    def write(topic, message, time_ns):
+        recorder.write(topic, message_type_name(type(message)), serialize_message(message),
+                       time_ns, latched=topic in LATCHED_TOPICS)
+
+    grid_map = route.grid.lake_map
+    stamp = _stamp(start_ns)
+    write('/map', lake_map_to_occupancy_grid(map_frame_map, frame_id, stamp), start_ns)
+    write('/coverage_grid', lake_map_to_occupancy_grid(grid_map, frame_id, stamp), start_ns)
+    path_message = route_to_path(route.cells, grid_map, frame_id, stamp, 'waypoints')
+    write('/coverage_path', path_message, start_ns)
+    boat = BoatSimulation(grid_map)
+    points = path_to_points(path_message)
+    boat.start_path(points)
+    length = float(np.hypot(*np.diff(points, axis=0).T).sum()) if len(points) > 1 else 0.0
+    duration = length / speed_mps
+    step = max(1.0 / POSE_RATE_HZ, duration / MAX_POSES)
+    snapshot_every = max(step, duration / VISIT_COUNT_SNAPSHOTS)
+    boat_seconds, next_snapshot = 0.0, 0.0
+    while True:
+        time_ns = start_ns + int(round(boat_seconds * 1e9))
+        stamp = _stamp(time_ns)
+        write('/boat/pose', pose_stamped(*boat.pose(), frame_id, stamp), time_ns)
+        write('/coverage/progress', Float32(data=boat.progress()), time_ns)
+        write('/coverage/repetition_rate', Float32(data=boat.repetition_rate()), time_ns)
+        if boat.finished or boat_seconds >= next_snapshot:
+            next_snapshot += snapshot_every
+            write('/coverage/visit_counts',
+                  visit_count_grid(boat.visit_counts, grid_map, frame_id, stamp), time_ns)
+        if boat.finished or not recorder.recording:
+            break
+        boat.advance(step, speed_mps)
+        boat_seconds += step
+    recorder.close()
+    return recorder
+
+
+def last_messages(path, topics=PICTURE_TOPICS):
+    """
+    Return ``(latest, counts)``: a recording's last messages and its messages per topic.
+
+    ``latest`` maps each of ``topics`` to its last message, decoded (rclpy types).
+
+    :raises RecordingError: when ``path`` is not a finished rosbag2 recording.
+    """
+    latest_data, counts = {}, {}
+    for topic, kind, data, _time_ns in read_bag(path):
+        counts[topic] = counts.get(topic, 0) + 1
+        if topic in topics:
+            latest_data[topic] = (kind, data)
+    latest = {}
+    for topic, (kind, data) in latest_data.items():
+        try:
+            latest[topic] = deserialize_message(data, message_class(kind))
+        except (ImportError, AttributeError, ValueError, RuntimeError) as error:
+            raise RecordingError(f'cannot decode the last {topic} ({kind}) of {path}: '
+                                 f'{error}') from error
+    return latest, counts
+
+
+def sailed_picture(latest, png):
+    """
+    Draw what the boat sailed into ``png`` from a run's last messages; return the title.
+
+    ``latest`` maps topics to their last messages (rclpy types): ``/map`` and
+    ``/coverage_path`` are needed; ``/coverage_grid`` (the grid the boat counts on) replaces
+    ``/map`` when present; ``/coverage/visit_counts``, ``/coverage/progress`` and
+    ``/coverage/repetition_rate`` are drawn and named when present.
+
+    :raises RecordingError: naming a missing topic.
+    """
+    for topic in ('/map', '/coverage_path'):
+        if topic not in latest:
+            raise RecordingError(f'no {topic} message: a picture of a run needs the map and '
+                                 'the path')
+    grid = occupancy_grid_to_lake_map(latest.get('/coverage_grid') or latest['/map'])
+    points = path_to_points(latest['/coverage_path'])
+    counts = None
+    if '/coverage/visit_counts' in latest:
+        counts_map = occupancy_grid_to_lake_map(latest['/coverage/visit_counts'])
+        if counts_map.occupancy.shape == grid.occupancy.shape:
+            counts = counts_map.occupancy.astype(np.int64).clip(min=0)
+    length = float(np.hypot(*np.diff(points, axis=0).T).sum()) if len(points) > 1 else 0.0
+    facts = []
+    if '/coverage/progress' in latest:
+        facts.append(f'coverage {latest["/coverage/progress"].data:.1%}')
+    if '/coverage/repetition_rate' in latest:
+        facts.append(f'repetition {latest["/coverage/repetition_rate"].data:.1%}')
+    title = (f'what the boat sailed: {", ".join(facts) or "no visit counts"}\n'
+             f'{length:.0f} m, {len(points)} poses')
+    draw_route(grid, points_to_cells(points, grid), png, title, counts=counts)
+    return title
+
+
+def replay_picture(path, png):
+    """
+    Draw the picture of a recorded run into ``png``; return ``(title, counts)``.
+
+    :raises RecordingError: when ``path`` is not a finished recording, or lacks the map or
+        the path.
+    """
+    latest, counts = last_messages(path)
+    try:
+        return sailed_picture(latest, png), counts
+    except RecordingError as error:
+        raise RecordingError(f'{path}: {error}') from None
