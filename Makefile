@@ -62,9 +62,16 @@ bench: venv
 figures: venv
 	OUT=$(OUT) $(BIN)/python tools/figures.py
 
+# The tests' Foxglove WebSocket client: Foxglove's own @foxglove/ws-protocol, under Node.
+FOXGLOVE_CLIENT := test/foxglove_client
+$(FOXGLOVE_CLIENT)/node_modules/.installed: $(FOXGLOVE_CLIENT)/package.json $(FOXGLOVE_CLIENT)/package-lock.json
+	@command -v npm >/dev/null || { echo "make: npm not found: the live-view tests run Foxglove's client under Node.js; install Node.js 20 and npm" >&2; exit 2; }
+	npm ci --prefix $(FOXGLOVE_CLIENT) --no-audit --no-fund --loglevel=error
+	touch $@
+
 # Everything CI runs: unit, property and fuzz tests at the ci example counts, the linters,
-# the node processes and the colcon build.
-test: venv
+# the node processes, the Foxglove client and the colcon build.
+test: venv $(FOXGLOVE_CLIENT)/node_modules/.installed
 	$(BIN)/python -m pytest -n $(JOBS)
 
 # The edit-test loop: unit and property tests at a tenth of the examples, no ROS processes
@@ -73,4 +80,4 @@ check: venv
 	HYPOTHESIS_PROFILE=fast $(BIN)/python -m pytest -n $(JOBS) -m 'not ros'
 
 clean:
-	rm -rf $(VENV) $(OUT) build install log .pytest_cache .hypothesis
+	rm -rf $(VENV) $(OUT) build install log .pytest_cache .hypothesis $(FOXGLOVE_CLIENT)/node_modules

@@ -26,12 +26,19 @@
   <!-- pyogrio (GDAL for shoreline files) has no rosdep key: pip install pyogrio==0.13.0. -->
   <!-- OMPL's Python module (Dubins curves) comes from PyPI: pip install ompl==2.0.1, as
        requirements.txt pins it.  ROS's own ompl package is the C++ library. -->
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
+  <!-- The live view and the recordings: foxglove-sdk and rosbags come from PyPI
+       (pip install foxglove-sdk==0.30.3 rosbags==0.11.9); ROS's foxglove_bridge and rosbag2
+       are C++ nodes this package does not need. -->
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-gpxpy</test_depend>
-  <!-- pymavlink (the mission reader of the export tests) comes from PyPI. -->
+  <!-- pymavlink (the mission reader of the export tests) comes from PyPI, and so do mcap and
+       mcap-ros2-support (the recordings' reader); the Foxglove client, @foxglove/ws-protocol,
+       from npm (test/foxglove_client). -->
   <test_depend>python3-hypothesis</test_depend>
 
   <export>

@@ -37,6 +37,7 @@ setup(
             'map_server = lake_coverage.nodes.map_server:main',
             'planner = lake_coverage.nodes.planner:main',
             'boat = lake_coverage.nodes.boat:main',
+            'foxglove = lake_coverage.nodes.foxglove:main',
         ],
     },
 )

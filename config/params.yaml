@@ -55,3 +55,12 @@ boat:
     # A new directory for a rosbag2 recording (MCAP) of the run; "": no recording.  Read at
     # start-up; a directory that exists is refused.
     record_path: ""
+
+foxglove:
+  ros__parameters:
+    # The Foxglove WebSocket address: 127.0.0.1 serves this machine only; 0.0.0.0 every network.
+    host: 127.0.0.1
+    # 0: any free port, named in the log.
+    port: 8765
+    # Regular expressions: a topic is served when one matches its whole name.
+    topics: [".*"]

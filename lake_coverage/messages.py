@@ -1,6 +1,7 @@
 """The one place that converts between core types and ROS 2 messages."""
 
 import array
+import importlib
 import math
 
 from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion
@@ -16,6 +17,21 @@ from sensor_msgs.msg import NavSatFix, NavSatStatus
 def message_type_name(message_class):
     """Return the ROS 2 type name of a generated message class: ``nav_msgs/msg/Path``."""
     return f'{message_class.__module__.split(".")[0]}/msg/{message_class.__name__}'
+
+
+def message_class(type_name):
+    """
+    Return the rclpy class of a ROS 2 message type name such as ``nav_msgs/msg/Path``.
+
+    :raises ValueError: when the name is not ``package/msg/Type`` or the type is not installed.
+    """
+    package, kind, name = (type_name.split('/') + ['', '', ''])[:3]
+    if kind != 'msg' or not package or not name or type_name.count('/') != 2:
+        raise ValueError(f'{type_name!r} is not a message type name (package/msg/Type)')
+    try:
+        return getattr(importlib.import_module(f'{package}.msg'), name)
+    except (ImportError, AttributeError):
+        raise ValueError(f'message type {type_name} is not installed') from None
 
 
 def yaw_to_quaternion(yaw):

@@ -11,13 +11,12 @@ Messages are those of ``lake_coverage.messages``, serialized by rclpy: the bytes
 publishes.  No ROS graph is needed.
 """
 
-import importlib
 import time
 
 from lake_coverage.geometry import points_to_cells
 from lake_coverage.messages import (
-    lake_map_to_occupancy_grid, message_type_name, occupancy_grid_to_lake_map, path_to_points,
-    pose_stamped, route_to_path, visit_count_grid)
+    lake_map_to_occupancy_grid, message_class, message_type_name, occupancy_grid_to_lake_map,
+    path_to_points, pose_stamped, route_to_path, visit_count_grid)
 from lake_coverage.recording import BagRecorder, read_bag, RecordingError
 from lake_coverage.render import draw_route
 from lake_coverage.simulation import BoatSimulation
@@ -35,12 +34,6 @@ POSE_RATE_HZ = 1.0
 MAX_POSES = 20000
 #: Visit-count snapshots in a recording, besides the last: each is a whole grid.
 VISIT_COUNT_SNAPSHOTS = 100
-
-
-def message_class(name):
-    """Return the rclpy class of a ROS 2 type name such as ``nav_msgs/msg/Path``."""
-    package, _, kind = name.split('/')
-    return getattr(importlib.import_module(f'{package}.msg'), kind)
 
 
 def _stamp(time_ns):
@@ -115,7 +108,7 @@ def last_messages(path, topics=PICTURE_TOPICS):
     for topic, (kind, data) in latest_data.items():
         try:
             latest[topic] = deserialize_message(data, message_class(kind))
-        except (ImportError, AttributeError, ValueError, RuntimeError) as error:
+        except (ValueError, RuntimeError) as error:
             raise RecordingError(f'cannot decode the last {topic} ({kind}) of {path}: '
                                  f'{error}') from error
     return latest, counts

@@ -13,7 +13,7 @@ from ros_harness import NodeProcess, ROS2, RosGraph
 pytestmark = pytest.mark.ros
 
 COLCON = Path(sys.executable).parent / 'colcon'
-EXECUTABLES = ('boat', 'lake-coverage', 'map_server', 'planner')
+EXECUTABLES = ('boat', 'foxglove', 'lake-coverage', 'map_server', 'planner')
 
 
 @pytest.fixture(scope='module')
