@@ -43,6 +43,11 @@ def _domain_ids():
 _NEXT_DOMAIN_ID = _domain_ids()
 
 
+def next_domain_id():
+    """Return the next ROS_DOMAIN_ID of this test process's own range."""
+    return next(_NEXT_DOMAIN_ID)
+
+
 class NodeProcess:
     """One ``ros2 run lake_coverage EXE`` process with its output in a file."""
 
@@ -87,7 +92,7 @@ class RosGraph:
     """A private ROS domain: node processes plus a test node to publish and listen."""
 
     def __init__(self):
-        self.domain_id = next(_NEXT_DOMAIN_ID)
+        self.domain_id = next_domain_id()
         self.environment = dict(os.environ, ROS_DOMAIN_ID=str(self.domain_id),
                                 ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
                                 RCUTILS_LOGGING_BUFFERED_STREAM='0', PYTHONUNBUFFERED='1')

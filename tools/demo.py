@@ -1,10 +1,15 @@
 """
 ``make demo``: the three nodes as a user runs them, on the packaged demo lake.
 
-Starts ``ros2 run lake_coverage map_server``, ``planner`` and, once the path is planned,
-``boat`` (sped up so that it sails the whole path in about 20 s), shows the coverage progress,
-prints the boat's summary, draws what the boat sailed and stops the three nodes.  It runs on a
-random ROS_DOMAIN_ID, printed first, so that other terminals can watch with the same id.
+Starts ``ros2 run lake_coverage foxglove`` (the live view: its address is printed, to open in
+Foxglove), ``map_server``, ``planner`` and, once the path is planned, ``boat`` (sped up so that it
+sails the whole path in about 20 s, recording the run into out/demo_bag), shows the coverage
+progress, prints the boat's summary, draws what the boat sailed and stops the nodes.  It runs on
+a random ROS_DOMAIN_ID, printed first, so that other terminals can watch with the same id.
+
+out/demo_bag is the demo's own output, like its pictures: a previous demo's is removed first.
+FOXGLOVE_PORT sets the live view's port (8765 by default; 0: any free port), DEMO_ROS_DOMAIN_ID
+the domain.
 """
 
 import math
@@ -18,10 +23,9 @@ import subprocess
 import sys
 import time
 
-from lake_coverage.geometry import points_to_cells
-from lake_coverage.messages import occupancy_grid_to_lake_map, path_to_points
+from lake_coverage.messages import path_to_points
 from lake_coverage.nodes.common import LATCHED_QOS
-from lake_coverage.render import draw_route
+from lake_coverage.run_bags import sailed_picture
 from nav_msgs.msg import OccupancyGrid, Path as PathMessage
 import numpy as np
 import rclpy
@@ -46,6 +50,12 @@ def start(executable, log_name, *ros_arguments):
                             stdin=subprocess.DEVNULL)
 
 
+def last_log_match(log_name, pattern):
+    """Return the last match of ``pattern`` in out/LOG_NAME, or None."""
+    found = re.findall(pattern, (OUT / log_name).read_text())
+    return found[-1] if found else None
+
+
 def wait_for(node, condition, timeout, what):
     deadline = time.monotonic() + timeout
     while not condition():
@@ -57,31 +67,51 @@ def wait_for(node, condition, timeout, what):
 def main():
     """Run the demo; exit status 0 when the boat covered the lake and every node stopped."""
     OUT.mkdir(parents=True, exist_ok=True)
-    domain = random.SystemRandom().randint(1, 100)
+    # A domain of its own, so that other ROS graphs on the machine neither hear nor disturb it;
+    # DEMO_ROS_DOMAIN_ID chooses it (the tests give it one of theirs).
+    domain = int(os.environ.get('DEMO_ROS_DOMAIN_ID') or random.SystemRandom().randint(1, 100))
     os.environ['ROS_DOMAIN_ID'] = str(domain)
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     print(f'ROS_DOMAIN_ID={domain} (export it in another terminal to watch the topics)')
+    bag = OUT / 'demo_bag'
+    if bag.exists():
+        shutil.rmtree(bag)
+        print(f"removed the previous demo's {bag}")
     latest = {}
     rclpy.init()
     node = Node('_lake_coverage_demo')
     for topic, kind, qos in [('/map', OccupancyGrid, LATCHED_QOS),
+                             ('/coverage_grid', OccupancyGrid, LATCHED_QOS),
                              ('/coverage_path', PathMessage, LATCHED_QOS),
                              ('/coverage/visit_counts', OccupancyGrid, LATCHED_QOS),
                              ('/coverage/progress', Float32, 10),
                              ('/coverage/repetition_rate', Float32, 10)]:
         node.create_subscription(kind, topic, lambda m, t=topic: latest.__setitem__(t, m), qos)
-    processes = {'map_server': start('map_server', 'demo_map_server.log'),
-                 'planner': start('planner', 'demo_planner.log')}
+    processes = {'foxglove': start('foxglove', 'demo_foxglove.log', '-p',
+                                   f'port:={os.environ.get("FOXGLOVE_PORT", "8765")}')}
     try:
+        serving = r'serving Foxglove on (ws://[^:]+:\d+)'
+        wait_for(node, lambda: last_log_match('demo_foxglove.log', serving) or
+                 processes['foxglove'].poll() is not None, 60, 'live view')
+        url = last_log_match('demo_foxglove.log', serving)
+        if url is None:
+            raise SystemExit('demo: the live view did not start: '
+                             f'{last_log_match("demo_foxglove.log", r"ERROR.*")} (set '
+                             'FOXGLOVE_PORT to another port, or 0 for any free one)')
+        print(f'live view: open {url} in Foxglove (Open connection, Foxglove WebSocket), '
+              'with the layout config/lake_coverage.foxglove.json')
+        processes['map_server'] = start('map_server', 'demo_map_server.log')
+        processes['planner'] = start('planner', 'demo_planner.log')
         wait_for(node, lambda: '/coverage_path' in latest and '/map' in latest, 180, 'path')
-        path, lake_map = latest['/coverage_path'], occupancy_grid_to_lake_map(latest['/map'])
+        path = latest['/coverage_path']
         planned = (OUT / 'demo_planner.log').read_text()
         print('planner: ' + re.findall(r'planned .*', planned)[-1])
         points = path_to_points(path)
         length = float(np.hypot(*np.diff(points, axis=0).T).sum())
         time_scale = max(1.0, length / (BOAT_SPEED_MPS * SAIL_SECONDS))
         processes['boat'] = start('boat', 'demo_boat.log', '-p', f'speed_mps:={BOAT_SPEED_MPS}',
-                                  '-p', f'time_scale:={time_scale:.1f}')
+                                  '-p', f'time_scale:={time_scale:.1f}',
+                                  '-p', f'record_path:={bag}')
         began = time.monotonic()
         next_report = began
         done = False
@@ -102,14 +132,9 @@ def main():
                 raise SystemExit('demo: the boat did not finish within 120 s')
         print('boat: ' + re.findall(r'path done: .*', (OUT / 'demo_boat.log').read_text())[-1])
         wait_for(node, lambda: '/coverage/visit_counts' in latest, 10, 'visit counts')
-        counts = np.frombuffer(latest['/coverage/visit_counts'].data, dtype=np.int8).reshape(
-            lake_map.height, lake_map.width).clip(min=0)
         picture = OUT / 'demo_lake_sailed.png'
         rate = latest['/coverage/repetition_rate'].data
-        draw_route(lake_map, points_to_cells(points, lake_map), picture,
-                   f'what the boat sailed on the demo lake: coverage '
-                   f'{latest["/coverage/progress"].data:.1%}, repetition {rate:.1%}\n'
-                   f'{length:.0f} m, {len(path.poses)} poses', counts=counts)
+        sailed_picture(latest, picture)
         print(f'wrote {picture}')
     finally:
         codes = {}
@@ -122,6 +147,10 @@ def main():
                 process.kill()
                 codes[name] = 'killed'
         print('stopped: ' + ', '.join(f'{name} exit {code}' for name, code in codes.items()))
+        recorded = last_log_match('demo_boat.log', r'recorded \d+ messages on \d+ topics to \S+')
+        if recorded:
+            print(f'boat: {recorded}; redraw it with: lake-coverage replay {bag} --png '
+                  f'{OUT / "demo_replay.png"}')
         node.destroy_node()
         rclpy.try_shutdown()
     return 0 if all(code == 0 for code in codes.values()) and math.isfinite(rate) else 1

@@ -46,11 +46,13 @@ class NodeRecording:
         :raises RecordingError: when ``path`` exists: nothing is overwritten.
         """
         self.node = node
+        # Messages published or heard on each topic, recorded or not: the log compares them.
+        self.offered = {}
         self.recorder = BagRecorder(path, on_failure=node.get_logger().error)
         for topic, message_class in LATCHED_INPUTS:
             node.create_subscription(
-                message_class, topic, lambda data, t=topic, c=message_class: self.write(
-                    t, message_type_name(c), data, latched=True), LATCHED_QOS, raw=True)
+                message_class, topic, lambda data, t=topic, c=message_class: self._heard(
+                    t, message_type_name(c), data), LATCHED_QOS, raw=True)
         if self.recorder.recording:
             node.get_logger().info(f'recording to {path}')
 
@@ -62,9 +64,14 @@ class NodeRecording:
 
     def record(self, topic, message, latched=False):
         """Record a message the node publishes."""
+        self.offered[topic] = self.offered.get(topic, 0) + 1
         if self.recorder.recording:
             self.write(topic, message_type_name(type(message)), serialize_message(message),
                        latched)
+
+    def _heard(self, topic, message_type, data):
+        self.offered[topic] = self.offered.get(topic, 0) + 1
+        self.write(topic, message_type, data, latched=True)
 
     def write(self, topic, message_type, data, latched=False):
         """Record serialized message ``data`` on ``topic``, stamped with the node's clock."""
@@ -72,11 +79,11 @@ class NodeRecording:
                             self.node.get_clock().now().nanoseconds, latched)
 
     def close(self):
-        """Finish the recording and log what it holds."""
-        was_recording = self.recorder.recording
+        """Finish the recording; log, per topic, the messages recorded of those offered."""
         self.recorder.close()
-        if was_recording and self.recorder.failure is None:
-            counts = self.recorder.counts
-            self.node.get_logger().info(
-                f'recorded {sum(counts.values())} messages on {len(counts)} topics to '
-                f'{self.recorder.path}')
+        counts = self.recorder.counts
+        topics = ', '.join(f'{topic} {counts.get(topic, 0)}/{offered}'
+                           for topic, offered in sorted(self.offered.items()))
+        self.node.get_logger().info(
+            f'recorded {sum(counts.values())} messages on {len(counts)} topics to '
+            f'{self.recorder.path} (recorded/published or heard: {topics or "none"})')

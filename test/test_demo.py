@@ -1,0 +1,80 @@
+"""``make demo`` as a user runs it, and its recording read back by mcap-ros2-support."""
+
+import math
+import os
+from pathlib import Path
+import re
+import subprocess
+import sys
+
+from conftest import REPOSITORY
+from lake_coverage.maps import LakeMap
+from lake_coverage.simulation import BoatSimulation
+from mcap_ros2.reader import read_ros2_messages
+import numpy as np
+from PIL import Image
+import pytest
+from ros_harness import next_domain_id
+
+pytestmark = pytest.mark.ros
+
+COMMAND = Path(sys.executable).parent / 'lake-coverage'
+
+
+def lake_map_of(grid):
+    """Return the LakeMap of an OccupancyGrid as mcap-ros2-support decodes it (data a list)."""
+    info, orientation = grid.info, grid.info.origin.orientation
+    yaw = 2.0 * math.atan2(orientation.z, orientation.w)
+    return LakeMap(np.array(grid.data, dtype=np.int8).reshape(info.height, info.width),
+                   info.resolution, (info.origin.position.x, info.origin.position.y, yaw))
+
+
+def test_the_demo_covers_the_lake_records_the_run_and_replays_its_picture(tmp_path):
+    environment = dict(os.environ, OUT=str(tmp_path), FOXGLOVE_PORT='0',
+                       DEMO_ROS_DOMAIN_ID=str(next_domain_id()),
+                       ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', PYTHONUNBUFFERED='1')
+    demo = subprocess.run([sys.executable, str(REPOSITORY / 'tools' / 'demo.py')],
+                          capture_output=True, text=True, timeout=300, env=environment)
+    assert demo.returncode == 0, demo.stdout + demo.stderr
+    assert re.search(r'live view: open ws://127\.0\.0\.1:\d+ in Foxglove', demo.stdout)
+    assert 'stopped: foxglove exit 0, map_server exit 0, planner exit 0, boat exit 0' in \
+        demo.stdout
+
+    # What the boat says it published and heard, topic by topic, against what the bag holds.
+    boat_log = (tmp_path / 'demo_boat.log').read_text()
+    said = re.search(r'recorded (\d+) messages on (\d+) topics to \S+ \(recorded/published or '
+                     r'heard: (.*)\)', boat_log)
+    assert said, boat_log
+    offered = {}
+    for item in said.group(3).split(', '):
+        topic, counts = item.split(' ')
+        recorded, published = map(int, counts.split('/'))
+        assert recorded == published, item
+        offered[topic] = published
+    bag = tmp_path / 'demo_bag'
+    assert sorted(p.name for p in bag.iterdir()) == ['demo_bag.mcap', 'metadata.yaml']
+    messages = list(read_ros2_messages(str(bag / 'demo_bag.mcap')))
+    topics = [m.channel.topic for m in messages]
+    assert {topic: topics.count(topic) for topic in set(topics)} == offered
+    assert {'/map', '/coverage_grid', '/coverage_path', '/boat/pose', '/coverage/progress',
+            '/coverage/repetition_rate', '/coverage/visit_counts'} <= set(offered)
+    assert int(said.group(1)) == len(messages) and int(said.group(2)) == len(offered)
+
+    # The last visit counts are the boat's final counts: those of sailing the recorded path
+    # to its end on the recorded grid.
+    last = {m.channel.topic: m.ros_msg for m in messages}
+    grid = lake_map_of(last['/coverage_grid'])
+    boat = BoatSimulation(grid)
+    boat.start_path([[p.pose.position.x, p.pose.position.y] for p in last['/coverage_path'].poses])
+    boat.advance(float('inf'), 1.0)
+    counts = np.array(last['/coverage/visit_counts'].data, dtype=np.int64).reshape(
+        grid.height, grid.width)
+    assert np.array_equal(counts, np.where(grid.water, np.minimum(boat.visit_counts, 100), -1))
+    assert last['/coverage/progress'].data == 1.0
+
+    replayed = tmp_path / 'replayed.png'
+    replay = subprocess.run([str(COMMAND), 'replay', str(bag), '--png', str(replayed)],
+                            capture_output=True, text=True, timeout=120)
+    assert replay.returncode == 0, replay.stderr
+    live = np.asarray(Image.open(tmp_path / 'demo_lake_sailed.png'))
+    assert np.array_equal(np.asarray(Image.open(replayed)), live)
