@@ -1,6 +1,7 @@
 """Recordings as rosbag2 directories, read back by readers that are not the writer's code."""
 
 from pathlib import Path
+import signal
 import subprocess
 import sys
 import textwrap
@@ -202,3 +203,18 @@ def test_replay_of_what_is_not_a_recording_is_one_line_and_exit_2(tmp_path):
     assert result.stderr == f'lake-coverage: error: {tmp_path}/empty has no metadata.yaml: ' \
         'not a rosbag2 recording, or one that did not finish\n'
     assert not (tmp_path / 'out.png').exists()
+
+
+def test_a_signal_inside_a_deferred_section_takes_effect_after_it():
+    from lake_coverage.nodes import common
+    steps = []
+    with pytest.raises(KeyboardInterrupt):
+        with common.interrupts_deferred():
+            with common.interrupts_deferred():
+                common._interrupt(signal.SIGINT, None)
+                steps.append('inner write finished')
+            steps.append('outer write finished')
+    assert steps == ['inner write finished', 'outer write finished']
+    # Outside a deferred section a signal stops the node at once.
+    with pytest.raises(KeyboardInterrupt):
+        common._interrupt(signal.SIGINT, None)

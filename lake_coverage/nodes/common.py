@@ -1,5 +1,6 @@
 """What the nodes share: the latched QoS, parameter descriptors and checks, and ``main``."""
 
+import contextlib
 import math
 import os
 import signal
@@ -63,8 +64,35 @@ def package_share():
         return fallback if os.path.isdir(fallback) else None
 
 
+class _Interrupts:
+    """Where Ctrl-C and SIGTERM may stop a node: anywhere but inside a deferred section."""
+
+    deferring = 0
+    pending = False
+
+
 def _interrupt(_signal_number, _frame):
+    if _Interrupts.deferring:
+        _Interrupts.pending = True
+        return
     raise KeyboardInterrupt
+
+
+@contextlib.contextmanager
+def interrupts_deferred():
+    """
+    Run a block that Ctrl-C or SIGTERM must not cut in two; the signal takes effect after it.
+
+    For writes whose half would corrupt a file, such as one message of a recording.
+    """
+    _Interrupts.deferring += 1
+    try:
+        yield
+    finally:
+        _Interrupts.deferring -= 1
+        if not _Interrupts.deferring and _Interrupts.pending:
+            _Interrupts.pending = False
+            raise KeyboardInterrupt
 
 
 def run_node(node_class, args=None):

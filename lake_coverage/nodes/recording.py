@@ -8,7 +8,7 @@ through raw subscriptions (the CDR bytes as received, never decoded and encoded 
 """
 
 from lake_coverage.messages import message_type_name
-from lake_coverage.nodes.common import LATCHED_QOS
+from lake_coverage.nodes.common import interrupts_deferred, LATCHED_QOS
 from lake_coverage.recording import BagRecorder
 from nav_msgs.msg import OccupancyGrid, Path
 from rclpy.qos import DurabilityPolicy
@@ -75,12 +75,15 @@ class NodeRecording:
 
     def write(self, topic, message_type, data, latched=False):
         """Record serialized message ``data`` on ``topic``, stamped with the node's clock."""
-        self.recorder.write(topic, message_type, data,
-                            self.node.get_clock().now().nanoseconds, latched)
+        # Ctrl-C in the middle of a write would leave half a record in the MCAP chunk.
+        with interrupts_deferred():
+            self.recorder.write(topic, message_type, data,
+                                self.node.get_clock().now().nanoseconds, latched)
 
     def close(self):
         """Finish the recording; log, per topic, the messages recorded of those offered."""
-        self.recorder.close()
+        with interrupts_deferred():
+            self.recorder.close()
         counts = self.recorder.counts
         topics = ', '.join(f'{topic} {counts.get(topic, 0)}/{offered}'
                            for topic, offered in sorted(self.offered.items()))
