@@ -7,7 +7,7 @@ import sys
 
 from lake_coverage.boat_model import BoatModel, DEFAULT_SPEED_MPS, DEFAULT_YAW_RATE_DPS
 from lake_coverage.coverage_grid import BoatGeometry
-from lake_coverage.errors import LakeCoverageError
+from lake_coverage.errors import LakeCoverageError, PlanningInputError
 from lake_coverage.lanes import align_lanes, aligned_start, parse_lane_angle
 from lake_coverage.maps import DEFAULT_MAX_MAP_CELLS, load_map
 from lake_coverage.planners import DEFAULT_PLANNER, PLANNERS
@@ -177,6 +177,83 @@ def record_run(path, map_frame_map, route, speed_mps):
         raise RecordingError(recorder.failure)
     counts = recorder.counts
     print(f'recorded {sum(counts.values())} messages on {len(counts)} topics to {path}')
+
+
+def command_obstacles(arguments):
+    """Write a truth map: the map with seeded obstacles the boat will have to find."""
+    from lake_coverage.maps import save_map
+    from lake_coverage.obstacles import add_obstacles
+    lake_map = load_map(arguments.map, arguments.max_map_cells)
+    if arguments.output.exists() or arguments.output.with_suffix('.pgm').exists():
+        raise PlanningInputError(f'{arguments.output} or its image exists; choose a new '
+                                 'name (nothing is overwritten)')
+    start = tuple(arguments.start) if arguments.start else None
+    truth, obstacles = add_obstacles(lake_map, arguments.count, arguments.size, arguments.seed,
+                                     start)
+    _ensure_folder(arguments.output)
+    save_map(truth, arguments.output)
+    kinds = {}
+    for obstacle in obstacles:
+        kinds[obstacle.kind] = kinds.get(obstacle.kind, 0) + 1
+    cells = sum(len(obstacle.cells) for obstacle in obstacles)
+    made = ', '.join(f'{count} x {kind}' for kind, count in kinds.items())
+    print(f'{len(obstacles)} obstacles ({made}): {cells} cells, '
+          f'{cells * lake_map.resolution ** 2:,.1f} m2 of the water')
+    print(f'wrote {arguments.output}')
+    return 0
+
+
+def command_sail(arguments):
+    """Sail a map whose real lake is a truth map: sense, replan, and report what it did."""
+    from lake_coverage.replanning import sail_with_replanning
+    lake_map = load_map(arguments.map, arguments.max_map_cells)
+    truth = load_map(arguments.truth, arguments.max_map_cells)
+    boat = BoatGeometry(arguments.tool_width, arguments.hull_width, arguments.safety_margin)
+    model = BoatModel(arguments.speed, arguments.turn_radius, arguments.yaw_rate)
+    model.resolved(boat.resolved(lake_map.resolution).tool_width_m)
+    sensor_range = arguments.sensor_range if arguments.sensor_range is not None else \
+        10 * lake_map.resolution
+    result = sail_with_replanning(
+        lake_map, truth, sensor_range, arguments.planner,
+        tuple(arguments.start) if arguments.start else None, arguments.connectivity, boat,
+        model, parse_lane_angle(arguments.lane_angle), arguments.sensor_fov, arguments.speed)
+    report = result.report()
+    rows = [
+        ('coverage', f"{report['coverage']:.2%} of the truth's reachable sweepable water"),
+        ('repetition', f"{report['repetition_rate']:.2%} on the coverage grid"),
+        ('sailed', f"{report['length_m']:,.1f} m, estimated {report['estimated_time_s']:,.1f} s"),
+        ('found', f"{report['obstacle_cells_found']} obstacle cells, "
+                  f"{report['water_cells_found']} water cells where the map had land"),
+        ('replans', f"{report['replans']}, median latency "
+                    + (f"{report['median_replan_latency_s']:.3f} s"
+                       if report['median_replan_latency_s'] is not None else '-')),
+        ('safety', f"{report['truth_land_entries']} entries into the truth's land; "
+                   f"{report['stops_at_unseen_obstacles']} stops before unseen obstacles"),
+        ('unreachable', f"{report['unreachable_cells']} cells, {report['unreachable_m2']:,.1f} "
+                        'm2 sealed off by what was found'),
+    ]
+    print('\n'.join(f'{label:<14} {value}' for label, value in rows))
+    if arguments.json:
+        document = {'map': str(arguments.map), 'truth': str(arguments.truth),
+                    'sensor_range_m': sensor_range, 'sensor_fov_deg': arguments.sensor_fov,
+                    'metrics': report, 'planning': result.planning,
+                    'track': {'frame': 'map', 'points': result.track.round(4).tolist()},
+                    'replans': [replan.as_dict() for replan in result.replans],
+                    'visit_counts': {'width': int(result.visit_counts.shape[1]),
+                                     'height': int(result.visit_counts.shape[0]),
+                                     'origin': list(result.grid.lake_map.origin),
+                                     'cell_m': result.grid.lake_map.resolution,
+                                     'data': result.visit_counts.ravel().tolist()}}
+        _write(arguments.json, json.dumps(document) + '\n')
+    if arguments.png:
+        from lake_coverage.render import draw_sail
+        _ensure_folder(arguments.png)
+        draw_sail(lake_map, result, arguments.png,
+                  f"sailed with a {sensor_range:g} m sensor: coverage {report['coverage']:.1%}, "
+                  f"repetition {report['repetition_rate']:.1%}, {report['replans']} replans\n"
+                  f"{report['length_m']:,.0f} m, {report['obstacle_cells_found']} obstacle cells "
+                  'found')
+    return 0
 
 
 def command_replay(arguments):
@@ -407,6 +484,21 @@ def _write(path, text):
         raise LakeCoverageError(f'{path}: cannot write ({error.strerror})') from None
 
 
+def add_route_arguments(parser):
+    """Add --planner, --start, --connectivity and --lane-angle to a command's parser."""
+    parser.add_argument('--planner', default=DEFAULT_PLANNER, choices=sorted(PLANNERS),
+                        help=f'planner to use (default {DEFAULT_PLANNER})')
+    parser.add_argument('--start', nargs=2, type=int, metavar=('X', 'Y'),
+                        help='start cell: x = column from the left, y = row from the bottom; '
+                             'default: the top-left cell of the largest body of water')
+    parser.add_argument('--connectivity', type=int, choices=(4, 8),
+                        help="neighbours per step (default: the planner's own)")
+    parser.add_argument('--lane-angle', default='auto', metavar='auto|DEG',
+                        help='angle of the lanes from the map x axis, degrees; 0 and 90 give '
+                             'lanes along x and y; auto (the default): the angle of the least '
+                             'estimated time')
+
+
 def add_boat_arguments(parser):
     """Add --tool-width, --hull-width and --safety-margin (metres) to a command's parser."""
     parser.add_argument('--tool-width', type=float, metavar='M',
@@ -439,17 +531,7 @@ def build_parser():
 
     plan = commands.add_parser('plan', help='plan a coverage route over a Nav2 map')
     plan.add_argument('map', type=Path, help='Nav2 map YAML (image beside it)')
-    plan.add_argument('--planner', default=DEFAULT_PLANNER, choices=sorted(PLANNERS),
-                      help=f'planner to use (default {DEFAULT_PLANNER})')
-    plan.add_argument('--start', nargs=2, type=int, metavar=('X', 'Y'),
-                      help='start cell: x = column from the left, y = row from the bottom; '
-                           'default: the top-left cell of the largest body of water')
-    plan.add_argument('--connectivity', type=int, choices=(4, 8),
-                      help="neighbours per step (default: the planner's own)")
-    plan.add_argument('--lane-angle', default='auto', metavar='auto|DEG',
-                      help='angle of the lanes from the map x axis, degrees; 0 and 90 give '
-                           'lanes along x and y; auto (the default): the angle of the least '
-                           'estimated time')
+    add_route_arguments(plan)
     add_boat_arguments(plan)
     add_boat_model_arguments(plan)
     plan.add_argument('--steer', action='store_true',
@@ -483,6 +565,42 @@ def build_parser():
                            'directory: the map, grid and path the nodes publish, and the boat '
                            'sailing the path at --speed')
     plan.set_defaults(handler=command_plan)
+
+    obstacles = commands.add_parser(
+        'obstacles', help='write a truth map: a map with seeded obstacles it does not show')
+    obstacles.add_argument('map', type=Path, help='Nav2 map YAML')
+    obstacles.add_argument('-o', '--output', type=Path, required=True, metavar='TRUTH.yaml',
+                           help='the truth map to write (YAML and PGM); never overwritten')
+    obstacles.add_argument('--count', type=int, required=True, metavar='N',
+                           help='obstacles: moored boats, buoys and reed patches in turn')
+    obstacles.add_argument('--size', type=float, required=True, metavar='M',
+                           help="a moored boat's length, metres; buoys and reeds scale with it")
+    obstacles.add_argument('--seed', type=int, default=0, metavar='S', help='random seed')
+    obstacles.add_argument('--start', nargs=2, type=int, metavar=('X', 'Y'),
+                           help='a map cell kept clear, so that the boat can set off')
+    obstacles.add_argument('--max-map-cells', type=int, default=DEFAULT_MAX_MAP_CELLS,
+                           metavar='N', help='largest map image accepted')
+    obstacles.set_defaults(handler=command_obstacles)
+
+    sail = commands.add_parser(
+        'sail', help='sail a map whose real lake is a truth map: sense, replan, report')
+    sail.add_argument('map', type=Path, help='the Nav2 map the boat is given')
+    sail.add_argument('--truth', type=Path, required=True, metavar='TRUTH.yaml',
+                      help='the real lake, on the same grid (lake-coverage obstacles)')
+    add_route_arguments(sail)
+    add_boat_arguments(sail)
+    add_boat_model_arguments(sail)
+    sail.add_argument('--sensor-range', type=float, metavar='M',
+                      help="how far the boat sees, metres (default: 10 of the map's cells)")
+    sail.add_argument('--sensor-fov', type=float, default=360.0, metavar='DEG',
+                      help='field of view about the heading, degrees (default 360)')
+    sail.add_argument('--max-map-cells', type=int, default=DEFAULT_MAX_MAP_CELLS, metavar='N',
+                      help='largest map image accepted')
+    sail.add_argument('--json', type=Path, metavar='OUT.json',
+                      help='write the track, the replans, the visit counts and the figures')
+    sail.add_argument('--png', type=Path, metavar='OUT.png',
+                      help='draw the truth, the map, what was found, the track and the visits')
+    sail.set_defaults(handler=command_sail)
 
     replay = commands.add_parser(
         'replay', help='redraw the picture of a run from its rosbag2 recording')

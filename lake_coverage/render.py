@@ -1,5 +1,6 @@
 """Paper-style route figures (the seed paper's Figures 4-7) as PNG files."""
 
+from lake_coverage.geometry import cell_centres
 from lake_coverage.route import merge_consecutive_duplicates
 import matplotlib
 
@@ -199,4 +200,79 @@ def draw_geo_route(shoreline, path_lonlat, waypoints_lonlat, out, title):
     axes.set_title(title, fontsize=9)
     figure.tight_layout()
     figure.savefig(out, format='png')
+    plt.close(figure)
+
+
+#: The layers of a sail's picture: colour and legend label.
+SAIL_LAYERS = (('#000000', 'land on the map'), ('#ffffff', 'water'),
+               ('#d62728', 'obstacle found'), ('#f4b6b6', 'obstacle not seen'),
+               ('#17becf', 'water found (land on the map)'))
+#: Visit counts of a sail, drawn at the coverage cells' centres: once, twice, 3+ times.
+SAIL_VISIT_COLOURS = ('#c8c8c8', '#3d7bd9', '#8b1a1a')
+
+
+def draw_sail(lake_map, result, path, title):
+    """
+    Write a PNG of a sail (``replanning.SailResult``) over its map, in map-frame metres.
+
+    It shows the map's land, the obstacles the boat found and those it never saw (land in the
+    truth, water on the map), water found where the map had land, the visit counts at the
+    coverage cells' centres, and the boat's track.  The map is drawn unturned (its yaw is
+    ignored), which is how maps are made.
+    """
+    found, water_found = result.observations.found()
+    unseen = (~result.truth_map.water) & lake_map.water & ~found
+    layers = np.where(lake_map.water, 1, 0)
+    layers[found], layers[unseen], layers[water_found] = 2, 3, 4
+    height, width = layers.shape
+    resolution = lake_map.resolution
+    origin_x, origin_y, _ = lake_map.origin
+    extent = (origin_x, origin_x + width * resolution, origin_y, origin_y + height * resolution)
+    scale = 8.0 / max(width, height)
+    figure, axes = plt.subplots(figsize=(max(4.0, width * scale) + 3.0,
+                                         max(3.0, height * scale) + 1.2), dpi=120)
+    axes.imshow(layers, origin='lower', extent=extent, interpolation='nearest',
+                cmap=ListedColormap([colour for colour, _ in SAIL_LAYERS]), vmin=-0.5,
+                vmax=len(SAIL_LAYERS) - 0.5)
+    counts = result.visit_counts
+    grid_map = result.grid.lake_map
+    colours = np.array([matplotlib.colors.to_rgba(c) for c in SAIL_VISIT_COLOURS])
+    if abs(grid_map.origin[2] - lake_map.origin[2]) < 1e-12:
+        # Coverage cells along the map's axes: an image of them, transparent where unvisited.
+        image = np.zeros(counts.shape + (4,))
+        visited = counts > 0
+        image[visited] = colours[np.minimum(counts[visited], 3) - 1]
+        cell = grid_map.resolution
+        gx, gy = grid_map.origin[:2]
+        axes.imshow(image, origin='lower', interpolation='nearest', zorder=2,
+                    extent=(gx, gx + counts.shape[1] * cell, gy, gy + counts.shape[0] * cell))
+    else:
+        # A turned grid: a dot at each visited cell's centre.
+        ys, xs = np.nonzero(counts)
+        centres = cell_centres(np.column_stack([xs, ys]), grid_map)
+        axes.scatter(centres[:, 0], centres[:, 1], s=2.0, marker='s', linewidths=0,
+                     c=colours[np.minimum(counts[ys, xs], 3) - 1], zorder=2)
+    track = result.track
+    axes.plot(track[:, 0], track[:, 1], color='#e08000', linewidth=0.5, alpha=0.8, zorder=3,
+              label='track')
+    axes.plot(*track[0, :2], marker='o', color='#10a010', markersize=8, linestyle='none',
+              zorder=4, label='start')
+    axes.plot(*track[-1, :2], marker='X', color='#a01090', markersize=8, linestyle='none',
+              zorder=4, label='end')
+    present = set(np.unique(layers).tolist())
+    handles = [Patch(facecolor=colour, edgecolor='#555555', label=label)
+               for index, (colour, label) in enumerate(SAIL_LAYERS) if index in present]
+    handles += [Patch(facecolor=colour, edgecolor='#555555', label=label) for colour, label in
+                zip(SAIL_VISIT_COLOURS, ('visited once', 'visited twice', 'visited 3+ times'))]
+    line_handles, _ = axes.get_legend_handles_labels()
+    axes.legend(handles=line_handles + handles, loc='upper left', bbox_to_anchor=(1.01, 1.0),
+                fontsize=8, frameon=False)
+    axes.set_xlim(extent[0], extent[1])
+    axes.set_ylim(extent[2], extent[3])
+    axes.set_aspect('equal')
+    axes.set_xlabel('x (m)')
+    axes.set_ylabel('y (m)')
+    axes.set_title(title, fontsize=9)
+    figure.tight_layout()
+    figure.savefig(path)
     plt.close(figure)

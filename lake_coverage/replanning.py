@@ -1,0 +1,316 @@
+"""
+Sailing a lake the map does not fully show: sense, replan what is left, sail on.
+
+``plan_remainder`` plans a route from where the boat is over the cells it has not yet swept:
+the nearest unswept body of water (by a shortest transit over the navigable water), covered by
+the chosen planner as a lake of its own, then the next nearest from where that ends, until
+none is left.
+
+``sail_with_replanning`` is the loop of ``lake-coverage sail``, with no ROS: plan on the map,
+sail the route cell by cell on the coverage grid, look with the ``Sensor`` at every cell, and
+when what was seen makes the rest of the route unsafe or frees water, merge it into the known
+map and replan the remainder.  The boat never steps into a coverage cell that is not navigable
+in the truth: when it would (an obstacle its sensor could not see), it stops, feels it with a
+contact sensor of the boat's clearance, and replans.  Visits are counted on the coverage grid
+of the first plan; grids of later plans are laid the same way (same lane angle and origin).
+"""
+
+from dataclasses import dataclass, field
+import math
+import time
+
+from lake_coverage.boat_model import estimated_time_s
+from lake_coverage.coverage_grid import build_coverage_grid
+from lake_coverage.errors import PlanningInputError
+from lake_coverage.geometry import cell_centres, travel_headings
+from lake_coverage.lanes import align_lanes, aligned_map, aligned_start
+from lake_coverage.planners import get_planner
+from lake_coverage.planning import plan_coverage
+from lake_coverage.preparation import prepare_problem, reachable_from
+from lake_coverage.search import step_is_allowed, WaterGraph
+from lake_coverage.sensing import Observations, Sensor
+import numpy as np
+
+#: A sail that needs more replans than this is stopped: something keeps blocking it.
+MAX_REPLANS = 10000
+
+
+def plan_remainder(navigable, targets, start, planner_name, connectivity, should_stop=None):
+    """
+    Return int (N, 2) cells from ``start``, over ``navigable``, visiting every target it can.
+
+    ``targets`` (bool [y, x]) not reachable from ``start`` are left out; the route's first
+    cell is ``start``.
+    """
+    planner = get_planner(planner_name)
+    navigable = np.asarray(navigable, dtype=bool)
+    remaining = np.asarray(targets, dtype=bool) & reachable_from(navigable, start)
+    remaining[start[1], start[0]] = False
+    pieces = [np.array([start], dtype=np.int64)]
+    current = tuple(start)
+    graph = None
+    while remaining.any():
+        if graph is None:
+            graph = WaterGraph(navigable, connectivity)
+        transit = graph.nearest_path(current, remaining)
+        if transit is None:
+            break
+        transit = np.array(transit[1:], dtype=np.int64)
+        remaining[transit[:, 1], transit[:, 0]] = False
+        pieces.append(transit)
+        current = (int(transit[-1, 0]), int(transit[-1, 1]))
+        body = remaining.copy()
+        body[current[1], current[0]] = True
+        body = reachable_from(body, current)
+        cells = np.asarray(planner.plan(prepare_problem(body, current, connectivity,
+                                                        should_stop)), dtype=np.int64)
+        remaining[cells[:, 1], cells[:, 0]] = False
+        pieces.append(cells[1:])
+        current = (int(cells[-1, 0]), int(cells[-1, 1]))
+    return np.concatenate(pieces)
+
+
+@dataclass
+class Replan:
+    """
+    One replan of a sail.
+
+    :ivar time_s: boat time when it was asked for (distance sailed / speed), seconds.
+    :ivar latency_s: wall time from the observation to the new route: known map, grid, plan.
+    :ivar reason: what asked for it.
+    :ivar cells: cells of the new route.
+    """
+
+    time_s: float
+    latency_s: float
+    reason: str
+    cells: int
+
+    def as_dict(self):
+        """Return the replan as plain JSON types."""
+        return {'time_s': round(self.time_s, 3), 'latency_s': round(self.latency_s, 4),
+                'reason': self.reason, 'cells': self.cells}
+
+
+@dataclass
+class SailResult:
+    """
+    What a sail did.
+
+    :ivar track: float (N, 3): the boat's (x, y, yaw), map metres and radians, in order.
+    :ivar visit_counts: int [y, x] on ``grid`` (the first plan's coverage grid).
+    :ivar truth_reachable: bool [y, x] on ``grid``: coverage cells navigable in the truth and
+        reachable there from the start.
+    :ivar unreachable: bool [y, x] on ``grid``: cells navigable as the boat knew the lake at
+        the end, unvisited, that it could not reach from where it ended (sealed off).
+    :ivar stops: times the boat stopped before an obstacle its sensor had not seen.
+    :ivar truth_entries: cells of the track not navigable in the truth's coverage grid (land,
+        or within the clearance of land), counted from the track.
+    """
+
+    track: np.ndarray
+    replans: list
+    visit_counts: np.ndarray
+    grid: object
+    truth_reachable: np.ndarray
+    unreachable: np.ndarray
+    observations: Observations
+    truth_map: object
+    length_m: float
+    estimated_time_s: float
+    stops: int
+    truth_entries: int
+    first_route_cells: int = 0
+    planning: dict = field(default_factory=dict)
+
+    @property
+    def coverage(self):
+        """Return the share of the truth's reachable coverage cells visited."""
+        reachable = int(self.truth_reachable.sum())
+        visited = int((self.truth_reachable & (self.visit_counts > 0)).sum())
+        return visited / reachable if reachable else 1.0
+
+    @property
+    def repetition_rate(self):
+        """Return visits beyond the first / distinct cells visited, on the coverage grid."""
+        distinct = int((self.visit_counts > 0).sum())
+        return float((self.visit_counts.sum() - distinct) / distinct) if distinct else 0.0
+
+    def report(self):
+        """Return the figures of the sail as plain JSON types."""
+        tool = self.grid.boat.tool_width_m
+        latencies = [replan.latency_s for replan in self.replans]
+        return {
+            'coverage': round(self.coverage, 6),
+            'repetition_rate': round(self.repetition_rate, 6),
+            'length_m': round(self.length_m, 3),
+            'estimated_time_s': round(self.estimated_time_s, 3),
+            'replans': len(self.replans),
+            'median_replan_latency_s': round(float(np.median(latencies)), 4)
+            if latencies else None,
+            'stops_at_unseen_obstacles': self.stops,
+            'truth_land_entries': self.truth_entries,
+            'obstacle_cells_found': int(self.observations.found()[0].sum()),
+            'water_cells_found': int(self.observations.found()[1].sum()),
+            'unreachable_cells': int(self.unreachable.sum()),
+            'unreachable_m2': round(float(self.unreachable.sum()) * tool * tool, 3),
+        }
+
+
+def check_same_grid(lake_map, truth):
+    """
+    Raise PlanningInputError unless ``truth`` lies on the grid of ``lake_map``.
+
+    :raises PlanningInputError: naming what differs: size, resolution or origin.
+    """
+    if truth.occupancy.shape != lake_map.occupancy.shape:
+        raise PlanningInputError(
+            f'the truth map is {truth.width} x {truth.height} cells, the map '
+            f'{lake_map.width} x {lake_map.height}: they must be the same grid')
+    if not math.isclose(truth.resolution, lake_map.resolution, rel_tol=1e-9):
+        raise PlanningInputError(f'the truth map has {truth.resolution:g} m cells, the map '
+                                 f'{lake_map.resolution:g} m: they must be the same grid')
+    if not np.allclose(truth.origin, lake_map.origin, atol=1e-9):
+        raise PlanningInputError(f"the truth map's origin is {tuple(truth.origin)}, the "
+                                 f"map's {tuple(lake_map.origin)}: they must be the same grid")
+
+
+class _Sail:
+    """The state of one sail; see ``sail_with_replanning``."""
+
+    def __init__(self, lake_map, truth, sensor, planner_name, connectivity, boat, angle, shift):
+        self.lake_map, self.truth, self.sensor = lake_map, truth, sensor
+        self.planner_name, self.connectivity, self.boat = planner_name, connectivity, boat
+        self.angle, self.shift = angle, shift
+        self.observations = Observations(lake_map)
+        self.replans = []
+        self.stops = 0
+        self.length_m = 0.0
+
+    def aligned(self, lake_map):
+        return aligned_map(lake_map, self.angle, self.shift)
+
+    def known_grid(self):
+        return build_coverage_grid(self.aligned(self.observations.known_map()), self.boat)
+
+    def sense(self, sensor, cell):
+        """Look from a coverage cell; return whether the known map changed."""
+        x, y = cell_centres(np.array([cell]), self.grid.lake_map)[0]
+        new_land, new_water = self.observations.add(self.truth, sensor.visible(x, y, self.yaw))
+        return bool(new_land or new_water)
+
+
+def sail_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_boustrophedon',
+                         start=None, connectivity=None, boat=None, model=None,
+                         lane_angle_deg=None, sensor_fov_deg=360.0, speed_mps=None):
+    """
+    Sail ``lake_map`` whose real lake is ``truth``, sensing and replanning; return SailResult.
+
+    :param start: (x, y) map cell, or None for the planner's default start on the map.
+    :param lane_angle_deg: degrees, or None for the angle of the least estimated time on the
+        map (then kept for every replan).
+    :raises PlanningInputError: for a truth on another grid, a start on the truth's land, a
+        sensor range that is not positive, and whatever ``plan_coverage`` refuses.
+    """
+    check_same_grid(lake_map, truth)
+    sensor = Sensor(truth, sensor_range_m, sensor_fov_deg)
+    planner = get_planner(planner_name)
+    connectivity = planner.default_connectivity if connectivity is None else connectivity
+    lanes_map, angle, chosen = align_lanes(lake_map, lane_angle_deg, boat, model)
+    shift = chosen.shift_cells if chosen is not None else 0
+    aligned_start_cell = aligned_start(lake_map, lanes_map, tuple(start) if start else None)
+    began = time.perf_counter()
+    route = plan_coverage(lanes_map, planner_name, aligned_start_cell, connectivity, boat=boat)
+    first_plan_s = time.perf_counter() - began
+    sail = _Sail(lake_map, truth, sensor, planner_name, connectivity, boat, angle, shift)
+    grid = sail.grid = route.grid
+    truth_grid = build_coverage_grid(sail.aligned(truth), boat)
+    start_cell = tuple(int(v) for v in route.cells[0])
+    if not truth_grid.navigable[start_cell[1], start_cell[0]]:
+        raise PlanningInputError(
+            f'the start, coverage cell {start_cell}, is on land or within the clearance of land '
+            'in the truth map: the boat cannot set off there')
+    truth_reachable = reachable_from(truth_grid.navigable, start_cell)
+    contact = Sensor(truth, grid.boat.clearance_m + grid.boat.tool_width_m, 360.0)
+    speed = speed_mps or (model.speed_mps if model is not None else 1.5)
+    counts = np.zeros(grid.navigable.shape, dtype=np.int64)
+    counts[start_cell[1], start_cell[0]] = 1
+    path = route.cells.astype(np.int64)
+    navigable = grid.navigable
+    index = 0
+    track_cells = [start_cell]
+    sail.yaw = float(travel_headings(cell_centres(path[:2], grid.lake_map))[0]) \
+        if len(path) > 1 else 0.0
+
+    def replan(reason, changed_at):
+        nonlocal path, index, navigable
+        known = sail.known_grid()
+        navigable = known.navigable
+        current = tuple(int(v) for v in path[index])
+        targets = navigable & (counts == 0)
+        path = plan_remainder(navigable, targets, current, planner_name, connectivity)
+        index = 0
+        sail.replans.append(Replan(sail.length_m / speed, time.perf_counter() - changed_at,
+                                   reason, len(path)))
+        if len(sail.replans) > MAX_REPLANS:
+            raise PlanningInputError(f'the sail needed more than {MAX_REPLANS} replans; '
+                                     'stopped')
+
+    sail.sense(sensor, start_cell)
+    while True:
+        current = tuple(int(v) for v in path[index])
+        if index + 1 >= len(path):
+            # The route is done: sail on while unswept water is known and reachable.
+            changed_at = time.perf_counter()
+            known = sail.known_grid()
+            left = known.navigable & (counts == 0) & reachable_from(known.navigable, current)
+            if not left.any():
+                break
+            replan('unswept water left', changed_at)
+            if len(path) < 2:
+                break
+            continue
+        nxt = tuple(int(v) for v in path[index + 1])
+        dx, dy = nxt[0] - current[0], nxt[1] - current[1]
+        if not (truth_grid.navigable[nxt[1], nxt[0]] and
+                step_is_allowed(truth_grid.navigable, current[0], current[1], dx, dy)):
+            # An obstacle the sensor did not see: stop short, feel it, replan.
+            sail.stops += 1
+            changed_at = time.perf_counter()
+            sail.sense(contact, current)
+            replan('stopped before an unseen obstacle', changed_at)
+            continue
+        points = cell_centres(np.array([current, nxt]), grid.lake_map)
+        sail.length_m += float(np.hypot(*(points[1] - points[0])))
+        sail.yaw = math.atan2(points[1, 1] - points[0, 1], points[1, 0] - points[0, 0])
+        index += 1
+        counts[nxt[1], nxt[0]] += 1
+        track_cells.append(nxt)
+        changed_at = time.perf_counter()
+        if sail.sense(sensor, nxt):
+            known = sail.known_grid()
+            rest = path[index:]
+            blocked = not known.navigable[rest[:, 1], rest[:, 0]].all()
+            freed = (known.navigable & ~navigable & (counts == 0)).any()
+            if blocked or freed:
+                replan('obstacle on the route' if blocked else 'new water found', changed_at)
+            else:
+                navigable = known.navigable
+    final = sail.known_grid()
+    end = track_cells[-1]
+    # Water the boat knows it can sweep but cannot reach from where it ended: sealed off.
+    unreachable = final.navigable & ~reachable_from(final.navigable, end) & (counts == 0)
+    track_array = np.array(track_cells)
+    entries = int((~truth_grid.navigable[track_array[:, 1], track_array[:, 0]]).sum())
+    track_points = cell_centres(track_array, grid.lake_map)
+    headings = travel_headings(track_points) if len(track_points) > 1 else np.zeros(1)
+    track = np.column_stack([track_points, headings])
+    resolved_model = model.resolved(grid.boat.tool_width_m) if model is not None else None
+    return SailResult(
+        track=track, replans=sail.replans, visit_counts=counts, grid=grid,
+        truth_reachable=truth_reachable, unreachable=unreachable,
+        observations=sail.observations, truth_map=truth, length_m=sail.length_m,
+        estimated_time_s=estimated_time_s(track, resolved_model) if resolved_model else
+        sail.length_m / speed,
+        stops=sail.stops, truth_entries=entries, first_route_cells=len(route.cells),
+        planning={'first_plan_s': round(first_plan_s, 4), 'lane_angle_deg': angle})

@@ -1,0 +1,130 @@
+"""
+The boat's sensor: what it sees of the real lake (the truth map) from where it is.
+
+A ``Sensor`` sees the truth's cells whose centres are within ``range_m`` of the boat, within
+its field of view about the heading, and in line of sight: land hides what lies behind it,
+and the first land cell on a line is itself seen.  ``Observations`` keeps what has been seen,
+as an OccupancyGrid-style int8 grid (UNKNOWN where nothing was seen), and merges it into the
+map the planner knows.
+"""
+
+import math
+
+from lake_coverage.errors import PlanningInputError
+from lake_coverage.geometry import map_to_grid
+from lake_coverage.maps import LakeMap, UNKNOWN
+import numpy as np
+
+
+class Sensor:
+    """A range sensor with a field of view and line of sight over a truth LakeMap."""
+
+    def __init__(self, truth, range_m, fov_deg=360.0):
+        """
+        Make the sensor of a truth map.
+
+        :raises PlanningInputError: for a range that is not a positive number of metres, or a
+            field of view outside (0, 360] degrees.
+        """
+        if not (isinstance(range_m, (int, float)) and math.isfinite(range_m) and range_m > 0):
+            raise PlanningInputError(f'sensor range must be a positive number of metres, got '
+                                     f'{range_m!r}')
+        if not (isinstance(fov_deg, (int, float)) and 0 < fov_deg <= 360):
+            raise PlanningInputError(f'sensor field of view must be more than 0 and at most '
+                                     f'360 degrees, got {fov_deg!r}')
+        self.truth = truth
+        self.range_m = float(range_m)
+        self.fov_rad = math.radians(fov_deg)
+        resolution = truth.resolution
+        reach = int(math.ceil(self.range_m / resolution)) + 1
+        offsets = np.arange(-reach, reach + 1)
+        self._dx, self._dy = (a.ravel() for a in np.meshgrid(offsets, offsets))
+        # Points along each line, half a cell apart: enough to meet every cell it crosses
+        # but a corner's sliver.
+        self._steps = max(2, int(math.ceil(2.0 * self.range_m / resolution)))
+
+    def visible(self, x, y, yaw):
+        """
+        Return int (N, 2): the (x, y) truth cells seen from map-frame (x, y) metres, facing yaw.
+
+        The cell the boat is in is always seen.
+        """
+        truth = self.truth
+        resolution = truth.resolution
+        (gx, gy), = map_to_grid(np.array([[x, y]], dtype=np.float64), truth.origin)
+        heading = yaw - truth.origin[2]
+        cx, cy = int(math.floor(gx / resolution)), int(math.floor(gy / resolution))
+        xs, ys = cx + self._dx, cy + self._dy
+        height, width = truth.occupancy.shape
+        inside = (xs >= 0) & (xs < width) & (ys >= 0) & (ys < height)
+        xs, ys = xs[inside], ys[inside]
+        ex, ey = (xs + 0.5) * resolution - gx, (ys + 0.5) * resolution - gy
+        distance = np.hypot(ex, ey)
+        keep = distance <= self.range_m
+        if self.fov_rad < 2 * math.pi - 1e-9:
+            bearing = np.arctan2(ey, ex) - heading
+            off = np.abs((bearing + math.pi) % (2 * math.pi) - math.pi)
+            keep &= off <= self.fov_rad / 2
+        keep |= (xs == cx) & (ys == cy)
+        xs, ys = xs[keep], ys[keep]
+        if not len(xs):
+            return np.zeros((0, 2), dtype=np.int64)
+        # Line of sight: a point of the line short of the target in a land cell hides it.
+        fractions = np.arange(1, self._steps) / self._steps
+        px = gx + np.outer((xs + 0.5) * resolution - gx, fractions)
+        py = gy + np.outer((ys + 0.5) * resolution - gy, fractions)
+        qx = np.clip(np.floor(px / resolution).astype(np.int64), 0, width - 1)
+        qy = np.clip(np.floor(py / resolution).astype(np.int64), 0, height - 1)
+        own = (qx == xs[:, None]) & (qy == ys[:, None])
+        start = (qx == cx) & (qy == cy)
+        blocked = (~truth.water[qy, qx]) & ~own & ~start
+        seen = ~blocked.any(axis=1)
+        return np.column_stack([xs[seen], ys[seen]]).astype(np.int64)
+
+
+class Observations:
+    """
+    What the boat has seen of the truth, and the map the planner knows from it.
+
+    :ivar grid: int8 [y, x]: UNKNOWN where nothing was seen, else the truth's occupancy.
+    """
+
+    def __init__(self, lake_map):
+        """Start with nothing seen, over the grid of ``lake_map`` (the map the boat was given)."""
+        self.lake_map = lake_map
+        self.grid = np.full(lake_map.occupancy.shape, UNKNOWN, dtype=np.int8)
+
+    def add(self, truth, cells):
+        """
+        Record the truth at ``cells`` (int (N, 2) of (x, y)); return (new land, new water).
+
+        New land counts the cells seen as land that the known map had as water (obstacles
+        found); new water, the cells seen as water that it had as land.
+        """
+        if not len(cells):
+            return 0, 0
+        xs, ys = cells[:, 0], cells[:, 1]
+        seen = self.grid[ys, xs]
+        before = np.where(seen != UNKNOWN, seen == 0, self.lake_map.water[ys, xs])
+        self.grid[ys, xs] = truth.occupancy[ys, xs]
+        after = truth.water[ys, xs]
+        return int((before & ~after).sum()), int((~before & after).sum())
+
+    @property
+    def known_water(self):
+        """Bool [y, x]: water as known now: what was seen, else what the map says."""
+        seen = self.grid != UNKNOWN
+        return np.where(seen, self.grid == 0, self.lake_map.water)
+
+    def known_map(self):
+        """Return the LakeMap the planner knows: the map with what was seen over it."""
+        seen = self.grid != UNKNOWN
+        occupancy = np.where(seen, self.grid, self.lake_map.occupancy).astype(np.int8)
+        return LakeMap(occupancy, self.lake_map.resolution, self.lake_map.origin,
+                       self.lake_map.shore)
+
+    def found(self):
+        """Return (obstacles found, water found): bool [y, x] grids against the map."""
+        seen = self.grid != UNKNOWN
+        return seen & (self.grid != 0) & self.lake_map.water, \
+            seen & (self.grid == 0) & ~self.lake_map.water

@@ -1,0 +1,232 @@
+"""Obstacles the map does not show: the generator, the sensor, the remainder and the sail."""
+
+import json
+from pathlib import Path
+import subprocess
+import sys
+
+from conftest import example_count
+from hypothesis import given, HealthCheck, settings, strategies as st
+from lake_coverage.coverage_grid import build_coverage_grid
+from lake_coverage.errors import PlanningInputError
+from lake_coverage.maps import FREE, LakeMap, OCCUPIED, save_map
+from lake_coverage.obstacles import add_obstacles, KINDS
+from lake_coverage.preparation import reachable_from
+from lake_coverage.replanning import plan_remainder, sail_with_replanning
+from lake_coverage.search import step_is_allowed
+from lake_coverage.sensing import Observations, Sensor
+from lake_coverage.synthetic import generate_lake
+import numpy as np
+import pytest
+
+COMMAND = Path(sys.executable).parent / 'lake-coverage'
+
+
+def open_water(width, height):
+    return LakeMap(np.full((height, width), FREE, dtype=np.int8), 1.0, (0.0, 0.0, 0.0))
+
+
+def test_obstacles_are_seeded_in_the_water_and_keep_the_start_clear():
+    lake = generate_lake(80, 60, 3)
+    truth, obstacles = add_obstacles(lake, 12, 4.0, 7, start=(20, 53))
+    again, _ = add_obstacles(lake, 12, 4.0, 7, start=(20, 53))
+    other, _ = add_obstacles(lake, 12, 4.0, 8, start=(20, 53))
+    assert np.array_equal(truth.occupancy, again.occupancy)
+    assert not np.array_equal(truth.occupancy, other.occupancy)
+    assert [o.kind for o in obstacles] == [KINDS[i % 3] for i in range(12)]
+    made = truth.occupancy != lake.occupancy
+    cells = np.concatenate([o.cells for o in obstacles])
+    assert made.sum() == len(cells) == len({tuple(c) for c in cells.tolist()})
+    assert lake.water[cells[:, 1], cells[:, 0]].all()
+    assert (truth.occupancy[cells[:, 1], cells[:, 0]] == OCCUPIED).all()
+    assert np.hypot(cells[:, 0] - 20, cells[:, 1] - 53).min() > 4.0 - 1.0
+    assert add_obstacles(lake, 0, 4.0, 7)[0].occupancy.tolist() == lake.occupancy.tolist()
+
+
+@pytest.mark.parametrize('count, size, message', [
+    (-1, 4.0, 'obstacle count must be a whole number, 0 or more, got -1'),
+    (2.5, 4.0, 'obstacle count must be a whole number'),
+    (3, 0.0, 'obstacle size must be a positive number of metres, got 0.0'),
+    (3, float('nan'), 'obstacle size must be a positive number of metres'),
+])
+def test_bad_obstacle_requests_name_the_value(count, size, message):
+    with pytest.raises(PlanningInputError, match=message):
+        add_obstacles(open_water(10, 10), count, size, 0)
+
+
+def test_the_sensor_sees_in_range_in_its_field_of_view_and_not_behind_land():
+    occupancy = np.full((11, 11), FREE, dtype=np.int8)
+    occupancy[3:8, 5] = OCCUPIED  # a wall at x = 5, y = 3..7
+    truth = LakeMap(occupancy, 1.0, (0.0, 0.0, 0.0))
+    seen = {tuple(c) for c in Sensor(truth, 5.0).visible(2.5, 5.5, 0.0).tolist()}
+    assert (2, 5) in seen and (5, 5) in seen  # its own cell, and the wall's face
+    assert (6, 5) not in seen and (7, 6) not in seen  # behind the wall
+    assert (2, 0) in seen and (1, 0) not in seen  # 5.0 m away, and 5.1 m
+    assert (0, 5) in seen and (2, 10) in seen  # 2 m behind, 5 m to the side
+    ahead = {tuple(c) for c in Sensor(truth, 5.0, 90.0).visible(2.5, 5.5, 0.0).tolist()}
+    assert (0, 5) not in ahead and (2, 10) not in ahead and (4, 5) in ahead
+    assert ahead <= seen
+    with pytest.raises(PlanningInputError, match='sensor range must be a positive number'):
+        Sensor(truth, 0.0)
+    with pytest.raises(PlanningInputError, match='field of view must be more than 0'):
+        Sensor(truth, 5.0, 0.0)
+
+
+def test_observations_count_obstacles_and_water_found_against_the_map():
+    lake = open_water(6, 4)
+    lake.occupancy[0, 0] = OCCUPIED
+    truth = LakeMap(lake.occupancy.copy(), 1.0, (0.0, 0.0, 0.0))
+    truth.occupancy[0, 0] = FREE
+    truth.occupancy[2, 3] = OCCUPIED
+    observations = Observations(lake)
+    assert observations.add(truth, np.array([[0, 0], [3, 2], [1, 1]])) == (1, 1)
+    assert observations.add(truth, np.array([[3, 2]])) == (0, 0)
+    known = observations.known_map()
+    assert known.water[0, 0] and not known.water[2, 3] and known.water[3, 5]
+    obstacles, water = observations.found()
+    assert obstacles.sum() == 1 and obstacles[2, 3] and water.sum() == 1 and water[0, 0]
+
+
+def lakes(draw_size=st.integers(12, 40)):
+    return st.tuples(draw_size, draw_size, st.integers(0, 10 ** 6))
+
+
+@settings(max_examples=example_count(40), deadline=None,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(lakes(), st.floats(0.05, 1.0), st.sampled_from([4, 8]))
+def test_the_remainder_starts_where_asked_and_visits_every_reachable_target(
+        lake, share, connectivity):
+    width, height, seed = lake
+    water = generate_lake(width, height, seed).water
+    rng = np.random.default_rng(seed)
+    start = tuple(int(v) for v in np.argwhere(water)[0][::-1])
+    targets = water & (rng.random(water.shape) < share)
+    cells = plan_remainder(water, targets, start, 'cell_boustrophedon', connectivity)
+    assert tuple(cells[0]) == start
+    for (x, y), (nx, ny) in zip(cells[:-1].tolist(), cells[1:].tolist()):
+        assert max(abs(nx - x), abs(ny - y)) == 1
+        assert connectivity == 8 or abs(nx - x) + abs(ny - y) == 1
+        assert step_is_allowed(water, x, y, nx - x, ny - y)
+    visited = np.zeros_like(water)
+    visited[cells[:, 1], cells[:, 0]] = True
+    assert not (targets & reachable_from(water, start) & ~visited).any()
+
+
+def check_sail(lake, truth, result):
+    """Check the invariants of every sail whose truth only adds land to the map."""
+    truth_grid = build_coverage_grid(truth)
+    track = [tuple(c) for c in np.floor(result.track[:, :2]).astype(int).tolist()]
+    for (x, y), (nx, ny) in zip(track[:-1], track[1:]):
+        assert truth_grid.navigable[ny, nx]
+        assert step_is_allowed(truth_grid.navigable, x, y, nx - x, ny - y)
+    counts = np.zeros_like(result.visit_counts)
+    np.add.at(counts, (np.array(track)[:, 1], np.array(track)[:, 0]), 1)
+    assert np.array_equal(counts, result.visit_counts)
+    assert result.truth_entries == 0
+    # The known map holds at least the truth's water, so every cell the truth lets the boat
+    # reach is one it knows it can reach: the sail covers all of them.
+    assert result.coverage == 1.0
+    assert result.length_m == pytest.approx(
+        float(np.hypot(*np.diff(result.track[:, :2], axis=0).T).sum()), abs=1e-6)
+
+
+@settings(max_examples=example_count(12), deadline=None,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(lakes(st.integers(16, 36)), st.integers(0, 12), st.floats(1.5, 6.0),
+       st.sampled_from([3.0, 6.0, 12.0]), st.sampled_from([360.0, 120.0]))
+def test_a_sail_never_enters_the_truths_land_and_covers_all_it_can_reach(
+        lake, count, size, sensor_range, fov):
+    width, height, seed = lake
+    lake_map = generate_lake(width, height, seed)
+    truth, _ = add_obstacles(lake_map, count, size, seed)
+    try:
+        result = sail_with_replanning(lake_map, truth, sensor_range, lane_angle_deg=0.0,
+                                      sensor_fov_deg=fov)
+    except PlanningInputError as error:
+        # An obstacle on the default start: the one refusal a sail may give here.
+        assert 'in the truth map: the boat cannot set off there' in str(error)
+        return
+    check_sail(lake_map, truth, result)
+
+
+def test_a_corridor_sealed_by_an_obstacle_is_reported_and_the_rest_covered():
+    occupancy = np.full((9, 21), OCCUPIED, dtype=np.int8)
+    occupancy[1:8, 1:9] = FREE      # the basin the boat starts in
+    occupancy[4, 9:12] = FREE       # a corridor, one cell wide
+    occupancy[1:8, 12:20] = FREE    # the basin behind it
+    lake = LakeMap(occupancy, 1.0, (0.0, 0.0, 0.0))
+    truth = LakeMap(occupancy.copy(), 1.0, (0.0, 0.0, 0.0))
+    truth.occupancy[4, 10] = OCCUPIED
+    result = sail_with_replanning(lake, truth, 4.0, start=(1, 7), lane_angle_deg=0.0)
+    check_sail(lake, truth, result)
+    report = result.report()
+    assert report['unreachable_cells'] == 8 * 7 + 1  # the far basin and the corridor's end
+    assert report['unreachable_m2'] == 57.0
+    assert result.unreachable[1:8, 12:20].all()
+    assert report['replans'] >= 1 and report['obstacle_cells_found'] == 1
+
+
+def test_water_found_where_the_map_had_land_is_swept_too():
+    occupancy = np.full((9, 21), OCCUPIED, dtype=np.int8)
+    occupancy[1:8, 1:20] = FREE
+    lake = LakeMap(occupancy.copy(), 1.0, (0.0, 0.0, 0.0))
+    lake.occupancy[1:8, 10:13] = OCCUPIED  # the map thinks a spit of land cuts the lake
+    truth = LakeMap(occupancy, 1.0, (0.0, 0.0, 0.0))
+    truth.occupancy[1:7, 10:13] = OCCUPIED  # the water level fell: a channel at y = 7
+    result = sail_with_replanning(lake, truth, 5.0, start=(1, 1), lane_angle_deg=0.0)
+    assert result.report()['water_cells_found'] >= 3
+    visited = result.visit_counts > 0
+    assert visited[1:8, 13:20].all() and visited[7, 10:13].all()
+    assert result.coverage == 1.0
+
+
+def test_sail_refuses_a_truth_on_another_grid_a_start_on_its_land_and_a_blind_sensor():
+    lake = open_water(10, 8)
+    with pytest.raises(PlanningInputError, match='the truth map is 10 x 9 cells, the map 10 x 8'):
+        sail_with_replanning(lake, open_water(10, 9), 5.0)
+    moved = LakeMap(lake.occupancy.copy(), 1.0, (1.0, 0.0, 0.0))
+    with pytest.raises(PlanningInputError, match="truth map's origin is"):
+        sail_with_replanning(lake, moved, 5.0)
+    truth = LakeMap(lake.occupancy.copy(), 1.0, (0.0, 0.0, 0.0))
+    truth.occupancy[3, 2] = OCCUPIED
+    with pytest.raises(PlanningInputError, match=r'the start, coverage cell \(2, 3\), is on land'):
+        sail_with_replanning(lake, truth, 5.0, start=(2, 3), lane_angle_deg=0.0)
+    with pytest.raises(PlanningInputError, match='sensor range must be a positive number'):
+        sail_with_replanning(lake, lake, 0.0)
+
+
+def test_obstacles_and_sail_on_the_command_line(tmp_path):
+    save_map(generate_lake(60, 44, 5), tmp_path / 'lake.yaml')
+    made = subprocess.run([str(COMMAND), 'obstacles', str(tmp_path / 'lake.yaml'), '-o',
+                           str(tmp_path / 'truth.yaml'), '--count', '8', '--size', '3',
+                           '--seed', '4'], capture_output=True, text=True, timeout=120)
+    assert made.returncode == 0, made.stderr
+    assert made.stdout.startswith('8 obstacles (3 x moored boat, 3 x buoy, 2 x reed patch): ')
+    again = subprocess.run([str(COMMAND), 'obstacles', str(tmp_path / 'lake.yaml'), '-o',
+                            str(tmp_path / 'truth.yaml'), '--count', '8', '--size', '3'],
+                           capture_output=True, text=True, timeout=120)
+    assert again.returncode == 2 and 'exists; choose a new name' in again.stderr
+    sailed = subprocess.run([str(COMMAND), 'sail', str(tmp_path / 'lake.yaml'), '--truth',
+                             str(tmp_path / 'truth.yaml'), '--lane-angle', '0', '--json',
+                             str(tmp_path / 'sail.json'), '--png', str(tmp_path / 'sail.png')],
+                            capture_output=True, text=True, timeout=300)
+    assert sailed.returncode == 0, sailed.stderr
+    assert "coverage       100.00% of the truth's reachable sweepable water" in sailed.stdout
+    assert "0 entries into the truth's land" in sailed.stdout
+    document = json.loads((tmp_path / 'sail.json').read_text())
+    assert document['sensor_range_m'] == 10.0  # 10 of the map's 1 m cells
+    points = np.array(document['track']['points'])
+    assert points.shape[1] == 3 and document['track']['frame'] == 'map'
+    counts = document['visit_counts']
+    assert sum(counts['data']) == len(points)
+    assert len(document['replans']) == document['metrics']['replans'] > 0
+    assert all(replan['latency_s'] >= 0 for replan in document['replans'])
+    assert (tmp_path / 'sail.png').stat().st_size > 10000
+    other = LakeMap(np.zeros((10, 10), dtype=np.int8), 1.0, (0.0, 0.0, 0.0))
+    save_map(other, tmp_path / 'small.yaml')
+    wrong = subprocess.run([str(COMMAND), 'sail', str(tmp_path / 'lake.yaml'), '--truth',
+                            str(tmp_path / 'small.yaml')], capture_output=True, text=True,
+                           timeout=120)
+    assert wrong.returncode == 2
+    assert wrong.stderr == 'lake-coverage: error: the truth map is 10 x 10 cells, the map ' \
+        '60 x 44: they must be the same grid\n'
