@@ -6,10 +6,16 @@ the nearest unswept body of water (by a shortest transit over the navigable wate
 the chosen planner as a lake of its own, then the next nearest from where that ends, until
 none is left.
 
+``repair_route`` mends a route round cells that are no longer navigable: it keeps every cell
+that still is, in order, and joins them by shortest transits where they no longer touch.
+
 ``sail_with_replanning`` is the loop of ``lake-coverage sail``, with no ROS: plan on the map,
 sail the route cell by cell on the coverage grid, look with the ``Sensor`` at every cell, and
 when what was seen makes the rest of the route unsafe or frees water, merge it into the known
-map and replan the remainder.  The boat never steps into a coverage cell that is not navigable
+map and replan the remainder: an obstacle on the route is sailed round (``repair_route``), and
+new water, or an obstacle that seals the rest off, gets the remainder planned again
+(``plan_remainder``).  When the route ends, any unswept water the boat knows it can reach is
+planned too.  The boat never steps into a coverage cell that is not navigable
 in the truth: when it would (an obstacle its sensor could not see), it stops, feels it with a
 contact sensor of the boat's clearance, and replans.  Visits are counted on the coverage grid
 of the first plan; grids of later plans are laid the same way (same lane angle and origin).
@@ -27,7 +33,7 @@ from lake_coverage.lanes import align_lanes, aligned_map, aligned_start
 from lake_coverage.planners import get_planner
 from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import prepare_problem, reachable_from
-from lake_coverage.search import step_is_allowed, WaterGraph
+from lake_coverage.search import shortest_path, step_is_allowed, WaterGraph
 from lake_coverage.sensing import Observations, Sensor
 import numpy as np
 
@@ -67,6 +73,43 @@ def plan_remainder(navigable, targets, start, planner_name, connectivity, should
         remaining[cells[:, 1], cells[:, 0]] = False
         pieces.append(cells[1:])
         current = (int(cells[-1, 0]), int(cells[-1, 1]))
+    return np.concatenate(pieces)
+
+
+def repair_route(cells, navigable, connectivity):
+    """
+    Return ``cells`` (int (N, 2)) mended for a grid where some of them are no longer navigable.
+
+    Cells that are not navigable now are dropped, and wherever two kept cells that follow each
+    other are no longer one allowed step apart, the shortest transit between them is put in.
+    Every navigable cell keeps its place in the order, so the route still sweeps all it swept.
+    Returns None when a transit cannot be found (the obstacle seals the rest off): then the
+    remainder must be planned again.  The first cell must be navigable.
+    """
+    cells = np.asarray(cells, dtype=np.int64)
+    kept = cells[navigable[cells[:, 1], cells[:, 0]]]
+    if not len(kept) or tuple(kept[0]) != tuple(cells[0]):
+        return None
+    steps = np.diff(kept, axis=0)
+    adjacent = (np.abs(steps).max(axis=1) == 1) if len(steps) else np.zeros(0, dtype=bool)
+    if connectivity == 4:
+        adjacent &= np.abs(steps).sum(axis=1) == 1
+    diagonal = adjacent & (steps[:, 0] != 0) & (steps[:, 1] != 0)
+    # A diagonal step needs one of the two cells beside it to be water (no corner slips).
+    x, y = kept[:-1, 0], kept[:-1, 1]
+    beside = navigable[y, x + steps[:, 0]] | navigable[y + steps[:, 1], x]
+    good = adjacent & (~diagonal | beside)
+    if good.all():
+        return kept
+    pieces, begin = [], 0
+    for gap in np.flatnonzero(~good).tolist():
+        pieces.append(kept[begin:gap + 1])
+        transit = shortest_path(navigable, tuple(kept[gap]), tuple(kept[gap + 1]), connectivity)
+        if transit is None:
+            return None
+        pieces.append(np.array(transit[1:-1], dtype=np.int64).reshape(-1, 2))
+        begin = gap + 1
+    pieces.append(kept[begin:])
     return np.concatenate(pieces)
 
 
@@ -242,13 +285,19 @@ def sail_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bou
     sail.yaw = float(travel_headings(cell_centres(path[:2], grid.lake_map))[0]) \
         if len(path) > 1 else 0.0
 
-    def replan(reason, changed_at):
+    def replan(reason, changed_at, known=None):
         nonlocal path, index, navigable
-        known = sail.known_grid()
+        known = known or sail.known_grid()
         navigable = known.navigable
         current = tuple(int(v) for v in path[index])
-        targets = navigable & (counts == 0)
-        path = plan_remainder(navigable, targets, current, planner_name, connectivity)
+        repaired = repair_route(path[index:], navigable, connectivity) \
+            if reason == 'obstacle on the route' else None
+        if repaired is not None:
+            # The rest of the route, round what was found: it still sweeps all it swept.
+            path, reason = repaired, 'obstacle on the route: detour'
+        else:
+            targets = navigable & (counts == 0)
+            path = plan_remainder(navigable, targets, current, planner_name, connectivity)
         index = 0
         sail.replans.append(Replan(sail.length_m / speed, time.perf_counter() - changed_at,
                                    reason, len(path)))
@@ -292,8 +341,10 @@ def sail_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bou
             rest = path[index:]
             blocked = not known.navigable[rest[:, 1], rest[:, 0]].all()
             freed = (known.navigable & ~navigable & (counts == 0)).any()
-            if blocked or freed:
-                replan('obstacle on the route' if blocked else 'new water found', changed_at)
+            if freed:
+                replan('new water found', changed_at, known)
+            elif blocked:
+                replan('obstacle on the route', changed_at, known)
             else:
                 navigable = known.navigable
     final = sail.known_grid()

@@ -12,7 +12,7 @@ from lake_coverage.errors import PlanningInputError
 from lake_coverage.maps import FREE, LakeMap, OCCUPIED, save_map
 from lake_coverage.obstacles import add_obstacles, KINDS
 from lake_coverage.preparation import reachable_from
-from lake_coverage.replanning import plan_remainder, sail_with_replanning
+from lake_coverage.replanning import plan_remainder, repair_route, sail_with_replanning
 from lake_coverage.search import step_is_allowed
 from lake_coverage.sensing import Observations, Sensor
 from lake_coverage.synthetic import generate_lake
@@ -230,3 +230,18 @@ def test_obstacles_and_sail_on_the_command_line(tmp_path):
     assert wrong.returncode == 2
     assert wrong.stderr == 'lake-coverage: error: the truth map is 10 x 10 cells, the map ' \
         '60 x 44: they must be the same grid\n'
+
+
+def test_a_route_is_mended_round_cells_no_longer_navigable_keeping_the_rest_in_order():
+    navigable = np.ones((5, 7), dtype=bool)
+    cells = np.array([[x, 2] for x in range(7)] + [[6, 3], [5, 3]])
+    navigable[2, 3] = False  # an obstacle on the lane
+    mended = repair_route(cells, navigable, 8)
+    kept = [tuple(c) for c in cells.tolist() if c != [3, 2]]
+    assert [tuple(c) for c in mended.tolist() if tuple(c) in kept] == kept
+    assert len(mended) == len(cells)  # one diagonal step round the cell each way
+    for (x, y), (nx, ny) in zip(mended[:-1].tolist(), mended[1:].tolist()):
+        assert step_is_allowed(navigable, x, y, nx - x, ny - y)
+    assert repair_route(cells, np.ones((5, 7), dtype=bool), 8).tolist() == cells.tolist()
+    navigable[:, 3] = False  # a wall across the lake: no way round
+    assert repair_route(cells, navigable, 8) is None
