@@ -7,7 +7,7 @@ OUT ?= out
 # pytest-xdist worker processes for `make test` and `make check`: one per core by default.
 JOBS ?= auto
 
-.PHONY: venv demo geo-demo geo-bench paper bench figures test check clean
+.PHONY: venv demo geo-demo geo-bench sail-bench paper bench figures test check clean
 
 venv: $(STAMP)
 
@@ -46,6 +46,10 @@ geo-demo: venv
 # Import plus plan of a 10 km2 lake at 2 m (2.5 M cells), timed, with peak memory.
 geo-bench: venv
 	OUT=$(OUT) $(BIN)/python tools/geo_bench.py
+
+# The benchmark lakes sailed with obstacles their maps do not show, against omniscient plans.
+sail-bench: venv
+	$(BIN)/python tools/sail_bench.py
 
 paper: venv
 	@mkdir -p $(OUT)
