@@ -52,6 +52,16 @@ boat:
     # Steady water current over the ground, m/s, along the map's x and y axes.
     current_x_mps: 0.0
     current_y_mps: 0.0
+    # The real lake, a Nav2 map on the grid of /map with what /map does not show (obstacles,
+    # moved shores): the boat senses it and never enters its land.  "": /map itself.
+    truth_map_yaml: ""
+    # The sensor: range in metres (.nan: 10 of the map's cells), field of view in degrees.
+    sensor_range_m: .nan
+    sensor_fov_deg: 360.0
+    # How often /coverage/observed_map is published while the sensor finds something, Hz.
+    observed_map_rate_hz: 2.0
+    # Wall seconds to wait at a path blocked by land before reporting that no new path came.
+    blocked_timeout_s: 60.0
     # A new directory for a rosbag2 recording (MCAP) of the run; "": no recording.  Read at
     # start-up; a directory that exists is refused.
     record_path: ""

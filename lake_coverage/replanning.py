@@ -28,13 +28,13 @@ import time
 from lake_coverage.boat_model import estimated_time_s
 from lake_coverage.coverage_grid import build_coverage_grid
 from lake_coverage.errors import PlanningInputError
-from lake_coverage.geometry import cell_centres, travel_headings
+from lake_coverage.geometry import cell_centres, points_to_cells, travel_headings
 from lake_coverage.lanes import align_lanes, aligned_map, aligned_start
 from lake_coverage.planners import get_planner
 from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import prepare_problem, reachable_from
 from lake_coverage.search import shortest_path, step_is_allowed, WaterGraph
-from lake_coverage.sensing import Observations, Sensor
+from lake_coverage.sensing import check_same_grid, known_map, Observations, Sensor
 import numpy as np
 
 #: A sail that needs more replans than this is stopped: something keeps blocking it.
@@ -200,24 +200,6 @@ class SailResult:
         }
 
 
-def check_same_grid(lake_map, truth):
-    """
-    Raise PlanningInputError unless ``truth`` lies on the grid of ``lake_map``.
-
-    :raises PlanningInputError: naming what differs: size, resolution or origin.
-    """
-    if truth.occupancy.shape != lake_map.occupancy.shape:
-        raise PlanningInputError(
-            f'the truth map is {truth.width} x {truth.height} cells, the map '
-            f'{lake_map.width} x {lake_map.height}: they must be the same grid')
-    if not math.isclose(truth.resolution, lake_map.resolution, rel_tol=1e-9):
-        raise PlanningInputError(f'the truth map has {truth.resolution:g} m cells, the map '
-                                 f'{lake_map.resolution:g} m: they must be the same grid')
-    if not np.allclose(truth.origin, lake_map.origin, atol=1e-9):
-        raise PlanningInputError(f"the truth map's origin is {tuple(truth.origin)}, the "
-                                 f"map's {tuple(lake_map.origin)}: they must be the same grid")
-
-
 class _Sail:
     """The state of one sail; see ``sail_with_replanning``."""
 
@@ -365,3 +347,87 @@ def sail_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bou
         sail.length_m / speed,
         stops=sail.stops, truth_entries=entries, first_route_cells=len(route.cells),
         planning={'first_plan_s': round(first_plan_s, 4), 'lane_angle_deg': angle})
+
+
+@dataclass
+class Remainder:
+    """
+    A route for the water not yet swept, from where the boat is (``remainder_for_observation``).
+
+    :ivar cells: int (N, 2) coverage cells from the boat's cell; None when the observation
+        changes nothing the boat still has to sail and no plan was made.
+    :ivar reason: why the remainder was planned, or why not.
+    :ivar unreachable: bool [y, x] over the coverage grid: water known to be sweepable that
+        the boat cannot reach from where it is.
+    """
+
+    cells: object
+    reason: str
+    unreachable: np.ndarray
+    start: tuple
+
+
+#: How far from the boat's own cell a replan may start, in coverage cells: a boat stopped on
+#: a cell's edge, or in a cell that the clearance of what it just found takes away.
+START_SEARCH_CELLS = 2
+
+
+def _boat_cell(navigable, grid_map, boat_xy):
+    """
+    Return the navigable coverage cell nearest the boat, within ``START_SEARCH_CELLS``.
+
+    :raises PlanningInputError: when no cell that near is navigable.
+    """
+    point = np.array([boat_xy], dtype=np.float64)
+    (x, y), = points_to_cells(point, grid_map)
+    height, width = navigable.shape
+    offsets = np.arange(-START_SEARCH_CELLS, START_SEARCH_CELLS + 1)
+    dx, dy = (a.ravel() for a in np.meshgrid(offsets, offsets))
+    xs, ys = x + dx, y + dy
+    inside = (xs >= 0) & (xs < width) & (ys >= 0) & (ys < height)
+    xs, ys = xs[inside], ys[inside]
+    keep = navigable[ys, xs]
+    xs, ys = xs[keep], ys[keep]
+    if not len(xs):
+        raise PlanningInputError(
+            f'the boat, at ({boat_xy[0]:.1f}, {boat_xy[1]:.1f}) m in coverage cell ({x}, {y}), '
+            f'has no navigable cell within {START_SEARCH_CELLS} cells as the lake is now known')
+    centres = cell_centres(np.column_stack([xs, ys]), grid_map)
+    nearest = int(np.argmin(np.hypot(*(centres - point).T)))
+    return int(xs[nearest]), int(ys[nearest])
+
+
+def remainder_for_observation(lake_map, observed, lane_angle_deg, lane_shift, boat, route_cells,
+                              visit_counts, boat_xy, planner_name, connectivity, always=False):
+    """
+    Plan the unswept water again when what the boat saw changes what is left to sail.
+
+    :param lake_map: the map the route was planned on; ``observed`` lies on its grid.
+    :param lane_angle_deg, lane_shift: the lanes' grid of that plan (``lanes.align_lanes``).
+    :param route_cells: int (N, 2): the coverage cells of the route being sailed.
+    :param visit_counts: int [y, x] on the coverage grid, or None when none came yet.
+    :param boat_xy: the boat's map-frame position, metres; the remainder starts at the
+        navigable coverage cell nearest it (``START_SEARCH_CELLS``).
+    :param always: plan even when the observation changes nothing left to sail.
+    :raises PlanningInputError: when no cell near the boat is navigable as the lake is known.
+    """
+    grid = build_coverage_grid(aligned_map(known_map(lake_map, observed), lane_angle_deg,
+                                           lane_shift), boat)
+    navigable = grid.navigable
+    counts = visit_counts if visit_counts is not None and \
+        visit_counts.shape == navigable.shape else np.zeros(navigable.shape, dtype=np.int64)
+    start = _boat_cell(navigable, grid.lake_map, boat_xy)
+    reachable = reachable_from(navigable, start)
+    unreachable = navigable & (counts == 0) & ~reachable
+    route_cells = np.asarray(route_cells, dtype=np.int64).reshape(-1, 2)
+    unswept = counts[route_cells[:, 1], route_cells[:, 0]] == 0
+    blocked = bool((unswept & ~navigable[route_cells[:, 1], route_cells[:, 0]]).any())
+    on_route = np.zeros(navigable.shape, dtype=bool)
+    on_route[route_cells[:, 1], route_cells[:, 0]] = True
+    freed = bool((navigable & reachable & (counts == 0) & ~on_route).any())
+    if not (blocked or freed or always):
+        return Remainder(None, 'nothing left to sail is changed', unreachable, start)
+    cells = plan_remainder(navigable, navigable & (counts == 0), start, planner_name,
+                           connectivity)
+    reason = 'land on the route' if blocked else 'new water' if freed else 'what is left'
+    return Remainder(cells, reason, unreachable, start)

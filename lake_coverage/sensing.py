@@ -11,9 +11,33 @@ map the planner knows.
 import math
 
 from lake_coverage.errors import PlanningInputError
-from lake_coverage.geometry import map_to_grid
+from lake_coverage.geometry import cell_centres, map_to_grid, points_to_cells
 from lake_coverage.maps import LakeMap, UNKNOWN
 import numpy as np
+
+
+def check_same_grid(lake_map, truth):
+    """
+    Raise PlanningInputError unless ``truth`` lies on the grid of ``lake_map``.
+
+    :raises PlanningInputError: naming what differs: size, resolution or origin.
+    """
+    if truth.occupancy.shape != lake_map.occupancy.shape:
+        raise PlanningInputError(
+            f'the truth map is {truth.width} x {truth.height} cells, the map '
+            f'{lake_map.width} x {lake_map.height}: they must be the same grid')
+    if not math.isclose(truth.resolution, lake_map.resolution, rel_tol=1e-9):
+        raise PlanningInputError(f'the truth map has {truth.resolution:g} m cells, the map '
+                                 f'{lake_map.resolution:g} m: they must be the same grid')
+    if not np.allclose(truth.origin, lake_map.origin, atol=1e-9):
+        raise PlanningInputError(f"the truth map's origin is {tuple(truth.origin)}, the "
+                                 f"map's {tuple(lake_map.origin)}: they must be the same grid")
+
+
+def known_map(lake_map, observed):
+    """Return ``lake_map`` with ``observed`` (int8 [y, x], UNKNOWN where unseen) over it."""
+    occupancy = np.where(observed != UNKNOWN, observed, lake_map.occupancy).astype(np.int8)
+    return LakeMap(occupancy, lake_map.resolution, lake_map.origin, lake_map.shore)
 
 
 class Sensor:
@@ -118,13 +142,59 @@ class Observations:
 
     def known_map(self):
         """Return the LakeMap the planner knows: the map with what was seen over it."""
-        seen = self.grid != UNKNOWN
-        occupancy = np.where(seen, self.grid, self.lake_map.occupancy).astype(np.int8)
-        return LakeMap(occupancy, self.lake_map.resolution, self.lake_map.origin,
-                       self.lake_map.shore)
+        return known_map(self.lake_map, self.grid)
 
     def found(self):
         """Return (obstacles found, water found): bool [y, x] grids against the map."""
         seen = self.grid != UNKNOWN
         return seen & (self.grid != 0) & self.lake_map.water, \
             seen & (self.grid == 0) & ~self.lake_map.water
+
+
+class LakeSensing:
+    """
+    A boat's view of the real lake beside the map it was given, for a node.
+
+    :ivar truth: the real lake (the map itself when none is given): what the sensor sees and
+        where the boat must never go.
+    :ivar observations: what the sensor has seen of it.
+    """
+
+    def __init__(self, lake_map, truth, range_m, fov_deg=360.0):
+        """
+        Watch ``truth`` from a boat on ``lake_map``; they must be the same grid.
+
+        :raises PlanningInputError: for a truth on another grid, or a bad sensor.
+        """
+        check_same_grid(lake_map, truth)
+        self.lake_map = lake_map
+        self.truth = truth
+        self.sensor = Sensor(truth, range_m, fov_deg)
+        self.observations = Observations(lake_map)
+
+    def sense(self, x, y, yaw):
+        """Look from map-frame (x, y) metres facing ``yaw``; tell whether it saw anything new."""
+        new_land, new_water = self.observations.add(self.truth, self.sensor.visible(x, y, yaw))
+        return bool(new_land or new_water)
+
+    def observed_map(self):
+        """Return what was seen as a LakeMap: UNKNOWN where nothing was, the truth elsewhere."""
+        return LakeMap(self.observations.grid.copy(), self.lake_map.resolution,
+                       self.lake_map.origin)
+
+    def sweepable_on(self, grid_map):
+        """
+        Return bool [y, x] over a counting grid: the cells whose centre is the truth's water.
+
+        The real lake's water as progress counts it on a grid of another cell size or angle.
+        """
+        height, width = grid_map.occupancy.shape
+        ys, xs = np.indices((height, width))
+        centres = cell_centres(np.column_stack([xs.ravel(), ys.ravel()]), grid_map)
+        cells = points_to_cells(centres, self.truth)
+        truth_height, truth_width = self.truth.occupancy.shape
+        inside = (cells[:, 0] >= 0) & (cells[:, 0] < truth_width) & (cells[:, 1] >= 0) & \
+            (cells[:, 1] < truth_height)
+        water = np.zeros(len(cells), dtype=bool)
+        water[inside] = self.truth.water[cells[inside, 1], cells[inside, 0]]
+        return water.reshape(height, width)

@@ -7,10 +7,69 @@ cell's point on the segment, and every entry is one visit.  On a path of cell ce
 exactly the route's visits, so the boat's repetition rate equals the planner's.
 """
 
+import math
+
 from lake_coverage.geometry import points_to_cells, travel_headings
 from lake_coverage.preparation import reachable_from
 from lake_coverage.route import distinct_values, repetition_rate
 import numpy as np
+
+
+def path_cell_entries(points, lake_map):
+    """
+    Return (cells, along, xs, ys) of a polyline (N x 2 map metres) over ``lake_map``'s grid.
+
+    ``cells`` is the (x, y) cell of each point; ``xs[i], ys[i]`` is every cell a segment enters
+    (``geometry.line_cells``, its first cell left out), in order, and ``along[i]`` how far
+    along the path, metres, the boat is when it enters it.  All segments at once.
+    """
+    cells = points_to_cells(points, lake_map)
+    segment_lengths = np.hypot(*np.diff(points, axis=0).T) if len(points) > 1 \
+        else np.zeros(0)
+    cumulative = np.concatenate([[0.0], np.cumsum(segment_lengths)])
+    steps = np.diff(cells, axis=0)
+    counts = np.abs(steps).max(axis=1) if len(steps) else np.zeros(0, dtype=np.int64)
+    segment = np.repeat(np.arange(len(counts)), counts)
+    step = np.arange(len(segment)) - np.repeat(np.cumsum(counts) - counts, counts) + 1
+    fraction = step / counts[segment] if len(segment) else np.zeros(0)
+    entry_x = np.rint(cells[segment, 0] + fraction * steps[segment, 0]).astype(np.int64)
+    entry_y = np.rint(cells[segment, 1] + fraction * steps[segment, 1]).astype(np.int64)
+    entry_along = cumulative[segment] + fraction * segment_lengths[segment]
+    return cells, entry_along, entry_x, entry_y
+
+
+#: Points of a path looked at for land, per map cell of its length.
+LAND_SAMPLES_PER_CELL = 10
+
+
+def first_land_along(points, lake_map):
+    """
+    Return how far along a polyline (N x 2 map metres) it first is in land of ``lake_map``.
+
+    The path is looked at every tenth of a cell (``LAND_SAMPLES_PER_CELL``), corners of land
+    cells included, so the answer is at most a tenth of a cell past where it enters land.
+    0.0 when it starts on land, ``math.inf`` when it never enters land.  Off the map is land.
+    """
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    lengths = np.hypot(*np.diff(points, axis=0).T) if len(points) > 1 else np.zeros(0)
+    cumulative = np.concatenate([[0.0], np.cumsum(lengths)])
+    spacing = lake_map.resolution / LAND_SAMPLES_PER_CELL
+    pieces = np.maximum(1, np.ceil(lengths / spacing).astype(np.int64))
+    segment = np.repeat(np.arange(len(lengths)), pieces)
+    fraction = (np.arange(len(segment)) - np.repeat(np.cumsum(pieces) - pieces, pieces)) \
+        / np.repeat(pieces, pieces)
+    samples = np.concatenate([points[segment] + fraction[:, None] *
+                              (points[segment + 1] - points[segment]), points[-1:]])
+    along = np.concatenate([cumulative[segment] + fraction * lengths[segment],
+                            cumulative[-1:]])
+    cells = points_to_cells(samples, lake_map)
+    height, width = lake_map.occupancy.shape
+    inside = (cells[:, 0] >= 0) & (cells[:, 0] < width) & (cells[:, 1] >= 0) & \
+        (cells[:, 1] < height)
+    land = ~inside
+    land[inside] = ~lake_map.water[cells[inside, 1], cells[inside, 0]]
+    hits = np.flatnonzero(land)
+    return float(along[hits[0]]) if len(hits) else math.inf
 
 
 class VisitCounts:
@@ -80,15 +139,18 @@ class BoatSimulation(VisitCounts):
     The boat's state on one map: visit counts, distance and time sailed, and the current path.
 
     Visit counts persist across paths (they are what the boat really did); a new path starts
-    from its first pose.
+    from its first pose.  ``sweepable`` (bool [y, x], or None for all the water) is the water
+    progress counts: the cells of the real lake when the map shows land it does not have.
     """
 
-    def __init__(self, lake_map):
+    def __init__(self, lake_map, sweepable=None):
         super().__init__(lake_map.occupancy.shape)
         self.lake_map = lake_map
+        self.sweepable = sweepable
         self.distance_m = 0.0
         self.time_s = 0.0
         self._points = np.zeros((0, 2))
+        self._first_cell = None
         self._headings = np.zeros(0)
         self._cumulative = np.zeros(1)
         # (how far along the path, x, y) of every cell the path enters, in order.
@@ -121,16 +183,7 @@ class BoatSimulation(VisitCounts):
         segment_lengths = np.hypot(*np.diff(points, axis=0).T) if len(points) > 1 \
             else np.zeros(0)
         cumulative = np.concatenate([[0.0], np.cumsum(segment_lengths)])
-        # Every cell each segment enters (geometry.line_cells, its first cell left out), and
-        # how far along the path the boat is when it enters it: all segments at once.
-        steps = np.diff(cells, axis=0)
-        counts = np.abs(steps).max(axis=1) if len(steps) else np.zeros(0, dtype=np.int64)
-        segment = np.repeat(np.arange(len(counts)), counts)
-        step = np.arange(len(segment)) - np.repeat(np.cumsum(counts) - counts, counts) + 1
-        fraction = step / counts[segment] if len(segment) else np.zeros(0)
-        entry_x = np.rint(cells[segment, 0] + fraction * steps[segment, 0]).astype(np.int64)
-        entry_y = np.rint(cells[segment, 1] + fraction * steps[segment, 1]).astype(np.int64)
-        entry_along = cumulative[segment] + fraction * segment_lengths[segment]
+        _, entry_along, entry_x, entry_y = path_cell_entries(points, self.lake_map)
         if not water[cells[0, 1], cells[0, 0]]:
             raise ValueError(f'the path starts on cell ({cells[0, 0]}, {cells[0, 1]}), '
                              f'which is not water')
@@ -145,10 +198,36 @@ class BoatSimulation(VisitCounts):
         self._next_entry = 0
         self._along = 0.0
         self.finished = False
-        self._count_reachable(reachable_from(water, (int(cells[0, 0]), int(cells[0, 1]))))
+        self._first_cell = (int(cells[0, 0]), int(cells[0, 1]))
+        self._count_reachable(self._reachable_water())
         first = (int(cells[0, 0]), int(cells[0, 1]))
         if first != self._current_cell:
             self._enter(*first)
+
+    def _reachable_water(self):
+        """Return the water progress counts: reachable from the path's start, and sweepable."""
+        water, (x, y) = self.lake_map.water, self._first_cell
+        if self.sweepable is None:
+            return reachable_from(water, (x, y))
+        if self.sweepable[y, x]:
+            return reachable_from(water & self.sweepable, (x, y))
+        return reachable_from(water, (x, y)) & self.sweepable
+
+    def set_sweepable(self, sweepable):
+        """Count progress on ``sweepable`` water (bool [y, x], None: all) from now on."""
+        self.sweepable = sweepable
+        if len(self._points):
+            self._count_reachable(self._reachable_water())
+
+    @property
+    def along_m(self):
+        """Return how far along the current path the boat is, metres."""
+        return self._along
+
+    @property
+    def path_points(self):
+        """Return float (N, 2): the current path, map metres."""
+        return self._points
 
     def is_current_path(self, points):
         """Tell whether ``points`` (N x 2 metres) is the path being sailed now."""

@@ -57,8 +57,8 @@ def test_foxglove_layout_is_what_the_sdk_writes_and_shows_the_nodes_topics():
     assert scene['content']['panelType'] == 'ThreeDee'
     assert scene['content']['config']['followTf'] == 'map'
     assert set(scene['content']['config']['topics']) == {
-        '/map', '/coverage_grid', '/coverage/visit_counts', '/coverage_path', '/boat/pose',
-        '/boat/odom'}
+        '/map', '/coverage_grid', '/coverage/observed_map', '/coverage/visit_counts',
+        '/coverage_path', '/boat/pose', '/boat/odom'}
     paths = {series['value'] for panel in plots['content']['items']
              for series in panel['content']['config']['paths']}
     assert paths == {'/coverage/progress.data', '/coverage/repetition_rate.data',

@@ -5,7 +5,7 @@ import math
 from lake_coverage.geometry import cell_centres, line_cells, points_to_cells, travel_headings
 from lake_coverage.maps import lake_map_from_matrix, LakeMap
 from lake_coverage.planning import plan_coverage
-from lake_coverage.simulation import BoatSimulation
+from lake_coverage.simulation import BoatSimulation, first_land_along
 import numpy as np
 import pytest
 
@@ -101,3 +101,17 @@ def test_running_counters_equal_a_recount_of_the_grid(paper_lake):
             (counts.sum() - (counts > 0).sum()) / (counts > 0).sum())
         assert boat.progress() == pytest.approx(
             ((counts > 0) & boat.reachable).sum() / boat.reachable.sum())
+
+
+def test_first_land_along_finds_where_a_path_meets_land_to_a_tenth_of_a_cell():
+    occupancy = np.zeros((5, 10), dtype=np.int8)
+    occupancy[2, 6] = 100
+    lake_map = LakeMap(occupancy, 2.0, (0.0, 0.0, 0.0))
+    # Along y = 5 m (row 2) from x = 1 m: the land cell begins at x = 12 m, 11 m along.
+    assert first_land_along([[1.0, 5.0], [19.0, 5.0]], lake_map) == pytest.approx(11.0, abs=0.2)
+    assert first_land_along([[1.0, 5.0], [19.0, 5.0]], lake_map) >= 11.0
+    assert first_land_along([[1.0, 1.0], [19.0, 1.0]], lake_map) == math.inf
+    assert first_land_along([[13.0, 5.0], [1.0, 5.0]], lake_map) == 0.0
+    # A diagonal that clips the land cell's corner (12, 6) m is caught too.
+    assert first_land_along([[10.0, 7.9], [12.5, 5.4]], lake_map) < math.inf
+    assert first_land_along([[1.0, 1.0], [25.0, 1.0]], lake_map) == pytest.approx(19.0, abs=0.2)

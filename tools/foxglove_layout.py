@@ -4,8 +4,8 @@ Write ``config/lake_coverage.foxglove.json``, the Foxglove layout of the live vi
 The layout is built with the Foxglove SDK's own layout classes (``foxglove.layouts``), so that
 its JSON is the schema Foxglove reads rather than one copied by hand:
 
-- a 3D panel, seen from above in the ``map`` frame: the map, the coverage grid, the visit
-  counts, the path, the boat's pose and odometry;
+- a 3D panel, seen from above in the ``map`` frame: the map, the coverage grid, what the
+  boat's sensor found, the visit counts, the path, the boat's pose and odometry;
 - two plots: coverage progress, and the repetition rate with the cross-track error.
 
 ``python tools/foxglove_layout.py`` rewrites the file; ``test_foxglove_layout`` checks that the
@@ -21,8 +21,8 @@ import foxglove.layouts as fl
 LAYOUT = Path(__file__).resolve().parents[1] / 'config' / 'lake_coverage.foxglove.json'
 
 #: The topics the 3D panel draws, in the order they are listed.
-SCENE_TOPICS = ('/map', '/coverage_grid', '/coverage/visit_counts', '/coverage_path',
-                '/boat/pose', '/boat/odom')
+SCENE_TOPICS = ('/map', '/coverage_grid', '/coverage/observed_map', '/coverage/visit_counts',
+                '/coverage_path', '/boat/pose', '/boat/odom')
 #: The plotted message paths, by panel title.
 PLOTS = {'coverage progress': ('/coverage/progress.data',),
          'repetition rate and cross-track error': ('/coverage/repetition_rate.data',
@@ -37,6 +37,10 @@ def scene():
         # The coverage grid is the map at the tool's width: hidden until asked for.
         '/coverage_grid': fl.BaseRendererRosOccupancyGridTopicSettings(
             visible=False, color_mode='map', alpha=0.5),
+        # What the boat's sensor has seen: obstacles found, over the map.
+        '/coverage/observed_map': fl.BaseRendererRosOccupancyGridTopicSettings(
+            visible=True, color_mode='custom', min_color='#00000000', max_color='#d62728ff',
+            unknown_color='#00000000', invalid_color='#00000000', alpha=0.9),
         # Visit counts run from 0 (water not yet visited) to a few; -1 is off the water.
         '/coverage/visit_counts': fl.BaseRendererRosOccupancyGridTopicSettings(
             visible=True, color_mode='custom', min_color='#1e90ff33', max_color='#ff3030ff',

@@ -30,15 +30,17 @@ import time
 from geometry_msgs.msg import PoseStamped
 from lake_coverage.errors import LakeCoverageError
 from lake_coverage.geo import parse_geo_message
+from lake_coverage.maps import load_map
 from lake_coverage.messages import (
-    navsat_fix, occupancy_grid_to_lake_map, odometry, path_to_points, path_to_poses,
-    pose_stamped, visit_count_grid, visited_grid_cells)
+    lake_map_to_occupancy_grid, navsat_fix, occupancy_grid_to_lake_map, odometry,
+    path_to_points, path_to_poses, pose_stamped, visit_count_grid, visited_grid_cells)
 from lake_coverage.nodes.common import (
     boat_model, describe, exit_with, LakeCoverageNode, LATCHED_QOS, run_node, StartupError,
     turn_radius_refused)
 from lake_coverage.nodes.recording import NodeRecording
 from lake_coverage.recording import RecordingError
-from lake_coverage.simulation import BoatSimulation
+from lake_coverage.sensing import LakeSensing
+from lake_coverage.simulation import BoatSimulation, first_land_along
 from lake_coverage.steering import SteeringBoat
 from nav_msgs.msg import GridCells, OccupancyGrid, Odometry, Path
 import numpy as np
@@ -85,6 +87,22 @@ class Boat(LakeCoverageNode):
             self.declare_parameter(f'current_{axis}_mps', 0.0, describe(
                 f'kinematic boat: steady current along the map {axis} axis, m/s',
                 floating_point_range=[FloatingPointRange(from_value=-100.0, to_value=100.0)]))
+        self.declare_parameter('truth_map_yaml', '', describe(
+            'the real lake: a Nav2 map on the grid of /map with what /map does not show; the '
+            'boat senses it and never enters its land; empty: /map itself; read at start-up',
+            read_only=True))
+        self.declare_parameter('sensor_range_m', math.nan, describe(
+            "how far the sensor sees, metres; NaN: 10 of the map's cells; read at start-up",
+            read_only=True))
+        self.declare_parameter('sensor_fov_deg', 360.0, describe(
+            'sensor field of view about the heading, degrees; read at start-up', read_only=True,
+            floating_point_range=[FloatingPointRange(from_value=1.0, to_value=360.0)]))
+        self.declare_parameter('observed_map_rate_hz', 2.0, describe(
+            'how often /coverage/observed_map is published while the sensor finds something, Hz',
+            floating_point_range=[FloatingPointRange(from_value=0.1, to_value=50.0)]))
+        self.declare_parameter('blocked_timeout_s', 60.0, describe(
+            'wall seconds to wait at a path blocked by land before reporting that no new path '
+            'came', floating_point_range=[FloatingPointRange(from_value=0.0, to_value=1.0e6)]))
         self.declare_parameter('record_path', '', describe(
             'write a rosbag2 recording (MCAP) of the run into this new directory; empty: none; '
             'read at start-up', read_only=True))
@@ -98,6 +116,21 @@ class Boat(LakeCoverageNode):
         # The path being sailed, or waiting for a grid: sailed again when the grid changes.
         self.path_message = None
         self.reported = True
+        self.truth = None
+        if self.get_parameter('truth_map_yaml').value:
+            try:
+                self.truth = load_map(self.get_parameter('truth_map_yaml').value)
+            except LakeCoverageError as error:
+                raise StartupError(f'cannot read truth_map_yaml: {error}') from None
+        range_m = self.get_parameter('sensor_range_m').value
+        if not (math.isnan(range_m) or 0.0 < range_m < math.inf):
+            raise StartupError(f'sensor_range_m must be a positive number of metres, or NaN '
+                               f"(10 of the map's cells), got {range_m}")
+        self.sensing = None
+        self._land_along = math.inf
+        self._blocked_since = None
+        self._timeout_reported = False
+        self._observed_dirty = False
         self.recording = None
         if self.get_parameter('record_path').value:
             try:
@@ -112,6 +145,8 @@ class Boat(LakeCoverageNode):
             OccupancyGrid, 'coverage/visit_counts', LATCHED_QOS)
         self.progress_publisher = create_publisher(Float32, 'coverage/progress', 10)
         self.repetition_publisher = create_publisher(Float32, 'coverage/repetition_rate', 10)
+        self.observed_publisher = create_publisher(OccupancyGrid, 'coverage/observed_map',
+                                                   LATCHED_QOS)
         if self.steer:
             self.odom_publisher = create_publisher(Odometry, 'boat/odom', 10)
             self.cross_track_publisher = create_publisher(Float32, 'boat/cross_track_error', 10)
@@ -128,6 +163,8 @@ class Boat(LakeCoverageNode):
         self._started_wall = None
         self._counts_dirty = False
         self.timer = self.create_timer(1.0 / self.get_parameter('rate_hz').value, self._tick)
+        self.observed_timer = self.create_timer(
+            1.0 / self.get_parameter('observed_map_rate_hz').value, self._publish_observed)
         self.get_logger().info('waiting for /map and /coverage_path')
 
     def destroy_node(self):
@@ -146,8 +183,10 @@ class Boat(LakeCoverageNode):
     def _new_simulation(self, lake_map):
         """Return the boat for a grid: the kinematic one with ``steer``, else the sliding one."""
         if not self.steer:
-            return BoatSimulation(lake_map)
+            return BoatSimulation(lake_map, self._sweepable(lake_map))
         land = self.grids['map'][0] if self.grids['map'] else lake_map
+        if self.sensing is not None:
+            land = self.sensing.truth
         model = boat_model(*(self.get_parameter(name).value for name in (
             'speed_mps', 'turn_radius_m', 'yaw_rate_dps'))).resolved(lake_map.resolution)
         hull = self.get_parameter('hull_width_m').value or lake_map.resolution
@@ -168,6 +207,8 @@ class Boat(LakeCoverageNode):
             self.get_logger().error(f'ignored {topic}: {error}')
             return
         self.grids[topic] = (lake_map, message.header.frame_id or 'map')
+        if topic == 'map':
+            self._watch(lake_map)
         lake_map, frame_id = self.grids['coverage_grid'] or self.grids['map']
         if self.simulation is not None and same_grid(self.simulation.lake_map, lake_map) \
                 and frame_id == self.frame_id:
@@ -188,6 +229,47 @@ class Boat(LakeCoverageNode):
         self._last_tick = None
         if self.path_message is not None:
             self._on_path(self.path_message)
+
+    def _watch(self, lake_map):
+        """Sense the truth (or the map itself) beside a new /map; what was seen starts afresh."""
+        truth = self.truth if self.truth is not None else lake_map
+        range_m = self.get_parameter('sensor_range_m').value
+        if math.isnan(range_m):
+            range_m = 10.0 * lake_map.resolution
+        try:
+            self.sensing = LakeSensing(lake_map, truth, range_m,
+                                       self.get_parameter('sensor_fov_deg').value)
+        except LakeCoverageError as error:
+            self.get_logger().error(f'ignored truth_map_yaml for this /map: {error}; sensing '
+                                    '/map itself')
+            self.sensing = LakeSensing(lake_map, lake_map, range_m,
+                                       self.get_parameter('sensor_fov_deg').value)
+        self._observed_dirty = True
+        # The path being sailed may have come first: check it against this truth now.
+        self._land_along = None
+        if isinstance(self.simulation, BoatSimulation) and \
+                self.simulation.lake_map.occupancy.shape == lake_map.occupancy.shape:
+            self.simulation.set_sweepable(self._sweepable(self.simulation.lake_map))
+        if self.truth is not None and self.sensing.truth is self.truth:
+            hidden = int((lake_map.water & ~self.truth.water).sum())
+            self.get_logger().info(f'sensing the truth map within {range_m:g} m: {hidden} '
+                                   "cells of the map's water are land in it")
+
+    @property
+    def _has_truth(self):
+        """Tell whether the boat senses a truth map other than /map."""
+        return self.sensing is not None and self.sensing.truth is not self.sensing.lake_map
+
+    def _sweepable(self, grid_map):
+        """Return the truth's water on a counting grid, or None without a truth."""
+        return self.sensing.sweepable_on(grid_map) if self._has_truth else None
+
+    def _publish_observed(self):
+        if not self._observed_dirty or self.sensing is None:
+            return
+        self._observed_dirty = False
+        self.observed_publisher.publish(lake_map_to_occupancy_grid(
+            self.sensing.observed_map(), self.frame_id, self.get_clock().now().to_msg()))
 
     def _on_geo(self, message):
         try:
@@ -210,6 +292,11 @@ class Boat(LakeCoverageNode):
             # A restarted planner republishes the same latched path: sail on.
             self.get_logger().info('got the path being sailed again; sailing on')
             return
+        if isinstance(self.simulation, BoatSimulation) and self._has_truth and \
+                first_land_along(points[:1], self.sensing.truth) == 0.0:
+            self.get_logger().error('ignored path: its first pose is on land the map does not '
+                                    'show; keeping the current path')
+            return
         try:
             if isinstance(self.simulation, SteeringBoat):
                 # The steered boat follows the headings and pivots of the poses.
@@ -221,6 +308,9 @@ class Boat(LakeCoverageNode):
             return
         self.path_message = message
         self.reported = False
+        self._blocked_since = None
+        self._timeout_reported = False
+        self._land_along = None
         self._counts_dirty = True
         self._started_wall = time.monotonic()
         self._last_tick = self._started_wall
@@ -238,13 +328,48 @@ class Boat(LakeCoverageNode):
             if isinstance(simulation, SteeringBoat):
                 simulation.advance(seconds)
             else:
-                simulation.advance(seconds, self.get_parameter('speed_mps').value)
+                speed = self.get_parameter('speed_mps').value
+                simulation.advance(self._unblocked_seconds(simulation, seconds, speed, now),
+                                   speed)
+        if self.sensing is not None:
+            self._observed_dirty |= self.sensing.sense(*simulation.pose())
         self._counts_dirty |= simulation.visits != visits_before
         self._publish(simulation)
         if simulation.finished and not self.reported:
             self.reported = True
             self.get_logger().info(f'path done: {simulation.summary()} '
                                    f'({now - self._started_wall:.1f} s wall clock)')
+
+    def _unblocked_seconds(self, simulation, seconds, speed, now):
+        """
+        Return how much of ``seconds`` the sliding boat may sail before the truth's land.
+
+        It stops half a cell short of the first land the path enters, says so once, and says
+        again once ``blocked_timeout_s`` has passed with no new path.
+        """
+        if self._land_along is None:
+            # Where the path first runs into the truth's land: once per path and truth.
+            self._land_along = first_land_along(simulation.path_points, self.sensing.truth) \
+                if self._has_truth else math.inf
+        if math.isinf(self._land_along):
+            return seconds
+        room = self._land_along - 0.5 * self.sensing.lake_map.resolution - simulation.along_m
+        if seconds * speed <= room:
+            return seconds
+        if self._blocked_since is None:
+            self._blocked_since = now
+            x, y, _ = simulation.pose()
+            self.get_logger().warning(
+                f'the path runs into land the map does not show, '
+                f'{self._land_along - simulation.along_m:.1f} m ahead; stopped at '
+                f'({x:.1f}, {y:.1f}) m, waiting for a new path (at most '
+                f'{self.get_parameter("blocked_timeout_s").value:g} s)')
+        elif not self._timeout_reported and \
+                now - self._blocked_since > self.get_parameter('blocked_timeout_s').value:
+            self._timeout_reported = True
+            self.get_logger().error('no new path came within blocked_timeout_s; still '
+                                    'stopped before the land, keeping the visit counts')
+        return max(0.0, room) / speed
 
     def _publish(self, simulation):
         stamp = self.get_clock().now().to_msg()

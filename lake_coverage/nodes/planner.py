@@ -15,36 +15,50 @@ clearance from the surveyed shoreline too, and two more latched topics follow ea
 ``/datum`` (sensor_msgs/NavSatFix: the latitude and longitude of the map frame's origin) and
 ``/coverage_path_geo`` (std_msgs/String: the sailed path as GeoJSON in longitude and latitude,
 with the CRS, the datum, the figures and the mission's waypoint count in its properties).
+
+While the boat sails, the planner listens to what it has seen (``/coverage/observed_map``), its
+visit counts and its pose (``/boat/pose``).  When an observation puts land on the part of the
+path not yet sailed, or shows water the map did not have, it plans the water not yet swept
+again from the boat's cell (``replanning.remainder_for_observation``) and publishes that path;
+``/coverage_grid`` stays as it was, so that the boat's visit counts carry on.  Water the boat
+can no longer reach is published on ``/coverage/unreachable_water`` (nav_msgs/GridCells) and
+logged in cells and m2.
 """
 
 import json
 import math
 import threading
+import time
 from typing import NamedTuple
 
-from geometry_msgs.msg import PoseWithCovarianceStamped
+from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
 from lake_coverage.boat_model import BoatModel, DEFAULT_SPEED_MPS, DEFAULT_YAW_RATE_DPS
 from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.errors import LakeCoverageError, PlanningCancelled, PlanningInputError
 from lake_coverage.geo import NO_GEO_REFERENCE, parse_geo_message
 from lake_coverage.geometry import points_to_cells
 from lake_coverage.lanes import align_lanes
+from lake_coverage.maps import UNKNOWN
 from lake_coverage.messages import (
     lake_map_to_occupancy_grid, navsat_fix, occupancy_grid_to_lake_map, PATH_MODES,
-    poses_to_path, route_to_path)
+    poses_to_path, route_to_path, visited_grid_cells)
 from lake_coverage.missions import build_mission, geojson_document, route_properties
 from lake_coverage.nodes.common import (
     boat_model, describe, exit_with, LakeCoverageNode, LATCHED_QOS, run_node,
     turn_radius_refused)
-from lake_coverage.planners import DEFAULT_PLANNER, PLANNERS
+from lake_coverage.planners import DEFAULT_PLANNER, get_planner, PLANNERS
 from lake_coverage.planning import plan_coverage
+from lake_coverage.replanning import remainder_for_observation
 from lake_coverage.sailing import sail_route
-from nav_msgs.msg import OccupancyGrid, Path
+from nav_msgs.msg import GridCells, OccupancyGrid, Path
+import numpy as np
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, SetParametersResult
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import NavSatFix
 from std_msgs.msg import String
 
+#: How long a restarted planner waits for a sailing boat's latched state before its first path.
+BOAT_STATE_WAIT_S = 3.0
 PLAN_PARAMETERS = ('planner', 'connectivity', 'start_x', 'start_y', 'path_mode', 'tool_width_m',
                    'hull_width_m', 'safety_margin_m', 'speed_mps', 'turn_radius_m',
                    'yaw_rate_dps', 'lane_angle_deg')
@@ -138,6 +152,19 @@ class Planner(LakeCoverageNode):
         self.create_subscription(String, 'map_geo_reference', self._on_geo, LATCHED_QOS)
         self.create_subscription(PoseWithCovarianceStamped, 'initialpose',
                                  self._on_initial_pose, 10)
+        # What the boat saw and did, for replanning what is left of the path.
+        self.sailing = None
+        self._waited_for_boat = False
+        self.observed = None
+        self.visit_counts = None
+        self.boat_xy = None
+        self.unreachable_publisher = self.create_publisher(
+            GridCells, 'coverage/unreachable_water', LATCHED_QOS)
+        self.create_subscription(OccupancyGrid, 'coverage/observed_map', self._on_observed,
+                                 LATCHED_QOS)
+        self.create_subscription(OccupancyGrid, 'coverage/visit_counts', self._on_visit_counts,
+                                 LATCHED_QOS)
+        self.create_subscription(PoseStamped, 'boat/pose', self._on_boat_pose, 10)
         self._wake = threading.Condition()
         self._cancel = threading.Event()
         self._pending = None
@@ -208,6 +235,45 @@ class Planner(LakeCoverageNode):
             self._parameter('start_x', float(position.x)),
             self._parameter('start_y', float(position.y))])
 
+    def _on_visit_counts(self, message):
+        try:
+            counts = occupancy_grid_to_lake_map(message).occupancy
+        except LakeCoverageError as error:
+            self.get_logger().error(f'ignored /coverage/visit_counts: {error}')
+            return
+        self.visit_counts = np.maximum(counts.astype(np.int64), 0)
+
+    def _on_boat_pose(self, message):
+        position = message.pose.position
+        if math.isfinite(position.x) and math.isfinite(position.y):
+            self.boat_xy = (float(position.x), float(position.y))
+
+    def _on_observed(self, message):
+        received = time.perf_counter()
+        try:
+            observed = occupancy_grid_to_lake_map(message)
+        except LakeCoverageError as error:
+            self.get_logger().error(f'ignored /coverage/observed_map: {error}')
+            return
+        self.observed = (observed, received)
+        sailing = self.sailing
+        if sailing is None or self.boat_xy is None:
+            return
+        if observed.occupancy.shape != sailing.lake_map.occupancy.shape or \
+                observed.resolution != sailing.lake_map.resolution or \
+                not np.allclose(observed.origin, sailing.lake_map.origin):
+            self.get_logger().error(
+                f'ignored /coverage/observed_map: {observed.width} x {observed.height} cells of '
+                f'{observed.resolution:g} m at {observed.origin}, not the grid of /map')
+            return
+        with self._wake:
+            if isinstance(self._pending, PlanRequest):
+                # A new plan of the whole map is waiting: it comes first.
+                return
+            self._pending = RemainderRequest(observed.occupancy, self.visit_counts,
+                                             self.boat_xy, received)
+            self._wake.notify()
+
     @staticmethod
     def _parameter(name, value):
         return Parameter(name, Parameter.Type.DOUBLE, value)
@@ -244,7 +310,10 @@ class Planner(LakeCoverageNode):
                 request, self._pending = self._pending, None
                 self._cancel.clear()
             try:
-                self._plan(request)
+                if isinstance(request, RemainderRequest):
+                    self._plan_remainder(request)
+                else:
+                    self._plan(request)
             except (MemoryError, ValueError, RuntimeError) as error:
                 # A defect or an exhausted machine must not end the planning thread: the node
                 # keeps its last good path and plans the next request.
@@ -289,7 +358,12 @@ class Planner(LakeCoverageNode):
             return
         # The grid first: a boat that counts visits on it should have it before the path.
         self.grid_publisher.publish(grid)
-        self.path_publisher.publish(path)
+        self.sailing = Sailing(request.lake_map, angle, chosen.shift_cells if chosen else 0,
+                               request.boat, route.cells, route.grid.lake_map, request)
+        if not self._resume():
+            self.path_publisher.publish(path)
+        self.unreachable_publisher.publish(visited_grid_cells(
+            np.zeros((0, 2), dtype=np.int64), route.grid.lake_map, request.frame_id, stamp))
         if geo_path is None and self._geo_published:
             # The map is no longer placed on the Earth: say so on the latched topics rather
             # than leave the last map's datum and route there.
@@ -340,6 +414,87 @@ class Planner(LakeCoverageNode):
             f'{sailed.too_close_m:.1f} m of path closer; swept coverage '
             f'{sailed.swept_coverage:.1%}, {sailed.swept_twice_m2:.1f} m2 swept twice')
 
+    def _resume(self):
+        """
+        Plan from the boat instead of from the start, when it has sailed and sensed already.
+
+        A planner restarted while the boat sails with a truth map (it has published what it
+        observed, and its visit counts) plans what is left, not the whole lake again.  Returns
+        whether it did.
+        """
+        self._wait_for_a_sailing_boat()
+        sailing, counts, observed = self.sailing, self.visit_counts, self.observed
+        if observed is None or counts is None or self.boat_xy is None or \
+                counts.shape != sailing.grid_map.occupancy.shape or not counts.any() or \
+                observed[0].occupancy.shape != sailing.lake_map.occupancy.shape:
+            return False
+        seen = observed[0].occupancy != UNKNOWN
+        if not (observed[0].occupancy[seen] != sailing.lake_map.occupancy[seen]).any():
+            # The boat found nothing the map does not show: its path is the map's own route.
+            return False
+        self.get_logger().info('the boat has sailed and sensed already: planning what is '
+                               'left from where it is')
+        return self._plan_remainder(RemainderRequest(observed[0].occupancy, counts,
+                                                     self.boat_xy, time.perf_counter()),
+                                    always=True)
+
+    def _wait_for_a_sailing_boat(self):
+        """
+        Before this node's first path, wait a moment for a boat that is already sailing.
+
+        Its latched visit counts and observations, and its pose, take a moment to arrive after
+        a restart; without them the planner would send a boat that has sailed half the lake
+        back to the start.  Only the first plan waits, and only when a boat publishes.
+        """
+        if self._waited_for_boat:
+            return
+        self._waited_for_boat = True
+        if self.count_publishers('coverage/visit_counts') == 0:
+            return
+        deadline = time.monotonic() + BOAT_STATE_WAIT_S
+        while time.monotonic() < deadline and not self._stopping and (
+                self.visit_counts is None or self.boat_xy is None or self.observed is None):
+            time.sleep(0.05)
+
+    def _plan_remainder(self, request, always=False):
+        """
+        Plan the unswept water again from the boat, when its observation asks for it.
+
+        ``always`` plans it even when the observation changes nothing left to sail.  Returns
+        whether a path was published.
+        """
+        sailing = self.sailing
+        plan = sailing.request
+        try:
+            remainder = remainder_for_observation(
+                sailing.lake_map, request.observed, sailing.lane_angle_deg, sailing.lane_shift,
+                sailing.boat, sailing.cells, request.visit_counts, request.boat_xy,
+                plan.planner, plan.connectivity or get_planner(plan.planner).default_connectivity,
+                always)
+        except LakeCoverageError as error:
+            self.get_logger().error(f'cannot replan the rest: {error}; keeping the path')
+            return False
+        if remainder.cells is None:
+            return False
+        grid_map = sailing.grid_map
+        stamp = self.get_clock().now().to_msg()
+        mode = 'cells' if plan.path_mode == 'sailed' else plan.path_mode
+        path = route_to_path(remainder.cells, grid_map, plan.frame_id, stamp, mode)
+        if self._pending is not None and isinstance(self._pending, PlanRequest):
+            return False
+        self.path_publisher.publish(path)
+        self.sailing = sailing._replace(cells=remainder.cells)
+        unreachable_y, unreachable_x = np.nonzero(remainder.unreachable)
+        self.unreachable_publisher.publish(visited_grid_cells(
+            np.column_stack([unreachable_x, unreachable_y]), grid_map, plan.frame_id, stamp))
+        area = len(unreachable_x) * grid_map.resolution ** 2
+        self.get_logger().info(
+            f'replanned the rest ({remainder.reason}) from cell {remainder.start} in '
+            f'{time.perf_counter() - request.received:.3f} s: {len(remainder.cells)} route '
+            f'cells ({len(path.poses)} poses, path_mode {mode}); unreachable water '
+            f'{len(unreachable_x)} cells, {area:.1f} m2')
+        return True
+
     def destroy_node(self):
         """Stop the worker (abandoning any plan in progress), then destroy the node."""
         with self._wake:
@@ -364,6 +519,27 @@ class PlanRequest(NamedTuple):
     boat: BoatGeometry
     model: BoatModel
     lane_angle_deg: float
+
+
+class RemainderRequest(NamedTuple):
+    """An observation to replan the rest of the path for, with the boat's state then."""
+
+    observed: object
+    visit_counts: object
+    boat_xy: tuple
+    received: float
+
+
+class Sailing(NamedTuple):
+    """The plan being sailed: what a replan of its rest needs."""
+
+    lake_map: object
+    lane_angle_deg: float
+    lane_shift: int
+    boat: BoatGeometry
+    cells: object
+    grid_map: object
+    request: PlanRequest
 
 
 def main(args=None):
