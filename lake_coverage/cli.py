@@ -170,9 +170,13 @@ def command_plan(arguments):
 
 def record_run(path, map_frame_map, route, speed_mps):
     """Write the run of ``route`` as a rosbag2 recording; a failure is an error."""
-    from lake_coverage.recording import RecordingError
     from lake_coverage.run_bags import record_planned_run
-    recorder = record_planned_run(path, map_frame_map, route, speed_mps)
+    _report_recording(record_planned_run(path, map_frame_map, route, speed_mps), path)
+
+
+def _report_recording(recorder, path):
+    """Print what a finished recording holds; a recording that failed is an error."""
+    from lake_coverage.recording import RecordingError
     if recorder.failure is not None:
         raise RecordingError(recorder.failure)
     counts = recorder.counts
@@ -208,6 +212,9 @@ def command_sail(arguments):
     from lake_coverage.replanning import sail_with_replanning
     lake_map = load_map(arguments.map, arguments.max_map_cells)
     truth = load_map(arguments.truth, arguments.max_map_cells)
+    if arguments.bag:
+        from lake_coverage.recording import refuse_existing
+        refuse_existing(arguments.bag)
     boat = BoatGeometry(arguments.tool_width, arguments.hull_width, arguments.safety_margin)
     model = BoatModel(arguments.speed, arguments.turn_radius, arguments.yaw_rate)
     model.resolved(boat.resolved(lake_map.resolution).tool_width_m)
@@ -253,6 +260,10 @@ def command_sail(arguments):
                   f"repetition {report['repetition_rate']:.1%}, {report['replans']} replans\n"
                   f"{report['length_m']:,.0f} m, {report['obstacle_cells_found']} obstacle cells "
                   'found')
+    if arguments.bag:
+        from lake_coverage.run_bags import record_sail
+        _report_recording(record_sail(arguments.bag, lake_map, result, arguments.speed),
+                          arguments.bag)
     return 0
 
 
@@ -600,6 +611,10 @@ def build_parser():
                       help='write the track, the replans, the visit counts and the figures')
     sail.add_argument('--png', type=Path, metavar='OUT.png',
                       help='draw the truth, the map, what was found, the track and the visits')
+    sail.add_argument('--bag', type=Path, metavar='DIR',
+                      help='write the sail as a rosbag2 recording (MCAP) into this new '
+                           'directory: the map, the track as the path, the boat along it, its '
+                           'visit counts and what it observed')
     sail.set_defaults(handler=command_sail)
 
     replay = commands.add_parser(

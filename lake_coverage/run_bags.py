@@ -3,7 +3,8 @@ Recordings of a run as rosbag2 directories: written by ``plan --bag``, read back
 
 A run is what the three nodes publish: the map, the coverage grid and the path, then the boat's
 pose, progress, repetition rate and visit counts as it sails.  ``record_planned_run`` writes the
-same topics for a run without nodes, from the route and a simulated boat.  ``sailed_picture``
+same topics for a run without nodes, from the route and a simulated boat; ``record_sail`` for
+a ``lake-coverage sail``.  ``sailed_picture``
 draws what a boat sailed from a run's last messages; ``make demo`` draws it live and
 ``replay_picture`` draws it from a recording, so that the two pictures are the same.
 
@@ -14,9 +15,10 @@ publishes.  No ROS graph is needed.
 import time
 
 from lake_coverage.geometry import points_to_cells
+from lake_coverage.maps import LakeMap
 from lake_coverage.messages import (
     lake_map_to_occupancy_grid, message_class, message_type_name, occupancy_grid_to_lake_map,
-    path_to_points, pose_stamped, route_to_path, visit_count_grid)
+    path_to_points, pose_stamped, poses_to_path, route_to_path, visit_count_grid)
 from lake_coverage.recording import BagRecorder, read_bag, RecordingError
 from lake_coverage.render import draw_route
 from lake_coverage.simulation import BoatSimulation
@@ -160,3 +162,49 @@ def replay_picture(path, png):
         return sailed_picture(latest, png), counts
     except RecordingError as error:
         raise RecordingError(f'{path}: {error}') from None
+
+
+def record_sail(path, lake_map, result, speed_mps, frame_id='map', on_failure=None):
+    """
+    Write a ``lake-coverage sail`` as a new rosbag2 directory ``path``; return the recorder.
+
+    ``/map`` (the map the boat was given), ``/coverage_grid`` and ``/coverage_path`` (the track
+    the boat sailed, as the path: a sail has many routes), then the boat along its track, one
+    pose per ``1 / POSE_RATE_HZ`` boat seconds (at most ``MAX_POSES``), and at the end its
+    visit counts, progress, repetition rate and ``/coverage/observed_map``.  Boat time is
+    distance over ``speed_mps``.
+
+    :raises RecordingError: when ``path`` exists.
+    """
+    recorder = BagRecorder(path, on_failure)
+    start_ns = time.time_ns()
+
+    def write(topic, message, time_ns):
+        recorder.write(topic, message_type_name(type(message)), serialize_message(message),
+                       time_ns, latched=topic in LATCHED_TOPICS + ('/coverage/observed_map',))
+
+    stamp = _stamp(start_ns)
+    grid_map = result.grid.lake_map
+    track = result.track
+    write('/map', lake_map_to_occupancy_grid(lake_map, frame_id, stamp), start_ns)
+    write('/coverage_grid', lake_map_to_occupancy_grid(grid_map, frame_id, stamp), start_ns)
+    write('/coverage_path', poses_to_path(track, frame_id, stamp), start_ns)
+    lengths = np.hypot(*np.diff(track[:, :2], axis=0).T) if len(track) > 1 else np.zeros(0)
+    seconds = np.concatenate([[0.0], np.cumsum(lengths)]) / speed_mps
+    step = max(1.0 / POSE_RATE_HZ, float(seconds[-1]) / MAX_POSES)
+    picked = np.unique(np.searchsorted(seconds, np.arange(0.0, seconds[-1] + step, step)))
+    picked = np.unique(np.append(picked[picked < len(track)], len(track) - 1))
+    for index in picked.tolist():
+        time_ns = start_ns + int(round(seconds[index] * 1e9))
+        write('/boat/pose', pose_stamped(*track[index], frame_id, _stamp(time_ns)), time_ns)
+    end_ns = start_ns + int(round(seconds[-1] * 1e9))
+    stamp = _stamp(end_ns)
+    write('/coverage/visit_counts', visit_count_grid(result.visit_counts, grid_map, frame_id,
+                                                     stamp), end_ns)
+    write('/coverage/progress', Float32(data=result.coverage), end_ns)
+    write('/coverage/repetition_rate', Float32(data=result.repetition_rate), end_ns)
+    observed = LakeMap(result.observations.grid.copy(), lake_map.resolution, lake_map.origin)
+    write('/coverage/observed_map', lake_map_to_occupancy_grid(observed, frame_id, stamp),
+          end_ns)
+    recorder.close()
+    return recorder

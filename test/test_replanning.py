@@ -9,13 +9,14 @@ from conftest import example_count
 from hypothesis import given, HealthCheck, settings, strategies as st
 from lake_coverage.coverage_grid import build_coverage_grid
 from lake_coverage.errors import PlanningInputError
-from lake_coverage.maps import FREE, LakeMap, OCCUPIED, save_map
+from lake_coverage.maps import FREE, LakeMap, load_map, OCCUPIED, save_map
 from lake_coverage.obstacles import add_obstacles, KINDS
 from lake_coverage.preparation import reachable_from
 from lake_coverage.replanning import plan_remainder, repair_route, sail_with_replanning
 from lake_coverage.search import step_is_allowed
 from lake_coverage.sensing import Observations, Sensor
 from lake_coverage.synthetic import generate_lake
+from mcap_ros2.reader import read_ros2_messages
 import numpy as np
 import pytest
 
@@ -195,6 +196,11 @@ def test_sail_refuses_a_truth_on_another_grid_a_start_on_its_land_and_a_blind_se
         sail_with_replanning(lake, lake, 0.0)
 
 
+def load_grid_water(yaml_path):
+    """Return the water of a map, flat in OccupancyGrid order (the default boat's grid)."""
+    return load_map(yaml_path).water.ravel().tolist()
+
+
 def test_obstacles_and_sail_on_the_command_line(tmp_path):
     save_map(generate_lake(60, 44, 5), tmp_path / 'lake.yaml')
     made = subprocess.run([str(COMMAND), 'obstacles', str(tmp_path / 'lake.yaml'), '-o',
@@ -208,7 +214,8 @@ def test_obstacles_and_sail_on_the_command_line(tmp_path):
     assert again.returncode == 2 and 'exists; choose a new name' in again.stderr
     sailed = subprocess.run([str(COMMAND), 'sail', str(tmp_path / 'lake.yaml'), '--truth',
                              str(tmp_path / 'truth.yaml'), '--lane-angle', '0', '--json',
-                             str(tmp_path / 'sail.json'), '--png', str(tmp_path / 'sail.png')],
+                             str(tmp_path / 'sail.json'), '--png', str(tmp_path / 'sail.png'),
+                             '--bag', str(tmp_path / 'sail_bag')],
                             capture_output=True, text=True, timeout=300)
     assert sailed.returncode == 0, sailed.stderr
     assert "coverage       100.00% of the truth's reachable sweepable water" in sailed.stdout
@@ -222,6 +229,17 @@ def test_obstacles_and_sail_on_the_command_line(tmp_path):
     assert len(document['replans']) == document['metrics']['replans'] > 0
     assert all(replan['latency_s'] >= 0 for replan in document['replans'])
     assert (tmp_path / 'sail.png').stat().st_size > 10000
+    # The recording, read by mcap-ros2-support: the track as the path, the last visit counts.
+    recorded = list(read_ros2_messages(str(tmp_path / 'sail_bag' / 'sail_bag.mcap')))
+    last = {m.channel.topic: m.ros_msg for m in recorded}
+    assert set(last) == {'/map', '/coverage_grid', '/coverage_path', '/boat/pose',
+                         '/coverage/visit_counts', '/coverage/progress',
+                         '/coverage/repetition_rate', '/coverage/observed_map'}
+    assert len(last['/coverage_path'].poses) == len(points)
+    assert list(last['/coverage/visit_counts'].data) == [
+        count if count else (0 if water else -1) for count, water in
+        zip(counts['data'], load_grid_water(tmp_path / 'lake.yaml'))]
+    assert last['/coverage/progress'].data == 1.0
     other = LakeMap(np.zeros((10, 10), dtype=np.int8), 1.0, (0.0, 0.0, 0.0))
     save_map(other, tmp_path / 'small.yaml')
     wrong = subprocess.run([str(COMMAND), 'sail', str(tmp_path / 'lake.yaml'), '--truth',
