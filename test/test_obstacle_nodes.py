@@ -104,3 +104,19 @@ def test_a_blind_sensor_and_a_missing_truth_are_one_error_and_exit_1(graph, tmp_
                              (missing, 'cannot read truth_map_yaml: ')):
         assert process.process.wait(30) == 1
         assert message in process.log() and 'Traceback' not in process.log()
+
+
+def test_a_truth_with_land_on_the_start_is_one_clear_refusal_and_no_move(graph, tmp_path):
+    lake, _, start = lake_and_truth(tmp_path, count=0)
+    truth = load_map(tmp_path / 'truth.yaml')
+    truth.occupancy[start[1], start[0]] = 100
+    save_map(truth, tmp_path / 'start_on_land.yaml')
+    graph.start('map_server', '-p', f'yaml_filename:={tmp_path / "lake.yaml"}')
+    planner = graph.start('planner')
+    boat = graph.start('boat', '-p', f'truth_map_yaml:={tmp_path / "start_on_land.yaml"}')
+    boat.wait_for_log(r'ignored path: its first pose is on land the map does not show; '
+                      r'keeping the current path', timeout=120)
+    assert 'sailing a new path' not in boat.log()
+    assert boat.alive() and planner.alive()
+    assert boat.stop(signal.SIGINT) == 0
+    assert 'Traceback' not in boat.log()
