@@ -184,9 +184,7 @@ class Boat(LakeCoverageNode):
         """Return the boat for a grid: the kinematic one with ``steer``, else the sliding one."""
         if not self.steer:
             return BoatSimulation(lake_map, self._sweepable(lake_map))
-        land = self.grids['map'][0] if self.grids['map'] else lake_map
-        if self.sensing is not None:
-            land = self.sensing.truth
+        land = self.sensing.truth if self.sensing is not None else self.grids['map'][0]
         model = boat_model(*(self.get_parameter(name).value for name in (
             'speed_mps', 'turn_radius_m', 'yaw_rate_dps'))).resolved(lake_map.resolution)
         hull = self.get_parameter('hull_width_m').value or lake_map.resolution
@@ -212,6 +210,11 @@ class Boat(LakeCoverageNode):
         lake_map, frame_id = self.grids['coverage_grid'] or self.grids['map']
         if self.simulation is not None and same_grid(self.simulation.lake_map, lake_map) \
                 and frame_id == self.frame_id:
+            return
+        if self.steer and self.grids['map'] is None:
+            # The kinematic boat keeps its hull off /map's land (or the truth's), not off the
+            # coverage grid's coarser cells: it waits for /map when the grid comes first.
+            self.get_logger().info('got /coverage_grid before /map; waiting for /map to steer')
             return
         source = 'coverage_grid' if self.grids['coverage_grid'] else 'map'
         self.get_logger().info(
