@@ -453,7 +453,9 @@ class Planner(LakeCoverageNode):
             return
         deadline = time.monotonic() + BOAT_STATE_WAIT_S
         while time.monotonic() < deadline and not self._stopping and (
-                self.visit_counts is None or self.boat_xy is None or self.observed is None):
+                self.visit_counts is None or self.visit_counts.any() and (
+                    self.boat_xy is None or self.observed is None)):
+            # A boat that has not sailed yet has no visit counts to send: no long wait then.
             time.sleep(0.05)
 
     def _plan_remainder(self, request, always=False):
