@@ -66,6 +66,21 @@ class Sensor:
         # Points along each line, half a cell apart: enough to meet every cell it crosses
         # but a corner's sliver.
         self._steps = max(2, int(math.ceil(2.0 * self.range_m / resolution)))
+        # From a cell's centre, where the sail loop always looks from, the lines are the same
+        # everywhere: the cells in range, and the cells each line's points fall in, relative
+        # to the boat's cell, are worked out once.
+        near = np.hypot(self._dx, self._dy) * resolution <= self.range_m
+        self._near_dx, self._near_dy = self._dx[near], self._dy[near]
+        self._near_bearing = np.arctan2(self._near_dy, self._near_dx)
+        fractions = np.arange(1, self._steps) / self._steps
+        line_dx = np.floor(0.5 + np.outer(self._near_dx, fractions)).astype(np.int64)
+        line_dy = np.floor(0.5 + np.outer(self._near_dy, fractions)).astype(np.int64)
+        checked = ~(((line_dx == self._near_dx[:, None]) & (line_dy == self._near_dy[:, None]))
+                    | ((line_dx == 0) & (line_dy == 0)))
+        # Each line's distinct cells once: (line, dx, dy), flat, for one gather per look.
+        line = np.repeat(np.arange(len(self._near_dx)), checked.sum(axis=1))
+        cells = np.unique(np.column_stack([line, line_dx[checked], line_dy[checked]]), axis=0)
+        self._line_of, self._line_cell_dx, self._line_cell_dy = cells.T
 
     def visible(self, x, y, yaw):
         """
@@ -73,6 +88,33 @@ class Sensor:
 
         The cell the boat is in is always seen.
         """
+        truth = self.truth
+        resolution = truth.resolution
+        (gx, gy), = map_to_grid(np.array([[x, y]], dtype=np.float64), truth.origin)
+        cx, cy = int(math.floor(gx / resolution)), int(math.floor(gy / resolution))
+        if abs(gx - (cx + 0.5) * resolution) < 1e-9 * resolution and \
+                abs(gy - (cy + 0.5) * resolution) < 1e-9 * resolution:
+            return self._visible_from_centre(cx, cy, yaw - truth.origin[2])
+        return self._visible_from(x, y, yaw)
+
+    def _visible_from_centre(self, cx, cy, heading):
+        """``visible`` from the centre of cell (cx, cy), with the lines worked out once."""
+        truth = self.truth
+        height, width = truth.occupancy.shape
+        xs, ys = cx + self._near_dx, cy + self._near_dy
+        keep = (xs >= 0) & (xs < width) & (ys >= 0) & (ys < height)
+        if self.fov_rad < 2 * math.pi - 1e-9:
+            off = np.abs((self._near_bearing - heading + math.pi) % (2 * math.pi) - math.pi)
+            keep &= (off <= self.fov_rad / 2) | ((self._near_dx == 0) & (self._near_dy == 0))
+        qx = np.clip(cx + self._line_cell_dx, 0, width - 1)
+        qy = np.clip(cy + self._line_cell_dy, 0, height - 1)
+        land = ~truth.water[qy, qx]
+        blocked = np.bincount(self._line_of[land], minlength=len(xs)) > 0
+        seen = keep & ~blocked
+        return np.column_stack([xs[seen], ys[seen]]).astype(np.int64)
+
+    def _visible_from(self, x, y, yaw):
+        """``visible`` from anywhere: each line's points worked out for this position."""
         truth = self.truth
         resolution = truth.resolution
         (gx, gy), = map_to_grid(np.array([[x, y]], dtype=np.float64), truth.origin)

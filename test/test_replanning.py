@@ -263,3 +263,20 @@ def test_a_route_is_mended_round_cells_no_longer_navigable_keeping_the_rest_in_o
     assert repair_route(cells, np.ones((5, 7), dtype=bool), 8).tolist() == cells.tolist()
     navigable[:, 3] = False  # a wall across the lake: no way round
     assert repair_route(cells, navigable, 8) is None
+
+
+def test_looking_from_a_cell_centre_sees_what_the_general_sensor_sees():
+    # The sail loop looks from cell centres with lines worked out once: the same cells as the
+    # lines worked out for each position, on random lakes, ranges and fields of view.
+    for seed in range(4):
+        lake = generate_lake(50, 40, seed)
+        truth, _ = add_obstacles(lake, 12, 3.0, seed)
+        rng = np.random.default_rng(seed)
+        for range_m, fov in ((6.0, 360.0), (10.0, 120.0), (3.3, 90.0)):
+            sensor = Sensor(truth, range_m, fov)
+            for _ in range(25):
+                x, y = int(rng.integers(0, 50)) + 0.5, int(rng.integers(0, 40)) + 0.5
+                yaw = float(rng.uniform(-4.0, 4.0))
+                fast = {tuple(c) for c in sensor.visible(x, y, yaw).tolist()}
+                slow = {tuple(c) for c in sensor._visible_from(x, y, yaw).tolist()}
+                assert fast == slow, (seed, x, y, yaw, fov)
