@@ -15,29 +15,6 @@ from lake_coverage.route import distinct_values, repetition_rate
 import numpy as np
 
 
-def path_cell_entries(points, lake_map):
-    """
-    Return (cells, along, xs, ys) of a polyline (N x 2 map metres) over ``lake_map``'s grid.
-
-    ``cells`` is the (x, y) cell of each point; ``xs[i], ys[i]`` is every cell a segment enters
-    (``geometry.line_cells``, its first cell left out), in order, and ``along[i]`` how far
-    along the path, metres, the boat is when it enters it.  All segments at once.
-    """
-    cells = points_to_cells(points, lake_map)
-    segment_lengths = np.hypot(*np.diff(points, axis=0).T) if len(points) > 1 \
-        else np.zeros(0)
-    cumulative = np.concatenate([[0.0], np.cumsum(segment_lengths)])
-    steps = np.diff(cells, axis=0)
-    counts = np.abs(steps).max(axis=1) if len(steps) else np.zeros(0, dtype=np.int64)
-    segment = np.repeat(np.arange(len(counts)), counts)
-    step = np.arange(len(segment)) - np.repeat(np.cumsum(counts) - counts, counts) + 1
-    fraction = step / counts[segment] if len(segment) else np.zeros(0)
-    entry_x = np.rint(cells[segment, 0] + fraction * steps[segment, 0]).astype(np.int64)
-    entry_y = np.rint(cells[segment, 1] + fraction * steps[segment, 1]).astype(np.int64)
-    entry_along = cumulative[segment] + fraction * segment_lengths[segment]
-    return cells, entry_along, entry_x, entry_y
-
-
 #: Points of a path looked at for land, per map cell of its length.
 LAND_SAMPLES_PER_CELL = 10
 
@@ -183,7 +160,16 @@ class BoatSimulation(VisitCounts):
         segment_lengths = np.hypot(*np.diff(points, axis=0).T) if len(points) > 1 \
             else np.zeros(0)
         cumulative = np.concatenate([[0.0], np.cumsum(segment_lengths)])
-        _, entry_along, entry_x, entry_y = path_cell_entries(points, self.lake_map)
+        # Every cell each segment enters (geometry.line_cells, its first cell left out), and
+        # how far along the path the boat is when it enters it: all segments at once.
+        steps = np.diff(cells, axis=0)
+        counts = np.abs(steps).max(axis=1) if len(steps) else np.zeros(0, dtype=np.int64)
+        segment = np.repeat(np.arange(len(counts)), counts)
+        step = np.arange(len(segment)) - np.repeat(np.cumsum(counts) - counts, counts) + 1
+        fraction = step / counts[segment] if len(segment) else np.zeros(0)
+        entry_x = np.rint(cells[segment, 0] + fraction * steps[segment, 0]).astype(np.int64)
+        entry_y = np.rint(cells[segment, 1] + fraction * steps[segment, 1]).astype(np.int64)
+        entry_along = cumulative[segment] + fraction * segment_lengths[segment]
         if not water[cells[0, 1], cells[0, 0]]:
             raise ValueError(f'the path starts on cell ({cells[0, 0]}, {cells[0, 1]}), '
                              f'which is not water')
@@ -200,9 +186,8 @@ class BoatSimulation(VisitCounts):
         self.finished = False
         self._first_cell = (int(cells[0, 0]), int(cells[0, 1]))
         self._count_reachable(self._reachable_water())
-        first = (int(cells[0, 0]), int(cells[0, 1]))
-        if first != self._current_cell:
-            self._enter(*first)
+        if self._first_cell != self._current_cell:
+            self._enter(*self._first_cell)
 
     def _reachable_water(self):
         """Return the water progress counts: reachable from the path's start, and sweepable."""
