@@ -16,21 +16,22 @@ from lake_coverage.maps import LakeMap, UNKNOWN
 import numpy as np
 
 
-def check_same_grid(lake_map, truth):
+def check_same_grid(lake_map, other, name='the truth map'):
     """
-    Raise PlanningInputError unless ``truth`` lies on the grid of ``lake_map``.
+    Raise PlanningInputError unless ``other`` (a truth, an observation) is on ``lake_map``'s grid.
 
+    :param name: what ``other`` is, for the message.
     :raises PlanningInputError: naming what differs: size, resolution or origin.
     """
-    if truth.occupancy.shape != lake_map.occupancy.shape:
+    if other.occupancy.shape != lake_map.occupancy.shape:
         raise PlanningInputError(
-            f'the truth map is {truth.width} x {truth.height} cells, the map '
+            f'{name} is {other.width} x {other.height} cells, the map '
             f'{lake_map.width} x {lake_map.height}: they must be the same grid')
-    if not math.isclose(truth.resolution, lake_map.resolution, rel_tol=1e-9):
-        raise PlanningInputError(f'the truth map has {truth.resolution:g} m cells, the map '
+    if not math.isclose(other.resolution, lake_map.resolution, rel_tol=1e-9):
+        raise PlanningInputError(f'{name} has {other.resolution:g} m cells, the map '
                                  f'{lake_map.resolution:g} m: they must be the same grid')
-    if not np.allclose(truth.origin, lake_map.origin, atol=1e-9):
-        raise PlanningInputError(f"the truth map's origin is {tuple(truth.origin)}, the "
+    if not np.allclose(other.origin, lake_map.origin, atol=1e-9):
+        raise PlanningInputError(f"{name}'s origin is {tuple(other.origin)}, the "
                                  f"map's {tuple(lake_map.origin)}: they must be the same grid")
 
 

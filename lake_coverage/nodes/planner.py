@@ -50,6 +50,7 @@ from lake_coverage.planners import DEFAULT_PLANNER, get_planner, PLANNERS
 from lake_coverage.planning import plan_coverage
 from lake_coverage.replanning import remainder_for_observation
 from lake_coverage.sailing import sail_route
+from lake_coverage.sensing import check_same_grid
 from nav_msgs.msg import GridCells, OccupancyGrid, Path
 import numpy as np
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, SetParametersResult
@@ -259,12 +260,10 @@ class Planner(LakeCoverageNode):
         sailing = self.sailing
         if sailing is None or self.boat_xy is None:
             return
-        if observed.occupancy.shape != sailing.lake_map.occupancy.shape or \
-                observed.resolution != sailing.lake_map.resolution or \
-                not np.allclose(observed.origin, sailing.lake_map.origin):
-            self.get_logger().error(
-                f'ignored /coverage/observed_map: {observed.width} x {observed.height} cells of '
-                f'{observed.resolution:g} m at {observed.origin}, not the grid of /map')
+        try:
+            check_same_grid(sailing.lake_map, observed, '/coverage/observed_map')
+        except LakeCoverageError as error:
+            self.get_logger().error(f'ignored /coverage/observed_map: {error}')
             return
         with self._wake:
             if isinstance(self._pending, PlanRequest):
@@ -425,8 +424,11 @@ class Planner(LakeCoverageNode):
         self._wait_for_a_sailing_boat()
         sailing, counts, observed = self.sailing, self.visit_counts, self.observed
         if observed is None or counts is None or self.boat_xy is None or \
-                counts.shape != sailing.grid_map.occupancy.shape or not counts.any() or \
-                observed[0].occupancy.shape != sailing.lake_map.occupancy.shape:
+                counts.shape != sailing.grid_map.occupancy.shape or not counts.any():
+            return False
+        try:
+            check_same_grid(sailing.lake_map, observed[0], '/coverage/observed_map')
+        except LakeCoverageError:
             return False
         seen = observed[0].occupancy != UNKNOWN
         if not (observed[0].occupancy[seen] != sailing.lake_map.occupancy[seen]).any():
