@@ -30,7 +30,8 @@ from std_msgs.msg import Float32
 PICTURE_TOPICS = ('/map', '/coverage_grid', '/coverage_path', '/coverage/visit_counts',
                   '/coverage/progress', '/coverage/repetition_rate')
 #: The latched topics of a run: a recording offers them to late subscribers on replay.
-LATCHED_TOPICS = ('/map', '/coverage_grid', '/coverage_path', '/coverage/visit_counts')
+LATCHED_TOPICS = ('/map', '/coverage_grid', '/coverage_path', '/coverage/visit_counts',
+                  '/coverage/observed_map')
 #: The simulated boat's pose rate, Hz of boat time, and the most poses a recording holds.
 POSE_RATE_HZ = 1.0
 MAX_POSES = 20000
@@ -41,6 +42,14 @@ VISIT_COUNT_SNAPSHOTS = 100
 def _stamp(time_ns):
     from builtin_interfaces.msg import Time
     return Time(sec=time_ns // 1_000_000_000, nanosec=time_ns % 1_000_000_000)
+
+
+def _message_writer(recorder):
+    """Return write(topic, message, time_ns): a message serialized into ``recorder``."""
+    def write(topic, message, time_ns):
+        recorder.write(topic, message_type_name(type(message)), serialize_message(message),
+                       time_ns, latched=topic in LATCHED_TOPICS)
+    return write
 
 
 def record_planned_run(path, map_frame_map, route, speed_mps, frame_id='map', on_failure=None):
@@ -57,10 +66,7 @@ def record_planned_run(path, map_frame_map, route, speed_mps, frame_id='map', on
     recorder = BagRecorder(path, on_failure)
     start_ns = time.time_ns()
 
-    def write(topic, message, time_ns):
-        recorder.write(topic, message_type_name(type(message)), serialize_message(message),
-                       time_ns, latched=topic in LATCHED_TOPICS)
-
+    write = _message_writer(recorder)
     grid_map = route.grid.lake_map
     stamp = _stamp(start_ns)
     write('/map', lake_map_to_occupancy_grid(map_frame_map, frame_id, stamp), start_ns)
@@ -179,10 +185,7 @@ def record_sail(path, lake_map, result, speed_mps, frame_id='map', on_failure=No
     recorder = BagRecorder(path, on_failure)
     start_ns = time.time_ns()
 
-    def write(topic, message, time_ns):
-        recorder.write(topic, message_type_name(type(message)), serialize_message(message),
-                       time_ns, latched=topic in LATCHED_TOPICS + ('/coverage/observed_map',))
-
+    write = _message_writer(recorder)
     stamp = _stamp(start_ns)
     grid_map = result.grid.lake_map
     track = result.track
