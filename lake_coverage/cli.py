@@ -510,6 +510,13 @@ def add_route_arguments(parser):
                              'estimated time')
 
 
+def add_max_map_cells_argument(parser):
+    """Add --max-map-cells, the largest map image a command reads, to its parser."""
+    parser.add_argument('--max-map-cells', type=int, default=DEFAULT_MAX_MAP_CELLS, metavar='N',
+                        help='largest map image accepted, width * height '
+                             f'(default {DEFAULT_MAX_MAP_CELLS})')
+
+
 def add_boat_arguments(parser):
     """Add --tool-width, --hull-width and --safety-margin (metres) to a command's parser."""
     parser.add_argument('--tool-width', type=float, metavar='M',
@@ -550,9 +557,7 @@ def build_parser():
                            'and print what it did')
     plan.add_argument('--current', nargs=2, type=float, default=(0.0, 0.0),
                       metavar=('CX', 'CY'), help='steady water current for --steer, m/s')
-    plan.add_argument('--max-map-cells', type=int, default=DEFAULT_MAX_MAP_CELLS, metavar='N',
-                      help='largest map image accepted, width * height '
-                           f'(default {DEFAULT_MAX_MAP_CELLS})')
+    add_max_map_cells_argument(plan)
     plan.add_argument('--json', type=Path, metavar='OUT.json',
                       help='write planner, start, route cells and metrics as JSON')
     plan.add_argument('--png', type=Path, metavar='OUT.png',
@@ -589,8 +594,7 @@ def build_parser():
     obstacles.add_argument('--seed', type=int, default=0, metavar='S', help='random seed')
     obstacles.add_argument('--start', nargs=2, type=int, metavar=('X', 'Y'),
                            help='a map cell kept clear, so that the boat can set off')
-    obstacles.add_argument('--max-map-cells', type=int, default=DEFAULT_MAX_MAP_CELLS,
-                           metavar='N', help='largest map image accepted')
+    add_max_map_cells_argument(obstacles)
     obstacles.set_defaults(handler=command_obstacles)
 
     sail = commands.add_parser(
@@ -605,8 +609,7 @@ def build_parser():
                       help="how far the boat sees, metres (default: 10 of the map's cells)")
     sail.add_argument('--sensor-fov', type=float, default=360.0, metavar='DEG',
                       help='field of view about the heading, degrees (default 360)')
-    sail.add_argument('--max-map-cells', type=int, default=DEFAULT_MAX_MAP_CELLS, metavar='N',
-                      help='largest map image accepted')
+    add_max_map_cells_argument(sail)
     sail.add_argument('--json', type=Path, metavar='OUT.json',
                       help='write the track, the replans, the visit counts and the figures')
     sail.add_argument('--png', type=Path, metavar='OUT.png',
