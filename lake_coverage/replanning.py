@@ -183,6 +183,7 @@ class SailResult:
         """Return the figures of the sail as plain JSON types."""
         tool = self.grid.boat.tool_width_m
         latencies = [replan.latency_s for replan in self.replans]
+        obstacles_found, water_found = self.observations.found()
         return {
             'coverage': round(self.coverage, 6),
             'repetition_rate': round(self.repetition_rate, 6),
@@ -193,20 +194,26 @@ class SailResult:
             if latencies else None,
             'stops_at_unseen_obstacles': self.stops,
             'truth_land_entries': self.truth_entries,
-            'obstacle_cells_found': int(self.observations.found()[0].sum()),
-            'water_cells_found': int(self.observations.found()[1].sum()),
+            'obstacle_cells_found': int(obstacles_found.sum()),
+            'water_cells_found': int(water_found.sum()),
             'unreachable_cells': int(self.unreachable.sum()),
             'unreachable_m2': round(float(self.unreachable.sum()) * tool * tool, 3),
         }
 
 
 class _Sail:
-    """The state of one sail; see ``sail_with_replanning``."""
+    """
+    The state of one sail; see ``sail_with_replanning``.
 
-    def __init__(self, lake_map, truth, sensor, planner_name, connectivity, boat, angle, shift):
-        self.lake_map, self.truth, self.sensor = lake_map, truth, sensor
-        self.planner_name, self.connectivity, self.boat = planner_name, connectivity, boat
+    :ivar grid: the first plan's coverage grid, where the boat is and visits are counted.
+    :ivar yaw: the boat's heading, radians in the map frame.
+    """
+
+    def __init__(self, lake_map, truth, boat, angle, shift, grid):
+        self.truth, self.boat = truth, boat
         self.angle, self.shift = angle, shift
+        self.grid = grid
+        self.yaw = 0.0
         self.observations = Observations(lake_map)
         self.replans = []
         self.stops = 0
@@ -247,8 +254,8 @@ def sail_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bou
     began = time.perf_counter()
     route = plan_coverage(lanes_map, planner_name, aligned_start_cell, connectivity, boat=boat)
     first_plan_s = time.perf_counter() - began
-    sail = _Sail(lake_map, truth, sensor, planner_name, connectivity, boat, angle, shift)
-    grid = sail.grid = route.grid
+    grid = route.grid
+    sail = _Sail(lake_map, truth, boat, angle, shift, grid)
     truth_grid = build_coverage_grid(sail.aligned(truth), boat)
     start_cell = tuple(int(v) for v in route.cells[0])
     if not truth_grid.navigable[start_cell[1], start_cell[0]]:
