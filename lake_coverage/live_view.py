@@ -103,11 +103,12 @@ class LiveView:
 
     def log(self, topic, data, time_ns):
         """Send the CDR bytes of one message on an advertised topic to its subscribers."""
+        data = bytes(data)
         with self._lock:
             channel, latched = self._channels[topic]
             if latched:
-                self._latched[topic] = (bytes(data), time_ns)
-        channel.log(bytes(data), log_time=time_ns)
+                self._latched[topic] = (data, time_ns)
+        channel.log(data, log_time=time_ns)
 
     def _send_latched(self, client_id, topic):
         with self._lock:

@@ -14,6 +14,7 @@ publishes.  No ROS graph is needed.
 
 import time
 
+from builtin_interfaces.msg import Time
 from lake_coverage.geometry import points_to_cells
 from lake_coverage.maps import LakeMap
 from lake_coverage.messages import (
@@ -40,7 +41,6 @@ VISIT_COUNT_SNAPSHOTS = 100
 
 
 def _stamp(time_ns):
-    from builtin_interfaces.msg import Time
     return Time(sec=time_ns // 1_000_000_000, nanosec=time_ns % 1_000_000_000)
 
 
