@@ -220,7 +220,7 @@ def draw_sail(lake_map, result, path, title):
     coverage cells' centres, and the boat's track.  The map is drawn unturned (its yaw is
     ignored), which is how maps are made.
     """
-    found, water_found = result.observations.found()
+    found, water_found = result.sensing.found()
     unseen = (~result.truth_map.water) & lake_map.water & ~found
     layers = np.where(lake_map.water, 1, 0)
     layers[found], layers[unseen], layers[water_found] = 2, 3, 4

@@ -34,7 +34,7 @@ from lake_coverage.planners import get_planner
 from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import prepare_problem, reachable_from
 from lake_coverage.search import shortest_path, step_is_allowed, WaterGraph
-from lake_coverage.sensing import check_same_grid, known_map, Observations, Sensor
+from lake_coverage.sensing import known_map, LakeSensing, Sensor
 import numpy as np
 
 #: A sail that needs more replans than this is stopped: something keeps blocking it.
@@ -149,6 +149,7 @@ class SailResult:
     :ivar stops: times the boat stopped before an obstacle its sensor had not seen.
     :ivar truth_entries: cells of the track not navigable in the truth's coverage grid (land,
         or within the clearance of land), counted from the track.
+    :ivar sensing: what the boat saw (``sensing.observations``: the grid of every look).
     """
 
     track: np.ndarray
@@ -157,7 +158,7 @@ class SailResult:
     grid: object
     truth_reachable: np.ndarray
     unreachable: np.ndarray
-    observations: Observations
+    sensing: LakeSensing
     truth_map: object
     length_m: float
     estimated_time_s: float
@@ -183,7 +184,7 @@ class SailResult:
         """Return the figures of the sail as plain JSON types."""
         tool = self.grid.boat.tool_width_m
         latencies = [replan.latency_s for replan in self.replans]
-        obstacles_found, water_found = self.observations.found()
+        obstacles_found, water_found = self.sensing.found()
         return {
             'coverage': round(self.coverage, 6),
             'repetition_rate': round(self.repetition_rate, 6),
@@ -209,12 +210,11 @@ class _Sail:
     :ivar yaw: the boat's heading, radians in the map frame.
     """
 
-    def __init__(self, lake_map, truth, boat, angle, shift, grid):
-        self.truth, self.boat = truth, boat
+    def __init__(self, sensing, boat, angle, shift, grid):
+        self.sensing, self.boat = sensing, boat
         self.angle, self.shift = angle, shift
         self.grid = grid
         self.yaw = 0.0
-        self.observations = Observations(lake_map)
         self.replans = []
         self.stops = 0
         self.length_m = 0.0
@@ -223,13 +223,12 @@ class _Sail:
         return aligned_map(lake_map, self.angle, self.shift)
 
     def known_grid(self):
-        return build_coverage_grid(self.aligned(self.observations.known_map()), self.boat)
+        return build_coverage_grid(self.aligned(self.sensing.known_map()), self.boat)
 
-    def sense(self, sensor, cell):
-        """Look from a coverage cell; return whether the known map changed."""
+    def sense(self, cell, sensor=None):
+        """Look from a coverage cell (with ``sensor``, else the boat's own); tell if it changed."""
         x, y = cell_centres(np.array([cell]), self.grid.lake_map)[0]
-        new_land, new_water = self.observations.add(self.truth, sensor.visible(x, y, self.yaw))
-        return bool(new_land or new_water)
+        return self.sensing.sense(float(x), float(y), self.yaw, sensor)
 
 
 def sail_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_boustrophedon',
@@ -244,8 +243,7 @@ def sail_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bou
     :raises PlanningInputError: for a truth on another grid, a start on the truth's land, a
         sensor range that is not positive, and whatever ``plan_coverage`` refuses.
     """
-    check_same_grid(lake_map, truth)
-    sensor = Sensor(truth, sensor_range_m, sensor_fov_deg)
+    sensing = LakeSensing(lake_map, truth, sensor_range_m, sensor_fov_deg)
     planner = get_planner(planner_name)
     connectivity = planner.default_connectivity if connectivity is None else connectivity
     lanes_map, angle, chosen = align_lanes(lake_map, lane_angle_deg, boat, model)
@@ -255,7 +253,7 @@ def sail_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bou
     route = plan_coverage(lanes_map, planner_name, aligned_start_cell, connectivity, boat=boat)
     first_plan_s = time.perf_counter() - began
     grid = route.grid
-    sail = _Sail(lake_map, truth, boat, angle, shift, grid)
+    sail = _Sail(sensing, boat, angle, shift, grid)
     truth_grid = build_coverage_grid(sail.aligned(truth), boat)
     start_cell = tuple(int(v) for v in route.cells[0])
     if not truth_grid.navigable[start_cell[1], start_cell[0]]:
@@ -294,7 +292,7 @@ def sail_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bou
             raise PlanningInputError(f'the sail needed more than {MAX_REPLANS} replans; '
                                      'stopped')
 
-    sail.sense(sensor, start_cell)
+    sail.sense(start_cell)
     while True:
         current = tuple(int(v) for v in path[index])
         if index + 1 >= len(path):
@@ -315,7 +313,7 @@ def sail_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bou
             # An obstacle the sensor did not see: stop short, feel it, replan.
             sail.stops += 1
             changed_at = time.perf_counter()
-            sail.sense(contact, current)
+            sail.sense(current, contact)
             replan('stopped before an unseen obstacle', changed_at)
             continue
         points = cell_centres(np.array([current, nxt]), grid.lake_map)
@@ -325,7 +323,7 @@ def sail_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bou
         counts[nxt[1], nxt[0]] += 1
         track_cells.append(nxt)
         changed_at = time.perf_counter()
-        if sail.sense(sensor, nxt):
+        if sail.sense(nxt):
             known = sail.known_grid()
             rest = path[index:]
             blocked = not known.navigable[rest[:, 1], rest[:, 0]].all()
@@ -349,7 +347,7 @@ def sail_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bou
     return SailResult(
         track=track, replans=sail.replans, visit_counts=counts, grid=grid,
         truth_reachable=truth_reachable, unreachable=unreachable,
-        observations=sail.observations, truth_map=truth, length_m=sail.length_m,
+        sensing=sensing, truth_map=truth, length_m=sail.length_m,
         estimated_time_s=estimated_time_s(track, resolved_model) if resolved_model else
         sail.length_m / speed,
         stops=sail.stops, truth_entries=entries, first_route_cells=len(route.cells),

@@ -16,7 +16,6 @@ import time
 
 from builtin_interfaces.msg import Time
 from lake_coverage.geometry import points_to_cells
-from lake_coverage.maps import LakeMap
 from lake_coverage.messages import (
     lake_map_to_occupancy_grid, message_class, message_type_name, occupancy_grid_to_lake_map,
     path_to_points, pose_stamped, poses_to_path, route_to_path, visit_count_grid)
@@ -206,8 +205,7 @@ def record_sail(path, lake_map, result, speed_mps, frame_id='map', on_failure=No
                                                      stamp), end_ns)
     write('/coverage/progress', Float32(data=result.coverage), end_ns)
     write('/coverage/repetition_rate', Float32(data=result.repetition_rate), end_ns)
-    observed = LakeMap(result.observations.grid.copy(), lake_map.resolution, lake_map.origin)
-    write('/coverage/observed_map', lake_map_to_occupancy_grid(observed, frame_id, stamp),
-          end_ns)
+    write('/coverage/observed_map', lake_map_to_occupancy_grid(
+        result.sensing.observed_map(), frame_id, stamp), end_ns)
     recorder.close()
     return recorder

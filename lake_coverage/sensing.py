@@ -6,13 +6,20 @@ its field of view about the heading, and in line of sight: land hides what lies 
 and the first land cell on a line is itself seen.  ``Observations`` keeps what has been seen,
 as an OccupancyGrid-style int8 grid (UNKNOWN where nothing was seen), and merges it into the
 map the planner knows.
+
+``LakeSensing`` puts the two together for a boat, and looks only where a look can change the
+map the planner knows: within range of a cell where the truth and the map differ that has not
+been seen yet.  Every other look is kept and made when the observed grid itself is asked for,
+so that grid is always what every look would have seen.
 """
+
+from array import array
 
 import math
 
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.geometry import cell_centres, map_to_grid, points_to_cells
-from lake_coverage.maps import LakeMap, UNKNOWN
+from lake_coverage.maps import FREE, LakeMap, UNKNOWN
 import numpy as np
 
 
@@ -58,6 +65,8 @@ class Sensor:
             raise PlanningInputError(f'sensor field of view must be more than 0 and at most '
                                      f'360 degrees, got {fov_deg!r}')
         self.truth = truth
+        # The truth's water, once: each look reads a few thousand cells of it.
+        self._water = truth.water
         self.range_m = float(range_m)
         self.fov_rad = math.radians(fov_deg)
         resolution = truth.resolution
@@ -109,7 +118,7 @@ class Sensor:
             keep &= (off <= self.fov_rad / 2) | ((self._near_dx == 0) & (self._near_dy == 0))
         qx = np.clip(cx + self._line_cell_dx, 0, width - 1)
         qy = np.clip(cy + self._line_cell_dy, 0, height - 1)
-        land = ~truth.water[qy, qx]
+        land = ~self._water[qy, qx]
         blocked = np.bincount(self._line_of[land], minlength=len(xs)) > 0
         seen = keep & ~blocked
         return np.column_stack([xs[seen], ys[seen]]).astype(np.int64)
@@ -144,7 +153,7 @@ class Sensor:
         qy = np.clip(np.floor(py / resolution).astype(np.int64), 0, height - 1)
         own = (qx == xs[:, None]) & (qy == ys[:, None])
         start = (qx == cx) & (qy == cy)
-        blocked = (~truth.water[qy, qx]) & ~own & ~start
+        blocked = (~self._water[qy, qx]) & ~own & ~start
         seen = ~blocked.any(axis=1)
         return np.column_stack([xs[seen], ys[seen]]).astype(np.int64)
 
@@ -172,9 +181,10 @@ class Observations:
             return 0, 0
         xs, ys = cells[:, 0], cells[:, 1]
         seen = self.grid[ys, xs]
-        before = np.where(seen != UNKNOWN, seen == 0, self.lake_map.water[ys, xs])
-        self.grid[ys, xs] = truth.occupancy[ys, xs]
-        after = truth.water[ys, xs]
+        before = np.where(seen != UNKNOWN, seen == FREE, self.lake_map.occupancy[ys, xs] == FREE)
+        truth_here = truth.occupancy[ys, xs]
+        self.grid[ys, xs] = truth_here
+        after = truth_here == FREE
         return int((before & ~after).sum()), int((~before & after).sum())
 
     @property
@@ -196,12 +206,21 @@ class Observations:
 
 class LakeSensing:
     """
-    A boat's view of the real lake beside the map it was given, for a node.
+    A boat's view of the real lake beside the map it was given: for the node and the sail loop.
+
+    A look can change the map the planner knows only where it sees a cell that it had not seen
+    and where the truth's occupancy differs from the map's.  ``sense`` therefore looks at once
+    only where such a cell is within the sensor's reach; it keeps every other look and makes
+    it when the observed grid is asked for (``observations``, ``observed_map``).  The grid is
+    then what every look would have seen, and ``known_map`` and ``found`` are the same as
+    after every look: the looks kept see only cells where the truth and the map agree.
 
     :ivar truth: the real lake (the map itself when none is given): what the sensor sees and
         where the boat must never go.
-    :ivar observations: what the sensor has seen of it.
     """
+
+    #: Cells of differing occupancy whose reach is counted in one pass, bounding its memory.
+    _COUNT_CHUNK = 4096
 
     def __init__(self, lake_map, truth, range_m, fov_deg=360.0):
         """
@@ -213,12 +232,78 @@ class LakeSensing:
         self.lake_map = lake_map
         self.truth = truth
         self.sensor = Sensor(truth, range_m, fov_deg)
-        self.observations = Observations(lake_map)
+        self._observations = Observations(lake_map)
+        self._kept_looks = array('d')
+        # A look from anywhere in a cell sees cells whose centres are within the range of a
+        # point of it: within range + half a diagonal of its centre.
+        resolution = lake_map.resolution
+        reach = int(math.ceil(self.sensor.range_m / resolution)) + 1
+        offsets = np.arange(-reach, reach + 1)
+        dx, dy = (a.ravel() for a in np.meshgrid(offsets, offsets))
+        inside = np.hypot(dx, dy) * resolution <= \
+            self.sensor.range_m + resolution * (math.sqrt(0.5) + 1e-9)
+        self._reach_dx, self._reach_dy = dx[inside], dy[inside]
+        self._differs = truth.occupancy != lake_map.occupancy
+        # [y, x]: how many unseen cells of differing occupancy are within reach of each cell.
+        self._unseen_differing = np.zeros(lake_map.occupancy.shape, dtype=np.int32)
+        differing = np.argwhere(self._differs)[:, ::-1]
+        for begin in range(0, len(differing), self._COUNT_CHUNK):
+            flat = self._reach_of(differing[begin:begin + self._COUNT_CHUNK])
+            self._unseen_differing += np.bincount(
+                flat, minlength=self._unseen_differing.size).reshape(
+                    self._unseen_differing.shape).astype(np.int32)
 
-    def sense(self, x, y, yaw):
-        """Look from map-frame (x, y) metres facing ``yaw``; tell whether it saw anything new."""
-        new_land, new_water = self.observations.add(self.truth, self.sensor.visible(x, y, yaw))
+    def _reach_of(self, cells):
+        """Return the flat [y, x] indices of the cells within reach of each of ``cells``."""
+        height, width = self._unseen_differing.shape
+        xs = (cells[:, 0:1] + self._reach_dx[None, :]).ravel()
+        ys = (cells[:, 1:2] + self._reach_dy[None, :]).ravel()
+        inside = (xs >= 0) & (xs < width) & (ys >= 0) & (ys < height)
+        return ys[inside] * width + xs[inside]
+
+    def sense(self, x, y, yaw, sensor=None):
+        """
+        Look from map-frame (x, y) metres facing ``yaw``; tell whether it saw anything new.
+
+        New is a cell seen as land that the known map had as water, or water it had as land.
+
+        :param sensor: another Sensor of the same truth (a contact sensor), to look with at
+            once; None for the boat's own.
+        """
+        if sensor is None:
+            (cx, cy), = points_to_cells(np.array([[x, y]], dtype=np.float64), self.lake_map)
+            height, width = self._unseen_differing.shape
+            if 0 <= cx < width and 0 <= cy < height and not self._unseen_differing[cy, cx]:
+                if self._kept_looks[-3:].tolist() != [x, y, yaw]:
+                    self._kept_looks.extend((x, y, yaw))
+                return False
+            sensor = self.sensor
+        cells = sensor.visible(x, y, yaw)
+        if len(cells):
+            xs, ys = cells[:, 0], cells[:, 1]
+            first_seen = (self._observations.grid[ys, xs] == UNKNOWN) & self._differs[ys, xs]
+            if first_seen.any():
+                np.subtract.at(self._unseen_differing.ravel(),
+                               self._reach_of(cells[first_seen]), 1)
+        new_land, new_water = self._observations.add(self.truth, cells)
         return bool(new_land or new_water)
+
+    @property
+    def observations(self):
+        """Return the Observations of every look, the kept ones made now."""
+        kept = self._kept_looks
+        for begin in range(0, len(kept), 3):
+            self._observations.add(self.truth, self.sensor.visible(*kept[begin:begin + 3]))
+        del kept[:]
+        return self._observations
+
+    def known_map(self):
+        """Return the LakeMap the planner knows: the map with what was seen over it."""
+        return self._observations.known_map()
+
+    def found(self):
+        """Return (obstacles found, water found): bool [y, x] grids against the map."""
+        return self._observations.found()
 
     def observed_map(self):
         """Return what was seen as a LakeMap: UNKNOWN where nothing was, the truth elsewhere."""

@@ -1,6 +1,7 @@
 """Obstacles the map does not show: the generator, the sensor, the remainder and the sail."""
 
 import json
+import math
 from pathlib import Path
 import subprocess
 import sys
@@ -14,7 +15,7 @@ from lake_coverage.obstacles import add_obstacles, KINDS
 from lake_coverage.preparation import reachable_from
 from lake_coverage.replanning import plan_remainder, repair_route, sail_with_replanning
 from lake_coverage.search import step_is_allowed
-from lake_coverage.sensing import Observations, Sensor
+from lake_coverage.sensing import LakeSensing, Observations, Sensor
 from lake_coverage.synthetic import generate_lake
 from mcap_ros2.reader import read_ros2_messages
 import numpy as np
@@ -86,6 +87,51 @@ def test_observations_count_obstacles_and_water_found_against_the_map():
     assert known.water[0, 0] and not known.water[2, 3] and known.water[3, 5]
     obstacles, water = observations.found()
     assert obstacles.sum() == 1 and obstacles[2, 3] and water.sum() == 1 and water[0, 0]
+
+
+@settings(max_examples=example_count(30), deadline=None)
+@given(st.integers(0, 10 ** 6), st.floats(1.5, 8.0), st.sampled_from([360.0, 150.0]),
+       st.booleans())
+def test_looking_only_where_something_differs_sees_what_every_look_sees(
+        seed, range_m, fov, moved_shore):
+    # A truth with obstacles (and, half the time, land where the map had water and water where
+    # it had land), and a boat wandering through it, off cell centres too: every look's answer,
+    # the known map after each look, and in the end the observed grid and what was found must
+    # be those of a sensor that looks every time.
+    rng = np.random.default_rng(seed)
+    lake = generate_lake(int(rng.integers(20, 45)), int(rng.integers(20, 45)), seed)
+    truth, _ = add_obstacles(lake, int(rng.integers(0, 6)), 3.0, seed)
+    if moved_shore:
+        occupancy = truth.occupancy.copy()
+        flip = rng.random(occupancy.shape) < 0.02
+        occupancy[flip] = np.where(occupancy[flip] == FREE, OCCUPIED, FREE)
+        truth = LakeMap(occupancy, lake.resolution, lake.origin)
+    lazy = LakeSensing(lake, truth, range_m, fov)
+    looked = []
+    visible = lazy.sensor.visible
+    lazy.sensor.visible = lambda *pose: looked.append(pose) or visible(*pose)
+    every, observations = Sensor(truth, range_m, fov), Observations(lake)
+    height, width = lake.occupancy.shape
+    x, y = width / 2, height / 2
+    poses = 0
+    for _ in range(120):
+        x = float(np.clip(x + rng.normal(0.0, 1.5), 0.0, width - 1e-6))
+        y = float(np.clip(y + rng.normal(0.0, 1.5), 0.0, height - 1e-6))
+        if rng.random() < 0.5:
+            x, y = np.floor(x) + 0.5, np.floor(y) + 0.5  # where the sail loop looks from
+        yaw = float(rng.uniform(-math.pi, math.pi))
+        new = any(observations.add(truth, every.visible(x, y, yaw)))
+        assert lazy.sense(x, y, yaw) == new
+        assert np.array_equal(lazy.known_map().occupancy, observations.known_map().occupancy)
+        poses += 1
+    for mine, theirs in zip(lazy.found(), observations.found()):
+        assert np.array_equal(mine, theirs)
+    if not (truth.occupancy != lake.occupancy).any():
+        assert not looked  # nothing to find: no look was needed until the grid is asked for
+    made_at_once = len(looked)
+    assert np.array_equal(lazy.observations.grid, observations.grid)
+    assert np.array_equal(lazy.observed_map().occupancy, observations.grid)
+    assert made_at_once <= len(looked) <= poses
 
 
 def lakes(draw_size=st.integers(12, 40)):
