@@ -16,6 +16,23 @@ def cell_centres(cells, lake_map):
     return grid_to_map((cells + 0.5) * lake_map.resolution, lake_map.origin)
 
 
+def cell_centre(x, y, lake_map):
+    """Return the map-frame (x, y) metres of cell (x, y)'s centre: ``cell_centres`` of one."""
+    origin_x, origin_y, yaw = lake_map.origin
+    cos_yaw, sin_yaw = math.cos(yaw), math.sin(yaw)
+    grid_x, grid_y = (x + 0.5) * lake_map.resolution, (y + 0.5) * lake_map.resolution
+    return (origin_x + cos_yaw * grid_x - sin_yaw * grid_y,
+            origin_y + sin_yaw * grid_x + cos_yaw * grid_y)
+
+
+def map_point_to_grid(x, y, origin):
+    """Return the grid metres (x, y) of one map-frame point: ``map_to_grid`` of one."""
+    origin_x, origin_y, yaw = origin
+    dx, dy = x - origin_x, y - origin_y
+    cos_yaw, sin_yaw = math.cos(yaw), math.sin(yaw)
+    return cos_yaw * dx + sin_yaw * dy, -sin_yaw * dx + cos_yaw * dy
+
+
 def map_to_grid(points, origin):
     """Return float array (N, 2): grid metres of map-frame points, for an origin (x, y, yaw)."""
     points = np.asarray(points, dtype=np.float64).reshape(-1, 2)

@@ -7,18 +7,19 @@ the chosen planner as a lake of its own, then the next nearest from where that e
 none is left.
 
 ``repair_route`` mends a route round cells that are no longer navigable: it keeps every cell
-that still is, in order, and joins them by shortest transits where they no longer touch.
+that still is and can still be reached, in order, and joins them by shortest transits where
+they no longer touch.
 
-``sail_with_replanning`` is the loop of ``lake-coverage sail``, with no ROS: plan on the map,
-sail the route cell by cell on the coverage grid, look with the ``Sensor`` at every cell, and
-when what was seen makes the rest of the route unsafe or frees water, merge it into the known
-map and replan the remainder: an obstacle on the route is sailed round (``repair_route``), and
-new water, or an obstacle that seals the rest off, gets the remainder planned again
-(``plan_remainder``).  When the route ends, any unswept water the boat knows it can reach is
-planned too.  The boat never steps into a coverage cell that is not navigable
-in the truth: when it would (an obstacle its sensor could not see), it stops, feels it with a
-contact sensor of the boat's clearance, and replans.  Visits are counted on the coverage grid
-of the first plan; grids of later plans are laid the same way (same lane angle and origin).
+``sail_with_replanning`` is the loop of ``lake-coverage sail``, with no ROS: plan on the map, sail
+the route cell by cell on the coverage grid, look with the boat's ``LakeSensing`` at every cell,
+and when what was seen makes the rest of the route unsafe or frees water, merge it into the known
+map and replan the remainder: an obstacle on the route is sailed round (``repair_route``, leaving
+out what it seals off), and new water, or an obstacle that takes the boat's own cell, gets the
+remainder planned again (``plan_remainder``). When the route ends, any unswept water the boat knows
+it can reach is planned too. The boat never steps into a coverage cell that is not navigable in the
+truth: when it would (an obstacle its sensor could not see), it stops, feels it with a contact
+sensor of the boat's clearance, and sails round it the same way. Visits are counted on the coverage
+grid of the first plan; grids of later plans are laid the same way (same lane angle and origin).
 """
 
 from dataclasses import dataclass, field
@@ -28,7 +29,7 @@ import time
 from lake_coverage.boat_model import estimated_time_s
 from lake_coverage.coverage_grid import build_coverage_grid
 from lake_coverage.errors import PlanningInputError
-from lake_coverage.geometry import cell_centres, points_to_cells, travel_headings
+from lake_coverage.geometry import cell_centre, cell_centres, points_to_cells, travel_headings
 from lake_coverage.lanes import align_lanes, aligned_map, aligned_start
 from lake_coverage.planners import get_planner
 from lake_coverage.planning import plan_coverage
@@ -39,6 +40,10 @@ import numpy as np
 
 #: A sail that needs more replans than this is stopped: something keeps blocking it.
 MAX_REPLANS = 10000
+
+#: Why a sail replans when an obstacle is in its way: seen on the route ahead, or felt at a stop.
+ON_THE_ROUTE = 'obstacle on the route'
+STOPPED = 'stopped before an unseen obstacle'
 
 
 def plan_remainder(navigable, targets, start, planner_name, connectivity, should_stop=None):
@@ -80,37 +85,52 @@ def repair_route(cells, navigable, connectivity):
     """
     Return ``cells`` (int (N, 2)) mended for a grid where some of them are no longer navigable.
 
-    Cells that are not navigable now are dropped, and wherever two kept cells that follow each
-    other are no longer one allowed step apart, the shortest transit between them is put in.
-    Every navigable cell keeps its place in the order, so the route still sweeps all it swept.
-    Returns None when a transit cannot be found (the obstacle seals the rest off): then the
-    remainder must be planned again.  The first cell must be navigable.
+    Cells that are not navigable now are dropped, and so are those sealed off (that the first
+    cell can no longer reach); wherever two kept cells that follow each other are no longer one
+    allowed step apart, the shortest transit between them is put in.  Every other cell keeps
+    its place in the order, so the route still sweeps all it can reach.  Returns None when the
+    first cell is not navigable: then the remainder must be planned again.
     """
     cells = np.asarray(cells, dtype=np.int64)
     kept = cells[navigable[cells[:, 1], cells[:, 0]]]
     if not len(kept) or tuple(kept[0]) != tuple(cells[0]):
         return None
-    steps = np.diff(kept, axis=0)
+    kept = _without_repeats(kept)
+    good = _allowed_steps(kept, navigable, connectivity)
+    if good.all():
+        return kept
+    # What is sealed off cannot be sailed: the route goes without it, and every transit left
+    # joins two cells of one body of water.
+    reachable = reachable_from(navigable, tuple(kept[0]))
+    if not reachable[kept[:, 1], kept[:, 0]].all():
+        kept = _without_repeats(kept[reachable[kept[:, 1], kept[:, 0]]])
+        good = _allowed_steps(kept, navigable, connectivity)
+    pieces, begin = [], 0
+    for gap in np.flatnonzero(~good).tolist():
+        pieces.append(kept[begin:gap + 1])
+        transit = shortest_path(navigable, tuple(kept[gap]), tuple(kept[gap + 1]), connectivity)
+        pieces.append(np.array(transit[1:-1], dtype=np.int64).reshape(-1, 2))
+        begin = gap + 1
+    pieces.append(kept[begin:])
+    return np.concatenate(pieces)
+
+
+def _without_repeats(cells):
+    """Return ``cells`` with each run of one cell once: a cell dropped between two visits."""
+    return cells[np.concatenate([[True], (np.diff(cells, axis=0) != 0).any(axis=1)])]
+
+
+def _allowed_steps(cells, navigable, connectivity):
+    """Return bool (N - 1,): whether each step of navigable ``cells`` is one allowed move."""
+    steps = np.diff(cells, axis=0)
     adjacent = (np.abs(steps).max(axis=1) == 1) if len(steps) else np.zeros(0, dtype=bool)
     if connectivity == 4:
         adjacent &= np.abs(steps).sum(axis=1) == 1
     diagonal = adjacent & (steps[:, 0] != 0) & (steps[:, 1] != 0)
     # A diagonal step needs one of the two cells beside it to be water (no corner slips).
-    x, y = kept[:-1, 0], kept[:-1, 1]
+    x, y = cells[:-1, 0], cells[:-1, 1]
     beside = navigable[y, x + steps[:, 0]] | navigable[y + steps[:, 1], x]
-    good = adjacent & (~diagonal | beside)
-    if good.all():
-        return kept
-    pieces, begin = [], 0
-    for gap in np.flatnonzero(~good).tolist():
-        pieces.append(kept[begin:gap + 1])
-        transit = shortest_path(navigable, tuple(kept[gap]), tuple(kept[gap + 1]), connectivity)
-        if transit is None:
-            return None
-        pieces.append(np.array(transit[1:-1], dtype=np.int64).reshape(-1, 2))
-        begin = gap + 1
-    pieces.append(kept[begin:])
-    return np.concatenate(pieces)
+    return adjacent & (~diagonal | beside)
 
 
 @dataclass
@@ -227,8 +247,8 @@ class _Sail:
 
     def sense(self, cell, sensor=None):
         """Look from a coverage cell (with ``sensor``, else the boat's own); tell if it changed."""
-        x, y = cell_centres(np.array([cell]), self.grid.lake_map)[0]
-        return self.sensing.sense(float(x), float(y), self.yaw, sensor)
+        x, y = cell_centre(cell[0], cell[1], self.grid.lake_map)
+        return self.sensing.sense(x, y, self.yaw, sensor)
 
 
 def sail_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_boustrophedon',
@@ -278,10 +298,10 @@ def sail_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bou
         navigable = known.navigable
         current = tuple(int(v) for v in path[index])
         repaired = repair_route(path[index:], navigable, connectivity) \
-            if reason == 'obstacle on the route' else None
+            if reason in (ON_THE_ROUTE, STOPPED) else None
         if repaired is not None:
-            # The rest of the route, round what was found: it still sweeps all it swept.
-            path, reason = repaired, 'obstacle on the route: detour'
+            # The rest of the route, round what was found: it sweeps all it still can.
+            path, reason = repaired, f'{reason}: detour'
         else:
             targets = navigable & (counts == 0)
             path = plan_remainder(navigable, targets, current, planner_name, connectivity)
@@ -314,11 +334,12 @@ def sail_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bou
             sail.stops += 1
             changed_at = time.perf_counter()
             sail.sense(current, contact)
-            replan('stopped before an unseen obstacle', changed_at)
+            replan(STOPPED, changed_at)
             continue
-        points = cell_centres(np.array([current, nxt]), grid.lake_map)
-        sail.length_m += float(np.hypot(*(points[1] - points[0])))
-        sail.yaw = math.atan2(points[1, 1] - points[0, 1], points[1, 0] - points[0, 0])
+        (x0, y0), (x1, y1) = (cell_centre(*current, grid.lake_map),
+                              cell_centre(*nxt, grid.lake_map))
+        sail.length_m += math.hypot(x1 - x0, y1 - y0)
+        sail.yaw = math.atan2(y1 - y0, x1 - x0)
         index += 1
         counts[nxt[1], nxt[0]] += 1
         track_cells.append(nxt)
@@ -331,7 +352,7 @@ def sail_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bou
             if freed:
                 replan('new water found', changed_at, known)
             elif blocked:
-                replan('obstacle on the route', changed_at, known)
+                replan(ON_THE_ROUTE, changed_at, known)
             else:
                 navigable = known.navigable
     final = sail.known_grid()

@@ -18,7 +18,7 @@ from array import array
 import math
 
 from lake_coverage.errors import PlanningInputError
-from lake_coverage.geometry import cell_centres, map_to_grid, points_to_cells
+from lake_coverage.geometry import cell_centres, map_point_to_grid, points_to_cells
 from lake_coverage.maps import FREE, LakeMap, UNKNOWN
 import numpy as np
 
@@ -100,7 +100,7 @@ class Sensor:
         """
         truth = self.truth
         resolution = truth.resolution
-        (gx, gy), = map_to_grid(np.array([[x, y]], dtype=np.float64), truth.origin)
+        gx, gy = map_point_to_grid(x, y, truth.origin)
         cx, cy = int(math.floor(gx / resolution)), int(math.floor(gy / resolution))
         if abs(gx - (cx + 0.5) * resolution) < 1e-9 * resolution and \
                 abs(gy - (cy + 0.5) * resolution) < 1e-9 * resolution:
@@ -127,7 +127,7 @@ class Sensor:
         """``visible`` from anywhere: each line's points worked out for this position."""
         truth = self.truth
         resolution = truth.resolution
-        (gx, gy), = map_to_grid(np.array([[x, y]], dtype=np.float64), truth.origin)
+        gx, gy = map_point_to_grid(x, y, truth.origin)
         heading = yaw - truth.origin[2]
         cx, cy = int(math.floor(gx / resolution)), int(math.floor(gy / resolution))
         xs, ys = cx + self._dx, cy + self._dy
@@ -271,7 +271,9 @@ class LakeSensing:
             once; None for the boat's own.
         """
         if sensor is None:
-            (cx, cy), = points_to_cells(np.array([[x, y]], dtype=np.float64), self.lake_map)
+            gx, gy = map_point_to_grid(x, y, self.lake_map.origin)
+            resolution = self.lake_map.resolution
+            cx, cy = int(math.floor(gx / resolution)), int(math.floor(gy / resolution))
             height, width = self._unseen_differing.shape
             if 0 <= cx < width and 0 <= cy < height and not self._unseen_differing[cy, cx]:
                 if self._kept_looks[-3:].tolist() != [x, y, yaw]:

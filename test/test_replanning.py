@@ -297,6 +297,7 @@ def test_obstacles_and_sail_on_the_command_line(tmp_path):
 
 
 def test_a_route_is_mended_round_cells_no_longer_navigable_keeping_the_rest_in_order():
+    # Cells are (x, y); the route runs along y = 2, then back along y = 3.
     navigable = np.ones((5, 7), dtype=bool)
     cells = np.array([[x, 2] for x in range(7)] + [[6, 3], [5, 3]])
     navigable[2, 3] = False  # an obstacle on the lane
@@ -307,8 +308,15 @@ def test_a_route_is_mended_round_cells_no_longer_navigable_keeping_the_rest_in_o
     for (x, y), (nx, ny) in zip(mended[:-1].tolist(), mended[1:].tolist()):
         assert step_is_allowed(navigable, x, y, nx - x, ny - y)
     assert repair_route(cells, np.ones((5, 7), dtype=bool), 8).tolist() == cells.tolist()
-    navigable[:, 3] = False  # a wall across the lake: no way round
+    navigable[:, 3] = False  # a wall across the lake: what lies behind it is left out
+    assert repair_route(cells, navigable, 8).tolist() == [[0, 2], [1, 2], [2, 2]]
+    navigable[2, 0] = False  # the first cell itself: the rest must be planned again
     assert repair_route(cells, navigable, 8) is None
+    # Out to a cell and back again: with that cell gone the boat stays put, once.
+    navigable = np.ones((5, 7), dtype=bool)
+    navigable[2, 1] = False
+    assert repair_route(np.array([[0, 2], [1, 2], [0, 2], [0, 3]]), navigable, 8).tolist() == \
+        [[0, 2], [0, 3]]
 
 
 def test_looking_from_a_cell_centre_sees_what_the_general_sensor_sees():
