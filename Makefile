@@ -47,9 +47,11 @@ geo-demo: venv
 geo-bench: venv
 	OUT=$(OUT) $(BIN)/python tools/geo_bench.py
 
-# The benchmark lakes sailed with obstacles their maps do not show, against omniscient plans.
+# The benchmark lakes sailed with obstacles their maps do not show, against omniscient plans:
+# the quick lakes; `lake-coverage bench --obstacles` alone sails the whole suite.
 sail-bench: venv
-	$(BIN)/python tools/sail_bench.py
+	@mkdir -p $(OUT)
+	$(BIN)/lake-coverage bench --obstacles --quick --markdown $(OUT)/sail_benchmark.md
 
 paper: venv
 	@mkdir -p $(OUT)

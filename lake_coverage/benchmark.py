@@ -23,8 +23,11 @@ from lake_coverage.bounds import forced_revisits
 from lake_coverage.coverage_grid import build_coverage_grid, require_sweepable
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.maps import load_map
+from lake_coverage.obstacles import add_obstacles
+from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
-from lake_coverage.preparation import prepare_problem
+from lake_coverage.preparation import default_start, prepare_problem
+from lake_coverage.replanning import sail_with_replanning
 from lake_coverage.sailing import sail_route
 from lake_coverage.synthetic import generate_rough_lake
 
@@ -500,3 +503,132 @@ def machine():
         pass
     return (f'{model}, {os.cpu_count()} cores, Python {platform.python_version()}, '
             f'{time.strftime("%Y-%m-%d")}')
+
+
+#: ``sail_among_obstacles``: obstacles by seed (seed 0 gets 10, 1 gets 25, 2 gets 40, ...),
+#: their size, and the sensor: 20 m or 10 cells, whichever is longer.
+OBSTACLE_COUNTS = (10, 25, 40)
+OBSTACLE_SIZE_M = 6.0
+SENSOR_RANGE_M = 20.0
+SENSOR_RANGE_CELLS = 10
+
+
+@dataclass
+class ObstacleSail:
+    """
+    One lake sailed among obstacles its map does not show, against an omniscient plan.
+
+    :ivar cells: the lake map's water cells.
+    :ivar report: ``SailResult.report()``.
+    :ivar latencies_s: every replan's latency, seconds.
+    :ivar omniscient_m: the length of the route planned on the truth from the same start.
+    :ivar wall_s: the sail's wall time: the first plan, sensing, replans and sailing.
+    """
+
+    lake: str
+    cells: int
+    seed: int
+    obstacles: int
+    report: dict
+    latencies_s: list
+    omniscient_m: float
+    wall_s: float
+
+    @property
+    def median_latency_s(self):
+        """Median replan latency, seconds; None for a sail without replans."""
+        return statistics.median(self.latencies_s) if self.latencies_s else None
+
+
+def sail_among_obstacles(lakes, seeds=3, planner=None, boat=None, model=None, progress=None):
+    """
+    Sail every lake ``seeds`` times among unseen obstacles (``replanning.sail_with_replanning``).
+
+    Seed ``s`` puts ``OBSTACLE_COUNTS[s % 3]`` obstacles of ``OBSTACLE_SIZE_M`` into a truth
+    map (``obstacles.add_obstacles``), the start kept clear.  The boat sails the map with a
+    sensor of ``SENSOR_RANGE_M`` or ``SENSOR_RANGE_CELLS`` cells, whichever is longer, and the
+    omniscient plan is made on the truth itself from the same start.  Lanes run along x in both
+    (lane angle 0), so that the two compare.
+
+    :param lakes: (name, builder) pairs from ``suite``.
+    :param boat, model: the ``coverage_grid.BoatGeometry`` and ``boat_model.BoatModel``, or
+        None for the defaults.  A sail the boat cannot make (its start within the clearance of
+        land) is left out, and ``progress`` says so.
+    :param progress: optional callable given one line of text per sail.
+    :returns: a list of ObstacleSail.
+    """
+    planner = planner or DEFAULT_PLANNER
+    sails = []
+    for name, build in lakes:
+        lake_map = build()
+        start = default_start(lake_map.water)
+        sensor_m = max(SENSOR_RANGE_M, SENSOR_RANGE_CELLS * lake_map.resolution)
+        for seed in range(seeds):
+            count = OBSTACLE_COUNTS[seed % len(OBSTACLE_COUNTS)]
+            truth, obstacles = add_obstacles(lake_map, count, OBSTACLE_SIZE_M, seed, start)
+            began = time.perf_counter()
+            try:
+                result = sail_with_replanning(lake_map, truth, sensor_m, planner, start=start,
+                                              boat=boat, model=model, lane_angle_deg=0.0)
+            except PlanningInputError as error:
+                if progress is not None:
+                    progress(f'{name} seed {seed}: left out: {error}')
+                continue
+            wall_s = time.perf_counter() - began
+            omniscient = plan_coverage(truth, planner, start, boat=boat)
+            sail = ObstacleSail(name, int(lake_map.water.sum()), seed, len(obstacles),
+                                result.report(), [r.latency_s for r in result.replans],
+                                omniscient.metrics.path_length_m, wall_s)
+            sails.append(sail)
+            if progress is not None:
+                progress(f'{name} seed {seed}: {sail.report["coverage"]:.2%} covered, '
+                         f'{sail.report["replans"]} replans, {wall_s:.1f} s')
+    return sails
+
+
+def obstacle_sail_table(sails):
+    """Return one row per sail among obstacles."""
+    rows = []
+    for sail in sails:
+        report, latency = sail.report, sail.median_latency_s
+        rows.append([
+            sail.lake, f'{sail.cells:,}', sail.seed, sail.obstacles, f'{report["coverage"]:.2%}',
+            f'{report["length_m"]:,.0f}', f'{sail.omniscient_m:,.0f}',
+            f'{report["length_m"] / sail.omniscient_m:.3f}', report['replans'],
+            '-' if latency is None else f'{latency:.4f}',
+            '-' if not sail.latencies_s else f'{max(sail.latencies_s):.3f}',
+            report['stops_at_unseen_obstacles'], report['truth_land_entries'],
+            f'{report["unreachable_m2"]:,.0f}', f'{sail.wall_s:.1f}'])
+    return _table(['lake', 'water cells', 'seed', 'obstacles', 'coverage', 'sailed (m)',
+                   'omniscient (m)', 'ratio', 'replans', 'median latency (s)',
+                   'longest replan (s)', 'stops', 'land entries', 'unreachable (m2)',
+                   'wall (s)'], rows)
+
+
+def obstacle_sail_targets(sails, million=1_000_000):
+    """Check the targets of sailing among unseen obstacles (issue 13) on these sails."""
+    if not sails:
+        return []
+    entries = max(sail.report['truth_land_entries'] for sail in sails)
+    lowest = min(sails, key=lambda sail: sail.report['coverage'])
+    sailed = sum(sail.report['length_m'] for sail in sails)
+    omniscient = sum(sail.omniscient_m for sail in sails)
+    checks = [
+        Target("the boat enters the truth's land 0 times, on every sail",
+               f'{entries} at most, over {len(sails)} sails', entries == 0),
+        Target("coverage at least 99 % of the truth's reachable water, on every sail",
+               f'lowest {lowest.report["coverage"]:.2%} ({lowest.lake} seed {lowest.seed})',
+               lowest.report['coverage'] >= 0.99),
+        Target('sailed length at most 110 % of the omniscient plans, over the suite',
+               f'{sailed / omniscient:.1%} ({sailed:,.0f} m against {omniscient:,.0f} m)',
+               sailed <= 1.10 * omniscient)]
+    small = [sail for sail in sails if sail.cells <= million and sail.latencies_s]
+    if small:
+        slowest = max(small, key=lambda sail: sail.median_latency_s)
+        checks.append(Target(
+            f'median replan latency at most 1 s, on lakes up to {million:,} cells',
+            f'at most {slowest.median_latency_s:.4f} s ({slowest.lake} seed {slowest.seed}, '
+            f'{slowest.cells:,} cells); the longest replan '
+            f'{max(max(sail.latencies_s) for sail in small):.3f} s',
+            slowest.median_latency_s <= 1.0))
+    return checks

@@ -407,19 +407,18 @@ def default_paper_map():
 def command_bench(arguments):
     """Run the benchmark suite and print (and optionally write) its tables."""
     from lake_coverage import benchmark
-    unknown = [name for name in arguments.planners if name not in PLANNERS]
+    planners = arguments.planners or sorted(PLANNERS)
+    unknown = [name for name in planners if name not in PLANNERS]
     if unknown:
         raise LakeCoverageError(f'unknown planner {unknown[0]!r}; known planners: '
                                 f'{", ".join(sorted(PLANNERS))}')
     for option, value in (('--repeat', arguments.repeat),
-                          ('--baseline-repeat', arguments.baseline_repeat)):
+                          ('--baseline-repeat', arguments.baseline_repeat),
+                          ('--seeds', arguments.seeds)):
         if value < 1:
             raise LakeCoverageError(f'{option} must be at least 1, got {value}')
     if arguments.png_dir is not None and not arguments.png_dir.is_dir():
         raise LakeCoverageError(f'{arguments.png_dir}: no such folder for --png-dir')
-    paper_map = arguments.paper_map or default_paper_map()
-    lakes = benchmark.suite(arguments.quick, paper_map)
-    keep = benchmark.DRAWN_NAMES if arguments.png_dir is not None else ()
     sized = (arguments.tool_width, arguments.hull_width, arguments.safety_margin) != \
         (None, None, 0.0)
     boat = BoatGeometry(arguments.tool_width, arguments.hull_width, arguments.safety_margin)
@@ -427,8 +426,21 @@ def command_bench(arguments):
     boat.resolved(1.0)
     model = BoatModel(arguments.speed, arguments.turn_radius, arguments.yaw_rate)
     model.resolved(1.0)
+    if arguments.obstacles:
+        if arguments.planners is not None and len(planners) != 1:
+            raise LakeCoverageError('--obstacles sails one planner; give one with --planners, '
+                                    f'not {len(planners)}')
+        if arguments.png_dir is not None:
+            raise LakeCoverageError('--png-dir draws the planners on the suite; --obstacles '
+                                    'draws nothing (use lake-coverage sail --png)')
+        lakes = _bench_lakes(benchmark.suite(arguments.quick), arguments.lakes)
+        return _bench_obstacles(arguments, benchmark, lakes, planners[0] if arguments.planners
+                                else DEFAULT_PLANNER, boat if sized else None, model)
+    paper_map = arguments.paper_map or default_paper_map()
+    lakes = _bench_lakes(benchmark.suite(arguments.quick, paper_map), arguments.lakes)
+    keep = benchmark.DRAWN_NAMES if arguments.png_dir is not None else ()
     ours, baseline = DEFAULT_PLANNER, 'zigzag_turn'
-    results = benchmark.run(lakes, arguments.planners, arguments.repeat,
+    results = benchmark.run(lakes, planners, arguments.repeat,
                             progress=lambda line: print(line, file=sys.stderr, flush=True),
                             keep=keep, baseline_repeat=arguments.baseline_repeat,
                             boat=boat if sized else None, model=model, sail=(ours,))
@@ -470,6 +482,39 @@ def command_bench(arguments):
                 draw_route(result.lake_map, result.route.cells,
                            arguments.png_dir / f'{result.lake}_{result.planner}.png',
                            f'{result.lake}: ' + route_title(result.route))
+    return 0
+
+
+def _bench_lakes(lakes, names):
+    """Return the suite's (name, builder) pairs named by ``--lakes``, all when none are."""
+    if names is None:
+        return lakes
+    known = [name for name, _ in lakes]
+    unknown = [name for name in names if name not in known]
+    if unknown:
+        raise LakeCoverageError(f'unknown lake {unknown[0]!r} for --lakes; the lakes are '
+                                f'{", ".join(known)}')
+    return [(name, build) for name, build in lakes if name in names]
+
+
+def _bench_obstacles(arguments, benchmark, lakes, planner, boat, model):
+    """Sail the lakes among unseen obstacles (``bench --obstacles``) and print the tables."""
+    sails = benchmark.sail_among_obstacles(
+        lakes, arguments.seeds, planner, boat, model,
+        progress=lambda line: print(line, file=sys.stderr, flush=True))
+    counts = ', '.join(str(count) for count in benchmark.OBSTACLE_COUNTS)
+    text = '\n\n'.join([
+        f'Machine: {benchmark.machine()}.  {planner} sails each lake {arguments.seeds} '
+        f'times, seed s with ({counts})[s % 3] obstacles of {benchmark.OBSTACLE_SIZE_M:g} m '
+        'that its map does not show, with a sensor of '
+        f'{benchmark.SENSOR_RANGE_M:g} m or {benchmark.SENSOR_RANGE_CELLS} cells, whichever '
+        'is longer, and lanes along x; "omniscient" is the route planned on the truth from the '
+        'same start.  Latency: from the observation to the new route.',
+        '## Targets\n\n' + benchmark.targets_table(benchmark.obstacle_sail_targets(sails)),
+        '## Every sail\n\n' + benchmark.obstacle_sail_table(sails)]) + '\n'
+    print(text, end='')
+    if arguments.markdown:
+        _write(arguments.markdown, text)
     return 0
 
 
@@ -659,8 +704,16 @@ def build_parser():
     bench = commands.add_parser('bench', help='run every planner on the seeded lake suite')
     bench.add_argument('--quick', action='store_true',
                        help='only the small lakes and one scaling lake (what CI runs)')
-    bench.add_argument('--planners', nargs='+', default=sorted(PLANNERS), metavar='NAME',
-                       help='planners to run (default: all)')
+    bench.add_argument('--planners', nargs='+', metavar='NAME',
+                       help='planners to run (default: all; with --obstacles, the one to sail, '
+                            f'default {DEFAULT_PLANNER})')
+    bench.add_argument('--lakes', nargs='+', metavar='NAME',
+                       help='only these lakes of the suite (default: all, or those of --quick)')
+    bench.add_argument('--obstacles', action='store_true',
+                       help='sail the lakes among obstacles their maps do not show, replanning, '
+                            'against omniscient plans, instead of comparing the planners')
+    bench.add_argument('--seeds', type=int, default=3, metavar='N',
+                       help='with --obstacles: sails per lake, seed 0 to N-1 (default 3)')
     bench.add_argument('--repeat', type=int, default=3, metavar='N',
                        help='timed runs per planner and lake; medians are printed (default 3)')
     bench.add_argument('--baseline-repeat', type=int, default=1, metavar='N',

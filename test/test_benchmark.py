@@ -7,7 +7,11 @@ import sys
 from conftest import PAPER_LAKE_YAML
 from lake_coverage import benchmark
 from lake_coverage.coverage_grid import BoatGeometry
+from lake_coverage.obstacles import add_obstacles
 from lake_coverage.planners import DEFAULT_PLANNER
+from lake_coverage.planning import plan_coverage
+from lake_coverage.preparation import default_start
+from lake_coverage.replanning import sail_with_replanning
 from lake_coverage.route import RouteMetrics
 import pytest
 
@@ -133,6 +137,84 @@ def test_bench_with_a_boat_plans_every_lake_on_its_coverage_grid():
 ])
 def test_bench_bad_arguments_are_one_line_and_exit_2(arguments, message):
     completed = subprocess.run([str(COMMAND), 'bench', '--quick', *arguments],
+                               capture_output=True, text=True, timeout=60)
+    assert completed.returncode == 2
+    assert message in completed.stderr
+    assert 'Traceback' not in completed.stderr
+
+
+def sail(lake, cells, length, omniscient, latencies, coverage=1.0, entries=0, seed=0):
+    report = {'coverage': coverage, 'length_m': length, 'replans': len(latencies),
+              'stops_at_unseen_obstacles': 0, 'truth_land_entries': entries,
+              'unreachable_m2': 0.0}
+    return benchmark.ObstacleSail(lake, cells, seed, 10, report, latencies, omniscient, 1.0)
+
+
+def test_obstacle_sail_targets_are_met_and_missed_by_the_figures_themselves():
+    sails = [sail('a', 1000, 105.0, 100.0, [0.2, 0.4, 3.0]),
+             sail('b', 2_000_000, 110.0, 100.0, [5.0])]
+    checks = {check.name: check for check in benchmark.obstacle_sail_targets(sails)}
+    length = checks['sailed length at most 110 % of the omniscient plans, over the suite']
+    assert length.met and length.measured == '107.5% (215 m against 200 m)'
+    # The median of a's replans is 0.4 s; b is over a million cells, so its 5 s is not held.
+    latency = checks['median replan latency at most 1 s, on lakes up to 1,000,000 cells']
+    assert latency.met
+    assert latency.measured == 'at most 0.4000 s (a seed 0, 1,000 cells); the longest replan ' \
+        '3.000 s'
+    assert checks["the boat enters the truth's land 0 times, on every sail"].met
+    sails = [sail('a', 1000, 130.0, 100.0, [1.5], coverage=0.985, entries=1)]
+    checks = {check.name: check for check in benchmark.obstacle_sail_targets(sails)}
+    assert not any(check.met for check in checks.values())
+    assert checks["coverage at least 99 % of the truth's reachable water, on every sail"] \
+        .measured == 'lowest 98.50% (a seed 0)'
+
+
+def test_sails_among_obstacles_are_those_of_the_sail_loop_and_the_planner():
+    lakes = [lake for lake in benchmark.suite() if lake[0] == 'pond-50']
+    first, second = benchmark.sail_among_obstacles(lakes, seeds=2)
+    lake_map = lakes[0][1]()
+    start = default_start(lake_map.water)
+    for seed, row in enumerate((first, second)):
+        truth, obstacles = add_obstacles(lake_map, benchmark.OBSTACLE_COUNTS[seed], 6.0, seed,
+                                         start)
+        again = sail_with_replanning(lake_map, truth, 20.0, start=start, lane_angle_deg=0.0)
+        report = again.report()
+        assert row.obstacles == len(obstacles) and row.seed == seed
+        assert (row.report['length_m'], row.report['coverage'], row.report['replans']) == \
+            (report['length_m'], report['coverage'], report['replans'])
+        assert len(row.latencies_s) == report['replans']
+        assert row.omniscient_m == plan_coverage(truth, start=start).metrics.path_length_m
+    table = benchmark.obstacle_sail_table([first]).splitlines()
+    assert table[2].startswith(f'| pond-50 | 970 | 0 | {first.obstacles} | '
+                               f'{first.report["coverage"]:.2%} | ')
+
+
+def test_bench_obstacles_prints_the_sails_and_their_targets(tmp_path):
+    markdown = tmp_path / 'sails.md'
+    completed = subprocess.run(
+        [str(COMMAND), 'bench', '--obstacles', '--lakes', 'pond-50', 'bay-64', '--seeds', '1',
+         '--markdown', str(markdown)], capture_output=True, text=True, timeout=600)
+    assert completed.returncode == 0, completed.stderr
+    output = completed.stdout
+    assert markdown.read_text() == output
+    targets, sails = output.split('## Every sail')
+    rows = [line for line in sails.splitlines() if line.startswith('| ') and ' | 0 | ' in line]
+    assert [row.split(' | ')[0][2:] for row in rows] == ['pond-50', 'bay-64']
+    assert "| the boat enters the truth's land 0 times, on every sail | 0 at most, over 2 " \
+        'sails | yes |' in targets
+    assert '| median replan latency at most 1 s, on lakes up to 1,000,000 cells | at most ' \
+        in targets
+    assert completed.stderr.splitlines()[0].startswith('pond-50 seed 0: ')
+
+
+@pytest.mark.parametrize('arguments, message', [
+    (['--planners', 'cell_boustrophedon', 'zigzag'], '--obstacles sails one planner'),
+    (['--lakes', 'atlantis'], "unknown lake 'atlantis' for --lakes"),
+    (['--seeds', '0'], '--seeds must be at least 1'),
+    (['--png-dir', '.'], '--obstacles draws nothing'),
+])
+def test_bench_obstacles_bad_arguments_are_one_line_and_exit_2(arguments, message):
+    completed = subprocess.run([str(COMMAND), 'bench', '--obstacles', '--quick', *arguments],
                                capture_output=True, text=True, timeout=60)
     assert completed.returncode == 2
     assert message in completed.stderr
