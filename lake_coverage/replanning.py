@@ -428,6 +428,10 @@ def remainder_for_observation(lake_map, observed, lane_angle_deg, lane_shift, bo
     """
     Plan the unswept water again when what the boat saw changes what is left to sail.
 
+    Land on the route is sailed round (``repair_route`` of the route's unswept cells, from the
+    boat's cell); new water, a restart (``always``) or visit counts not yet heard get the
+    unswept water planned anew (``plan_remainder``).
+
     :param lake_map: the map the route was planned on; ``observed`` lies on its grid.
     :param lane_angle_deg, lane_shift: the lanes' grid of that plan (``lanes.align_lanes``).
     :param route_cells: int (N, 2): the coverage cells of the route being sailed.
@@ -453,6 +457,12 @@ def remainder_for_observation(lake_map, observed, lane_angle_deg, lane_shift, bo
     freed = bool((navigable & reachable & (counts == 0) & ~on_route).any())
     if not (blocked or freed or always):
         return Remainder(None, 'nothing left to sail is changed', unreachable, start)
+    if blocked and not freed and not always and counts is visit_counts:
+        # As the sail loop does: the route's unswept cells in their order from the boat, round
+        # what was found and without what it sealed off.
+        cells = repair_route(np.concatenate([[start], route_cells[unswept]]), navigable,
+                             connectivity)
+        return Remainder(cells, 'land on the route: detour', unreachable, start)
     cells = plan_remainder(navigable, navigable & (counts == 0), start, planner_name,
                            connectivity)
     reason = 'land on the route' if blocked else 'new water' if freed else 'what is left'

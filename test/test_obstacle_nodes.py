@@ -1,17 +1,20 @@
 """Obstacles the map does not show, on real nodes: the boat senses, the planner replans."""
 
+import re
 import signal
 
 from conftest import PAPER_LAKE_YAML
 from geometry_msgs.msg import PoseStamped
-from lake_coverage.maps import load_map, save_map
-from lake_coverage.messages import occupancy_grid_to_lake_map
+from lake_coverage.maps import LakeMap, load_map, save_map
+from lake_coverage.messages import (
+    lake_map_to_occupancy_grid, occupancy_grid_to_lake_map, pose_stamped, visit_count_grid)
 from lake_coverage.nodes.common import LATCHED_QOS
 from lake_coverage.obstacles import add_obstacles
 from lake_coverage.preparation import default_start, reachable_from
 from lake_coverage.synthetic import generate_lake
-from nav_msgs.msg import OccupancyGrid
+from nav_msgs.msg import GridCells, OccupancyGrid, Path
 import numpy as np
+from rclpy.parameter import Parameter
 
 
 def test_the_boat_finds_obstacles_the_planner_replans_and_the_truth_is_covered(graph, tmp_path):
@@ -29,7 +32,7 @@ def test_the_boat_finds_obstacles_the_planner_replans_and_the_truth_is_covered(g
     graph.node.create_subscription(PoseStamped, '/boat/pose', poses.append, 100)
     assert graph.spin_until(lambda: 'path done: coverage 100.0%' in boat.log(), 240), \
         boat.log()[-3000:] + planner.log()[-3000:]
-    assert 'replanned the rest (land on the route)' in planner.log()
+    assert 'replanned the rest (land on the route: detour)' in planner.log()
     assert 'the path runs into land' not in boat.log() or 'stopped at' in boat.log()
     # Every pose heard is on the truth's water, and so is every cell visited.
     assert len(poses) > 100
@@ -120,3 +123,98 @@ def test_a_truth_with_land_on_the_start_is_one_clear_refusal_and_no_move(graph, 
     assert boat.alive() and planner.alive()
     assert boat.stop(signal.SIGINT) == 0
     assert 'Traceback' not in boat.log()
+
+
+def test_obstacles_that_seal_the_boat_in_are_reported_and_the_rest_is_covered(graph, tmp_path):
+    # Two basins joined by a corridor two cells wide; in the real lake a boom closes it.
+    occupancy = np.full((16, 44), 100, dtype=np.int8)
+    occupancy[1:15, 1:22] = 0
+    occupancy[7:9, 22:26] = 0
+    occupancy[1:15, 26:43] = 0
+    lake = LakeMap(occupancy, 1.0, (0.0, 0.0, 0.0))
+    save_map(lake, tmp_path / 'lake.yaml')
+    truth = LakeMap(occupancy.copy(), 1.0, (0.0, 0.0, 0.0))
+    truth.occupancy[7:9, 24] = 100
+    save_map(truth, tmp_path / 'truth.yaml')
+    start = default_start(lake.water)
+    reachable = reachable_from(truth.water, start)
+    sealed = lake.water & truth.water & ~reachable
+    assert start[0] < 22 and sealed.sum() == 14 * 17 + 2
+    graph.start('map_server', '-p', f'yaml_filename:={tmp_path / "lake.yaml"}')
+    planner = graph.start('planner', '-p', 'lane_angle_deg:=0.0')
+    boat = graph.start('boat', '-p', 'time_scale:=60.0', '-p', 'rate_hz:=50.0',
+                       '-p', f'truth_map_yaml:={tmp_path / "truth.yaml"}')
+    assert graph.spin_until(lambda: 'path done: coverage 100.0%' in boat.log(), 240), \
+        boat.log()[-3000:] + planner.log()[-3000:]
+    replans = re.findall(r'replanned the rest \(.*unreachable water (\d+) cells, ([\d.]+) m2',
+                         planner.log())
+    assert replans and replans[-1] == (str(sealed.sum()), f'{sealed.sum():.1f}')
+    unreachable = graph.receive(GridCells, '/coverage/unreachable_water', LATCHED_QOS,
+                                lambda message: len(message.cells) > 0)
+    cells = np.floor([[p.x, p.y] for p in unreachable.cells]).astype(int)
+    assert {tuple(c) for c in cells.tolist()} == \
+        {(x, y) for y, x in np.argwhere(sealed).tolist()}
+    counts = occupancy_grid_to_lake_map(graph.receive(
+        OccupancyGrid, '/coverage/visit_counts', LATCHED_QOS)).occupancy
+    visited = counts > 0
+    assert np.array_equal(visited, reachable), boat.log()[-3000:]
+    for process in (boat, planner):
+        assert process.stop(signal.SIGINT) == 0
+        assert 'Traceback' not in process.log()
+
+
+def test_an_observation_that_arrives_while_a_plan_runs_is_merged_before_it_is_published(
+        graph, tmp_path):
+    # A lake large enough that a plan of it takes seconds; the test node is the boat.
+    lake = generate_lake(500, 500, 11)
+    save_map(lake, tmp_path / 'lake.yaml')
+    graph.start('map_server', '-p', f'yaml_filename:={tmp_path / "lake.yaml"}')
+    planner = graph.start('planner', '-p', 'lane_angle_deg:=0.0', '-p', 'path_mode:=cells')
+    paths = []
+    graph.node.create_subscription(Path, '/coverage_path', paths.append, LATCHED_QOS)
+    assert graph.spin_until(lambda: paths, 180), planner.log()[-3000:]
+    route = np.floor([[p.pose.position.x, p.pose.position.y] for p in paths[0].poses]) \
+        .astype(int)
+    # The boat has swept the first 500 cells of the route; 50 cells ahead lies a moored boat.
+    counts = np.zeros(lake.occupancy.shape, dtype=np.int64)
+    counts[route[:500, 1], route[:500, 0]] = 1
+    boat_cell = route[499]
+    observed = np.full(lake.occupancy.shape, -1, dtype=np.int8)
+    obstacle = route[550:553]
+    observed[obstacle[:, 1], obstacle[:, 0]] = 100
+    stamp = graph.node.get_clock().now().to_msg()
+    graph.node.create_publisher(OccupancyGrid, '/coverage/visit_counts', LATCHED_QOS).publish(
+        visit_count_grid(counts, lake, 'map', stamp))
+    pose_publisher = graph.node.create_publisher(PoseStamped, '/boat/pose', 10)
+    pose = pose_stamped(boat_cell[0] + 0.5, boat_cell[1] + 0.5, 0.0, 'map', stamp)
+    observed_publisher = graph.node.create_publisher(OccupancyGrid, '/coverage/observed_map',
+                                                     LATCHED_QOS)
+    for _ in range(10):  # the pose is not latched: say it a few times
+        pose_publisher.publish(pose)
+        graph.spin_until(lambda: False, 0.1)
+    # A new parameter makes the planner plan the whole map again; the boat reports the
+    # obstacle while that plan runs.
+    graph.set_parameters('planner', [Parameter('speed_mps', value=1.6)])
+    planner.wait_for_log(r'planning cell_boustrophedon on a 500 x 500 map', count=2, timeout=60)
+    observed_publisher.publish(lake_map_to_occupancy_grid(
+        LakeMap(observed, lake.resolution, lake.origin), 'map', stamp))
+    before = len(paths)
+    planner.wait_for_log(r'replanned the rest \(.*', timeout=180)
+    assert graph.spin_until(lambda: len(paths) > before, 30)
+    planner.wait_for_log(r'planned cell_boustrophedon .*', count=2, timeout=60)
+    # The whole map's new route was never published: the first path after the observation
+    # is the rest, from the boat and round the obstacle, and it covers all that is unswept.
+    assert 'the boat has sailed and sensed already: planning what is left' in planner.log()
+    rest = np.floor([[p.pose.position.x, p.pose.position.y] for p in paths[before].poses]) \
+        .astype(int)
+    assert tuple(rest[0]) == tuple(boat_cell)
+    blocked = {tuple(c) for c in obstacle.tolist()}
+    assert not blocked & {tuple(c) for c in rest.tolist()}
+    water = lake.water.copy()
+    water[obstacle[:, 1], obstacle[:, 0]] = False
+    unswept = reachable_from(water, tuple(boat_cell)) & (counts == 0)
+    swept = np.zeros_like(unswept)
+    swept[rest[:, 1], rest[:, 0]] = True
+    assert not (unswept & ~swept).any()
+    assert planner.alive() and 'Traceback' not in planner.log()
+    assert planner.stop(signal.SIGINT) == 0

@@ -13,7 +13,8 @@ from lake_coverage.errors import PlanningInputError
 from lake_coverage.maps import FREE, LakeMap, load_map, OCCUPIED, save_map
 from lake_coverage.obstacles import add_obstacles, KINDS
 from lake_coverage.preparation import reachable_from
-from lake_coverage.replanning import plan_remainder, repair_route, sail_with_replanning
+from lake_coverage.replanning import (
+    plan_remainder, remainder_for_observation, repair_route, sail_with_replanning)
 from lake_coverage.search import step_is_allowed
 from lake_coverage.sensing import LakeSensing, Observations, Sensor
 from lake_coverage.synthetic import generate_lake
@@ -211,6 +212,51 @@ def test_a_corridor_sealed_by_an_obstacle_is_reported_and_the_rest_covered():
     assert report['unreachable_m2'] == 57.0
     assert result.unreachable[1:8, 12:20].all()
     assert report['replans'] >= 1 and report['obstacle_cells_found'] == 1
+
+
+def test_an_observation_of_land_on_the_route_is_sailed_round_from_the_boat():
+    # Two basins and a corridor; the route sweeps the near basin row by row, then the far one.
+    occupancy = np.full((9, 21), OCCUPIED, dtype=np.int8)
+    occupancy[1:8, 1:9] = FREE
+    occupancy[4, 9:12] = FREE
+    occupancy[1:8, 12:20] = FREE
+    lake = LakeMap(occupancy, 1.0, (0.0, 0.0, 0.0))
+    route = [(x if y % 2 else 9 - x, y) for y in range(1, 8) for x in range(1, 9)]
+    route += [(x, 4) for x in range(9, 12)]
+    route += [(x if y % 2 else 31 - x, y) for y in range(1, 8) for x in range(12, 20)]
+    route = np.array(route)
+    counts = np.zeros(occupancy.shape, dtype=np.int64)
+    counts[1:3, 1:9] = 1  # the boat swept two rows and is at (1, 2)
+    observed = np.full(occupancy.shape, -1, dtype=np.int8)
+    observed[5, 4] = OCCUPIED  # land on a row not yet swept
+    remainder = remainder_for_observation(lake, observed, 0.0, 0, None, route, counts,
+                                          (1.5, 2.5), 'cell_boustrophedon', 8)
+    assert remainder.reason == 'land on the route: detour' and remainder.start == (1, 2)
+    cells = [tuple(c) for c in remainder.cells.tolist()]
+    unswept = [tuple(c) for c in route.tolist() if counts[c[1], c[0]] == 0 and c != [4, 5]]
+    assert cells[0] == (1, 2)
+    following = iter(cells)  # every unswept cell, in the route's order (transits between)
+    assert all(any(c == cell for c in following) for cell in unswept)
+    assert (4, 5) not in cells and not remainder.unreachable.any()
+    navigable = lake.water.copy()
+    navigable[5, 4] = False
+    for (x, y), (nx, ny) in zip(cells[:-1], cells[1:]):
+        assert step_is_allowed(navigable, x, y, nx - x, ny - y)
+    # The corridor closed: the far basin is reported, and the route stays in the near one.
+    observed[4, 10] = OCCUPIED
+    remainder = remainder_for_observation(lake, observed, 0.0, 0, None, route, counts,
+                                          (1.5, 2.5), 'cell_boustrophedon', 8)
+    assert remainder.unreachable.sum() == 8 * 7 + 1
+    assert max(x for x, _ in remainder.cells.tolist()) == 9
+    # Without the boat's visit counts, the unswept water is planned anew; with nothing on
+    # what is left to sail, not at all.
+    anew = remainder_for_observation(lake, observed, 0.0, 0, None, route, None, (1.5, 2.5),
+                                     'cell_boustrophedon', 8)
+    assert anew.reason == 'land on the route' and len(anew.cells) > len(remainder.cells)
+    observed[:] = -1
+    observed[1, 1] = OCCUPIED  # swept already
+    assert remainder_for_observation(lake, observed, 0.0, 0, None, route, counts, (1.5, 2.5),
+                                     'cell_boustrophedon', 8).cells is None
 
 
 def test_water_found_where_the_map_had_land_is_swept_too():
