@@ -116,8 +116,9 @@ class BoatSimulation(VisitCounts):
     The boat's state on one map: visit counts, distance and time sailed, and the current path.
 
     Visit counts persist across paths (they are what the boat really did); a new path starts
-    from its first pose.  ``sweepable`` (bool [y, x], or None for all the water) is the water
-    progress counts: the cells of the real lake when the map shows land it does not have.
+    from its first pose, or from where the boat is when ``start_path`` may join it.
+    ``sweepable`` (bool [y, x], or None for all the water) is the water progress counts: the
+    cells of the real lake when the map shows land it does not have.
     """
 
     def __init__(self, lake_map, sweepable=None):
@@ -127,6 +128,8 @@ class BoatSimulation(VisitCounts):
         self.distance_m = 0.0
         self.time_s = 0.0
         self._points = np.zeros((0, 2))
+        # The path as it was given, without the leg that joined it to the boat.
+        self._given = self._points
         self._first_cell = None
         self._headings = np.zeros(0)
         self._cumulative = np.zeros(1)
@@ -137,13 +140,31 @@ class BoatSimulation(VisitCounts):
         self._current_cell = None
         self.finished = True
 
-    def start_path(self, points):
+    def start_path(self, points, join_within_m=0.0):
         """
-        Begin sailing ``points`` (N x 2, map-frame metres) from its first point.
+        Begin sailing ``points`` (N x 2, map-frame metres).
+
+        The boat sails on from its first point; or, when it is on a path already, no further
+        than ``join_within_m`` from that point and on a straight leg over the water, from where
+        it is along that leg (a planner starts a new path at a cell near the boat, not at it).
 
         :raises ValueError: when the path is empty, not finite, or leaves the map or its water.
         """
         points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        here = self.pose()
+        if here is not None and len(points) and np.isfinite(points[0]).all():
+            gap = math.hypot(points[0, 0] - here[0], points[0, 1] - here[1])
+            if 0.0 < gap <= join_within_m:
+                try:
+                    self._start(np.vstack([here[:2], points]))
+                    self._given = points
+                    return
+                except ValueError:
+                    pass  # The leg crosses land: the path starts at its first point.
+        self._start(points)
+        self._given = points
+
+    def _start(self, points):
         if len(points) == 0:
             raise ValueError('the path has no poses')
         if not np.isfinite(points).all():
@@ -217,7 +238,7 @@ class BoatSimulation(VisitCounts):
     def is_current_path(self, points):
         """Tell whether ``points`` (N x 2 metres) is the path being sailed now."""
         points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-        return len(self._points) > 0 and np.array_equal(points, self._points)
+        return len(self._points) > 0 and np.array_equal(points, self._given)
 
     def _enter(self, x, y):
         super()._enter(x, y)

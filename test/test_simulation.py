@@ -71,6 +71,29 @@ def test_boat_counts_continue_across_paths():
     assert boat.repetition_rate() == 1.0
 
 
+def test_a_new_path_near_the_boat_is_joined_from_where_the_boat_is():
+    occupancy = np.zeros((3, 6), dtype=np.int8)
+    occupancy[0, 3] = 100  # a rock at (3, 0)
+    lake_map = LakeMap(occupancy, 1.0)
+    boat = BoatSimulation(lake_map)
+    boat.start_path(cell_centres([(0, 1), (5, 1)], lake_map))
+    boat.advance(1.25, 1.0)  # at (1.75, 1.5) m, in cell (1, 1)
+    rest = cell_centres([(2, 2), (5, 2)], lake_map)
+    boat.start_path(rest, join_within_m=2.0)
+    assert boat.pose()[:2] == (1.75, 1.5)  # no jump: it sails from here to (2.5, 2.5)
+    assert boat.path_points.tolist() == [[1.75, 1.5], [2.5, 2.5], [5.5, 2.5]]
+    assert boat.is_current_path(rest)
+    boat.advance(100.0, 1.0)
+    assert boat.distance_m == pytest.approx(1.25 + math.hypot(0.75, 1.0) + 3.0)
+    assert boat.visit_counts[2, 2:].tolist() == [1, 1, 1, 1]
+    # Too far to join, or a leg across land: the path starts at its first point.
+    boat.start_path(cell_centres([(0, 0), (2, 0)], lake_map), join_within_m=2.0)
+    assert boat.pose()[:2] == (0.5, 0.5)
+    boat.advance(1.5, 1.0)  # at (2.0, 0.5) m
+    boat.start_path(cell_centres([(4, 0), (5, 0)], lake_map), join_within_m=3.0)
+    assert boat.pose()[:2] == (4.5, 0.5)
+
+
 @pytest.mark.parametrize('points, message', [
     ([], 'no poses'),
     ([[0.5, 0.5], [math.nan, 0.5]], 'not finite'),

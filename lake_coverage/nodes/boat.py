@@ -39,6 +39,7 @@ from lake_coverage.nodes.common import (
     turn_radius_refused)
 from lake_coverage.nodes.recording import NodeRecording
 from lake_coverage.recording import RecordingError
+from lake_coverage.replanning import START_SEARCH_CELLS
 from lake_coverage.sensing import LakeSensing
 from lake_coverage.simulation import BoatSimulation, first_land_along
 from lake_coverage.steering import SteeringBoat
@@ -305,7 +306,10 @@ class Boat(LakeCoverageNode):
                 # The steered boat follows the headings and pivots of the poses.
                 self.simulation.start_path(path_to_poses(message))
             else:
-                self.simulation.start_path(points)
+                # The planner starts the rest of a path at the navigable cell nearest the boat:
+                # sail there from where the boat is rather than jump.
+                self.simulation.start_path(points, join_within_m=(
+                    START_SEARCH_CELLS + 1) * math.sqrt(2.0) * self.simulation.lake_map.resolution)
         except ValueError as error:
             self.get_logger().error(f'ignored path: {error}; keeping the current path')
             return
