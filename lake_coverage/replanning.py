@@ -34,12 +34,16 @@ from lake_coverage.lanes import align_lanes, aligned_map, aligned_start
 from lake_coverage.planners import get_planner
 from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import prepare_problem, reachable_from
-from lake_coverage.search import shortest_path, step_is_allowed, WaterGraph
+from lake_coverage.search import shortest_path, step_is_allowed, steps_for, WaterGraph
 from lake_coverage.sensing import known_map, LakeSensing, Sensor
 import numpy as np
 
 #: A sail that needs more replans than this is stopped: something keeps blocking it.
 MAX_REPLANS = 10000
+
+#: A mended route longer than this share above the unswept cells it must still visit (the
+#: least length, in cells, of any route that visits them) is compared with a fresh plan.
+FRESH_PLAN_SLACK = 0.10
 
 #: Why a sail replans when an obstacle is in its way: seen on the route ahead, or felt at a stop.
 ON_THE_ROUTE = 'obstacle on the route'
@@ -108,11 +112,37 @@ def repair_route(cells, navigable, connectivity):
     pieces, begin = [], 0
     for gap in np.flatnonzero(~good).tolist():
         pieces.append(kept[begin:gap + 1])
-        transit = shortest_path(navigable, tuple(kept[gap]), tuple(kept[gap + 1]), connectivity)
+        here, there = tuple(kept[gap].tolist()), tuple(kept[gap + 1].tolist())
+        transit = _through_one_cell(navigable, here, there, connectivity) or \
+            shortest_path(navigable, here, there, connectivity)
         pieces.append(np.array(transit[1:-1], dtype=np.int64).reshape(-1, 2))
         begin = gap + 1
     pieces.append(kept[begin:])
     return np.concatenate(pieces)
+
+
+def _through_one_cell(navigable, here, there, connectivity):
+    """
+    Return a shortest transit of two steps from ``here`` to ``there``, or None.
+
+    Most gaps a mended route has to join are two cells apart, and one cell between them is
+    found without a search.  The transit is a list of cells, both ends in; None when the
+    cells are not two apart or no two allowed steps join them.  Two steps are a shortest
+    transit: any longer one is at least 3 cells, and a two-step transit is at most 2 sqrt(2);
+    with a straight middle step tried first, a straight gap takes 2 where it can.
+    """
+    (x, y), (goal_x, goal_y) = here, there
+    if max(abs(goal_x - x), abs(goal_y - y)) != 2:
+        return None
+    for dx, dy in steps_for(connectivity):
+        middle_x, middle_y = x + dx, y + dy
+        step_x, step_y = goal_x - middle_x, goal_y - middle_y
+        if max(abs(step_x), abs(step_y)) != 1 or (connectivity == 4 and step_x and step_y):
+            continue
+        if step_is_allowed(navigable, x, y, dx, dy) and \
+                step_is_allowed(navigable, middle_x, middle_y, step_x, step_y):
+            return [here, (middle_x, middle_y), there]
+    return None
 
 
 def _without_repeats(cells):
@@ -131,6 +161,41 @@ def _allowed_steps(cells, navigable, connectivity):
     x, y = cells[:-1, 0], cells[:-1, 1]
     beside = navigable[y, x + steps[:, 0]] | navigable[y + steps[:, 1], x]
     return adjacent & (~diagonal | beside)
+
+
+def route_length_cells(cells):
+    """Return the length of a route of cells (int (N, 2)), in cells: 1 a side, sqrt(2) across."""
+    steps = np.abs(np.diff(np.asarray(cells, dtype=np.int64).reshape(-1, 2), axis=0))
+    return float((steps.max(axis=1) + (math.sqrt(2.0) - 1.0) * steps.min(axis=1)).sum()) \
+        if len(steps) else 0.0
+
+
+def remainder_route(rest, navigable, counts, planner_name, connectivity,
+                    slack=FRESH_PLAN_SLACK):
+    """
+    Return (cells, how): a route on from ``rest[0]`` when land was found on the rest of a route.
+
+    ``rest`` (int (N, 2)) is the route still ahead, from the boat's cell.  Its unswept cells
+    (``counts`` == 0), in their order, are mended round what is no longer navigable
+    (``repair_route``): ``how`` is ``'detour'``.  When that route is more than ``slack`` longer
+    than the unswept water it must still visit, or the boat's own cell is no longer navigable,
+    the unswept water is also planned anew (``plan_remainder``) and the shorter route is
+    taken: ``how`` is then ``'planned anew'`` if that one won.
+    """
+    rest = np.asarray(rest, dtype=np.int64).reshape(-1, 2)
+    ahead = rest[1:]
+    mended = repair_route(np.concatenate([rest[:1], ahead[counts[ahead[:, 1], ahead[:, 0]] == 0]]),
+                          navigable, connectivity)
+    start = (int(rest[0, 0]), int(rest[0, 1]))
+    targets = navigable & (counts == 0)
+    if mended is not None:
+        needed = int((targets & reachable_from(navigable, start)).sum())
+        if route_length_cells(mended) <= (1.0 + slack) * needed:
+            return mended, 'detour'
+    fresh = plan_remainder(navigable, targets, start, planner_name, connectivity)
+    if mended is not None and route_length_cells(mended) <= route_length_cells(fresh):
+        return mended, 'detour'
+    return fresh, 'planned anew'
 
 
 @dataclass
@@ -297,11 +362,11 @@ def sail_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bou
         known = known or sail.known_grid()
         navigable = known.navigable
         current = tuple(int(v) for v in path[index])
-        repaired = repair_route(path[index:], navigable, connectivity) \
-            if reason in (ON_THE_ROUTE, STOPPED) else None
-        if repaired is not None:
-            # The rest of the route, round what was found: it sweeps all it still can.
-            path, reason = repaired, f'{reason}: detour'
+        if reason in (ON_THE_ROUTE, STOPPED):
+            # The rest of the route round what was found, or a fresh plan when that is shorter.
+            path, how = remainder_route(path[index:], navigable, counts, planner_name,
+                                        connectivity)
+            reason = f'{reason}: {how}'
         else:
             targets = navigable & (counts == 0)
             path = plan_remainder(navigable, targets, current, planner_name, connectivity)
@@ -428,8 +493,8 @@ def remainder_for_observation(lake_map, observed, lane_angle_deg, lane_shift, bo
     """
     Plan the unswept water again when what the boat saw changes what is left to sail.
 
-    Land on the route is sailed round (``repair_route`` of the route's unswept cells, from the
-    boat's cell); new water, a restart (``always``) or visit counts not yet heard get the
+    Land on the route is sailed round (``remainder_route`` of the route's unswept cells, from
+    the boat's cell); new water, a restart (``always``) or visit counts not yet heard get the
     unswept water planned anew (``plan_remainder``).
 
     :param lake_map: the map the route was planned on; ``observed`` lies on its grid.
@@ -459,10 +524,10 @@ def remainder_for_observation(lake_map, observed, lane_angle_deg, lane_shift, bo
         return Remainder(None, 'nothing left to sail is changed', unreachable, start)
     if blocked and not freed and not always and counts is visit_counts:
         # As the sail loop does: the route's unswept cells in their order from the boat, round
-        # what was found and without what it sealed off.
-        cells = repair_route(np.concatenate([[start], route_cells[unswept]]), navigable,
-                             connectivity)
-        return Remainder(cells, 'land on the route: detour', unreachable, start)
+        # what was found, or a fresh plan when that is shorter.
+        cells, how = remainder_route(np.concatenate([[start], route_cells[unswept]]),
+                                     navigable, counts, planner_name, connectivity)
+        return Remainder(cells, f'land on the route: {how}', unreachable, start)
     cells = plan_remainder(navigable, navigable & (counts == 0), start, planner_name,
                            connectivity)
     reason = 'land on the route' if blocked else 'new water' if freed else 'what is left'

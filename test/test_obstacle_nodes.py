@@ -32,7 +32,7 @@ def test_the_boat_finds_obstacles_the_planner_replans_and_the_truth_is_covered(g
     graph.node.create_subscription(PoseStamped, '/boat/pose', poses.append, 100)
     assert graph.spin_until(lambda: 'path done: coverage 100.0%' in boat.log(), 240), \
         boat.log()[-3000:] + planner.log()[-3000:]
-    assert 'replanned the rest (land on the route: detour)' in planner.log()
+    assert 'replanned the rest (land on the route: ' in planner.log()
     assert 'the path runs into land' not in boat.log() or 'stopped at' in boat.log()
     # Every pose heard is on the truth's water, and so is every cell visited.
     assert len(poses) > 100

@@ -14,8 +14,9 @@ from lake_coverage.maps import FREE, LakeMap, load_map, OCCUPIED, save_map
 from lake_coverage.obstacles import add_obstacles, KINDS
 from lake_coverage.preparation import reachable_from
 from lake_coverage.replanning import (
-    plan_remainder, remainder_for_observation, repair_route, sail_with_replanning)
-from lake_coverage.search import step_is_allowed
+    plan_remainder, remainder_for_observation, remainder_route, repair_route,
+    route_length_cells, sail_with_replanning)
+from lake_coverage.search import shortest_path, step_is_allowed
 from lake_coverage.sensing import LakeSensing, Observations, Sensor
 from lake_coverage.synthetic import generate_lake
 from mcap_ros2.reader import read_ros2_messages
@@ -257,6 +258,58 @@ def test_an_observation_of_land_on_the_route_is_sailed_round_from_the_boat():
     observed[1, 1] = OCCUPIED  # swept already
     assert remainder_for_observation(lake, observed, 0.0, 0, None, route, counts, (1.5, 2.5),
                                      'cell_boustrophedon', 8).cells is None
+
+
+def test_the_rest_is_mended_unless_a_fresh_plan_of_the_unswept_water_is_shorter():
+    # An open lake swept along y = 0..1; the route then sweeps rows 2..5 and back along
+    # rows it already swept.  A rock at (4, 3).
+    navigable = np.ones((6, 10), dtype=bool)
+    route = [(x if y % 2 == 0 else 9 - x, y) for y in range(6) for x in range(10)]
+    route += [(9 - x, 0) for x in range(10)]  # back over swept water: no need now
+    route = np.array(route)
+    counts = np.zeros(navigable.shape, dtype=np.int64)
+    counts[0:2, :] = 1
+    navigable[3, 4] = False
+    rest = route[19:]  # from (0, 1), where the boat is
+    mended, how = remainder_route(rest, navigable, counts, 'cell_boustrophedon', 8,
+                                  slack=math.inf)
+    assert how == 'detour' and tuple(mended[0]) == (0, 1)
+    # Every unswept cell, in the route's order; none of the swept row at the end.
+    unswept = [tuple(c) for c in route[20:60].tolist() if c != [4, 3]]
+    following = iter(tuple(c) for c in mended.tolist())
+    assert all(any(c == cell for c in following) for cell in unswept)
+    assert tuple(mended[-1]) == (0, 5) and (4, 3) not in {tuple(c) for c in mended.tolist()}
+    # 4 rows of 9 steps and 4 steps up; the rock costs two diagonals for two straight steps.
+    assert route_length_cells(mended) == pytest.approx(4 * 9 + 4 - 2 + 2 * math.sqrt(2))
+    # With no slack the fresh plan is made too, and the shorter of the two is sailed.
+    chosen, how = remainder_route(rest, navigable, counts, 'cell_boustrophedon', 8, slack=0.0)
+    fresh = plan_remainder(navigable, navigable & (counts == 0), (0, 1), 'cell_boustrophedon',
+                           8)
+    assert route_length_cells(chosen) == min(route_length_cells(mended),
+                                             route_length_cells(fresh))
+    assert how == ('detour' if route_length_cells(mended) <= route_length_cells(fresh)
+                   else 'planned anew')
+    assert route_length_cells([(0, 0), (1, 1), (1, 2)]) == pytest.approx(1 + math.sqrt(2))
+
+
+@settings(max_examples=example_count(40), deadline=None)
+@given(st.integers(0, 10 ** 6), st.sampled_from([4, 8]))
+def test_mended_transits_are_as_short_as_the_shortest_path(seed, connectivity):
+    rng = np.random.default_rng(seed)
+    navigable = rng.random((9, 9)) < 0.7
+    cells = np.argwhere(navigable)[:, ::-1]
+    for _ in range(20):
+        a, b = (tuple(c) for c in cells[rng.integers(0, len(cells), 2)].tolist())
+        path = shortest_path(navigable, a, b, connectivity)
+        mended = repair_route(np.array([a, b]), navigable, connectivity)
+        if path is None:
+            assert mended.tolist() == [list(a)]  # b is sealed off from a
+            continue
+        assert tuple(mended[0]) == a and tuple(mended[-1]) == b
+        assert route_length_cells(mended) == pytest.approx(route_length_cells(path))
+        for (x, y), (nx, ny) in zip(mended[:-1].tolist(), mended[1:].tolist()):
+            assert step_is_allowed(navigable, x, y, nx - x, ny - y)
+            assert connectivity == 8 or abs(nx - x) + abs(ny - y) == 1
 
 
 def test_water_found_where_the_map_had_land_is_swept_too():
