@@ -25,6 +25,7 @@ grid of the first plan; grids of later plans are laid the same way (same lane an
 from dataclasses import dataclass, field
 import math
 import time
+from typing import NamedTuple
 
 from lake_coverage.boat_model import estimated_time_s
 from lake_coverage.coverage_grid import build_coverage_grid
@@ -34,6 +35,7 @@ from lake_coverage.lanes import align_lanes, aligned_map, aligned_start
 from lake_coverage.planners import get_planner
 from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import prepare_problem, reachable_from
+from lake_coverage.sailing import sail_route
 from lake_coverage.search import shortest_path, step_is_allowed, steps_for, WaterGraph
 from lake_coverage.sensing import known_map, LakeSensing, Sensor
 import numpy as np
@@ -450,12 +452,44 @@ class Remainder:
     :ivar reason: why the remainder was planned, or why not.
     :ivar unreachable: bool [y, x] over the coverage grid: water known to be sweepable that
         the boat cannot reach from where it is.
+    :ivar grid: the coverage grid of the lake as it is now known, which ``cells`` lie on.
+    :ivar known_lanes_map: the lake as now known, on the lanes' grid: what a path keeps clear of.
     """
 
     cells: object
     reason: str
     unreachable: np.ndarray
     start: tuple
+    grid: object = None
+    known_lanes_map: object = None
+
+    def sailed(self, model):
+        """
+        Return the ``sailing.SailedPath`` of the remainder's cells for a boat of ``model``.
+
+        The same sailing stage as a whole route's: turns within the radius, and the clearance
+        from the land as now known along the whole path.
+        """
+        # The time floor of the remainder is that of the cells it sweeps.
+        tool_width = self.grid.boat.tool_width_m
+        sweep = _Sweep(len(np.unique(self.cells, axis=0)) * tool_width ** 2)
+        return sail_route(_CellRoute(self.cells, self.grid, self.start, sweep),
+                          self.known_lanes_map, model)
+
+
+class _Sweep(NamedTuple):
+    """What ``sailing.sail_route`` reads of a route's sweep: the area it is to sweep, m2."""
+
+    sweepable_m2: float
+
+
+class _CellRoute(NamedTuple):
+    """What ``sailing.sail_route`` reads of a route: its cells, grid, start and sweep."""
+
+    cells: np.ndarray
+    grid: object
+    start: tuple
+    sweep: _Sweep
 
 
 #: How far from the boat's own cell a replan may start, in coverage cells: a boat stopped on
@@ -506,8 +540,8 @@ def remainder_for_observation(lake_map, observed, lane_angle_deg, lane_shift, bo
     :param always: plan even when the observation changes nothing left to sail.
     :raises PlanningInputError: when no cell near the boat is navigable as the lake is known.
     """
-    grid = build_coverage_grid(aligned_map(known_map(lake_map, observed), lane_angle_deg,
-                                           lane_shift), boat)
+    known_lanes_map = aligned_map(known_map(lake_map, observed), lane_angle_deg, lane_shift)
+    grid = build_coverage_grid(known_lanes_map, boat)
     navigable = grid.navigable
     counts = visit_counts if visit_counts is not None and \
         visit_counts.shape == navigable.shape else np.zeros(navigable.shape, dtype=np.int64)
@@ -521,14 +555,16 @@ def remainder_for_observation(lake_map, observed, lane_angle_deg, lane_shift, bo
     on_route[route_cells[:, 1], route_cells[:, 0]] = True
     freed = bool((navigable & reachable & (counts == 0) & ~on_route).any())
     if not (blocked or freed or always):
-        return Remainder(None, 'nothing left to sail is changed', unreachable, start)
+        return Remainder(None, 'nothing left to sail is changed', unreachable, start, grid,
+                         known_lanes_map)
     if blocked and not freed and not always and counts is visit_counts:
         # As the sail loop does: the route's unswept cells in their order from the boat, round
         # what was found, or a fresh plan when that is shorter.
         cells, how = remainder_route(np.concatenate([[start], route_cells[unswept]]),
                                      navigable, counts, planner_name, connectivity)
-        return Remainder(cells, f'land on the route: {how}', unreachable, start)
+        return Remainder(cells, f'land on the route: {how}', unreachable, start, grid,
+                         known_lanes_map)
     cells = plan_remainder(navigable, navigable & (counts == 0), start, planner_name,
                            connectivity)
     reason = 'land on the route' if blocked else 'new water' if freed else 'what is left'
-    return Remainder(cells, reason, unreachable, start)
+    return Remainder(cells, reason, unreachable, start, grid, known_lanes_map)

@@ -3,18 +3,24 @@
 import re
 import signal
 
-from conftest import PAPER_LAKE_YAML
+from conftest import PAPER_LAKE_YAML, REPOSITORY
 from geometry_msgs.msg import PoseStamped
+from lake_coverage.coverage_grid import BoatGeometry
+from lake_coverage.geometry import cell_centres, points_to_cells
 from lake_coverage.maps import LakeMap, load_map, save_map
 from lake_coverage.messages import (
     lake_map_to_occupancy_grid, occupancy_grid_to_lake_map, pose_stamped, visit_count_grid)
 from lake_coverage.nodes.common import LATCHED_QOS
 from lake_coverage.obstacles import add_obstacles
+from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import default_start, reachable_from
+from lake_coverage.sailing import LandClearance
 from lake_coverage.synthetic import generate_lake
-from nav_msgs.msg import GridCells, OccupancyGrid, Path
+from nav_msgs.msg import GridCells, OccupancyGrid, Odometry, Path
 import numpy as np
 from rclpy.parameter import Parameter
+
+DEMO_LAKE_YAML = REPOSITORY / 'config' / 'maps' / 'demo_lake.yaml'
 
 
 def test_the_boat_finds_obstacles_the_planner_replans_and_the_truth_is_covered(graph, tmp_path):
@@ -218,3 +224,43 @@ def test_an_observation_that_arrives_while_a_plan_runs_is_merged_before_it_is_pu
     assert not (unswept & ~swept).any()
     assert planner.alive() and 'Traceback' not in planner.log()
     assert planner.stop(signal.SIGINT) == 0
+
+
+def test_the_kinematic_boat_keeps_its_hull_off_the_truths_land_and_finishes(graph, tmp_path):
+    # The demo lake with moored boats and buoys its map does not show, sailed by the steered
+    # boat of the kinematic node test: tool 6 m, hull 4 m, margin 2 m, radius 6 m.
+    lake = load_map(DEMO_LAKE_YAML)
+    route = plan_coverage(lake, boat=BoatGeometry(6.0, 4.0, 2.0))
+    start, = points_to_cells(cell_centres([route.start], route.grid.lake_map), lake)
+    truth, _ = add_obstacles(lake, 12, 10.0, 3, tuple(start))
+    save_map(truth, tmp_path / 'truth.yaml')
+    truth = load_map(tmp_path / 'truth.yaml')
+    graph.start('map_server', '-p', f'yaml_filename:={DEMO_LAKE_YAML}')
+    planner = graph.start('planner', '-p', 'tool_width_m:=6.0', '-p', 'hull_width_m:=4.0',
+                          '-p', 'safety_margin_m:=2.0', '-p', 'turn_radius_m:=6.0',
+                          '-p', 'lane_angle_deg:=0.0', '-p', 'path_mode:=sailed')
+    boat = graph.start('boat', '-p', 'steer:=true', '-p', 'hull_width_m:=4.0',
+                       '-p', 'turn_radius_m:=6.0', '-p', 'time_scale:=1000.0',
+                       '-p', f'truth_map_yaml:={tmp_path / "truth.yaml"}')
+    poses = []
+    graph.node.create_subscription(Odometry, '/boat/odom', poses.append, 100)
+    # It stops before what its sensor finds too late, the planner sails the rest round it,
+    # and the boat's last path ends without a stop.
+    assert graph.spin_until(lambda: re.search(
+        r'path done: (?!.*stopped).*wall clock\)$', boat.log(), re.MULTILINE), 240), \
+        boat.log()[-3000:] + planner.log()[-3000:]
+    done = re.findall(r'path done: .*', boat.log())
+    assert 'replanned the rest (land on the route: ' in planner.log()
+    assert len(done) >= 2 and 'stopped: the next step would bring its hull' in done[0]
+    coverage = float(re.search(r'coverage ([\d.]+)%', done[-1]).group(1))
+    assert coverage >= 95.0, done[-1]
+    # Every pose heard keeps the hull, 2 m either side, off the truth's land (the boat stops
+    # at 2 m exactly, to rounding).
+    land = LandClearance(truth.water, truth.resolution)
+    points = np.array([[m.pose.pose.position.x, m.pose.pose.position.y] for m in poses])
+    assert len(points) > 100
+    distances = land.point_distances(points)
+    assert distances.min() >= 2.0 - 1e-9, (points[distances < 2.0][:5], done)
+    assert 'Traceback' not in boat.log() + planner.log()
+    for process in (boat, planner):
+        assert process.stop(signal.SIGINT) == 0

@@ -8,6 +8,7 @@ import sys
 
 from conftest import example_count
 from hypothesis import given, HealthCheck, settings, strategies as st
+from lake_coverage.boat_model import BoatModel
 from lake_coverage.coverage_grid import build_coverage_grid
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.maps import FREE, LakeMap, load_map, OCCUPIED, save_map
@@ -249,6 +250,12 @@ def test_an_observation_of_land_on_the_route_is_sailed_round_from_the_boat():
                                           (1.5, 2.5), 'cell_boustrophedon', 8)
     assert remainder.unreachable.sum() == 8 * 7 + 1
     assert max(x for x, _ in remainder.cells.tolist()) == 9
+    # Sailed as a path within the turning radius, it keeps the clearance from the land as
+    # the boat now knows it, and starts at the boat's cell.
+    sailed = remainder.sailed(BoatModel(turn_radius_m=1.0))
+    assert sailed.too_close_m == 0.0 and sailed.lowest_clearance_m >= sailed.clearance_m
+    assert sailed.poses[0, :2].tolist() == [1.5, 2.5]
+    assert sailed.tightest_radius_m is None or sailed.tightest_radius_m >= 1.0 - 1e-9
     # Without the boat's visit counts, the unswept water is planned anew; with nothing on
     # what is left to sail, not at all.
     anew = remainder_for_observation(lake, observed, 0.0, 0, None, route, None, (1.5, 2.5),

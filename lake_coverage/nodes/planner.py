@@ -313,7 +313,7 @@ class Planner(LakeCoverageNode):
                     self._plan_remainder(request)
                 else:
                     self._plan(request)
-            except (MemoryError, ValueError, RuntimeError) as error:
+            except Exception as error:
                 # A defect or an exhausted machine must not end the planning thread: the node
                 # keeps its last good path and plans the next request.
                 self.get_logger().error(
@@ -482,8 +482,16 @@ class Planner(LakeCoverageNode):
             return False
         grid_map = sailing.grid_map
         stamp = self.get_clock().now().to_msg()
-        mode = 'cells' if plan.path_mode == 'sailed' else plan.path_mode
-        path = route_to_path(remainder.cells, grid_map, plan.frame_id, stamp, mode)
+        mode = plan.path_mode
+        if mode == 'sailed':
+            try:
+                poses = remainder.sailed(plan.model).poses
+            except LakeCoverageError as error:
+                self.get_logger().error(f'cannot sail the rest: {error}; keeping the path')
+                return False
+            path = poses_to_path(poses, plan.frame_id, stamp)
+        else:
+            path = route_to_path(remainder.cells, grid_map, plan.frame_id, stamp, mode)
         if self._pending is not None and isinstance(self._pending, PlanRequest):
             return False
         self.path_publisher.publish(path)
