@@ -22,6 +22,7 @@ from lake_coverage.boat_model import BoatModel
 from lake_coverage.bounds import forced_revisits
 from lake_coverage.coverage_grid import build_coverage_grid, require_sweepable
 from lake_coverage.errors import PlanningInputError
+from lake_coverage.lanes import align_lanes
 from lake_coverage.maps import load_map
 from lake_coverage.obstacles import add_obstacles
 from lake_coverage.planners import DEFAULT_PLANNER
@@ -142,6 +143,8 @@ class Result:
     #: ``sail``.
     sailed: object = None
     pivoting: object = None
+    #: The lanes' angle from the map's x axis, degrees (``lanes.align_lanes``).
+    lane_angle_deg: float = 0.0
 
     @property
     def time_s(self):
@@ -162,7 +165,7 @@ BASELINES = ('zigzag', 'zigzag_turn')
 
 
 def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), baseline_repeat=1,
-        boat=None, model=None, sail=()):
+        boat=None, model=None, sail=(), lane_angle_deg=0.0):
     """
     Plan every lake with every planner and measure it.
 
@@ -179,12 +182,15 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
     :param keep: names of lakes whose maps and routes to keep on the results (for drawing).
     :param model: the ``boat_model.BoatModel`` to sail the routes of the planners in ``sail``
         with (``sailing.sail_route``); None for the default model.
+    :param lane_angle_deg: the lanes' angle, degrees, or None for the angle of the least
+        estimated time on each lake (``lanes.align_lanes``); 0 is lanes along x.  Every planner
+        plans the lake on the lanes' grid.
     :returns: a list of Result.
     """
     results = []
     for name, build in lakes:
-        lake_map = build()
         try:
+            lake_map, angle, _ = align_lanes(build(), lane_angle_deg, boat, model)
             grid = build_coverage_grid(lake_map, boat)
             require_sweepable(grid, lake_map.water)
             navigable = grid.navigable
@@ -207,7 +213,8 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
             route = routes[0]
             result = Result(name, width, height, planner, reachable, forced, route.metrics,
                             times, peak, sweep=route.sweep,
-                            preparation_s=[route.preparation_time_s for route in routes])
+                            preparation_s=[route.preparation_time_s for route in routes],
+                            lane_angle_deg=angle)
             if planner in sail:
                 # Only the figures are kept: the poses and cells of every lake would swell this
                 # process, and with it the peak memory measured in the processes it forks.
@@ -348,12 +355,13 @@ def sailing_table(results):
             f'{sailed.clearance_m:g}', f'{sailed.lowest_clearance_m:.3f}',
             f'{sailed.too_close_m:,.2f}', f'{sailed.swept_coverage:.2%}',
             f'{sailed.swept_twice_m2:,.0f}', f'{sailed.smoothing_time_s:.2f}',
-            f'{sailed.measuring_time_s:.2f}'])
+            f'{sailed.measuring_time_s:.2f}', f'{result.lane_angle_deg:g}'])
     return _table(['lake', 'planner', 'time (s)', 'time pivoting (s)', 'floor (s)',
                    'time / floor', 'route turning (deg)', 'sailed turning (deg)',
                    'fillets / Dubins / pivots', 'corners cleared', 'sailed repetition',
                    'clearance (m)', 'lowest clearance (m)', 'too close (m)', 'swept coverage',
-                   'swept twice (m2)', 'smoothing (s)', 'measuring (s)'], rows)
+                   'swept twice (m2)', 'smoothing (s)', 'measuring (s)', 'lane angle (deg)'],
+                  rows)
 
 
 def sailing_targets(results, million=1_000_000):

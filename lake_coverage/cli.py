@@ -433,9 +433,13 @@ def command_bench(arguments):
         if arguments.png_dir is not None:
             raise LakeCoverageError('--png-dir draws the planners on the suite; --obstacles '
                                     'draws nothing (use lake-coverage sail --png)')
+        if parse_lane_angle(arguments.lane_angle) != 0:
+            raise LakeCoverageError('--obstacles sails lanes along x, as its omniscient plans '
+                                    f'do; --lane-angle {arguments.lane_angle} is not that')
         lakes = _bench_lakes(benchmark.suite(arguments.quick), arguments.lakes)
         return _bench_obstacles(arguments, benchmark, lakes, planners[0] if arguments.planners
                                 else DEFAULT_PLANNER, boat if sized else None, model)
+    lane_angle = parse_lane_angle(arguments.lane_angle)
     paper_map = arguments.paper_map or default_paper_map()
     lakes = _bench_lakes(benchmark.suite(arguments.quick, paper_map), arguments.lakes)
     keep = benchmark.DRAWN_NAMES if arguments.png_dir is not None else ()
@@ -443,7 +447,8 @@ def command_bench(arguments):
     results = benchmark.run(lakes, planners, arguments.repeat,
                             progress=lambda line: print(line, file=sys.stderr, flush=True),
                             keep=keep, baseline_repeat=arguments.baseline_repeat,
-                            boat=boat if sized else None, model=model, sail=(ours,))
+                            boat=boat if sized else None, model=model, sail=(ours,),
+                            lane_angle_deg=lane_angle)
     boat_line = (f'  The boat: tool {_width(arguments.tool_width)}, hull '
                  f'{_width(arguments.hull_width)}, safety margin {arguments.safety_margin:g} m; '
                  'every lake is planned on its coverage grid, and the grid sizes and cells '
@@ -453,7 +458,11 @@ def command_bench(arguments):
         f'of {arguments.repeat} runs ({arguments.baseline_repeat} for '
         f'{" and ".join(benchmark.BASELINES)}, which run only on grids of at most '
         f'{benchmark.BASELINE_MAX_CELLS:,} cells).  Peak RSS: a forked process planning the '
-        'lake once, interpreter and map included.' + boat_line,
+        'lake once, interpreter and map included.  Lanes: '
+        + ('along x (--lane-angle 0)' if lane_angle == 0 else
+           'the angle of the least estimated time on each lake (--lane-angle auto)'
+           if lane_angle is None else f'at {lane_angle:g} degrees (--lane-angle)')
+        + "; every planner plans each lake on its lanes' grid." + boat_line,
         '## Targets\n\n' + benchmark.targets_table(
             benchmark.targets(results, ours, baseline)),
         '## Every planner on every lake\n\n' + benchmark.results_table(results),
@@ -709,6 +718,10 @@ def build_parser():
                             f'default {DEFAULT_PLANNER})')
     bench.add_argument('--lakes', nargs='+', metavar='NAME',
                        help='only these lakes of the suite (default: all, or those of --quick)')
+    bench.add_argument('--lane-angle', default='0', metavar='auto|DEG',
+                       help="the lanes' angle from the map x axis, degrees, or auto (the angle "
+                            'of the least estimated time on each lake); default 0, lanes along '
+                            'x (--obstacles sails lanes along x)')
     bench.add_argument('--obstacles', action='store_true',
                        help='sail the lakes among obstacles their maps do not show, replanning, '
                             'against omniscient plans, instead of comparing the planners')

@@ -7,6 +7,7 @@ import sys
 from conftest import PAPER_LAKE_YAML
 from lake_coverage import benchmark
 from lake_coverage.coverage_grid import BoatGeometry
+from lake_coverage.lanes import choose_angle
 from lake_coverage.obstacles import add_obstacles
 from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
@@ -128,7 +129,24 @@ def test_bench_with_a_boat_plans_every_lake_on_its_coverage_grid():
         f'{pond.sweep.swept_m2:,.0f} | 100.00% | ')
 
 
+def test_bench_plans_every_lake_on_the_lanes_grid_of_its_lane_angle():
+    lakes = [lake for lake in benchmark.suite() if lake[0] == 'tall-pond-40x90']
+    along_x, = benchmark.run(lakes, [DEFAULT_PLANNER], repeat=1, sail=(DEFAULT_PLANNER,))
+    along_y, = benchmark.run(lakes, [DEFAULT_PLANNER], repeat=1, sail=(DEFAULT_PLANNER,),
+                             lane_angle_deg=90.0)
+    # A quarter turn lays the 40 x 90 lake's cells onto a 90 x 40 grid, the same water.
+    assert (along_x.width, along_x.height, along_x.lane_angle_deg) == (40, 90, 0.0)
+    assert (along_y.width, along_y.height, along_y.lane_angle_deg) == (90, 40, 90.0)
+    assert along_y.reachable == along_x.reachable and along_y.metrics.coverage == 1.0
+    assert along_y.metrics.turning_angle_deg != along_x.metrics.turning_angle_deg
+    rows = benchmark.sailing_table([along_x, along_y]).splitlines()[2:]
+    assert [row.rsplit(' | ', 1)[1] for row in rows] == ['0 |', '90 |']
+    chosen, = benchmark.run(lakes, [DEFAULT_PLANNER], repeat=1, lane_angle_deg=None)
+    assert chosen.lane_angle_deg == choose_angle(lakes[0][1]())[0].angle_deg
+
+
 @pytest.mark.parametrize('arguments, message', [
+    (['--lane-angle', 'steep'], '--lane-angle must be auto or a number of degrees'),
     (['--tool-width', '-1'], 'tool width (tool_width_m) must be more than 0 m'),
     (['--planners', 'spiral'], "unknown planner 'spiral'"),
     (['--repeat', '0'], '--repeat must be at least 1'),
@@ -212,6 +230,7 @@ def test_bench_obstacles_prints_the_sails_and_their_targets(tmp_path):
     (['--lakes', 'atlantis'], "unknown lake 'atlantis' for --lakes"),
     (['--seeds', '0'], '--seeds must be at least 1'),
     (['--png-dir', '.'], '--obstacles draws nothing'),
+    (['--lane-angle', '30'], '--obstacles sails lanes along x'),
 ])
 def test_bench_obstacles_bad_arguments_are_one_line_and_exit_2(arguments, message):
     completed = subprocess.run([str(COMMAND), 'bench', '--obstacles', '--quick', *arguments],
