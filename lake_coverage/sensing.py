@@ -14,7 +14,6 @@ so that grid is always what every look would have seen.
 """
 
 from array import array
-
 import math
 
 from lake_coverage.errors import PlanningInputError
@@ -221,6 +220,8 @@ class LakeSensing:
 
     #: Cells of differing occupancy whose reach is counted in one pass, bounding its memory.
     _COUNT_CHUNK = 4096
+    #: Looks kept at most; more are made at once, so a boat sailing for days keeps little.
+    _KEPT_LOOKS = 100_000
 
     def __init__(self, lake_map, truth, range_m, fov_deg=360.0):
         """
@@ -278,6 +279,8 @@ class LakeSensing:
             if 0 <= cx < width and 0 <= cy < height and not self._unseen_differing[cy, cx]:
                 if self._kept_looks[-3:].tolist() != [x, y, yaw]:
                     self._kept_looks.extend((x, y, yaw))
+                    if len(self._kept_looks) > 3 * self._KEPT_LOOKS:
+                        self._make_kept_looks()
                 return False
             sensor = self.sensor
         cells = sensor.visible(x, y, yaw)
@@ -293,11 +296,14 @@ class LakeSensing:
     @property
     def observations(self):
         """Return the Observations of every look, the kept ones made now."""
+        self._make_kept_looks()
+        return self._observations
+
+    def _make_kept_looks(self):
         kept = self._kept_looks
         for begin in range(0, len(kept), 3):
             self._observations.add(self.truth, self.sensor.visible(*kept[begin:begin + 3]))
         del kept[:]
-        return self._observations
 
     def known_map(self):
         """Return the LakeMap the planner knows: the map with what was seen over it."""

@@ -114,6 +114,8 @@ def test_looking_only_where_something_differs_sees_what_every_look_sees(
     visible = lazy.sensor.visible
     lazy.sensor.visible = lambda *pose: looked.append(pose) or visible(*pose)
     every, observations = Sensor(truth, range_m, fov), Observations(lake)
+    bounded = LakeSensing(lake, truth, range_m, fov)
+    bounded._KEPT_LOOKS = 4  # makes the looks it keeps every few poses
     height, width = lake.occupancy.shape
     x, y = width / 2, height / 2
     poses = 0
@@ -124,7 +126,7 @@ def test_looking_only_where_something_differs_sees_what_every_look_sees(
             x, y = np.floor(x) + 0.5, np.floor(y) + 0.5  # where the sail loop looks from
         yaw = float(rng.uniform(-math.pi, math.pi))
         new = any(observations.add(truth, every.visible(x, y, yaw)))
-        assert lazy.sense(x, y, yaw) == new
+        assert lazy.sense(x, y, yaw) == new == bounded.sense(x, y, yaw)
         assert np.array_equal(lazy.known_map().occupancy, observations.known_map().occupancy)
         poses += 1
     for mine, theirs in zip(lazy.found(), observations.found()):
@@ -134,6 +136,7 @@ def test_looking_only_where_something_differs_sees_what_every_look_sees(
     made_at_once = len(looked)
     assert np.array_equal(lazy.observations.grid, observations.grid)
     assert np.array_equal(lazy.observed_map().occupancy, observations.grid)
+    assert np.array_equal(bounded.observations.grid, observations.grid)
     assert made_at_once <= len(looked) <= poses
 
 
