@@ -13,8 +13,9 @@ they no longer touch.
 ``sail_with_replanning`` is the loop of ``lake-coverage sail``, with no ROS: plan on the map, sail
 the route cell by cell on the coverage grid, look with the boat's ``LakeSensing`` at every cell,
 and when what was seen makes the rest of the route unsafe or frees water, merge it into the known
-map and replan the remainder: an obstacle on the route is sailed round (``repair_route``, leaving
-out what it seals off), and new water, or an obstacle that takes the boat's own cell, gets the
+map and replan the remainder: an obstacle on the route is sailed round (``remainder_route``: the
+route's unswept cells mended by ``repair_route``, leaving out what it seals off, or planned anew
+when that is shorter), and new water, or an obstacle that takes the boat's own cell, gets the
 remainder planned again (``plan_remainder``). When the route ends, any unswept water the boat knows
 it can reach is planned too. The boat never steps into a coverage cell that is not navigable in the
 truth: when it would (an obstacle its sensor could not see), it stops, feels it with a contact
