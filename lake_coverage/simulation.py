@@ -140,13 +140,15 @@ class BoatSimulation(VisitCounts):
         self._current_cell = None
         self.finished = True
 
-    def start_path(self, points, join_within_m=0.0):
+    def start_path(self, points, join_within_m=0.0, land_map=None):
         """
         Begin sailing ``points`` (N x 2, map-frame metres).
 
         The boat sails on from its first point; or, when it is on a path already, no further
         than ``join_within_m`` from that point and on a straight leg over the water, from where
         it is along that leg (a planner starts a new path at a cell near the boat, not at it).
+        The leg must also keep off the land of ``land_map`` (a LakeMap, the real lake's), to a
+        tenth of its cell (``first_land_along``).
 
         :raises ValueError: when the path is empty, not finite, or leaves the map or its water.
         """
@@ -154,7 +156,9 @@ class BoatSimulation(VisitCounts):
         here = self.pose()
         if here is not None and len(points) and np.isfinite(points[0]).all():
             gap = math.hypot(points[0, 0] - here[0], points[0, 1] - here[1])
-            if 0.0 < gap <= join_within_m:
+            leg = np.array([here[:2], points[0]])
+            if 0.0 < gap <= join_within_m and (
+                    land_map is None or math.isinf(first_land_along(leg, land_map))):
                 try:
                     self._start(np.vstack([here[:2], points]))
                     self._given = points

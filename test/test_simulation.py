@@ -92,6 +92,16 @@ def test_a_new_path_near_the_boat_is_joined_from_where_the_boat_is():
     boat.advance(1.5, 1.0)  # at (2.0, 0.5) m
     boat.start_path(cell_centres([(4, 0), (5, 0)], lake_map), join_within_m=3.0)
     assert boat.pose()[:2] == (4.5, 0.5)
+    # A leg over the map's water through land of the real lake (a moored boat at (4, 1)): the
+    # path starts at its first point; without the real lake, the leg is sailed.
+    truth = LakeMap(occupancy.copy(), 1.0)
+    truth.occupancy[1, 4] = 100
+    for land_map, first in ((truth, (3.5, 1.5)), (None, (5.5, 1.5))):
+        boat.start_path(cell_centres([(5, 2), (5, 1)], lake_map))
+        boat.advance(1.0, 1.0)  # at (5.5, 1.5) m
+        boat.start_path(cell_centres([(3, 1), (0, 1)], lake_map), join_within_m=3.0,
+                        land_map=land_map)
+        assert boat.pose()[:2] == first
 
 
 @pytest.mark.parametrize('points, message', [

@@ -309,7 +309,8 @@ class Boat(LakeCoverageNode):
                 # The planner starts the rest of a path at the navigable cell nearest the boat:
                 # sail there from where the boat is rather than jump.
                 self.simulation.start_path(points, join_within_m=(
-                    START_SEARCH_CELLS + 1) * math.sqrt(2.0) * self.simulation.lake_map.resolution)
+                    START_SEARCH_CELLS + 1) * math.sqrt(2.0) * self.simulation.lake_map.resolution,
+                    land_map=self.sensing.truth if self._has_truth else None)
         except ValueError as error:
             self.get_logger().error(f'ignored path: {error}; keeping the current path')
             return

@@ -60,6 +60,8 @@ from std_msgs.msg import String
 
 #: How long a restarted planner waits for a sailing boat's latched state before its first path.
 BOAT_STATE_WAIT_S = 3.0
+#: How long it waits, within that, to discover a boat at all: a busy machine takes a moment.
+BOAT_DISCOVERY_WAIT_S = 1.5
 PLAN_PARAMETERS = ('planner', 'connectivity', 'start_x', 'start_y', 'path_mode', 'tool_width_m',
                    'hull_width_m', 'safety_margin_m', 'speed_mps', 'turn_radius_m',
                    'yaw_rate_dps', 'lane_angle_deg')
@@ -446,14 +448,18 @@ class Planner(LakeCoverageNode):
 
         Its latched visit counts and observations, and its pose, take a moment to arrive after
         a restart; without them the planner would send a boat that has sailed half the lake
-        back to the start.  Only the first plan waits, and only when a boat publishes.
+        back to the start.  Only the first plan waits: up to ``BOAT_DISCOVERY_WAIT_S`` for a
+        boat to be discovered at all, then, while one is, up to ``BOAT_STATE_WAIT_S`` in all.
         """
         if self._waited_for_boat:
             return
         self._waited_for_boat = True
-        if self.count_publishers('coverage/visit_counts') == 0:
-            return
-        deadline = time.monotonic() + BOAT_STATE_WAIT_S
+        began = time.monotonic()
+        while self.count_publishers('coverage/visit_counts') == 0:
+            if self._stopping or time.monotonic() - began > BOAT_DISCOVERY_WAIT_S:
+                return  # No boat: plan from the start.
+            time.sleep(0.05)
+        deadline = began + BOAT_STATE_WAIT_S
         while time.monotonic() < deadline and not self._stopping and (
                 self.visit_counts is None or self.visit_counts.any() and (
                     self.boat_xy is None or self.observed is None)):
