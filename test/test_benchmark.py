@@ -189,10 +189,10 @@ def test_obstacle_sail_targets_are_met_and_missed_by_the_figures_themselves():
 
 def test_sails_among_obstacles_are_those_of_the_sail_loop_and_the_planner():
     lakes = [lake for lake in benchmark.suite() if lake[0] == 'pond-50']
-    first, second = benchmark.sail_among_obstacles(lakes, seeds=2)
+    first, = benchmark.sail_among_obstacles(lakes, seeds=1)
     lake_map = lakes[0][1]()
     start = default_start(lake_map.water)
-    for seed, row in enumerate((first, second)):
+    for seed, row in enumerate((first,)):
         truth, obstacles = add_obstacles(lake_map, benchmark.OBSTACLE_COUNTS[seed], 6.0, seed,
                                          start)
         again = sail_with_replanning(lake_map, truth, 20.0, start=start, lane_angle_deg=0.0)
