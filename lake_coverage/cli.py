@@ -412,6 +412,20 @@ def command_bench(arguments):
     if unknown:
         raise LakeCoverageError(f'unknown planner {unknown[0]!r}; known planners: '
                                 f'{", ".join(sorted(PLANNERS))}')
+    # Each mode's own options: one given to the other mode would be silently unused.
+    given = {option: getattr(arguments, option.lstrip('-').replace('-', '_')) is not None
+             for option in ('--repeat', '--baseline-repeat', '--paper-map', '--seeds')}
+    unused = [option for option in (('--seeds',) if not arguments.obstacles else
+                                    ('--repeat', '--baseline-repeat', '--paper-map'))
+              if given[option]]
+    if unused:
+        raise LakeCoverageError(f'{unused[0]} does nothing '
+                                + ('without --obstacles' if not arguments.obstacles else
+                                   'with --obstacles'))
+    arguments.repeat = 3 if arguments.repeat is None else arguments.repeat
+    arguments.baseline_repeat = 1 if arguments.baseline_repeat is None else \
+        arguments.baseline_repeat
+    arguments.seeds = 3 if arguments.seeds is None else arguments.seeds
     for option, value in (('--repeat', arguments.repeat),
                           ('--baseline-repeat', arguments.baseline_repeat),
                           ('--seeds', arguments.seeds)):
@@ -725,11 +739,11 @@ def build_parser():
     bench.add_argument('--obstacles', action='store_true',
                        help='sail the lakes among obstacles their maps do not show, replanning, '
                             'against omniscient plans, instead of comparing the planners')
-    bench.add_argument('--seeds', type=int, default=3, metavar='N',
+    bench.add_argument('--seeds', type=int, metavar='N',
                        help='with --obstacles: sails per lake, seed 0 to N-1 (default 3)')
-    bench.add_argument('--repeat', type=int, default=3, metavar='N',
+    bench.add_argument('--repeat', type=int, metavar='N',
                        help='timed runs per planner and lake; medians are printed (default 3)')
-    bench.add_argument('--baseline-repeat', type=int, default=1, metavar='N',
+    bench.add_argument('--baseline-repeat', type=int, metavar='N',
                        help="timed runs per lake of the paper's planners, which are slow "
                             '(default 1)')
     add_boat_arguments(bench)

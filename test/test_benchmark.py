@@ -147,6 +147,7 @@ def test_bench_plans_every_lake_on_the_lanes_grid_of_its_lane_angle():
 
 @pytest.mark.parametrize('arguments, message', [
     (['--lane-angle', 'steep'], '--lane-angle must be auto or a number of degrees'),
+    (['--seeds', '2'], '--seeds does nothing without --obstacles'),
     (['--tool-width', '-1'], 'tool width (tool_width_m) must be more than 0 m'),
     (['--planners', 'spiral'], "unknown planner 'spiral'"),
     (['--repeat', '0'], '--repeat must be at least 1'),
@@ -231,6 +232,7 @@ def test_bench_obstacles_prints_the_sails_and_their_targets(tmp_path):
     (['--seeds', '0'], '--seeds must be at least 1'),
     (['--png-dir', '.'], '--obstacles draws nothing'),
     (['--lane-angle', '30'], '--obstacles sails lanes along x'),
+    (['--repeat', '2'], '--repeat does nothing with --obstacles'),
 ])
 def test_bench_obstacles_bad_arguments_are_one_line_and_exit_2(arguments, message):
     completed = subprocess.run([str(COMMAND), 'bench', '--obstacles', '--quick', *arguments],
