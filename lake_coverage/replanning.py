@@ -36,6 +36,7 @@ from lake_coverage.lanes import align_lanes, aligned_map, aligned_start
 from lake_coverage.planners import get_planner
 from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import prepare_problem, reachable_from
+from lake_coverage.route import route_length_cells
 from lake_coverage.sailing import sail_route
 from lake_coverage.search import shortest_path, step_is_allowed, steps_for, WaterGraph
 from lake_coverage.sensing import known_map, LakeSensing, Sensor
@@ -164,13 +165,6 @@ def _allowed_steps(cells, navigable, connectivity):
     x, y = cells[:-1, 0], cells[:-1, 1]
     beside = navigable[y, x + steps[:, 0]] | navigable[y + steps[:, 1], x]
     return adjacent & (~diagonal | beside)
-
-
-def route_length_cells(cells):
-    """Return the length of a route of cells (int (N, 2)), in cells: 1 a side, sqrt(2) across."""
-    steps = np.abs(np.diff(np.asarray(cells, dtype=np.int64).reshape(-1, 2), axis=0))
-    return float((steps.max(axis=1) + (math.sqrt(2.0) - 1.0) * steps.min(axis=1)).sum()) \
-        if len(steps) else 0.0
 
 
 def remainder_route(rest, navigable, counts, planner_name, connectivity,

@@ -115,6 +115,12 @@ def distinct_values(values):
     return ordered[np.r_[True, ordered[1:] != ordered[:-1]]]
 
 
+def route_length_cells(cells):
+    """Return the length of a route of (x, y) cells, in cells: the straight lines between them."""
+    steps = np.diff(np.asarray(cells, dtype=np.float64).reshape(-1, 2), axis=0)
+    return float(np.hypot(steps[:, 0], steps[:, 1]).sum()) if len(steps) else 0.0
+
+
 def measure_route(cells, water, resolution, planning_time_s=0.0):
     """
     Compute every metric of a route over a water grid.
@@ -133,8 +139,7 @@ def measure_route(cells, water, resolution, planning_time_s=0.0):
     reachable = reachable_from(water, tuple(route[0]))
     reachable_count = int(reachable.sum())
     covered = int(reachable.ravel()[distinct].sum())
-    steps = np.diff(route, axis=0)
-    length_cells = float(np.hypot(steps[:, 0], steps[:, 1]).sum()) if len(steps) else 0.0
+    length_cells = route_length_cells(route)
     angles = heading_changes(route)
     turning = angles > 1e-9
     return RouteMetrics(

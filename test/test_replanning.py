@@ -16,7 +16,8 @@ from lake_coverage.obstacles import add_obstacles, KINDS
 from lake_coverage.preparation import reachable_from
 from lake_coverage.replanning import (
     plan_remainder, remainder_for_observation, remainder_route, repair_route,
-    route_length_cells, sail_with_replanning)
+    sail_with_replanning)
+from lake_coverage.route import route_length_cells
 from lake_coverage.search import shortest_path, step_is_allowed
 from lake_coverage.sensing import LakeSensing, Observations, Sensor
 from lake_coverage.synthetic import generate_lake
