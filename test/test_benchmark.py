@@ -153,6 +153,13 @@ def test_bench_plans_every_lake_on_the_lanes_grid_of_its_lane_angle():
     (['--repeat', '0'], '--repeat must be at least 1'),
     (['--baseline-repeat', '0'], '--baseline-repeat must be at least 1'),
     (['--png-dir', '/no/such/folder'], 'no such folder for --png-dir'),
+    (['--obstacles', '--planners', 'cell_boustrophedon', 'zigzag'],
+     '--obstacles sails one planner'),
+    (['--obstacles', '--lakes', 'atlantis'], "unknown lake 'atlantis' for --lakes"),
+    (['--obstacles', '--seeds', '0'], '--seeds must be at least 1'),
+    (['--obstacles', '--png-dir', '.'], '--obstacles draws nothing'),
+    (['--obstacles', '--lane-angle', '30'], '--obstacles sails lanes along x'),
+    (['--obstacles', '--repeat', '2'], '--repeat does nothing with --obstacles'),
 ])
 def test_bench_bad_arguments_are_one_line_and_exit_2(arguments, message):
     completed = subprocess.run([str(COMMAND), 'bench', '--quick', *arguments],
@@ -224,19 +231,3 @@ def test_bench_obstacles_prints_the_sails_and_their_targets(tmp_path):
     assert '| median replan latency at most 1 s, on lakes up to 1,000,000 cells | at most ' \
         in targets
     assert completed.stderr.splitlines()[0].startswith('pond-50 seed 0: ')
-
-
-@pytest.mark.parametrize('arguments, message', [
-    (['--planners', 'cell_boustrophedon', 'zigzag'], '--obstacles sails one planner'),
-    (['--lakes', 'atlantis'], "unknown lake 'atlantis' for --lakes"),
-    (['--seeds', '0'], '--seeds must be at least 1'),
-    (['--png-dir', '.'], '--obstacles draws nothing'),
-    (['--lane-angle', '30'], '--obstacles sails lanes along x'),
-    (['--repeat', '2'], '--repeat does nothing with --obstacles'),
-])
-def test_bench_obstacles_bad_arguments_are_one_line_and_exit_2(arguments, message):
-    completed = subprocess.run([str(COMMAND), 'bench', '--obstacles', '--quick', *arguments],
-                               capture_output=True, text=True, timeout=60)
-    assert completed.returncode == 2
-    assert message in completed.stderr
-    assert 'Traceback' not in completed.stderr
