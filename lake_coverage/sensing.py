@@ -236,11 +236,10 @@ class LakeSensing:
         self._observations = Observations(lake_map)
         self._kept_looks = array('d')
         # A look from anywhere in a cell sees cells whose centres are within the range of a
-        # point of it: within range + half a diagonal of its centre.
+        # point of it: within range + half a diagonal of its centre.  The sensor's square of
+        # offsets, a cell wider than its range each way, holds them all.
         resolution = lake_map.resolution
-        reach = int(math.ceil(self.sensor.range_m / resolution)) + 1
-        offsets = np.arange(-reach, reach + 1)
-        dx, dy = (a.ravel() for a in np.meshgrid(offsets, offsets))
+        dx, dy = self.sensor._dx, self.sensor._dy
         inside = np.hypot(dx, dy) * resolution <= \
             self.sensor.range_m + resolution * (math.sqrt(0.5) + 1e-9)
         self._reach_dx, self._reach_dy = dx[inside], dy[inside]
