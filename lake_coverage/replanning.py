@@ -168,7 +168,7 @@ def _allowed_steps(cells, navigable, connectivity):
 
 
 def remainder_route(rest, navigable, counts, planner_name, connectivity,
-                    slack=FRESH_PLAN_SLACK):
+                    slack=FRESH_PLAN_SLACK, reachable=None):
     """
     Return (cells, how): a route on from ``rest[0]`` when land was found on the rest of a route.
 
@@ -178,6 +178,9 @@ def remainder_route(rest, navigable, counts, planner_name, connectivity,
     than the unswept water it must still visit, or the boat's own cell is no longer navigable,
     the unswept water is also planned anew (``plan_remainder``) and the shorter route is
     taken: ``how`` is then ``'planned anew'`` if that one won.
+
+    :param reachable: bool [y, x], the navigable water reachable from ``rest[0]``, when the
+        caller has it already; None to work it out.
     """
     rest = np.asarray(rest, dtype=np.int64).reshape(-1, 2)
     ahead = rest[1:]
@@ -186,7 +189,9 @@ def remainder_route(rest, navigable, counts, planner_name, connectivity,
     start = (int(rest[0, 0]), int(rest[0, 1]))
     targets = navigable & (counts == 0)
     if mended is not None:
-        needed = int((targets & reachable_from(navigable, start)).sum())
+        if reachable is None:
+            reachable = reachable_from(navigable, start)
+        needed = int((targets & reachable).sum())
         if route_length_cells(mended) <= (1.0 + slack) * needed:
             return mended, 'detour'
     fresh = plan_remainder(navigable, targets, start, planner_name, connectivity)
@@ -556,7 +561,8 @@ def remainder_for_observation(lake_map, observed, lane_angle_deg, lane_shift, bo
         # As the sail loop does: the route's unswept cells in their order from the boat, round
         # what was found, or a fresh plan when that is shorter.
         cells, how = remainder_route(np.concatenate([[start], route_cells[unswept]]),
-                                     navigable, counts, planner_name, connectivity)
+                                     navigable, counts, planner_name, connectivity,
+                                     reachable=reachable)
         return Remainder(cells, f'land on the route: {how}', unreachable, start, grid,
                          known_lanes_map)
     cells = plan_remainder(navigable, navigable & (counts == 0), start, planner_name,
