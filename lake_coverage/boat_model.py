@@ -11,6 +11,18 @@ takes
 
 seconds.  A pivot (two poses at one point) takes its angle divided by the yaw rate, which is the
 same formula with ``L = 0``.  A straight run of length L takes L / speed_mps.
+
+In a steady current of speed ``c`` a turn of radius ``R`` over the ground asks more of the boat
+than in still water.  Through the water the boat moves at ``u = g t - c`` (``g`` its speed over
+the ground along the path's tangent ``t``); where it runs downstream ``u = g - c`` and its
+heading turns at ``g**2 / (R (g - c))``, so its turning radius through the water is
+``R (g - c)**2 / g**2``.
+At the fastest it can go there, ``g = v + c``, that is at least its own radius ``r`` when
+
+    R >= r (1 + c / v)**2,
+
+the path's turning radius (``BoatModel.path_turn_radius_m``).  A boat that slowed down would
+need a wider turn still.  The estimated time is that of still water.
 """
 
 from dataclasses import asdict, dataclass
@@ -34,18 +46,22 @@ class BoatModel:
     :ivar turn_radius_m: minimum turning radius, m; 0 means the boat pivots on the spot; None
         means half the tool width (``resolved``).
     :ivar yaw_rate_dps: highest turn rate, degrees per second.
+    :ivar current_mps: the strongest steady current the path must be sailable in, m/s over the
+        ground; 0 is still water.  The path turns no tighter than ``path_turn_radius_m``.
     """
 
     speed_mps: float = DEFAULT_SPEED_MPS
     turn_radius_m: object = None
     yaw_rate_dps: float = DEFAULT_YAW_RATE_DPS
+    current_mps: float = 0.0
 
     def resolved(self, tool_width_m):
         """
         Return a BoatModel with the turning radius a number (half ``tool_width_m`` by default).
 
         :raises PlanningInputError: naming the parameter, for a speed or yaw rate that is not a
-            positive finite number, or a radius that is negative or not finite.
+            positive finite number, a radius that is negative or not finite, or a current that
+            is negative, not finite or not slower than the speed.
         """
         for name, unit in (('speed_mps', 'm/s'), ('yaw_rate_dps', 'deg/s')):
             value = getattr(self, name)
@@ -58,7 +74,24 @@ class BoatModel:
         if not _is_number(radius) or not radius >= 0:
             raise PlanningInputError(f'{_LABELS["turn_radius_m"]} must be a number of metres, '
                                      f'0 or more, got {radius!r}')
-        return BoatModel(float(self.speed_mps), float(radius), float(self.yaw_rate_dps))
+        current = self.current_mps
+        if not _is_number(current) or not 0 <= current < self.speed_mps:
+            raise PlanningInputError(
+                f'{_LABELS["current_mps"]} must be a number of m/s from 0 up to, not including, '
+                f'the speed ({self.speed_mps:g} m/s): a boat no faster than the current cannot '
+                f'hold its line upstream; got {current!r}')
+        return BoatModel(float(self.speed_mps), float(radius), float(self.yaw_rate_dps),
+                         float(current))
+
+    @property
+    def path_turn_radius_m(self):
+        """
+        Return the tightest radius the path may turn at, m: the turning radius in still water.
+
+        In a current it is ``turn_radius_m * (1 + current_mps / speed_mps) ** 2`` (the module's
+        docstring says why).  Call on a ``resolved`` model.
+        """
+        return self.turn_radius_m * (1.0 + self.current_mps / self.speed_mps) ** 2
 
     @property
     def yaw_rate_rps(self):
@@ -71,7 +104,7 @@ class BoatModel:
 
 
 _LABELS = {'speed_mps': 'speed (speed_mps)', 'turn_radius_m': 'turning radius (turn_radius_m)',
-           'yaw_rate_dps': 'yaw rate (yaw_rate_dps)'}
+           'yaw_rate_dps': 'yaw rate (yaw_rate_dps)', 'current_mps': 'current (current_mps)'}
 
 
 def _is_number(value):

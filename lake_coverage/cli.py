@@ -2,6 +2,7 @@
 
 import argparse
 import json
+import math
 from pathlib import Path
 import sys
 
@@ -78,7 +79,10 @@ def format_sailing(sailed):
     radius = sailed.tightest_radius_m
     rows = [
         ('boat model', f'{model.speed_mps:g} m/s, turning radius {model.turn_radius_m:g} m, '
-                       f'yaw rate {model.yaw_rate_dps:g} deg/s'),
+                       f'yaw rate {model.yaw_rate_dps:g} deg/s'
+                       + (f'; in a current of {model.current_mps:g} m/s the path turns no '
+                          f'tighter than {model.path_turn_radius_m:.3g} m'
+                          if model.current_mps > 0 else '')),
         ('estimated time', f'{sailed.estimated_time_s:,.1f} s, {sailed.time_over_floor:.3f} x '
                            f'the floor of {sailed.time_floor_s:,.1f} s (sweepable area / '
                            '(tool width x speed))'),
@@ -122,7 +126,11 @@ def command_plan(arguments):
     """Plan one route, sail it and print its metrics; write JSON and PNG when asked."""
     lake_map = load_map(arguments.map, arguments.max_map_cells)
     boat = BoatGeometry(arguments.tool_width, arguments.hull_width, arguments.safety_margin)
-    model = BoatModel(arguments.speed, arguments.turn_radius, arguments.yaw_rate)
+    from lake_coverage.steering import checked_current, steer
+    # The path's turns are planned for the current it is to be sailed in.
+    current = checked_current(arguments.current)
+    model = BoatModel(arguments.speed, arguments.turn_radius, arguments.yaw_rate,
+                      math.hypot(*current))
     # Check the model and the exports before planning, so that a bad value costs no planning.
     model.resolved(boat.resolved(lake_map.resolution).tool_width_m)
     reference = export_reference(arguments) if arguments.export else None
@@ -142,8 +150,7 @@ def command_plan(arguments):
     print(format_sailing(sailed))
     steered = None
     if arguments.steer:
-        from lake_coverage.steering import steer
-        steered = steer(route, map_frame_map, sailed, tuple(arguments.current))
+        steered = steer(route, map_frame_map, sailed, current)
         print(format_steering(steered, sailed))
     if arguments.json:
         document = route.as_dict()
@@ -624,7 +631,10 @@ def build_parser():
                       help='also sail the path with the kinematic boat (lake_coverage.steering) '
                            'and print what it did')
     plan.add_argument('--current', nargs=2, type=float, default=(0.0, 0.0),
-                      metavar=('CX', 'CY'), help='steady water current for --steer, m/s')
+                      metavar=('CX', 'CY'),
+                      help='steady water current over the ground, m/s: the path turns wide '
+                           'enough for the boat to hold it in that current (radius x (1 + '
+                           'current / speed)^2), and --steer sails in it')
     add_max_map_cells_argument(plan)
     plan.add_argument('--json', type=Path, metavar='OUT.json',
                       help='write planner, start, route cells and metrics as JSON')

@@ -226,13 +226,13 @@ def choose_angle(lake_map, boat=None, model=None, candidates=CANDIDATE_ANGLES_DE
     ``aligned_map``), which see what turning loses along the shore.  Of those, the least
     time per square metre swept wins, but a turned angle only when it sweeps at least
     ``AREA_KEPT`` of the best axis angle's area and beats its time per square metre by
-    ``TURN_GAIN``.  A lane turn is taken as a half circle at the turning radius, or two quarter
-    pivots at the yaw rate, whichever is slower.
+    ``TURN_GAIN``.  A lane turn is taken as a half circle at the path's turning radius, or two
+    quarter pivots at the yaw rate, whichever is slower.
     """
     boat = (boat or BoatGeometry()).resolved(lake_map.resolution)
     model = (model or BoatModel()).resolved(boat.tool_width_m)
     safe = inflate_obstacles(lake_map.water, boat.clearance_m / lake_map.resolution)
-    turn_time = max(math.pi * model.turn_radius_m / model.speed_mps,
+    turn_time = max(math.pi * model.path_turn_radius_m / model.speed_mps,
                     math.pi / model.yaw_rate_rps)
 
     def check():

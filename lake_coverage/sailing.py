@@ -268,6 +268,7 @@ def sail_route(route, lake_map, model):
     :param lake_map: the LakeMap the route was planned on: its water is what the path keeps
         clear of.
     :param model: a ``boat_model.BoatModel``; a turning radius of None is half the tool width.
+        The path turns no tighter than its ``path_turn_radius_m`` (wider in a current).
     :raises PlanningInputError: for a bad model (``BoatModel.resolved``).
     """
     tool_width = route.grid.boat.tool_width_m
@@ -278,7 +279,7 @@ def sail_route(route, lake_map, model):
     cells, corners_cleared = clear_corners(route.cells, route.grid.navigable, land, clearance_m,
                                            tool_width, lake_map.shore is not None)
     corners = (waypoints_of(cells) + 0.5) * tool_width
-    builder = _PathBuilder(corners, model.turn_radius_m, tool_width / 4.0, land, clearance_m,
+    builder = _PathBuilder(corners, model.path_turn_radius_m, tool_width / 4.0, land, clearance_m,
                            route.grid.navigable, tool_width)
     local = builder.build()
     smoothed = time.perf_counter()

@@ -454,6 +454,18 @@ class SteeringReport:
         return asdict(self)
 
 
+def checked_current(current):
+    """
+    Return a current (cx, cy) as two floats, m/s.
+
+    :raises PlanningInputError: for anything but two finite numbers.
+    """
+    if len(current) != 2 or not all(math.isfinite(value) for value in current):
+        raise PlanningInputError(f'the current must be two finite numbers of m/s, got '
+                                 f'{tuple(current)}')
+    return float(current[0]), float(current[1])
+
+
 def steer(route, lake_map, sailed, current=(0.0, 0.0)):
     """
     Sail a SailedPath with the kinematic boat and measure what it did.
@@ -466,9 +478,7 @@ def steer(route, lake_map, sailed, current=(0.0, 0.0)):
     :raises PlanningInputError: for a current that is not two finite numbers.
     """
     from lake_coverage.sailing import LandClearance, swept_area, sweepable_water
-    if len(current) != 2 or not all(math.isfinite(value) for value in current):
-        raise PlanningInputError(f'the current must be two finite numbers of m/s, got '
-                                 f'{tuple(current)}')
+    current = checked_current(current)
     boat = route.grid.boat
     steering = SteeringBoat(route.grid.lake_map, lake_map, sailed.model, boat.tool_width_m,
                             boat.hull_width_m, current)

@@ -52,6 +52,14 @@ def test_the_floor_is_the_area_over_tool_width_times_speed():
     assert time_floor_s(3000.0, 2.0, MODEL) == pytest.approx(1000.0)
 
 
+def test_in_a_current_the_path_turns_wider_by_the_square_of_one_plus_current_over_speed():
+    # 6 m in 0.3 m/s at 1.5 m/s: 6 x 1.2^2 = 8.64 m; still water keeps the boat's radius.
+    assert BoatModel(1.5, 6.0, 30.0, 0.3).resolved(6.0).path_turn_radius_m == \
+        pytest.approx(8.64)
+    assert BoatModel(1.5, 6.0, 30.0).resolved(6.0).path_turn_radius_m == 6.0
+    assert BoatModel(2.0, 0.0, 30.0, 1.0).resolved(6.0).path_turn_radius_m == 0.0
+
+
 def test_the_turning_radius_defaults_to_half_the_tool_width():
     assert BoatModel().resolved(3.0) == BoatModel(1.5, 1.5, 30.0)
     assert BoatModel(turn_radius_m=0).resolved(3.0).turn_radius_m == 0.0
@@ -66,6 +74,10 @@ def test_the_turning_radius_defaults_to_half_the_tool_width():
     (BoatModel(turn_radius_m=math.inf), 'turning radius (turn_radius_m) must be a number'),
     (BoatModel(speed_mps='fast'),
      "speed (speed_mps) must be a positive number of m/s, got 'fast'"),
+    (BoatModel(current_mps=-0.1), 'current (current_mps) must be a number of m/s from 0 up to'),
+    (BoatModel(current_mps=1.5), 'current (current_mps) must be a number of m/s from 0 up to, '
+                                 'not including, the speed (1.5 m/s)'),
+    (BoatModel(current_mps=math.nan), 'current (current_mps) must be a number of m/s'),
 ])
 def test_bad_models_name_the_parameter(model, message):
     with pytest.raises(PlanningInputError) as raised:

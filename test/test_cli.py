@@ -93,6 +93,9 @@ def test_boat_widths_make_the_coverage_grid_and_the_sweep_report(tmp_path):
      'turning radius (turn_radius_m) must be a number of metres, 0 or more, got -2.0'),
     (['plan', PAPER_LAKE_YAML, '--steer', '--current', 'inf', '0'],
      'the current must be two finite numbers of m/s, got (inf, 0.0)'),
+    (['plan', PAPER_LAKE_YAML, '--current', '0.9', '1.2'],
+     'current (current_mps) must be a number of m/s from 0 up to, not including, the speed '
+     '(1.5 m/s)'),
     (['bench', '--quick', '--yaw-rate', 'nan'],
      'yaw rate (yaw_rate_dps) must be a positive number of deg/s, got nan'),
 ])
@@ -114,7 +117,7 @@ def test_plan_sails_the_route_and_writes_the_path_as_json(tmp_path):
     sailing, path = document['sailing'], document['path']
     assert path['frame'] == 'map' and len(path['points'][0]) == 3
     assert sailing['boat_model'] == {'speed_mps': 1.5, 'turn_radius_m': 3.0,
-                                     'yaw_rate_dps': 30.0}
+                                     'yaw_rate_dps': 30.0, 'current_mps': 0.0}
     assert sailing['too_close_m'] == 0.0 and sailing['lowest_clearance_m'] >= 3.0
     # The figures are the path's own: its length, and the time of the time model.
     points = np.array(path['points'])
@@ -132,6 +135,9 @@ def test_plan_steer_sails_the_path_with_the_kinematic_boat(tmp_path):
     assert steering['finished'] and steering['current'] == [0.3, 0.0]
     # The hull keeps its 2 m from land along the real track.
     assert steering['lowest_clearance_m'] >= 2.0
+    # The turns were planned for the current: 6 m x (1 + 0.3 / 1.5)^2.
+    assert 'in a current of 0.3 m/s the path turns no tighter than 8.64 m' in result.stdout
+    assert steering['max_cross_track_m'] <= 3.0
     assert 'steered boat       current (0.3, 0) m/s; reached the end' in result.stdout
     assert f'max {steering["max_cross_track_m"]:.3f} m' in result.stdout
 

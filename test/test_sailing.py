@@ -182,11 +182,13 @@ def dense_samples(poses, spacing):
 
 @st.composite
 def sailing_boats_on_lakes(draw):
-    """Draw a random lake and boat of test_coverage_grid, and a random turning radius."""
+    """Draw a random lake and boat of test_coverage_grid, a turning radius and a current."""
     lake_map, boat = draw(boats_on_lakes())
     radius = draw(st.sampled_from([None, 0.0, 0.5, 1.0, 3.0]))
     tool_width = boat.resolved(lake_map.resolution).tool_width_m
-    model = BoatModel(turn_radius_m=None if radius is None else radius * tool_width)
+    current = draw(st.sampled_from([0.0, 0.0, 0.3, 1.0]))
+    model = BoatModel(turn_radius_m=None if radius is None else radius * tool_width,
+                      current_mps=current)
     return lake_map, boat, model
 
 
@@ -199,9 +201,10 @@ def test_sailed_paths_turn_within_the_radius_and_measure_their_clearance_exactly
     except PlanningInputError:
         return  # no sweepable water for this boat: test_coverage_grid covers the refusal
     sailed = sail_route(route, lake_map, model)
-    radius = sailed.model.turn_radius_m
+    # The path's radius: the boat's, widened for the current it must be held in.
+    radius = sailed.model.turn_radius_m * (1 + model.current_mps / model.speed_mps) ** 2
     lengths, turns = piece_lengths_and_turns(sailed.poses)
-    # Every piece that turns while moving is an arc of at least the radius; every turn on the
+    # Every piece that turns while moving is an arc of at least that radius; every turn on the
     # spot is a counted pivot.
     curved = (lengths > 1e-9) & (turns > 1e-9)
     assert np.all(lengths[curved] / (2 * np.sin(turns[curved] / 2)) >= radius * (1 - 1e-6))

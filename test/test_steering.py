@@ -78,15 +78,41 @@ def test_the_hull_never_touches_land_and_the_boat_stops_instead():
     assert min(boat.land_distance(x, y) for x, y, _ in boat.track) >= 0.5 - 1e-9
 
 
+def u_turn(radius, x0=10.0, x1=50.0, y0=20.0, pieces=64):
+    """Poses of a lane along +x, a left half circle of ``radius``, and a lane back."""
+    yaws = np.linspace(0.0, math.pi, pieces + 1)
+    arc = np.column_stack([x1 + radius * np.sin(yaws), y0 + radius * (1 - np.cos(yaws)), yaws])
+    return np.vstack([[[x0, y0, 0.0]], arc, [[x0, y0 + 2 * radius, math.pi]]])
+
+
+def test_a_turn_planned_for_the_current_is_held_and_one_at_the_bare_radius_is_not():
+    model = BoatModel(1.5, 6.0, 30.0, 0.3).resolved(6.0)
+    worst = {}
+    for radius in (6.0, model.path_turn_radius_m):
+        errors = []
+        for current in ((0.3, 0.0), (0.0, 0.3), (-0.3, 0.0), (0.0, -0.3)):
+            boat = boat_on(open_lake(100, 60), model, tool=6.0, hull=4.0, current=current)
+            boat.start_path(u_turn(radius))
+            assert boat.advance(1000.0) and boat.stopped is None
+            errors.append(boat.max_cross_track_m)
+        worst[radius] = max(errors)
+    # Over the ground a half circle of the boat's own 6 m needs it to turn tighter than 6 m
+    # through the water where it runs downstream, so it runs wide; 8.64 m does not.
+    assert worst[6.0] > 3.0
+    assert worst[model.path_turn_radius_m] < 0.5
+
+
 def test_steer_sails_a_lake_with_a_current_and_stays_off_land():
     lake_map = load_map(PAPER_LAKE_YAML.parent / 'demo_lake.yaml')
     boat = BoatGeometry(6.0, 4.0, 2.0)
     route = plan_coverage(lake_map, boat=boat)
-    sailed = sail_route(route, lake_map, BoatModel(turn_radius_m=6.0))
+    sailed = sail_route(route, lake_map, BoatModel(turn_radius_m=6.0, current_mps=0.3))
     report = steer(route, lake_map, sailed, (0.3, 0.0))
     assert report.finished and report.stopped is None
     # The hull keeps its 2 m from land along the whole track, with the margin to spare.
     assert report.lowest_clearance_m >= 2.0
+    # The issue's target in a 0.3 m/s current: within half the tool width of the path.
+    assert report.max_cross_track_m <= 3.0
     assert report.rms_cross_track_m < 1.5
     assert report.swept_coverage > 0.95
     assert report.time_s > sailed.time_floor_s

@@ -6,9 +6,10 @@ default, means the core's default start) or from ``/initialpose`` (RViz's "2D Po
 which sets those parameters.  The route runs over the coverage grid of the boat's widths
 (``tool_width_m``, ``hull_width_m``, ``safety_margin_m``), which is published on
 ``/coverage_grid`` before each path.  Every route is also sailed by the boat model
-(``speed_mps``, ``turn_radius_m``, ``yaw_rate_dps``; ``lake_coverage.sailing``) and its time and
-clearance logged; ``path_mode: sailed`` publishes that curve.  Bad input is logged and the last
-good path stays published.
+(``speed_mps``, ``turn_radius_m``, ``yaw_rate_dps``, and ``current_mps``, the current its turns
+must allow for; ``lake_coverage.sailing``) and its time and clearance logged;
+``path_mode: sailed`` publishes that curve.  Bad input is logged and the last good path stays
+published.
 
 When ``/map_geo_reference`` (from map_server) places the map on the Earth, the plan keeps the
 clearance from the surveyed shoreline too, and two more latched topics follow each path:
@@ -64,7 +65,7 @@ BOAT_STATE_WAIT_S = 3.0
 BOAT_DISCOVERY_WAIT_S = 1.5
 PLAN_PARAMETERS = ('planner', 'connectivity', 'start_x', 'start_y', 'path_mode', 'tool_width_m',
                    'hull_width_m', 'safety_margin_m', 'speed_mps', 'turn_radius_m',
-                   'yaw_rate_dps', 'lane_angle_deg')
+                   'yaw_rate_dps', 'current_mps', 'lane_angle_deg')
 
 
 def start_cell(lake_map, start_x, start_y):
@@ -137,6 +138,11 @@ class Planner(LakeCoverageNode):
         self.declare_parameter('yaw_rate_dps', DEFAULT_YAW_RATE_DPS, describe(
             'highest turn rate of the boat model, degrees per second', floating_point_range=[
                 FloatingPointRange(from_value=0.1, to_value=3600.0)]))
+        self.declare_parameter('current_mps', 0.0, describe(
+            'the strongest steady current the sailed path must be held in, m/s, below '
+            'speed_mps: its turns are no tighter than turn_radius_m * (1 + current_mps / '
+            'speed_mps)^2; 0: still water', floating_point_range=[
+                FloatingPointRange(from_value=0.0, to_value=1000.0)]))
         self.declare_parameter('lane_angle_deg', math.nan, describe(
             'angle of the lanes from the map x axis, degrees (0 and 90: along x and y); NaN: '
             'auto, the angle of the least estimated time'))
@@ -293,7 +299,8 @@ class Planner(LakeCoverageNode):
                 self.get_parameter('safety_margin_m').value), boat_model(
                 self.get_parameter('speed_mps').value,
                 self.get_parameter('turn_radius_m').value,
-                self.get_parameter('yaw_rate_dps').value),
+                self.get_parameter('yaw_rate_dps').value,
+                self.get_parameter('current_mps').value),
             self.get_parameter('lane_angle_deg').value)
         with self._wake:
             self._pending = request
@@ -413,7 +420,9 @@ class Planner(LakeCoverageNode):
             f'fillets, {sailed.dubins_turns} Dubins turns, {sailed.pivots} pivots); lowest '
             f'clearance {sailed.lowest_clearance_m:.3f} m of {sailed.clearance_m:g} m, '
             f'{sailed.too_close_m:.1f} m of path closer; swept coverage '
-            f'{sailed.swept_coverage:.1%}, {sailed.swept_twice_m2:.1f} m2 swept twice')
+            f'{sailed.swept_coverage:.1%}, {sailed.swept_twice_m2:.1f} m2 swept twice; turns '
+            f'no tighter than {sailed.model.path_turn_radius_m:.3g} m (current_mps '
+            f'{sailed.model.current_mps:g})')
 
     def _resume(self):
         """
