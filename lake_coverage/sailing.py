@@ -51,6 +51,8 @@ _SLACK_M = 1e-9
 _STRAIGHT = 1e-9
 # The edge of the square tiles swept_area unites pieces in, in tool widths.
 _SWEEP_TILE = 128
+#: A Dubins path of more poses than this is first made at about this many, to reject it early.
+_FEW_DUBINS_POSES = 6
 
 
 @dataclass(frozen=True)
@@ -489,22 +491,46 @@ class _PathBuilder:
         """Tell which turns keep the clearance and cross only navigable coverage cells."""
         if not curves:
             return np.zeros(0, dtype=bool)
-        points = [curve[:, :2] for curve in curves]
-        owner = np.concatenate([np.full(len(curve) - 1, index)
-                                for index, curve in enumerate(points)])
-        starts = np.concatenate([curve[:-1] for curve in points])
-        ends = np.concatenate([curve[1:] for curve in points])
-        sailable = np.ones(len(curves), dtype=bool)
-        sailable[owner[self.land.segments_within(starts, ends, self.clearance_m)]] = False
+        sailable = self._on_navigable_cells([curve[:, :2] for curve in curves])
+        # The exact clearance only for the turns that stay on navigable cells: it costs more.
+        kept = np.flatnonzero(sailable)
+        if len(kept):
+            points = [curves[index][:, :2] for index in kept]
+            owner = np.concatenate([np.full(len(curve) - 1, index)
+                                    for index, curve in zip(kept, points)])
+            starts = np.concatenate([curve[:-1] for curve in points])
+            ends = np.concatenate([curve[1:] for curve in points])
+            sailable[owner[self.land.segments_within(starts, ends, self.clearance_m)]] = False
+        return sailable
+
+    def _on_navigable_cells(self, polylines):
+        """
+        Tell which polylines cross only navigable coverage cells, as the boat counts them.
+
+        The boat counts the cells on the 8-connected line between each two poses' cells
+        (``geometry.line_cells``).  For poses in the same or neighbouring cells those are just
+        the two cells; the few longer pieces are walked cell by cell.
+        """
         height, width = self.navigable.shape
-        for index in np.flatnonzero(sailable):
-            cells = np.floor(points[index] / self.cell_m).astype(np.int64)
-            # The cells on the line between each two poses, as the boat counts them.
-            crossed = np.concatenate([cells[:1]] + [line_cells(tuple(a), tuple(b))
-                                                    for a, b in zip(cells[:-1], cells[1:])])
-            inside = (crossed[:, 0] >= 0) & (crossed[:, 0] < width) & \
+        lengths = np.array([len(line) for line in polylines])
+        owner = np.repeat(np.arange(len(polylines)), lengths)
+        cells = np.floor(np.concatenate(polylines) / self.cell_m).astype(np.int64)
+        inside = (cells[:, 0] >= 0) & (cells[:, 0] < width) & \
+            (cells[:, 1] >= 0) & (cells[:, 1] < height)
+        good = inside.copy()
+        good[inside] = self.navigable[cells[inside, 1], cells[inside, 0]]
+        sailable = np.ones(len(polylines), dtype=bool)
+        sailable[owner[~good]] = False
+        # Pieces within one polyline whose ends are two or more cells apart.
+        same_owner = owner[1:] == owner[:-1]
+        apart = np.abs(np.diff(cells, axis=0)).max(axis=1) > 1
+        for at in np.flatnonzero(same_owner & apart):
+            if not sailable[owner[at]]:
+                continue
+            crossed = line_cells(tuple(cells[at]), tuple(cells[at + 1]))
+            within = (crossed[:, 0] >= 0) & (crossed[:, 0] < width) & \
                 (crossed[:, 1] >= 0) & (crossed[:, 1] < height)
-            sailable[index] = inside.all() and \
+            sailable[owner[at]] = within.all() and \
                 self.navigable[crossed[:, 1], crossed[:, 0]].all()
         return sailable
 
@@ -525,10 +551,13 @@ class _PathBuilder:
         while corner < len(corners) - 1:
             # Two corners whose fillets overlap on the leg between them (a U-turn between lanes
             # closer than twice the radius) are turned as one; never more, so that a turn
-            # skips at most the one leg between its two corners.
+            # skips at most the one leg between its two corners.  Not over a longer leg: a
+            # reversal's tangent is endless, and a Dubins curve from it to the next corner
+            # would sail beside the leg instead of along it, and leave it unswept.
             last = corner
             if corner + 1 < len(corners) - 1 and \
-                    tangents[corner - 1] + tangents[corner] > lengths[corner] + _SLACK_M:
+                    tangents[corner - 1] + tangents[corner] > lengths[corner] + _SLACK_M and \
+                    lengths[corner] <= 2.0 * self.radius + _SLACK_M:
                 last = corner + 1
             groups.append((corner, last))
             corner = last + 1
@@ -549,9 +578,11 @@ class _PathBuilder:
             space = ompl_base.DubinsStateSpace(self.radius)
             rest = [index for index, turn in enumerate(turns) if turn is None]
             curves = [_dubins(space, corners[groups[i][0]], headings[groups[i][0] - 1],
-                              corners[groups[i][1]], headings[groups[i][1]], self.spacing)
+                              corners[groups[i][1]], headings[groups[i][1]], self.spacing,
+                              lambda points: self._on_navigable_cells([points])[0])
                       for i in rest]
-            for index, curve, ok in zip(rest, curves, self._sailable(curves)):
+            made = [(index, curve) for index, curve in zip(rest, curves) if curve is not None]
+            for (index, curve), ok in zip(made, self._sailable([curve for _, curve in made])):
                 if ok:
                     turns[index] = curve
                     self.dubins_turns += 1
@@ -596,19 +627,36 @@ def _fillet(corner, heading_in, heading_out, radius, tangent, spacing):
     return np.vstack([[*start, heading_in], middle, [*end, heading_out]])
 
 
-def _dubins(space, begin, heading_in, end, heading_out, spacing):
-    """Return poses along the shortest path of OMPL's Dubins ``space`` (its turning radius)."""
+def _dubins(space, begin, heading_in, end, heading_out, spacing, on_cells=None):
+    """
+    Return poses along the shortest path of OMPL's Dubins ``space`` (its turning radius).
+
+    :param on_cells: None, or a test of a polyline's points (K x 2) that every subset of the
+        path's poses must pass: a few of the poses are made first, and a path whose few fail
+        is not made (None is returned).  OMPL makes each pose in a call from Python, which is
+        what a path costs, and most paths that fail, fail on a few poses.
+    """
     start, goal, state = space.allocState(), space.allocState(), space.allocState()
     start.setXY(float(begin[0]), float(begin[1]))
     start.setYaw(float(heading_in))
     goal.setXY(float(end[0]), float(end[1]))
     goal.setYaw(float(heading_out))
     pieces = max(1, math.ceil(space.distance(start, goal) / spacing))
-    poses = []
-    for fraction in np.linspace(0.0, 1.0, pieces + 1):
-        space.interpolate(start, goal, float(fraction), state)
-        poses.append([state.getX(), state.getY(), state.getYaw()])
+    fractions = np.linspace(0.0, 1.0, pieces + 1)
+
+    def poses_at(chosen):
+        poses = []
+        for fraction in chosen:
+            space.interpolate(start, goal, float(fraction), state)
+            poses.append([state.getX(), state.getY(), state.getYaw()])
+        return np.array(poses)
+
+    if on_cells is not None and pieces > _FEW_DUBINS_POSES:
+        few = poses_at(fractions[1:-1:math.ceil(pieces / _FEW_DUBINS_POSES)])
+        if not on_cells(few[:, :2]):
+            return None
+    poses = poses_at(fractions)
     # The ends exactly on the legs, so that the straight pieces beside them stay straight.
     poses[0] = [float(begin[0]), float(begin[1]), float(heading_in)]
     poses[-1] = [float(end[0]), float(end[1]), float(heading_out)]
-    return np.array(poses)
+    return poses

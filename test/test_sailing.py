@@ -94,6 +94,22 @@ def test_a_reversal_in_open_water_is_a_bulb_turn_within_the_radius():
     assert sailed.too_close_m == 0.0
 
 
+def test_a_reversal_and_the_corner_a_long_leg_after_it_are_turned_apart():
+    # Out along y = 3.5, back 6 m along the same line, then up: a bulb at the reversal, the
+    # leg sailed along its own line, a fillet at the corner.  One Dubins curve from the
+    # reversal to that corner would sail beside the leg and leave it unswept.
+    open_water = lake(['.' * 14] * 9)
+    cells = [(x, 3) for x in range(10)] + [(x, 3) for x in range(8, 2, -1)] + \
+        [(3, y) for y in range(4, 8)]
+    sailed = sail_route(route_of(open_water, cells), open_water, BoatModel(turn_radius_m=1.0))
+    assert (sailed.fillets, sailed.dubins_turns, sailed.pivots) == (1, 1, 0)
+    # The leg is one straight piece: from the bulb's end to the fillet's start.
+    points = sailed.poses[:, :2].round(9).tolist()
+    assert [9.5, 3.5] in points
+    after_bulb = len(points) - 1 - points[::-1].index([9.5, 3.5])
+    assert points[after_bulb + 1] == [4.5, 3.5]
+
+
 def test_a_diagonal_step_past_a_land_corner_is_sailed_round_it():
     corner = lake(['..',
                    '.#'])
