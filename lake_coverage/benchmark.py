@@ -348,19 +348,21 @@ def sailing_table(results):
         rows.append([
             result.lake, result.planner, f'{sailed.estimated_time_s:,.0f}',
             f'{pivoting.estimated_time_s:,.0f}', f'{sailed.time_floor_s:,.0f}',
-            f'{sailed.time_over_floor:.3f}', f'{result.metrics.turning_angle_deg:,.0f}',
-            f'{sailed.turning_deg:,.0f}',
+            f'{sailed.time_over_floor:.3f}', f'{sailed.turning_time_s:,.0f}',
+            f'{result.metrics.turning_angle_deg:,.0f}', f'{sailed.turning_deg:,.0f}',
             f'{sailed.fillets} / {sailed.dubins_turns} / {sailed.pivots}',
             f'{sailed.corners_cleared}', f'{sailed.repetition_rate:.2%}',
             f'{sailed.clearance_m:g}', f'{sailed.lowest_clearance_m:.3f}',
             f'{sailed.too_close_m:,.2f}', f'{sailed.swept_coverage:.2%}',
-            f'{sailed.swept_twice_m2:,.0f}', f'{sailed.smoothing_time_s:.2f}',
-            f'{sailed.measuring_time_s:.2f}', f'{result.lane_angle_deg:g}'])
+            f'{sailed.swept_coverage_bound:.2%}', f'{sailed.swept_twice_m2:,.0f}',
+            f'{sailed.smoothing_time_s:.2f}', f'{sailed.measuring_time_s:.2f}',
+            f'{result.lane_angle_deg:g}'])
     return _table(['lake', 'planner', 'time (s)', 'time pivoting (s)', 'floor (s)',
-                   'time / floor', 'route turning (deg)', 'sailed turning (deg)',
-                   'fillets / Dubins / pivots', 'corners cleared', 'sailed repetition',
-                   'clearance (m)', 'lowest clearance (m)', 'too close (m)', 'swept coverage',
-                   'swept twice (m2)', 'smoothing (s)', 'measuring (s)', 'lane angle (deg)'],
+                   'time / floor', 'of it turning (s)', 'route turning (deg)',
+                   'sailed turning (deg)', 'fillets / Dubins / pivots', 'corners cleared',
+                   'sailed repetition', 'clearance (m)', 'lowest clearance (m)',
+                   'too close (m)', 'swept coverage', 'tool reach', 'swept twice (m2)',
+                   'smoothing (s)', 'measuring (s)', 'lane angle (deg)'],
                   rows)
 
 
@@ -378,11 +380,20 @@ def sailing_targets(results, million=1_000_000):
         f'({worst_close.lake})', not too_close))
     coverage = [result.sailed.swept_coverage for result in sailed]
     lowest = min(sailed, key=lambda result: result.sailed.swept_coverage)
-    checks.append(Target('swept coverage at least 99.0 % on every lake',
-                         f'lowest {lowest.sailed.swept_coverage:.2%} ({lowest.lake})',
-                         min(coverage) >= 0.99))
+    # What the tool can reach at all bounds what any path sweeps: below 99 % no path meets it.
+    unreachable = [result.lake for result in sailed
+                   if result.sailed.swept_coverage_bound < 0.99]
+    checks.append(Target(
+        'swept coverage at least 99.0 % on every lake',
+        f'lowest {lowest.sailed.swept_coverage:.2%} ({lowest.lake}; no path can sweep more '
+        f'than {lowest.sailed.swept_coverage_bound:.2%} of it); the tool cannot reach 99 % on '
+        f'{len(unreachable)} of {len(sailed)}'
+        + (f' ({", ".join(unreachable[:3])})' if unreachable else ''),
+        min(coverage) >= 0.99))
+    bound = statistics.mean(result.sailed.swept_coverage_bound for result in sailed)
     checks.append(Target('swept coverage at least 99.5 % on average',
-                         f'{statistics.mean(coverage):.2%}', statistics.mean(coverage) >= 0.995))
+                         f'{statistics.mean(coverage):.2%}; the tool can reach {bound:.2%}',
+                         statistics.mean(coverage) >= 0.995))
     route_turning = sum(result.metrics.turning_angle_deg for result in sailed)
     sailed_turning = sum(result.sailed.turning_deg for result in sailed)
     checks.append(Target(

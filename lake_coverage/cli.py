@@ -85,7 +85,8 @@ def format_sailing(sailed):
                           if model.current_mps > 0 else '')),
         ('estimated time', f'{sailed.estimated_time_s:,.1f} s, {sailed.time_over_floor:.3f} x '
                            f'the floor of {sailed.time_floor_s:,.1f} s (sweepable area / '
-                           '(tool width x speed))'),
+                           f'(tool width x speed)); {sailed.turning_time_s:,.1f} s of it '
+                           'turning slower than the speed allows'),
         ('sailed length', f'{sailed.length_m:,.2f} m ({len(sailed.poses)} poses)'),
         ('sailed turning', f'{sailed.turning_deg:,.0f} deg: {sailed.fillets} fillets, '
                            f'{sailed.dubins_turns} Dubins turns, {sailed.pivots} pivots'
@@ -95,7 +96,9 @@ def format_sailing(sailed):
                              'of path closer'),
         ('swept coverage', f'{sailed.swept_coverage:.2%} ({sailed.swept_m2:,.1f} of '
                            f'{sailed.sweepable_m2:,.1f} m2) by the tool along the path; '
-                           f'{sailed.swept_twice_m2:,.1f} m2 swept twice'),
+                           f'{sailed.swept_twice_m2:,.1f} m2 swept twice; no path can sweep '
+                           f'more than {sailed.swept_coverage_bound:.2%} (the tool reaches '
+                           'no farther)'),
         ('cells sailed', f'repetition {sailed.repetition_rate:.1%} with '
                          f'{sailed.corners_cleared} land corners sailed round; as the boat '
                          f'node counts the path: coverage {sailed.boat_coverage:.1%}, '

@@ -32,10 +32,10 @@ import math
 import os
 import time
 
-from lake_coverage.boat_model import (
-    estimated_time_s, piece_lengths_and_turns, time_floor_s)
+from lake_coverage.boat_model import piece_lengths_and_turns, piece_times, time_floor_s
 from lake_coverage.errors import LakeCoverageError
 from lake_coverage.geometry import line_cells, wrap_angle
+from lake_coverage.lanes import water_polygon
 from lake_coverage.preparation import reachable_from
 from lake_coverage.route import measure_route, merge_consecutive_duplicates, waypoints_of
 from lake_coverage.shore import shore_segments
@@ -51,6 +51,8 @@ _SLACK_M = 1e-9
 _STRAIGHT = 1e-9
 # The edge of the square tiles swept_area unites pieces in, in tool widths.
 _SWEEP_TILE = 128
+# Pieces per quarter circle of the buffers of tool_reach.
+_REACH_QUAD_SEGMENTS = 16
 #: A Dubins path of more poses than this is first made at about this many, to reject it early.
 _FEW_DUBINS_POSES = 6
 
@@ -67,6 +69,8 @@ class SailedPath:
     :ivar length_m: the polyline's length.
     :ivar turning_deg: the sum of the heading changes along the path, degrees.
     :ivar estimated_time_s: ``boat_model.estimated_time_s`` of the poses.
+    :ivar turning_time_s: the part of it beyond the length at cruise speed: what the yaw rate
+        costs, on curves tighter than speed / yaw rate and on pivots.
     :ivar time_floor_s: ``boat_model.time_floor_s`` of the sweepable area.
     :ivar lowest_clearance_m: the smallest distance from the path to land or the map's edge.
     :ivar too_close_m: metres of path closer to land than ``clearance_m``.
@@ -90,6 +94,8 @@ class SailedPath:
     :ivar smoothing_time_s: wall time of making the path (the land index, clearing corners,
         the turns), seconds.
     :ivar measuring_time_s: wall time of measuring it (clearance, swept area), seconds.
+    :ivar tool_reach_m2: the part of the sweepable water the tool can reach at all
+        (``tool_reach``): no path sweeps more.
     """
 
     poses: np.ndarray
@@ -117,11 +123,18 @@ class SailedPath:
     boat_repetition_rate: float = 0.0
     smoothing_time_s: float = 0.0
     measuring_time_s: float = 0.0
+    tool_reach_m2: float = 0.0
+    turning_time_s: float = 0.0
 
     @property
     def swept_coverage(self):
         """Return the share of the sweepable water the tool sweeps along the path."""
         return self.swept_m2 / self.sweepable_m2 if self.sweepable_m2 else 0.0
+
+    @property
+    def swept_coverage_bound(self):
+        """Return the share of the sweepable water the tool can reach: no path's is higher."""
+        return self.tool_reach_m2 / self.sweepable_m2 if self.sweepable_m2 else 0.0
 
     @property
     def time_over_floor(self):
@@ -133,6 +146,7 @@ class SailedPath:
         return {
             'boat_model': self.model.as_dict(),
             'estimated_time_s': self.estimated_time_s,
+            'turning_time_s': self.turning_time_s,
             'time_floor_s': self.time_floor_s,
             'time_over_floor': self.time_over_floor,
             'length_m': self.length_m,
@@ -147,6 +161,8 @@ class SailedPath:
             'sweepable_m2': self.sweepable_m2,
             'swept_m2': self.swept_m2,
             'swept_coverage': self.swept_coverage,
+            'tool_reach_m2': self.tool_reach_m2,
+            'swept_coverage_bound': self.swept_coverage_bound,
             'swept_twice_m2': self.swept_twice_m2,
             'corners_cleared': self.corners_cleared,
             'revisits': self.revisits,
@@ -287,9 +303,11 @@ def sail_route(route, lake_map, model):
     smoothed = time.perf_counter()
     sailed_metrics = measure_route(cells, route.grid.navigable, tool_width)
     lengths, turns = piece_lengths_and_turns(local)
+    times = piece_times(local, model)
     curved = (lengths > 0) & (turns > _STRAIGHT)
     sweepable = sweepable_water(route.grid.navigable, route.start, tool_width)
     swept, swept_twice = swept_area(local, tool_width, sweepable)
+    reach = tool_reach(sweepable, lake_map, clearance_m, tool_width)
     poses = _to_map_frame(local, lake_map.origin)
     # The cells the boat node counts along this path: the path crosses only navigable cells.
     boat = BoatSimulation(route.grid.lake_map)
@@ -308,7 +326,7 @@ def sail_route(route, lake_map, model):
         clearance_m=clearance_m,
         length_m=float(lengths.sum()),
         turning_deg=float(np.degrees(turns.sum())),
-        estimated_time_s=estimated_time_s(local, model),
+        estimated_time_s=float(times.sum()),
         time_floor_s=time_floor_s(route.sweep.sweepable_m2, tool_width, model),
         lowest_clearance_m=float(distances.min()),
         too_close_m=land.too_close_m(local[:, :2], clearance_m, distances),
@@ -327,6 +345,8 @@ def sail_route(route, lake_map, model):
         boat_repetition_rate=boat.repetition_rate(),
         smoothing_time_s=smoothed - began,
         measuring_time_s=time.perf_counter() - smoothed,
+        tool_reach_m2=float(reach.area),
+        turning_time_s=float((times - lengths / model.speed_mps).sum()),
     )
 
 
@@ -403,6 +423,35 @@ def sweepable_water(navigable, start, cell_m):
     _, ends = np.nonzero(edges == -1)
     boxes = shapely.box(begins * cell_m, rows * cell_m, ends * cell_m, (rows + 1) * cell_m)
     return shapely.union_all(boxes)
+
+
+def tool_reach(sweepable, lake_map, clearance_m, tool_width):
+    """
+    Return the part of ``sweepable`` the tool can reach at all, from anywhere the boat may be.
+
+    The boat's centre keeps ``clearance_m`` from land, from the map's edge and from a surveyed
+    shoreline; the tool is a segment of ``tool_width`` centred on it, so every point it sweeps
+    is within half the tool width of such a centre.  What lies farther (a strip along a straight
+    shore where the hull is wider than the tool, the corners of the water beside a convex
+    shore) no path sweeps, and the area returned bounds every path's swept area from above.  It
+    is an upper bound in its arithmetic too: the centres are taken a millimetre per metre of
+    map cell nearer land than the clearance (a channel exactly two clearances wide keeps its
+    centre line), and half the tool width is widened so that the buffer's polygon holds the
+    circle's.
+
+    :param sweepable: the sweepable water (``sweepable_water``), in grid metres.
+    :param lake_map: the LakeMap the path was planned on (its water and ``shore``).
+    """
+    water = water_polygon(lake_map.water, lake_map.resolution)
+    if lake_map.shore is not None:
+        water = shapely.intersection(water, lake_map.shore)
+    slack = 1e-3 * lake_map.resolution
+    centres = water.buffer(-max(0.0, clearance_m - slack), quad_segs=_REACH_QUAD_SEGMENTS) \
+        if clearance_m > slack else water
+    # A polygon of n pieces per quarter circle holds the circle when drawn at r / cos(pi / 4n).
+    reach = centres.buffer(tool_width / 2.0 / math.cos(math.pi / (4 * _REACH_QUAD_SEGMENTS)),
+                           quad_segs=_REACH_QUAD_SEGMENTS)
+    return shapely.intersection(sweepable, reach)
 
 
 def swept_area(poses, tool_width, water):

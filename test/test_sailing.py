@@ -12,7 +12,7 @@ from lake_coverage.maps import LakeMap, load_map
 from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
 from lake_coverage.route import CoverageRoute, measure_route, measure_sweep
-from lake_coverage.sailing import LandClearance, sail_route
+from lake_coverage.sailing import LandClearance, sail_route, sweepable_water, tool_reach
 import numpy as np
 import pytest
 import shapely
@@ -59,6 +59,9 @@ def test_a_u_turn_between_lanes_one_tool_apart_is_a_half_circle():
     # 13 m straight at 1.5 m/s; 180 degrees at 30 deg/s, since 0.5 m x 30 deg/s < 1.5 m/s.
     assert sailed.estimated_time_s == pytest.approx(13.0 / 1.5 + 6.0)
     assert sailed.turning_deg == pytest.approx(180.0)
+    # Of those 6 s the arc's own length at cruise speed is not lost to the turn.
+    arc_m = np.hypot(*np.diff(sailed.poses[1:-1, :2], axis=0).T).sum()
+    assert sailed.turning_time_s == pytest.approx(6.0 - arc_m / 1.5)
     # The lanes keep 0.5 m from the map's edge, and so does the top of the half circle.
     assert sailed.lowest_clearance_m == pytest.approx(0.5)
     assert sailed.too_close_m == 0.0
@@ -108,6 +111,23 @@ def test_a_reversal_and_the_corner_a_long_leg_after_it_are_turned_apart():
     assert [9.5, 3.5] in points
     after_bulb = len(points) - 1 - points[::-1].index([9.5, 3.5])
     assert points[after_bulb + 1] == [4.5, 3.5]
+
+
+def test_the_tool_reaches_all_but_the_corners_its_centre_keeps_off():
+    # 3 x 3 m of water, hull and tool 1 m: the centre keeps to [0.5, 2.5]^2, and the tool
+    # reaches 0.5 m beyond it, so each corner loses a square of 0.25 m2 less a quarter disc.
+    pond = lake(['...'] * 3)
+    water = sweepable_water(np.ones((3, 3), dtype=bool), (0, 0), 1.0)
+    exact = 9.0 - 4 * (0.25 - math.pi / 16)
+    reach = tool_reach(water, pond, 0.5, 1.0).area
+    assert exact - 1e-9 <= reach <= exact + 0.01
+    # A channel exactly the hull wide keeps its centre line: all of it but its four corners.
+    channel = lake(['.....'])
+    water = sweepable_water(np.ones((1, 5), dtype=bool), (0, 0), 1.0)
+    exact = 5.0 - 4 * (0.25 - math.pi / 16)
+    assert exact - 1e-9 <= tool_reach(water, channel, 0.5, 1.0).area <= exact + 0.01
+    # With no clearance every point of the water is a centre the boat may be at.
+    assert tool_reach(water, channel, 0.0, 1.0).area == pytest.approx(5.0)
 
 
 def test_a_diagonal_step_past_a_land_corner_is_sailed_round_it():
@@ -241,6 +261,10 @@ def test_sailed_paths_turn_within_the_radius_and_measure_their_clearance_exactly
     assert sailed.estimated_time_s >= sailed.length_m / model.speed_mps - 1e-9
     assert sailed.estimated_time_s >= sailed.turning_deg / model.yaw_rate_dps - 1e-9
     assert 0.0 <= sailed.swept_m2 <= sailed.sweepable_m2 + 1e-6
+    # No path that keeps the clearance sweeps more than the tool can reach.
+    assert sailed.tool_reach_m2 <= sailed.sweepable_m2 + 1e-6
+    if sailed.too_close_m == 0.0:
+        assert sailed.swept_m2 <= sailed.tool_reach_m2 + 1e-6
     assert sailed.sweepable_m2 == pytest.approx(route.sweep.sweepable_m2)
     # It starts and ends where the route does.
     centres = (route.cells[[0, -1]] + 0.5) * route.grid.boat.tool_width_m

@@ -420,7 +420,9 @@ class Planner(LakeCoverageNode):
             f'fillets, {sailed.dubins_turns} Dubins turns, {sailed.pivots} pivots); lowest '
             f'clearance {sailed.lowest_clearance_m:.3f} m of {sailed.clearance_m:g} m, '
             f'{sailed.too_close_m:.1f} m of path closer; swept coverage '
-            f'{sailed.swept_coverage:.1%}, {sailed.swept_twice_m2:.1f} m2 swept twice; turns '
+            f'{sailed.swept_coverage:.1%} (the tool reaches at most '
+            f'{sailed.swept_coverage_bound:.1%}), {sailed.swept_twice_m2:.1f} m2 swept twice; '
+            f'{sailed.turning_time_s:.1f} s turning slower than the speed allows; turns '
             f'no tighter than {sailed.model.path_turn_radius_m:.3g} m (current_mps '
             f'{sailed.model.current_mps:g})')
 
