@@ -583,6 +583,40 @@ class _PathBuilder:
                 self.navigable[crossed[:, 1], crossed[:, 0]].all()
         return sailable
 
+    def _turn(self, groups, turns, geometry):
+        """
+        Turn each group of corners whose turn is None with a fillet or a Dubins curve.
+
+        :param groups: (first, last) corner indices; ``turns`` the poses of each, or None,
+            filled in where a turn keeps the clearance and the navigable cells.
+        :param geometry: (headings, angles, tangents, lend) of the legs and corners.
+        """
+        corners = self.corners
+        headings, angles, tangents, lend = geometry
+        fits = [index for index, (first, last) in enumerate(groups)
+                if turns[index] is None and first == last and angles[first - 1] < math.pi - 1e-6
+                and tangents[first - 1] <= min(lend[first - 1], lend[first]) + _SLACK_M]
+        arcs = [_fillet(corners[groups[i][0]], headings[groups[i][0] - 1],
+                        headings[groups[i][0]], self.radius, tangents[groups[i][0] - 1],
+                        self.spacing) for i in fits]
+        for index, arc, ok in zip(fits, arcs, self._sailable(arcs)):
+            if ok:
+                turns[index] = arc
+                self.fillets += 1
+        # From the first corner to the last: a Dubins curve that began before the corner
+        # would cut off the end of a lane, and the tool would leave it unswept.
+        space = ompl_base.DubinsStateSpace(self.radius)
+        rest = [index for index, turn in enumerate(turns) if turn is None]
+        curves = [_dubins(space, corners[groups[i][0]], headings[groups[i][0] - 1],
+                          corners[groups[i][1]], headings[groups[i][1]], self.spacing,
+                          lambda points: self._on_navigable_cells([points])[0])
+                  for i in rest]
+        made = [(index, curve) for index, curve in zip(rest, curves) if curve is not None]
+        for (index, curve), ok in zip(made, self._sailable([curve for _, curve in made])):
+            if ok:
+                turns[index] = curve
+                self.dubins_turns += 1
+
     def build(self):
         corners = self.corners
         if len(corners) == 1:
@@ -612,29 +646,18 @@ class _PathBuilder:
             corner = last + 1
         turns = [None] * len(groups)
         if self.radius > 0:
-            fits = [index for index, (first, last) in enumerate(groups)
-                    if first == last and angles[first - 1] < math.pi - 1e-6
-                    and tangents[first - 1] <= min(lend[first - 1], lend[first]) + _SLACK_M]
-            arcs = [_fillet(corners[groups[i][0]], headings[groups[i][0] - 1],
-                            headings[groups[i][0]], self.radius, tangents[groups[i][0] - 1],
-                            self.spacing) for i in fits]
-            for index, arc, ok in zip(fits, arcs, self._sailable(arcs)):
-                if ok:
-                    turns[index] = arc
-                    self.fillets += 1
-            # From the first corner to the last: a Dubins curve that began before the corner
-            # would cut off the end of a lane, and the tool would leave it unswept.
-            space = ompl_base.DubinsStateSpace(self.radius)
-            rest = [index for index, turn in enumerate(turns) if turn is None]
-            curves = [_dubins(space, corners[groups[i][0]], headings[groups[i][0] - 1],
-                              corners[groups[i][1]], headings[groups[i][1]], self.spacing,
-                              lambda points: self._on_navigable_cells([points])[0])
-                      for i in rest]
-            made = [(index, curve) for index, curve in zip(rest, curves) if curve is not None]
-            for (index, curve), ok in zip(made, self._sailable([curve for _, curve in made])):
-                if ok:
-                    turns[index] = curve
-                    self.dubins_turns += 1
+            geometry = (headings, angles, tangents, lend)
+            self._turn(groups, turns, geometry)
+            # A pair no curve turns as one is turned corner by corner: a fillet for the one
+            # whose tangent fits in half the leg, a curve or a pivot for the other (a reversal,
+            # mostly), so that one corner that cannot be sailed does not pivot both.
+            split = []
+            for (first, last), turn in zip(groups, turns):
+                split += [((first, last), turn)] if turn is not None or first == last else \
+                    [((first, first), None), ((last, last), None)]
+            if len(split) > len(groups):
+                groups, turns = [group for group, _ in split], [turn for _, turn in split]
+                self._turn(groups, turns, geometry)
         poses = [[*corners[0], headings[0]]]
         for (first, last), turn in zip(groups, turns):
             if turn is not None:

@@ -255,9 +255,12 @@ def test_an_observation_of_land_on_the_route_is_sailed_round_from_the_boat():
     assert remainder.unreachable.sum() == 8 * 7 + 1
     assert max(x for x, _ in remainder.cells.tolist()) == 9
     # Sailed as a path within the turning radius, it keeps the clearance from the land as
-    # the boat now knows it, and starts at the boat's cell.
+    # the boat now knows it (a fillet round a land corner exactly at it, to rounding), and
+    # starts at the boat's cell.
     sailed = remainder.sailed(BoatModel(turn_radius_m=1.0))
-    assert sailed.too_close_m == 0.0 and sailed.lowest_clearance_m >= sailed.clearance_m
+    assert sailed.too_close_m == 0.0
+    assert sailed.lowest_clearance_m == pytest.approx(sailed.clearance_m) or \
+        sailed.lowest_clearance_m > sailed.clearance_m
     assert sailed.poses[0, :2].tolist() == [1.5, 2.5]
     assert sailed.tightest_radius_m is None or sailed.tightest_radius_m >= 1.0 - 1e-9
     # Without the boat's visit counts, the unswept water is planned anew; with nothing on

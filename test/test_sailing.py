@@ -130,6 +130,20 @@ def test_the_tool_reaches_all_but_the_corners_its_centre_keeps_off():
     assert tool_reach(water, channel, 0.0, 1.0).area == pytest.approx(5.0)
 
 
+def test_a_corner_before_a_pocket_is_a_fillet_though_the_pocket_pivots():
+    # Down a channel, left into a one-cell pocket, back out to the right: no curve turns the
+    # corner and the pocket's reversal as one, and none fits in the pocket; the corner alone
+    # still takes a fillet (round the land corner, exactly at the clearance).
+    pocket = lake(['##.###',
+                   '##.###',
+                   '#.....',
+                   '######'])
+    cells = [(2, 3), (2, 2), (2, 1), (1, 1), (2, 1), (3, 1), (4, 1), (5, 1)]
+    sailed = sail_route(route_of(pocket, cells), pocket, BoatModel())
+    assert (sailed.fillets, sailed.dubins_turns, sailed.pivots) == (1, 0, 1)
+    assert sailed.too_close_m == 0.0
+
+
 def test_a_diagonal_step_past_a_land_corner_is_sailed_round_it():
     corner = lake(['..',
                    '.#'])
@@ -253,7 +267,11 @@ def test_sailed_paths_turn_within_the_radius_and_measure_their_clearance_exactly
                             lake_map.resolution)
     assert sampled.min() >= sailed.lowest_clearance_m - 1e-9
     assert sampled.min() <= sailed.lowest_clearance_m + spacing / 2 + 1e-9
-    if sailed.too_close_m == 0.0:
+    # Metres too close are of the path's length: a path of one pose has none, and only its
+    # lowest clearance (checked above) says how near land it is.
+    if len(sailed.poses) == 1:
+        assert sailed.too_close_m == 0.0
+    elif sailed.too_close_m == 0.0:
         assert sampled.min() >= sailed.clearance_m - 1e-9
     else:
         assert sampled.min() < sailed.clearance_m
