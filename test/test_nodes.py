@@ -141,7 +141,7 @@ def test_the_kinematic_boat_sails_a_lake_in_a_current_off_land_and_reports_its_e
                 '-p', 'safety_margin_m:=2.0', '-p', 'turn_radius_m:=6.0',
                 '-p', 'path_mode:=sailed', '-p', 'current_mps:=0.3')
     boat = graph.start('boat', '-p', 'steer:=true', '-p', 'hull_width_m:=4.0',
-                       '-p', 'turn_radius_m:=6.0', '-p', 'current_x_mps:=0.3',
+                       '-p', 'turn_radius_m:=6.0', '-p', 'current_y_mps:=0.3',
                        '-p', 'time_scale:=5000.0')
     poses = []
     subscription = graph.node.create_subscription(
@@ -155,7 +155,8 @@ def test_the_kinematic_boat_sails_a_lake_in_a_current_off_land_and_reports_its_e
     assert found, done
     maximum, rms = (float(value) for value in found.groups())
     assert 0.0 < rms <= maximum and abs(errors[0]) <= maximum + 1e-6
-    # Turns planned for the current hold the path within half the tool width (issue 11).
+    # Turns planned for the current hold the path within half the tool width (issue 11) in a
+    # current across the lanes (which run along x).
     assert maximum <= 3.0
     assert poses[0].child_frame_id == 'base_link' and poses[0].header.frame_id == 'map'
     # Every pose the boat reported keeps its hull (2 m either side) off land.

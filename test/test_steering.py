@@ -107,7 +107,8 @@ def test_steer_sails_a_lake_with_a_current_and_stays_off_land():
     boat = BoatGeometry(6.0, 4.0, 2.0)
     route = plan_coverage(lake_map, boat=boat)
     sailed = sail_route(route, lake_map, BoatModel(turn_radius_m=6.0, current_mps=0.3))
-    report = steer(route, lake_map, sailed, (0.3, 0.0))
+    # Across the lanes, which run along x.
+    report = steer(route, lake_map, sailed, (0.0, 0.3))
     assert report.finished and report.stopped is None
     # The hull keeps its 2 m from land along the whole track, with the margin to spare.
     assert report.lowest_clearance_m >= 2.0
