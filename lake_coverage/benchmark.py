@@ -354,14 +354,16 @@ def sailing_table(results):
             f'{sailed.corners_cleared}', f'{sailed.repetition_rate:.2%}',
             f'{sailed.clearance_m:g}', f'{sailed.lowest_clearance_m:.3f}',
             f'{sailed.too_close_m:,.2f}', f'{sailed.swept_coverage:.2%}',
-            f'{sailed.swept_coverage_bound:.2%}', f'{sailed.swept_twice_m2:,.0f}',
+            f'{pivoting.swept_coverage:.2%}', f'{sailed.swept_coverage_bound:.2%}',
+            f'{sailed.swept_twice_m2:,.0f}',
             f'{sailed.smoothing_time_s:.2f}', f'{sailed.measuring_time_s:.2f}',
             f'{result.lane_angle_deg:g}'])
     return _table(['lake', 'planner', 'time (s)', 'time pivoting (s)', 'floor (s)',
                    'time / floor', 'of it turning (s)', 'route turning (deg)',
                    'sailed turning (deg)', 'fillets / Dubins / pivots', 'corners cleared',
                    'sailed repetition', 'clearance (m)', 'lowest clearance (m)',
-                   'too close (m)', 'swept coverage', 'tool reach', 'swept twice (m2)',
+                   'too close (m)', 'swept coverage', 'swept pivoting', 'tool reach',
+                   'swept twice (m2)',
                    'smoothing (s)', 'measuring (s)', 'lane angle (deg)'],
                   rows)
 

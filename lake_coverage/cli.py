@@ -502,7 +502,9 @@ def command_bench(arguments):
             f'## The sailed path of {ours}\n\nThe boat model: {model.speed_mps:g} m/s, '
             f'turning radius {_radius(model.turn_radius_m)}, yaw rate {model.yaw_rate_dps:g} '
             'deg/s (`sailing.sail_route`; times by `boat_model.estimated_time_s`).  "Time '
-            'pivoting" is the same route sailed with radius 0.  Targets of issue 11:\n\n'
+            'pivoting" and "swept pivoting" are of the same route sailed with radius 0; "tool '
+            'reach" is the most any path that keeps the clearance can sweep '
+            '(`sailing.tool_reach`).  Targets of issue 11:\n\n'
             + benchmark.targets_table(sailing) + '\n\n' + benchmark.sailing_table(results))
     text = '\n\n'.join(sections) + '\n'
     print(text, end='')

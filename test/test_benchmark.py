@@ -99,9 +99,9 @@ def test_bench_quick_prints_every_table_and_meets_coverage(tmp_path):
                   if line.startswith('| lake | planner | time (s)'))
     too_close, reach = header.index('too close (m)'), header.index('tool reach')
     assert all(row[too_close] == '0.00' for row in sailed_rows)
-    # What the tool can reach bounds what it swept.
-    swept = header.index('swept coverage')
-    assert all(float(row[swept][:-1]) <= float(row[reach][:-1]) for row in sailed_rows)
+    # What the tool can reach bounds what it swept, with curves or pivoting.
+    for swept in (header.index('swept coverage'), header.index('swept pivoting')):
+        assert all(float(row[swept][:-1]) <= float(row[reach][:-1]) for row in sailed_rows)
     assert '| 0 m of path closer to land than the clearance, on every lake | 0 lakes with ' \
         'some; most 0.00 m (paper) | yes |' in sailed
     assert all(row[4] == '100.00%' for row in rows)
