@@ -219,6 +219,11 @@ def build_coverage_grid(lake_map, boat=None, max_cells=MAX_COVERAGE_CELLS):
         navigable = safe
     else:
         navigable = _fully_safe_cells(safe, ratio, columns, rows)
+        if ratio < 1.0:
+            # A coverage cell's centre lies anywhere in its map cell, and that map cell's
+            # centre keeping the clearance does not make every point of it keep it.
+            navigable = _centres_keep_clearance(navigable, water, resolution,
+                                                boat.tool_width_m, boat.clearance_m)
         if lake_map.shore is not None:
             # Lanes join the coverage cells' centres, which the map cells' crosses do not hold.
             navigable = shore_safe(navigable, lake_map.shore, boat.clearance_m,
@@ -268,6 +273,43 @@ def _fully_safe_cells(safe, ratio, columns, rows):
     counts = (unsafe[ys1, x_last[None, :]] - unsafe[ys0, x_last[None, :]]
               - unsafe[ys1, x_first[None, :]] + unsafe[ys0, x_first[None, :]])
     return (counts == 0) & y_inside[:, None] & x_inside[None, :]
+
+
+def _centres_keep_clearance(navigable, water, resolution, tool_width, clearance_m):
+    """
+    Return ``navigable`` without the coverage cells whose centre is nearer land than clearance.
+
+    For coverage cells smaller than map cells.  Every point of a map cell is within half its
+    diagonal of the cell's centre, so a map cell whose centre keeps the clearance and half a
+    diagonal more holds only centres that keep the clearance; the centres in other map cells are
+    measured, to the squares of the land cells round them and to the map's edge.
+    """
+    rows, columns = np.nonzero(navigable)
+    if len(rows) == 0 or clearance_m <= 0.0:
+        return navigable
+    centres = (np.column_stack([columns, rows]) + 0.5) * tool_width
+    cells = np.minimum(np.floor(centres / resolution).astype(np.int64),
+                       np.array(water.shape[::-1]) - 1)
+    sure = inflate_obstacles(water, clearance_m / resolution + math.sqrt(0.5))
+    measured = np.flatnonzero(~sure[cells[:, 1], cells[:, 0]])
+    if len(measured) == 0:
+        return navigable
+    points, cells = centres[measured] / resolution, cells[measured]
+    reach = int(math.ceil(clearance_m / resolution)) + 1
+    # Land beyond the map's edge: the boat keeps clear of the edge too.
+    padded = np.pad(water, reach, constant_values=False)
+    nearest = np.full(len(points), np.inf)
+    for dy in range(-reach, reach + 1):
+        for dx in range(-reach, reach + 1):
+            x0, y0 = cells[:, 0] + dx, cells[:, 1] + dy
+            land = ~padded[y0 + reach, x0 + reach]
+            gap_x = np.maximum(0.0, np.maximum(x0 - points[:, 0], points[:, 0] - (x0 + 1)))
+            gap_y = np.maximum(0.0, np.maximum(y0 - points[:, 1], points[:, 1] - (y0 + 1)))
+            nearest = np.where(land, np.minimum(nearest, np.hypot(gap_x, gap_y)), nearest)
+    too_near = measured[nearest * resolution < clearance_m - _SLACK]
+    kept = navigable.copy()
+    kept[rows[too_near], columns[too_near]] = False
+    return kept
 
 
 def _sweep_areas(water, safe, navigable, resolution, tool_width):

@@ -12,6 +12,7 @@ from lake_coverage.maps import LakeMap
 from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
 from lake_coverage.route import route_problems
+from lake_coverage.sailing import LandClearance
 import numpy as np
 import pytest
 
@@ -247,6 +248,22 @@ def boats_on_lakes(draw):
                         resolution * draw(st.sampled_from([0.5, 1.0, 2.0, 3.0])),
                         resolution * draw(st.sampled_from([0.0, 0.0, 0.5, 1.0])))
     return lake_map, boat
+
+
+@settings(max_examples=example_count(300))
+@given(case=boats_on_lakes())
+def test_every_navigable_cells_centre_keeps_the_clearance_exactly(case):
+    # Coverage cells narrower than a map cell have centres anywhere in their map cell: each
+    # is held to the exact distance from the squares of land and the map's edge.
+    lake_map, boat = case
+    grid = build_coverage_grid(lake_map, boat)
+    rows, columns = np.nonzero(grid.navigable)
+    if len(rows):
+        centres = (np.column_stack([columns, rows]) + 0.5) * grid.boat.tool_width_m
+        land = LandClearance(lake_map.water, lake_map.resolution)
+        assert land.point_distances(centres).min() >= grid.boat.clearance_m - 1e-9
+    record_reliability('random boats on random lakes: coverage cells (hypothesis)', 1,
+                       'every navigable centre keeps the clearance, measured exactly')
 
 
 @settings(max_examples=example_count(400))
