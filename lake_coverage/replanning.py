@@ -37,7 +37,7 @@ from lake_coverage.planners import get_planner
 from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import prepare_problem, reachable_from
 from lake_coverage.route import route_length_cells
-from lake_coverage.sailing import sail_route
+from lake_coverage.sailing import sail_route, sailed_poses
 from lake_coverage.search import shortest_path, step_is_allowed, steps_for, WaterGraph
 from lake_coverage.sensing import known_map, LakeSensing, Sensor
 import numpy as np
@@ -470,11 +470,17 @@ class Remainder:
         The same sailing stage as a whole route's: turns within the radius, and the clearance
         from the land as now known along the whole path.
         """
+        return sail_route(self._cell_route(), self.known_lanes_map, model)
+
+    def sailed_poses(self, model):
+        """Return the poses of ``sailed``'s path only (``sailing.sailed_poses``): no figures."""
+        return sailed_poses(self._cell_route(), self.known_lanes_map, model)
+
+    def _cell_route(self):
         # The time floor of the remainder is that of the cells it sweeps.
         tool_width = self.grid.boat.tool_width_m
         sweep = _Sweep(len(np.unique(self.cells, axis=0)) * tool_width ** 2)
-        return sail_route(_CellRoute(self.cells, self.grid, self.start, sweep),
-                          self.known_lanes_map, model)
+        return _CellRoute(self.cells, self.grid, self.start, sweep)
 
 
 class _Sweep(NamedTuple):

@@ -293,13 +293,7 @@ def sail_route(route, lake_map, model):
     model = model.resolved(tool_width)
     clearance_m = route.grid.boat.clearance_m
     began = time.perf_counter()
-    land = LandClearance(lake_map.water, lake_map.resolution, lake_map.shore)
-    cells, corners_cleared = clear_corners(route.cells, route.grid.navigable, land, clearance_m,
-                                           tool_width, lake_map.shore is not None)
-    corners = (waypoints_of(cells) + 0.5) * tool_width
-    builder = _PathBuilder(corners, model.path_turn_radius_m, tool_width / 4.0, land, clearance_m,
-                           route.grid.navigable, tool_width)
-    local = builder.build()
+    land, cells, corners_cleared, builder, local = _smooth(route, lake_map, model)
     smoothed = time.perf_counter()
     sailed_metrics = measure_route(cells, route.grid.navigable, tool_width)
     lengths, turns = piece_lengths_and_turns(local)
@@ -348,6 +342,32 @@ def sail_route(route, lake_map, model):
         tool_reach_m2=float(reach.area),
         turning_time_s=float((times - lengths / model.speed_mps).sum()),
     )
+
+
+def sailed_poses(route, lake_map, model):
+    """
+    Return the poses (N x 3: x, y, yaw in the map frame) of ``sail_route``'s path, unmeasured.
+
+    The same path, for a caller that needs only the path: measuring it (the swept area, the
+    clearance along it, the cells the boat counts) takes longer than making it.
+
+    :raises PlanningInputError: for a bad model (``BoatModel.resolved``).
+    """
+    model = model.resolved(route.grid.boat.tool_width_m)
+    return _to_map_frame(_smooth(route, lake_map, model)[-1], lake_map.origin)
+
+
+def _smooth(route, lake_map, model):
+    """Return (land, cells, corners cleared, the _PathBuilder, its poses in grid metres)."""
+    tool_width = route.grid.boat.tool_width_m
+    clearance_m = route.grid.boat.clearance_m
+    land = LandClearance(lake_map.water, lake_map.resolution, lake_map.shore)
+    cells, corners_cleared = clear_corners(route.cells, route.grid.navigable, land, clearance_m,
+                                           tool_width, lake_map.shore is not None)
+    corners = (waypoints_of(cells) + 0.5) * tool_width
+    builder = _PathBuilder(corners, model.path_turn_radius_m, tool_width / 4.0, land, clearance_m,
+                           route.grid.navigable, tool_width)
+    return land, cells, corners_cleared, builder, builder.build()
 
 
 def clear_corners(cells, navigable, land, clearance_m, cell_m, every_diagonal=False):

@@ -258,6 +258,7 @@ def test_an_observation_of_land_on_the_route_is_sailed_round_from_the_boat():
     # the boat now knows it (a fillet round a land corner exactly at it, to rounding), and
     # starts at the boat's cell.
     sailed = remainder.sailed(BoatModel(turn_radius_m=1.0))
+    assert np.array_equal(remainder.sailed_poses(BoatModel(turn_radius_m=1.0)), sailed.poses)
     assert sailed.too_close_m == 0.0
     assert sailed.lowest_clearance_m == pytest.approx(sailed.clearance_m) or \
         sailed.lowest_clearance_m > sailed.clearance_m

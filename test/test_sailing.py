@@ -12,7 +12,8 @@ from lake_coverage.maps import LakeMap, load_map
 from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
 from lake_coverage.route import CoverageRoute, measure_route, measure_sweep
-from lake_coverage.sailing import LandClearance, sail_route, sweepable_water, tool_reach
+from lake_coverage.sailing import (
+    LandClearance, sail_route, sailed_poses, sweepable_water, tool_reach)
 import numpy as np
 import pytest
 import shapely
@@ -68,6 +69,14 @@ def test_a_u_turn_between_lanes_one_tool_apart_is_a_half_circle():
     assert sailed.time_floor_s == pytest.approx(16.0 / 1.5)
     # The boat node, counting the cells on the path, enters all 16 once.
     assert (sailed.boat_coverage, sailed.boat_repetition_rate) == (1.0, 0.0)
+
+
+def test_the_unmeasured_path_is_the_measured_one():
+    demo = load_map(PAPER_LAKE_YAML.parent / 'demo_lake.yaml')
+    route = plan_coverage(demo)
+    for model in (BoatModel(), BoatModel(turn_radius_m=0.0), BoatModel(current_mps=0.5)):
+        assert np.array_equal(sailed_poses(route, demo, model),
+                              sail_route(route, demo, model).poses)
 
 
 def test_radius_zero_pivots_on_the_corners_of_the_route():

@@ -502,7 +502,7 @@ class Planner(LakeCoverageNode):
         mode = plan.path_mode
         if mode == 'sailed':
             try:
-                poses = remainder.sailed(plan.model).poses
+                poses = remainder.sailed_poses(plan.model)
             except LakeCoverageError as error:
                 self.get_logger().error(f'cannot sail the rest: {error}; keeping the path')
                 return False
