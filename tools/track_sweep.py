@@ -22,7 +22,7 @@ import sys
 from lake_coverage.geometry import map_to_grid, points_to_cells
 from lake_coverage.messages import occupancy_grid_to_lake_map
 from lake_coverage.recording import read_bag
-from lake_coverage.sailing import LandClearance, swept_area, sweepable_water
+from lake_coverage.sailing import LandClearance, sweepable_water, swept_area
 from nav_msgs.msg import OccupancyGrid, Odometry
 import numpy as np
 from rclpy.serialization import deserialize_message
