@@ -9,7 +9,8 @@ from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.geometry import cell_centres, points_to_cells
 from lake_coverage.maps import LakeMap, load_map, save_map
 from lake_coverage.messages import (
-    lake_map_to_occupancy_grid, occupancy_grid_to_lake_map, pose_stamped, visit_count_grid)
+    lake_map_to_occupancy_grid, occupancy_grid_to_lake_map, pose_stamped, route_to_path,
+    visit_count_grid)
 from lake_coverage.nodes.common import LATCHED_QOS
 from lake_coverage.obstacles import add_obstacles
 from lake_coverage.planning import plan_coverage
@@ -127,6 +128,31 @@ def test_a_truth_with_land_on_the_start_is_one_clear_refusal_and_no_move(graph, 
                       r'keeping the current path', timeout=120)
     assert 'sailing a new path' not in boat.log()
     assert boat.alive() and planner.alive()
+    assert boat.stop(signal.SIGINT) == 0
+    assert 'Traceback' not in boat.log()
+
+
+def test_a_path_that_comes_before_the_map_waits_for_the_truth_and_is_refused(graph, tmp_path):
+    # Discovery may bring /coverage_grid and /coverage_path before /map; the truth is sensed
+    # beside /map, so the path waits for it and its start on the truth's land is refused.
+    lake, _, start = lake_and_truth(tmp_path, count=0)
+    truth = load_map(tmp_path / 'truth.yaml')
+    truth.occupancy[start[1], start[0]] = 100
+    save_map(truth, tmp_path / 'start_on_land.yaml')
+    boat = graph.start('boat', '-p', f'truth_map_yaml:={tmp_path / "start_on_land.yaml"}')
+    stamp = graph.node.get_clock().now().to_msg()
+    grid = graph.node.create_publisher(OccupancyGrid, '/coverage_grid', LATCHED_QOS)
+    grid.publish(lake_map_to_occupancy_grid(lake, 'map', stamp))
+    boat.wait_for_log(r'counting visits on /coverage_grid', timeout=60)
+    path = graph.node.create_publisher(Path, '/coverage_path', LATCHED_QOS)
+    path.publish(route_to_path(plan_coverage(lake, start=start).cells, lake, 'map', stamp,
+                               'waypoints'))
+    boat.wait_for_log(r'got a path before /map; it starts when /map arrives', timeout=60)
+    lake_map = graph.node.create_publisher(OccupancyGrid, '/map', LATCHED_QOS)
+    lake_map.publish(lake_map_to_occupancy_grid(lake, 'map', stamp))
+    boat.wait_for_log(r'ignored path: its first pose is on land the map does not show',
+                      timeout=60)
+    assert 'sailing a new path' not in boat.log()
     assert boat.stop(signal.SIGINT) == 0
     assert 'Traceback' not in boat.log()
 

@@ -128,6 +128,8 @@ class Boat(LakeCoverageNode):
             raise StartupError(f'sensor_range_m must be a positive number of metres, or NaN '
                                f"(10 of the map's cells), got {range_m}")
         self.sensing = None
+        # A path that came before /map while a truth map is to be sensed beside it.
+        self._held_path = None
         self._land_along = math.inf
         self._blocked_since = None
         self._timeout_reported = False
@@ -206,11 +208,15 @@ class Boat(LakeCoverageNode):
             self.get_logger().error(f'ignored {topic}: {error}')
             return
         self.grids[topic] = (lake_map, message.header.frame_id or 'map')
+        held = None
         if topic == 'map':
             self._watch(lake_map)
+            held, self._held_path = self._held_path, None
         lake_map, frame_id = self.grids['coverage_grid'] or self.grids['map']
         if self.simulation is not None and same_grid(self.simulation.lake_map, lake_map) \
                 and frame_id == self.frame_id:
+            if held is not None:
+                self._on_path(held)
             return
         if self.steer and self.grids['map'] is None:
             # The kinematic boat keeps its hull off /map's land (or the truth's), not off the
@@ -231,8 +237,8 @@ class Boat(LakeCoverageNode):
         self.frame_id = frame_id
         # Nothing to sail or publish on the new grid until a path starts on it.
         self._last_tick = None
-        if self.path_message is not None:
-            self._on_path(self.path_message)
+        if held is not None or self.path_message is not None:
+            self._on_path(held if held is not None else self.path_message)
 
     def _watch(self, lake_map):
         """Sense the truth (or the map itself) beside a new /map; what was seen starts afresh."""
@@ -295,6 +301,13 @@ class Boat(LakeCoverageNode):
         if self.simulation.is_current_path(points):
             # A restarted planner republishes the same latched path: sail on.
             self.get_logger().info('got the path being sailed again; sailing on')
+            return
+        if self.truth is not None and self.sensing is None:
+            # The truth is sensed beside /map: a path that comes first (after /coverage_grid)
+            # waits for it, so that its start is checked against the real lake.
+            self._held_path = message
+            self.get_logger().info('got a path before /map; it starts when /map arrives, '
+                                   'checked against the truth map')
             return
         if isinstance(self.simulation, BoatSimulation) and self._has_truth and \
                 first_land_along(points[:1], self.sensing.truth) == 0.0:
