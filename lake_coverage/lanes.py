@@ -118,6 +118,7 @@ def aligned_map(lake_map, angle_deg, shift_cells=0):
 def water_polygon(water, resolution):
     """Return the union of the squares of the water cells, in grid metres, as a polygon."""
     water = np.asarray(water, dtype=bool)
+    # One box per run of water cells along a row: far fewer boxes than cells.
     padded = np.pad(water, ((0, 0), (1, 1)), constant_values=False).astype(np.int8)
     changes = np.diff(padded, axis=1)
     rows, starts = np.nonzero(changes == 1)

@@ -435,14 +435,7 @@ def sweepable_water(navigable, start, cell_m):
 
     :param navigable: bool [y, x] over coverage cells of ``cell_m`` metres.
     """
-    reachable = reachable_from(navigable, tuple(start))
-    # One box per run of reachable cells along a row: far fewer boxes than cells.
-    padded = np.pad(reachable, ((0, 0), (1, 1)), constant_values=False).astype(np.int8)
-    edges = np.diff(padded, axis=1)
-    rows, begins = np.nonzero(edges == 1)
-    _, ends = np.nonzero(edges == -1)
-    boxes = shapely.box(begins * cell_m, rows * cell_m, ends * cell_m, (rows + 1) * cell_m)
-    return shapely.union_all(boxes)
+    return water_polygon(reachable_from(navigable, tuple(start)), cell_m)
 
 
 def tool_reach(sweepable, lake_map, clearance_m, tool_width):
