@@ -219,8 +219,11 @@ def command_topic_hz(graph, arguments):
     qos = _subscription_qos(graph, topic, arguments)
     arrivals = []
 
-    def on_message(_message):
-        arrivals.append(time.monotonic())
+    def on_message(_message, message_info):
+        # The middleware stamps each message as it arrives. This process's own turn to run the
+        # callback comes later, and on a busy machine several at once: a rate from callback
+        # times read 13.6 Hz for a 10 Hz topic in CI.
+        arrivals.append(message_info['received_timestamp'] * 1e-9)
         del arrivals[:-(arguments.window + 1)]
 
     graph.node.create_subscription(message_class, topic, on_message, qos)
