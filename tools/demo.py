@@ -131,7 +131,15 @@ def main():
             if time.monotonic() - began > 120:
                 raise SystemExit('demo: the boat did not finish within 120 s')
         print('boat: ' + re.findall(r'path done: .*', (OUT / 'demo_boat.log').read_text())[-1])
-        wait_for(node, lambda: '/coverage/visit_counts' in latest, 10, 'visit counts')
+        # The boat publishes its final visit counts before it logs "path done", but the grid
+        # may still be on its way when the small progress message has come: once a picture
+        # showed unvisited water under "coverage 100.0%". A subscription made now is sent the
+        # latched last counts, which are the final ones.
+        final_counts = []
+        node.create_subscription(OccupancyGrid, '/coverage/visit_counts', final_counts.append,
+                                 LATCHED_QOS)
+        wait_for(node, lambda: final_counts, 10, 'visit counts')
+        latest['/coverage/visit_counts'] = final_counts[-1]
         picture = OUT / 'demo_lake_sailed.png'
         rate = latest['/coverage/repetition_rate'].data
         sailed_picture(latest, picture)
