@@ -54,6 +54,13 @@ def test_three_nodes_cover_the_lake_and_stop_cleanly(graph):
     assert rate.data == pytest.approx(recomputed.repetition_rate, abs=1e-6)
     boat.wait_for_log(r'path done: coverage 100\.0%')
 
+    # SIGUSR1 prints where each thread is, for a node that hangs, and the node goes on.
+    boat.process.send_signal(signal.SIGUSR1)
+    boat.wait_for_log(r'Current thread 0x[0-9a-f]+ \(most recent call first\):\n'
+                      r'(?:  File .*\n)*  File ".*common\.py", line \d+ in run_node')
+    graph.receive(Float32, '/coverage/progress', 10, lambda m: m.data == 1.0)
+    assert boat.alive()
+
     assert map_server.stop(signal.SIGINT) == 0
     assert planner.stop(signal.SIGTERM) == 0
     assert boat.stop(signal.SIGINT) == 0

@@ -152,6 +152,9 @@ def main():
             try:
                 codes[name] = process.wait(20)
             except subprocess.TimeoutExpired:
+                # Its log then shows where each of its threads waits (nodes.common.run_node).
+                process.send_signal(signal.SIGUSR1)
+                time.sleep(1.0)
                 process.kill()
                 codes[name] = 'killed'
         print('stopped: ' + ', '.join(f'{name} exit {code}' for name, code in codes.items()))

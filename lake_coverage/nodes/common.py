@@ -1,6 +1,7 @@
 """What the nodes share: the latched QoS, parameter descriptors and checks, and ``main``."""
 
 import contextlib
+import faulthandler
 import math
 import os
 import signal
@@ -17,6 +18,8 @@ from rclpy.signals import SignalHandlerOptions
 
 PACKAGE = 'lake_coverage'
 SIGNAL_POLL_SECONDS = 0.2
+#: A shutdown longer than this prints every thread's stack to stderr, to show what it waits on.
+SLOW_SHUTDOWN_SECONDS = 10.0
 
 #: Reliable + transient local, depth 1: a late subscriber still gets the last message.
 LATCHED_QOS = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
@@ -103,10 +106,14 @@ def run_node(node_class, args=None):
     not to wake a waiting executor (2 SIGTERMs in 15 lost), so the executor waits at most
     ``SIGNAL_POLL_SECONDS`` at a time and the handlers raise KeyboardInterrupt.  A node whose
     constructor raises ``StartupError`` logs it and the process exits with 1.
+
+    For a node that hangs: SIGUSR1 prints every thread's Python stack to stderr, and so does a
+    shutdown that takes over ``SLOW_SHUTDOWN_SECONDS``.
     """
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     signal.signal(signal.SIGINT, _interrupt)
     signal.signal(signal.SIGTERM, _interrupt)
+    faulthandler.register(signal.SIGUSR1, all_threads=True)
     node = None
     status = 0
     try:
@@ -121,9 +128,11 @@ def run_node(node_class, args=None):
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        faulthandler.dump_traceback_later(SLOW_SHUTDOWN_SECONDS)
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
+        faulthandler.cancel_dump_traceback_later()
     return status
 
 
