@@ -424,9 +424,12 @@ def command_bench(arguments):
                                 f'{", ".join(sorted(PLANNERS))}')
     # Each mode's own options: one given to the other mode would be silently unused.
     given = {option: getattr(arguments, option.lstrip('-').replace('-', '_')) is not None
-             for option in ('--repeat', '--baseline-repeat', '--paper-map', '--seeds')}
+             for option in ('--repeat', '--baseline-repeat', '--paper-map', '--seeds',
+                            '--current-speed')}
+    # --obstacles sails cells, not curved paths, so a current would widen no turn there.
     unused = [option for option in (('--seeds',) if not arguments.obstacles else
-                                    ('--repeat', '--baseline-repeat', '--paper-map'))
+                                    ('--repeat', '--baseline-repeat', '--paper-map',
+                                     '--current-speed'))
               if given[option]]
     if unused:
         raise LakeCoverageError(f'{unused[0]} does nothing '
@@ -448,7 +451,8 @@ def command_bench(arguments):
     boat = BoatGeometry(arguments.tool_width, arguments.hull_width, arguments.safety_margin)
     # Check the widths given before any lake is built; None stays the map's resolution.
     boat.resolved(1.0)
-    model = BoatModel(arguments.speed, arguments.turn_radius, arguments.yaw_rate)
+    model = BoatModel(arguments.speed, arguments.turn_radius, arguments.yaw_rate,
+                      arguments.current_speed or 0.0)
     model.resolved(1.0)
     if arguments.obstacles:
         if arguments.planners is not None and len(planners) != 1:
@@ -501,7 +505,11 @@ def command_bench(arguments):
         sections.append(
             f'## The sailed path of {ours}\n\nThe boat model: {model.speed_mps:g} m/s, '
             f'turning radius {_radius(model.turn_radius_m)}, yaw rate {model.yaw_rate_dps:g} '
-            'deg/s (`sailing.sail_route`; times by `boat_model.estimated_time_s`).  "Time '
+            'deg/s'
+            + (f', paths held in a current of up to {model.current_mps:g} m/s (turns of at '
+               f'least the radius x {(1 + model.current_mps / model.speed_mps) ** 2:.4g})'
+               if model.current_mps else '')
+            + ' (`sailing.sail_route`; times by `boat_model.estimated_time_s`).  "Time '
             'pivoting" and "swept pivoting" are of the same route sailed with radius 0; "tool '
             'reach" is the most any path that keeps the clearance can sweep '
             '(`sailing.tool_reach`).  Targets of issue 11:\n\n'
@@ -763,6 +771,10 @@ def build_parser():
                             '(default 1)')
     add_boat_arguments(bench)
     add_boat_model_arguments(bench)
+    bench.add_argument('--current-speed', type=float, metavar='M/S',
+                       help='strongest steady current, m/s, the sailed paths must be held in: '
+                            'their turns are at least the radius x (1 + current / speed)^2, as '
+                            "the planner node's current_mps (default 0; not with --obstacles)")
     bench.add_argument('--markdown', type=Path, metavar='OUT.md',
                        help='also write the tables to this file')
     bench.add_argument('--png-dir', type=Path, metavar='DIR',

@@ -6,6 +6,7 @@ import sys
 
 from conftest import PAPER_LAKE_YAML
 from lake_coverage import benchmark
+from lake_coverage.boat_model import BoatModel
 from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.lanes import choose_angle
 from lake_coverage.obstacles import add_obstacles
@@ -14,6 +15,7 @@ from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import default_start
 from lake_coverage.replanning import sail_with_replanning
 from lake_coverage.route import RouteMetrics
+from lake_coverage.sailing import sail_route
 import pytest
 
 COMMAND = Path(sys.executable).parent / 'lake-coverage'
@@ -166,6 +168,9 @@ def test_bench_plans_every_lake_on_the_lanes_grid_of_its_lane_angle():
     (['--obstacles', '--png-dir', '.'], '--obstacles draws nothing'),
     (['--obstacles', '--lane-angle', '30'], '--obstacles sails lanes along x'),
     (['--obstacles', '--repeat', '2'], '--repeat does nothing with --obstacles'),
+    (['--obstacles', '--current-speed', '0.3'], '--current-speed does nothing with --obstacles'),
+    (['--current-speed', '1.5'], 'current (current_mps) must be a number of m/s from 0 up to, '
+     'not including, the speed (1.5 m/s)'),
 ])
 def test_bench_bad_arguments_are_one_line_and_exit_2(arguments, message):
     completed = subprocess.run([str(COMMAND), 'bench', '--quick', *arguments],
@@ -173,6 +178,28 @@ def test_bench_bad_arguments_are_one_line_and_exit_2(arguments, message):
     assert completed.returncode == 2
     assert message in completed.stderr
     assert 'Traceback' not in completed.stderr
+
+
+def test_bench_current_speed_widens_the_sailed_turns_as_the_planner_node_does():
+    arguments = ['bench', '--lakes', 'pond-50', '--planners', DEFAULT_PLANNER, '--repeat', '1']
+    figures = {}
+    for current in ('0', '0.3'):
+        completed = subprocess.run([str(COMMAND), *arguments, '--current-speed', current],
+                                   capture_output=True, text=True, timeout=120)
+        assert completed.returncode == 0, completed.stderr
+        row, = (line for line in completed.stdout.splitlines()
+                if line.startswith(f'| pond-50 | {DEFAULT_PLANNER} | ') and line.count('|') > 20)
+        figures[current] = (completed.stdout, row.split(' | ')[2])
+    assert 'paths held in a current of up to 0.3 m/s (turns of at least the radius x 1.44)' in \
+        figures['0.3'][0]
+    assert 'held in a current' not in figures['0'][0]
+    # The time column is that of the path planned for the current, and of none without it.
+    lake_map = dict(benchmark.suite())['pond-50']()
+    route = plan_coverage(lake_map, DEFAULT_PLANNER)
+    for current in ('0', '0.3'):
+        sailed = sail_route(route, lake_map, BoatModel(current_mps=float(current)))
+        assert figures[current][1] == f'{sailed.estimated_time_s:,.0f}'
+    assert figures['0'][1] != figures['0.3'][1]
 
 
 def sail(lake, cells, length, omniscient, latencies, coverage=1.0, entries=0, seed=0):
