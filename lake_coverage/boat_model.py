@@ -126,6 +126,37 @@ def piece_lengths_and_turns(poses):
     return lengths, turns
 
 
+#: A piece whose heading turns by less than this, radians, is straight.
+STRAIGHT_TURN_RAD = 1e-9
+
+
+def turn_radii_m(poses):
+    """
+    Return the radius of curvature (m) of each curved piece of a pose path, in path order.
+
+    A piece of length ``L > 0`` whose heading turns by ``dpsi`` is the arc of radius
+    ``L / (2 sin(dpsi / 2))`` through its two poses.  Straight pieces and pivots have none.
+
+    :param poses: float array (N, 3) of x, y, yaw.
+    """
+    lengths, turns = piece_lengths_and_turns(poses)
+    curved = (lengths > 0) & (turns > STRAIGHT_TURN_RAD)
+    return lengths[curved] / (2.0 * np.sin(turns[curved] / 2.0))
+
+
+def path_turn_radius_in_m(model, current_mps):
+    """
+    Return the tightest turn (m) the boat of a resolved ``model`` holds in a current, or inf.
+
+    That is ``model``'s radius times ``(1 + current_mps / speed_mps) ** 2`` (the module's
+    docstring); a current as fast as the boat or faster leaves it no turn it holds downstream.
+    """
+    if not current_mps < model.speed_mps:
+        return math.inf
+    return BoatModel(model.speed_mps, model.turn_radius_m, model.yaw_rate_dps,
+                     float(current_mps)).path_turn_radius_m
+
+
 def piece_times(poses, model):
     """Return the seconds each piece of a pose path takes under the time model."""
     lengths, turns = piece_lengths_and_turns(poses)

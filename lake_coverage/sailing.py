@@ -32,7 +32,8 @@ import math
 import os
 import time
 
-from lake_coverage.boat_model import piece_lengths_and_turns, piece_times, time_floor_s
+from lake_coverage.boat_model import piece_lengths_and_turns, piece_times, STRAIGHT_TURN_RAD
+from lake_coverage.boat_model import time_floor_s, turn_radii_m
 from lake_coverage.errors import LakeCoverageError
 from lake_coverage.geometry import line_cells, wrap_angle
 from lake_coverage.lanes import water_polygon
@@ -47,8 +48,6 @@ import shapely
 # Lengths in metres are compared with this slack, so that a lane exactly the clearance from the
 # shore is not reported as closer by rounding.
 _SLACK_M = 1e-9
-# Turns smaller than this (radians) are straight.
-_STRAIGHT = 1e-9
 # The edge of the square tiles swept_area unites pieces in, in tool widths.
 _SWEEP_TILE = 128
 # Pieces per quarter circle of the buffers of tool_reach.
@@ -298,7 +297,6 @@ def sail_route(route, lake_map, model):
     sailed_metrics = measure_route(cells, route.grid.navigable, tool_width)
     lengths, turns = piece_lengths_and_turns(local)
     times = piece_times(local, model)
-    curved = (lengths > 0) & (turns > _STRAIGHT)
     sweepable = sweepable_water(route.grid.navigable, route.start, tool_width)
     swept, swept_twice = swept_area(local, tool_width, sweepable)
     reach = tool_reach(sweepable, lake_map, clearance_m, tool_width)
@@ -312,7 +310,7 @@ def sail_route(route, lake_map, model):
                                 'defect of the sailing stage; please report it)') from None
     boat.advance(math.inf, 1.0)
     distances = land.distances(local[:, :2])
-    radii = lengths[curved] / (2.0 * np.sin(turns[curved] / 2.0))
+    radii = turn_radii_m(local)
     return SailedPath(
         poses=poses,
         model=model,
@@ -489,7 +487,7 @@ def swept_area(poses, tool_width, water):
     # A quadrilateral whose tool positions cross (a curve tighter than half the tool) is valid
     # as the two triangles it folds into.
     pieces = list(shapely.make_valid(quads))
-    for at in np.flatnonzero(~moving & (turns > _STRAIGHT)):
+    for at in np.flatnonzero(~moving & (turns > STRAIGHT_TURN_RAD)):
         centre, start = poses[at, :2], poses[at, 2]
         turn = wrap_angle(poses[at + 1, 2] - start)
         angles = start + np.linspace(0.0, float(turn), max(2, math.ceil(abs(turn) * 16)))

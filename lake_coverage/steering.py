@@ -27,6 +27,7 @@ centre.
 from dataclasses import asdict, dataclass
 import math
 
+from lake_coverage.boat_model import path_turn_radius_in_m, turn_radii_m
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.geometry import cell_centres, map_to_grid, points_to_cells, wrap_angle
 from lake_coverage.preparation import reachable_from
@@ -104,6 +105,23 @@ class SteeringBoat(VisitCounts):
                               if 0 <= column < width and 0 <= row < height
                               else np.zeros_like(self.reachable))
         self._sweep(self.x, self.y, self.yaw)
+
+    def turns_too_tight(self, poses):
+        """
+        Return (tightest, holdable) radii, metres, if ``poses`` turn tighter than this boat holds.
+
+        ``tightest`` is the path's smallest radius of curvature (``boat_model.turn_radii_m``),
+        ``holdable`` the boat's radius widened for its current
+        (``boat_model.path_turn_radius_in_m``, inf for a current as fast as the boat).  Returns
+        None when the path's turns are all within reach; the boat would run wide of the others.
+        """
+        radii = turn_radii_m(np.asarray(poses, dtype=np.float64).reshape(-1, 3))
+        holdable = path_turn_radius_in_m(self.model, math.hypot(*self.current))
+        # The relative slack keeps a path planned for exactly this radius from being reported
+        # for the rounding of its poses (chords of an arc give its radius to about 1e-12).
+        if len(radii) and radii.min() < holdable * (1.0 - 1e-6):
+            return float(radii.min()), holdable
+        return None
 
     # What the boat node reads, as it reads a simulation.BoatSimulation.
 

@@ -171,8 +171,16 @@ def test_the_kinematic_boat_sails_a_lake_in_a_current_off_land_and_reports_its_e
     land = LandClearance(lake_map.water, lake_map.resolution)
     points = np.array([[m.pose.pose.position.x, m.pose.pose.position.y] for m in poses])
     assert min(land.distances(point[None, :])[0] for point in points) >= 2.0
+    # A path planned for the current is one the boat holds; one planned for still water is
+    # not, and the boat says so with both radii: 6 m against 6 x (1 + 0.3 / 1.5)^2 m.
+    assert 'turns as tight as' not in boat.log()
+    assert graph.set_parameters('planner', [Parameter('current_mps', value=0.0)])[0].successful
+    boat.wait_for_log(r'\[WARN\].*this path turns as tight as 6\.00 m, and this boat holds '
+                      r'turns of 8\.64 m or wider \(turn_radius_m 6 m in a current of 0\.3 m/s\)',
+                      timeout=120)
     record_reliability('boat: kinematic, in a 0.3 m/s current', 1,
-                       'sails the lake off land, reports its cross-track error')
+                       'sails the lake off land, reports its cross-track error; warns of a path '
+                       'planned without the current')
 
 
 def publish_map(graph, lake_map, frame_id='map'):

@@ -102,6 +102,26 @@ def test_a_turn_planned_for_the_current_is_held_and_one_at_the_bare_radius_is_no
     assert worst[model.path_turn_radius_m] < 0.5
 
 
+def test_turns_too_tight_for_the_boat_in_its_current_are_named_with_both_radii():
+    model = BoatModel(1.5, 6.0, 30.0).resolved(6.0)
+    lake = open_lake(100, 60)
+    # Chords of a 6 m arc give its radius back: 6 m exactly, up to rounding.
+    assert boat_on(lake, model, 6.0, 4.0).turns_too_tight(u_turn(6.0)) is None
+    tightest, holdable = boat_on(lake, model, 6.0, 4.0, (0.0, 0.3)).turns_too_tight(u_turn(6.0))
+    assert tightest == pytest.approx(6.0, rel=1e-12)
+    assert holdable == pytest.approx(6.0 * 1.2 ** 2, rel=1e-12)
+    assert boat_on(lake, model, 6.0, 4.0, (0.0, 0.3)).turns_too_tight(u_turn(8.64)) is None
+    assert boat_on(lake, model, 6.0, 4.0, (-0.3, 0.4)).turns_too_tight(u_turn(8.64)) is not None
+    assert boat_on(lake, model, 6.0, 4.0, (0.0, 1.5)).turns_too_tight(u_turn(100.0)) == \
+        pytest.approx((100.0, math.inf))
+    # Straight runs and pivots have no radius to be too tight.
+    pivot = [[10.0, 20.0, 0.0], [30.0, 20.0, 0.0], [30.0, 20.0, math.pi / 2],
+             [29.0, 21.0, math.pi]]
+    assert boat_on(lake, model, 6.0, 4.0, (0.0, 0.3)).turns_too_tight(pivot[:3]) is None
+    # A quarter turn over a chord of sqrt(2) m is an arc of 1 m.
+    assert boat_on(lake, model, 6.0, 4.0).turns_too_tight(pivot) == pytest.approx((1.0, 6.0))
+
+
 def test_steer_sails_a_lake_with_a_current_and_stays_off_land():
     lake_map = load_map(PAPER_LAKE_YAML.parent / 'demo_lake.yaml')
     boat = BoatGeometry(6.0, 4.0, 2.0)

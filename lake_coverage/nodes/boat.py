@@ -317,7 +317,9 @@ class Boat(LakeCoverageNode):
         try:
             if isinstance(self.simulation, SteeringBoat):
                 # The steered boat follows the headings and pivots of the poses.
-                self.simulation.start_path(path_to_poses(message))
+                poses = path_to_poses(message)
+                self.simulation.start_path(poses)
+                self._warn_of_tight_turns(poses)
             else:
                 # The planner starts the rest of a path at the navigable cell nearest the boat:
                 # sail there from where the boat is rather than jump.
@@ -336,6 +338,23 @@ class Boat(LakeCoverageNode):
         self._started_wall = time.monotonic()
         self._last_tick = self._started_wall
         self.get_logger().info(f'sailing a new path of {len(message.poses)} poses')
+
+    def _warn_of_tight_turns(self, poses):
+        """Say so when the path turns tighter than this boat holds in its current."""
+        too_tight = self.simulation.turns_too_tight(poses)
+        if too_tight is None:
+            return
+        tightest, holdable = too_tight
+        model, (cx, cy) = self.simulation.model, self.simulation.current
+        current = math.hypot(cx, cy)
+        holds = (f'holds turns of {holdable:.2f} m or wider (turn_radius_m '
+                 f'{model.turn_radius_m:g} m in a current of {current:g} m/s)'
+                 if math.isfinite(holdable) else
+                 f'holds no turn in a current of {current:g} m/s, as fast as it')
+        self.get_logger().warning(
+            f'this path turns as tight as {tightest:.2f} m, and this boat {holds}: it will run '
+            'wide of those turns, and stop where its hull would touch land. Plan with '
+            f'path_mode sailed, the same turn_radius_m and current_mps {current:g}')
 
     def _tick(self):
         simulation = self.simulation
