@@ -29,6 +29,7 @@ from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import default_start, prepare_problem
 from lake_coverage.replanning import sail_with_replanning
+from lake_coverage.sailed_plan import plan_and_sail
 from lake_coverage.sailing import sail_route
 from lake_coverage.synthetic import generate_rough_lake
 
@@ -145,6 +146,9 @@ class Result:
     pivoting: object = None
     #: The lanes' angle from the map's x axis, degrees (``lanes.align_lanes``).
     lane_angle_deg: float = 0.0
+    #: With the lane angle auto: seconds spent planning and sailing the angle not kept
+    #: (``sailed_plan.plan_and_sail``); 0 when one angle was planned.
+    angle_comparison_s: float = 0.0
 
     @property
     def time_s(self):
@@ -182,15 +186,24 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
     :param keep: names of lakes whose maps and routes to keep on the results (for drawing).
     :param model: the ``boat_model.BoatModel`` to sail the routes of the planners in ``sail``
         with (``sailing.sail_route``); None for the default model.
-    :param lane_angle_deg: the lanes' angle, degrees, or None for the angle of the least
-        estimated time on each lake (``lanes.align_lanes``); 0 is lanes along x.  Every planner
-        plans the lake on the lanes' grid.
+    :param lane_angle_deg: the lanes' angle, degrees, or None for auto on each lake, as the
+        first planner of ``sail`` keeps it (``sailed_plan.plan_and_sail``); 0 is lanes along x.
+        Every planner plans the lake on the lanes' grid.
     :returns: a list of Result.
     """
     results = []
     for name, build in lakes:
         try:
-            lake_map, angle, _ = align_lanes(build(), lane_angle_deg, boat, model)
+            comparison_s = 0.0
+            if lane_angle_deg is None:
+                # The angle is that which auto keeps for the sailed planner: planned and
+                # sailed at the estimate's angle and, if that is turned, along x too.
+                chosen = plan_and_sail(build(), None, sail[0] if sail else DEFAULT_PLANNER,
+                                       lambda grid_map: None, connectivity, boat, model)
+                lake_map, angle = chosen.lanes_map, chosen.angle_deg
+                comparison_s = chosen.comparison_s
+            else:
+                lake_map, angle, _ = align_lanes(build(), lane_angle_deg, boat, model)
             grid = build_coverage_grid(lake_map, boat)
             require_sweepable(grid, lake_map.water)
             navigable = grid.navigable
@@ -214,7 +227,8 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
             result = Result(name, width, height, planner, reachable, forced, route.metrics,
                             times, peak, sweep=route.sweep,
                             preparation_s=[route.preparation_time_s for route in routes],
-                            lane_angle_deg=angle)
+                            lane_angle_deg=angle,
+                            angle_comparison_s=comparison_s if planner in sail else 0.0)
             if planner in sail:
                 # Only the figures are kept: the poses and cells of every lake would swell this
                 # process, and with it the peak memory measured in the processes it forks.
@@ -357,14 +371,15 @@ def sailing_table(results):
             f'{pivoting.swept_coverage:.2%}', f'{sailed.swept_coverage_bound:.2%}',
             f'{sailed.swept_twice_m2:,.0f}',
             f'{sailed.smoothing_time_s:.2f}', f'{sailed.measuring_time_s:.2f}',
-            f'{result.lane_angle_deg:g}'])
+            f'{result.lane_angle_deg:g}', f'{result.angle_comparison_s:.2f}'])
     return _table(['lake', 'planner', 'time (s)', 'time pivoting (s)', 'floor (s)',
                    'time / floor', 'of it turning (s)', 'route turning (deg)',
                    'sailed turning (deg)', 'fillets / Dubins / pivots', 'corners cleared',
                    'sailed repetition', 'clearance (m)', 'lowest clearance (m)',
                    'too close (m)', 'swept coverage', 'swept pivoting', 'tool reach',
                    'swept twice (m2)',
-                   'smoothing (s)', 'measuring (s)', 'lane angle (deg)'],
+                   'smoothing (s)', 'measuring (s)', 'lane angle (deg)',
+                   'other angle (s)'],
                   rows)
 
 
@@ -414,15 +429,18 @@ def sailing_targets(results, million=1_000_000):
     big = [result for result in sailed if result.reachable >= million]
     if big:
         def smoothed_s(result):
-            return result.time_s + result.sailed.smoothing_time_s
+            return result.time_s + result.sailed.smoothing_time_s + result.angle_comparison_s
 
         slowest = max(big, key=lambda result: smoothed_s(result) / result.reachable)
         per_million = smoothed_s(slowest) / slowest.reachable * million
         checks.append(Target(
             f'planning and smoothing at most 3 s per {million:,} reachable cells',
             f'{per_million:.2f} s per million ({slowest.lake}: {slowest.time_s:.2f} s planning '
-            f'+ {slowest.sailed.smoothing_time_s:.2f} s smoothing; measuring the path took '
-            f'{slowest.sailed.measuring_time_s:.2f} s more)', per_million <= 3.0))
+            f'+ {slowest.sailed.smoothing_time_s:.2f} s smoothing'
+            + (f' + {slowest.angle_comparison_s:.2f} s planning and sailing the lane angle not '
+               'kept' if slowest.angle_comparison_s else '')
+            + f'; measuring the path took {slowest.sailed.measuring_time_s:.2f} s more)',
+            per_million <= 3.0))
     return checks
 
 

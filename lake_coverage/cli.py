@@ -9,11 +9,10 @@ import sys
 from lake_coverage.boat_model import BoatModel, DEFAULT_SPEED_MPS, DEFAULT_YAW_RATE_DPS
 from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.errors import LakeCoverageError, PlanningInputError
-from lake_coverage.lanes import align_lanes, aligned_start, parse_lane_angle
+from lake_coverage.lanes import aligned_start, parse_lane_angle
 from lake_coverage.maps import DEFAULT_MAX_MAP_CELLS, load_map
 from lake_coverage.planners import DEFAULT_PLANNER, PLANNERS
-from lake_coverage.planning import plan_coverage
-from lake_coverage.sailing import sail_route
+from lake_coverage.sailed_plan import plan_and_sail
 
 PROGRAM = 'lake-coverage'
 EXIT_BAD_INPUT = 2
@@ -61,16 +60,15 @@ def format_metrics(route):
     return '\n'.join(lines)
 
 
-def format_lanes(angle, chosen, lake_map):
-    """Return the line that says at which angle the lanes run, and why."""
-    if chosen is None:
-        why = 'as asked (--lane-angle)'
-    else:
-        why = (f'auto: the least estimated time per m2 swept, {chosen.lanes} lanes '
-               f'(lake_coverage.lanes.choose_angle)')
+def format_lanes(plan):
+    """Return the lines that say at which angle the lanes run, and why."""
+    lake_map, angle = plan.lanes_map, plan.angle_deg
     grid = '' if angle == 0.0 else (f'; planned on a {lake_map.width} x {lake_map.height} grid '
                                     f'turned by {angle:g} deg')
-    return f'{"lane angle":<18} {angle:g} deg from the map x axis, {why}{grid}'
+    line = (f'{"lane angle":<18} {angle:g} deg from the map x axis, '
+            f'{plan.angle_reason("as asked (--lane-angle)")}{grid}')
+    choice = plan.describe_choice()
+    return line + (f'\n{"":<18} {choice}' if choice else '')
 
 
 def format_sailing(sailed):
@@ -141,14 +139,14 @@ def command_plan(arguments):
         from lake_coverage.recording import refuse_existing
         refuse_existing(arguments.bag)
     map_frame_map = lake_map
-    lake_map, angle, chosen = align_lanes(map_frame_map, parse_lane_angle(arguments.lane_angle),
-                                          boat, model)
-    start = aligned_start(map_frame_map, lake_map,
-                          tuple(arguments.start) if arguments.start else None)
-    route = plan_coverage(lake_map, arguments.planner, start, arguments.connectivity,
-                          boat=boat)
-    sailed = sail_route(route, lake_map, model)
-    print(format_lanes(angle, chosen, lake_map))
+    start = tuple(arguments.start) if arguments.start else None
+    plan = plan_and_sail(map_frame_map, parse_lane_angle(arguments.lane_angle),
+                         arguments.planner,
+                         lambda grid_map: aligned_start(map_frame_map, grid_map, start),
+                         arguments.connectivity, boat, model)
+    lake_map, angle = plan.lanes_map, plan.angle_deg
+    route, sailed = plan.route, plan.sailed
+    print(format_lanes(plan))
     print(format_metrics(route))
     print(format_sailing(sailed))
     steered = None
@@ -488,7 +486,9 @@ def command_bench(arguments):
         f'{benchmark.BASELINE_MAX_CELLS:,} cells).  Peak RSS: a forked process planning the '
         'lake once, interpreter and map included.  Lanes: '
         + ('along x (--lane-angle 0)' if lane_angle == 0 else
-           'the angle of the least estimated time on each lake (--lane-angle auto)'
+           "auto on each lake (--lane-angle auto): the estimate's angle or, where that is "
+           'turned and sails in more time per m2 swept, along x (the "other angle" column is '
+           'the time planning and sailing the angle not kept)'
            if lane_angle is None else f'at {lane_angle:g} degrees (--lane-angle)')
         + "; every planner plans each lake on its lanes' grid." + boat_line,
         '## Targets\n\n' + benchmark.targets_table(

@@ -147,10 +147,18 @@ def test_bench_plans_every_lake_on_the_lanes_grid_of_its_lane_angle():
     assert (along_y.width, along_y.height, along_y.lane_angle_deg) == (90, 40, 90.0)
     assert along_y.reachable == along_x.reachable and along_y.metrics.coverage == 1.0
     assert along_y.metrics.turning_angle_deg != along_x.metrics.turning_angle_deg
-    rows = benchmark.sailing_table([along_x, along_y]).splitlines()[2:]
-    assert [row.rsplit(' | ', 1)[1] for row in rows] == ['0 |', '90 |']
-    chosen, = benchmark.run(lakes, [DEFAULT_PLANNER], repeat=1, lane_angle_deg=None)
-    assert chosen.lane_angle_deg == choose_angle(lakes[0][1]())[0].angle_deg
+    header, _, *rows = benchmark.sailing_table([along_x, along_y]).splitlines()
+    column = header.split(' | ').index('lane angle (deg)')
+    assert [row.split(' | ')[column] for row in rows] == ['0', '90']
+    # Auto: the estimate turns this lake's lanes to 90 degrees, but along x the sailed path
+    # takes less time per square metre swept, so auto keeps lanes along x.
+    assert choose_angle(lakes[0][1]())[0].angle_deg == 90.0
+    assert along_x.sailed.estimated_time_s / along_x.sailed.swept_m2 < \
+        along_y.sailed.estimated_time_s / along_y.sailed.swept_m2
+    chosen, = benchmark.run(lakes, [DEFAULT_PLANNER], repeat=1, lane_angle_deg=None,
+                            sail=(DEFAULT_PLANNER,))
+    assert chosen.lane_angle_deg == 0.0 and chosen.angle_comparison_s > 0.0
+    assert chosen.sailed.estimated_time_s == along_x.sailed.estimated_time_s
 
 
 @pytest.mark.parametrize('arguments, message', [

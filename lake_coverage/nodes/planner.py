@@ -38,7 +38,6 @@ from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.errors import LakeCoverageError, PlanningCancelled, PlanningInputError
 from lake_coverage.geo import NO_GEO_REFERENCE, parse_geo_message
 from lake_coverage.geometry import points_to_cells
-from lake_coverage.lanes import align_lanes
 from lake_coverage.maps import UNKNOWN
 from lake_coverage.messages import (
     lake_map_to_occupancy_grid, navsat_fix, occupancy_grid_to_lake_map, PATH_MODES,
@@ -48,9 +47,8 @@ from lake_coverage.nodes.common import (
     boat_model, describe, exit_with, LakeCoverageNode, LATCHED_QOS, run_node,
     turn_radius_refused)
 from lake_coverage.planners import DEFAULT_PLANNER, get_planner, PLANNERS
-from lake_coverage.planning import plan_coverage
 from lake_coverage.replanning import remainder_for_observation
-from lake_coverage.sailing import sail_route
+from lake_coverage.sailed_plan import plan_and_sail
 from lake_coverage.sensing import check_same_grid
 from nav_msgs.msg import GridCells, OccupancyGrid, Path
 import numpy as np
@@ -335,13 +333,13 @@ class Planner(LakeCoverageNode):
                                f'{lake_map.height} map')
         try:
             angle = None if math.isnan(request.lane_angle_deg) else request.lane_angle_deg
-            lanes_map, angle, chosen = align_lanes(request.lake_map, angle, request.boat,
-                                                   request.model, self._cancel.is_set)
-            start = start_cell(lanes_map, request.start_x, request.start_y)
-            route = plan_coverage(lanes_map, request.planner, start,
-                                  request.connectivity, should_stop=self._cancel.is_set,
-                                  boat=request.boat, refuse_isolated_start=True)
-            sailed = sail_route(route, lanes_map, request.model)
+            plan = plan_and_sail(
+                request.lake_map, angle, request.planner,
+                lambda grid_map: start_cell(grid_map, request.start_x, request.start_y),
+                request.connectivity, request.boat, request.model, self._cancel.is_set,
+                refuse_isolated_start=True)
+            lanes_map, angle, route, sailed = plan.lanes_map, plan.angle_deg, plan.route, \
+                plan.sailed
             stamp = self.get_clock().now().to_msg()
             grid = lake_map_to_occupancy_grid(route.grid.lake_map, request.frame_id, stamp)
             if request.path_mode == 'sailed':
@@ -366,7 +364,7 @@ class Planner(LakeCoverageNode):
             return
         # The grid first: a boat that counts visits on it should have it before the path.
         self.grid_publisher.publish(grid)
-        self.sailing = Sailing(request.lake_map, angle, chosen.shift_cells if chosen else 0,
+        self.sailing = Sailing(request.lake_map, angle, plan.shift_cells,
                                request.boat, route.cells, route.grid.lake_map, request)
         if not self._resume():
             self.path_publisher.publish(path)
@@ -409,10 +407,10 @@ class Planner(LakeCoverageNode):
             f'{sweep.areas.unsweepable_m2:.1f} of {sweep.areas.water_m2:.1f} m2 '
             f'({sweep.areas.clearance_m2:.1f} within the '
             f'clearance, {sweep.areas.footprint_m2:.1f} where no whole tool cell fits)')
-        self.get_logger().info(
-            f'lane angle {angle:g} deg ('
-            + ('as set in lane_angle_deg' if chosen is None else
-               f'auto: {chosen.lanes} lanes, the least estimated time per m2 swept') + ')')
+        choice = plan.describe_choice()
+        reason = plan.angle_reason('as set in lane_angle_deg')
+        self.get_logger().info(f'lane angle {angle:g} deg ({reason})'
+                               + (f'; {choice}' if choice else ''))
         self.get_logger().info(
             f'sailed path: estimated time {sailed.estimated_time_s:.1f} s, '
             f'{sailed.time_over_floor:.3f} x its floor of {sailed.time_floor_s:.1f} s; length '

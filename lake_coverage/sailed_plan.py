@@ -1,0 +1,151 @@
+"""
+From a map to a sailed path: the lanes' angle, the route on their grid, the path sailed.
+
+``plan_and_sail`` runs the stages ``lanes.align_lanes`` (or a fixed angle),
+``planning.plan_coverage`` and ``sailing.sail_route`` in turn.  With the lane angle ``auto``
+the estimate of ``lanes.choose_angle`` picks an angle from the lanes alone, before any route
+exists.  On some lakes its angle sails slower than lanes along x (``bench --lane-angle auto``
+found 3 of 10 turned lakes slower, by up to 7.4 %).  So when the estimate turns the lanes, the
+lake is planned and sailed along x too, and the path of the least estimated time per square
+metre swept is kept: the estimate's own measure, now of the sailed paths.  Where the estimate's
+angle sweeps more water its path may take longer and still be kept.
+"""
+
+from dataclasses import dataclass, field
+import math
+import time
+
+from lake_coverage.errors import PlanningInputError
+from lake_coverage.lanes import align_lanes, aligned_map
+from lake_coverage.planning import plan_coverage
+from lake_coverage.sailing import sail_route
+
+
+@dataclass
+class Candidate:
+    """
+    One lane angle planned and sailed.
+
+    :ivar angle_deg: the lanes' angle from the map x axis, degrees.
+    :ivar estimated_time_s: the sailed path's estimate, or None when the angle was refused.
+    :ivar swept_m2: the area its tool sweeps, or None when refused.
+    :ivar refused: why the angle could not be planned (a PlanningInputError's text), or None.
+    :ivar seconds: wall time of planning and sailing it.
+    """
+
+    angle_deg: float
+    estimated_time_s: object = None
+    swept_m2: object = None
+    refused: object = None
+    seconds: float = 0.0
+
+
+@dataclass
+class SailedPlan:
+    """
+    The kept plan, and every angle tried for it.
+
+    :ivar lanes_map: the LakeMap on the lanes' grid (the map itself at angle 0).
+    :ivar angle_deg: the lanes' angle kept, degrees.
+    :ivar chosen: the ``lanes.AngleEstimate`` of ``auto`` (also when lanes along x were kept
+        instead), or None for a fixed angle.
+    :ivar route: the ``route.CoverageRoute`` on ``lanes_map``.
+    :ivar sailed: the ``sailing.SailedPath`` of ``route``.
+    :ivar candidates: the angles planned and sailed, the kept one included, in order tried.
+    """
+
+    lanes_map: object
+    angle_deg: float
+    chosen: object
+    route: object
+    sailed: object
+    candidates: list = field(default_factory=list)
+
+    @property
+    def shift_cells(self):
+        """Return the lanes' grid shift across the lanes (``lanes.aligned_map``)."""
+        return self.chosen.shift_cells if self.chosen is not None and \
+            self.angle_deg == self.chosen.angle_deg else 0
+
+    @property
+    def comparison_s(self):
+        """Return the wall seconds spent on the angles not kept."""
+        return sum(c.seconds for c in self.candidates if c.angle_deg != self.angle_deg)
+
+    def angle_reason(self, fixed):
+        """Return why the lanes run at ``angle_deg``: ``fixed`` for an angle that was set."""
+        chosen = self.chosen
+        if chosen is None:
+            return fixed
+        if self.angle_deg != chosen.angle_deg:
+            return (f'auto: the estimate chose {chosen.angle_deg:g} deg, but lanes along x sail '
+                    'in less time per m2 swept')
+        return (f'auto: {chosen.lanes} lanes, the least estimated time per m2 swept '
+                '(lake_coverage.lanes.choose_angle)')
+
+    def describe_choice(self):
+        """Return a line on how the angle was kept, or '' when only one was planned."""
+        if len(self.candidates) < 2:
+            return ''
+        tried = ', '.join(
+            f'{c.angle_deg:g} deg ' + (f'{c.estimated_time_s:,.1f} s' if c.refused is None
+                                       else f'refused: {c.refused}')
+            for c in self.candidates)
+        return (f"sailed both the estimate's angle and lanes along x ({tried}); kept "
+                f'{self.angle_deg:g} deg; the other took {self.comparison_s:.2f} s')
+
+
+def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivity=None,
+                  boat=None, model=None, should_stop=None, refuse_isolated_start=False):
+    """
+    Return the SailedPlan of a map: lanes, route and sailed path.
+
+    :param lane_angle_deg: degrees, or None for ``auto`` (the module's docstring).
+    :param start_for: callable from the lanes' LakeMap to the start cell on it (or None for
+        the default start); it may raise PlanningInputError.
+    :param model: a ``boat_model.BoatModel``; its estimate decides between angles.
+    :raises PlanningInputError: as ``plan_coverage`` does; with ``auto``, that of the
+        estimate's angle when lanes along x are refused as well.
+    :raises PlanningCancelled: when ``should_stop`` returns True.
+    """
+    from lake_coverage.boat_model import BoatModel
+    model = model or BoatModel()
+    began = time.perf_counter()
+    lanes_map, angle, chosen = align_lanes(lake_map, lane_angle_deg, boat, model, should_stop)
+
+    def attempt(grid_map, angle_deg):
+        began = time.perf_counter()
+        route = plan_coverage(grid_map, planner_name, start_for(grid_map), connectivity,
+                              should_stop=should_stop, boat=boat,
+                              refuse_isolated_start=refuse_isolated_start)
+        sailed = sail_route(route, grid_map, model)
+        return route, sailed, Candidate(angle_deg, sailed.estimated_time_s, sailed.swept_m2,
+                                        seconds=time.perf_counter() - began)
+
+    if chosen is None or angle == 0.0:
+        route, sailed, candidate = attempt(lanes_map, angle)
+        candidate.seconds = time.perf_counter() - began
+        return SailedPlan(lanes_map, angle, chosen, route, sailed, [candidate])
+    candidates = []
+    kept = None
+    refusal = None
+    for grid_map, angle_deg in ((lanes_map, angle), (None, 0.0)):
+        try:
+            grid_map = grid_map if grid_map is not None else aligned_map(lake_map, 0.0)
+            route, sailed, candidate = attempt(grid_map, angle_deg)
+        except PlanningInputError as error:
+            refusal = refusal or error
+            candidates.append(Candidate(angle_deg, refused=str(error)))
+            continue
+        candidates.append(candidate)
+        if kept is None or _seconds_per_m2(sailed) < _seconds_per_m2(kept[2]):
+            kept = (grid_map, route, sailed, angle_deg)
+    if kept is None:
+        raise refusal
+    grid_map, route, sailed, angle_deg = kept
+    return SailedPlan(grid_map, angle_deg, chosen, route, sailed, candidates)
+
+
+def _seconds_per_m2(sailed):
+    """Return a sailed path's estimated seconds per square metre swept (inf for none)."""
+    return sailed.estimated_time_s / sailed.swept_m2 if sailed.swept_m2 > 0 else math.inf

@@ -1,0 +1,86 @@
+"""The lane angle auto keeps, of the estimate's angle and lanes along x, the faster sailed path."""
+
+from lake_coverage import benchmark
+from lake_coverage.boat_model import BoatModel
+from lake_coverage.errors import PlanningInputError
+from lake_coverage.lanes import aligned_map, choose_angle
+from lake_coverage.planners import DEFAULT_PLANNER
+from lake_coverage.planning import plan_coverage
+from lake_coverage.sailed_plan import plan_and_sail
+from lake_coverage.sailing import sail_route
+import numpy as np
+import pytest
+
+LAKES = dict(benchmark.suite())
+
+
+def default_start(grid_map):
+    return None
+
+
+def seconds_per_m2(sailed):
+    return sailed.estimated_time_s / sailed.swept_m2
+
+
+def test_a_fixed_angle_is_planned_once_and_sailed_as_the_stages_do():
+    lake_map = LAKES['tall-pond-40x90']()
+    plan = plan_and_sail(lake_map, 90.0, DEFAULT_PLANNER, default_start)
+    turned = aligned_map(lake_map, 90.0)
+    route = plan_coverage(turned, DEFAULT_PLANNER)
+    assert plan.chosen is None and plan.angle_deg == 90.0 and plan.shift_cells == 0
+    assert np.array_equal(plan.route.cells, route.cells)
+    assert plan.sailed.estimated_time_s == sail_route(route, turned, BoatModel()).estimated_time_s
+    assert [c.angle_deg for c in plan.candidates] == [90.0]
+    assert plan.describe_choice() == '' and plan.comparison_s == 0.0
+    assert plan.angle_reason('as asked') == 'as asked'
+
+
+def test_auto_keeps_lanes_along_x_where_they_sail_in_less_time_per_m2():
+    lake_map = LAKES['tall-pond-40x90']()
+    plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, default_start)
+    along_y = plan_and_sail(lake_map, 90.0, DEFAULT_PLANNER, default_start).sailed
+    along_x = plan_and_sail(lake_map, 0.0, DEFAULT_PLANNER, default_start).sailed
+    assert plan.chosen == choose_angle(lake_map)[0] and plan.chosen.angle_deg == 90.0
+    assert seconds_per_m2(along_x) < seconds_per_m2(along_y)
+    assert plan.angle_deg == 0.0 and plan.lanes_map is lake_map and plan.shift_cells == 0
+    assert plan.sailed.estimated_time_s == along_x.estimated_time_s
+    assert [(c.angle_deg, c.estimated_time_s, c.swept_m2) for c in plan.candidates] == [
+        (90.0, along_y.estimated_time_s, along_y.swept_m2),
+        (0.0, along_x.estimated_time_s, along_x.swept_m2)]
+    assert plan.comparison_s == plan.candidates[0].seconds > 0.0
+    assert plan.angle_reason('x').startswith('auto: the estimate chose 90 deg, but lanes along x')
+    assert plan.describe_choice().startswith(
+        f"sailed both the estimate's angle and lanes along x (90 deg "
+        f'{along_y.estimated_time_s:,.1f} s, 0 deg {along_x.estimated_time_s:,.1f} s); kept 0 deg')
+
+
+def test_auto_keeps_the_estimates_angle_where_it_sails_in_less_time_per_m2():
+    lake_map = LAKES['bays-90']()
+    plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, default_start)
+    along_x = plan_and_sail(lake_map, 0.0, DEFAULT_PLANNER, default_start).sailed
+    assert plan.angle_deg == plan.chosen.angle_deg == 90.0
+    assert seconds_per_m2(plan.sailed) < seconds_per_m2(along_x)
+    assert plan.shift_cells == plan.chosen.shift_cells
+    assert plan.comparison_s == plan.candidates[1].seconds > 0.0
+
+
+def test_an_angle_whose_grid_refuses_the_start_gives_way_to_the_other():
+    lake_map = LAKES['tall-pond-40x90']()
+
+    def start_only_along_x(grid_map):
+        if grid_map is not lake_map:
+            raise PlanningInputError('start not on the turned grid')
+        return None
+
+    plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, start_only_along_x)
+    assert plan.angle_deg == 0.0
+    assert [(c.angle_deg, c.refused) for c in plan.candidates] == [
+        (90.0, 'start not on the turned grid'), (0.0, None)]
+    assert '90 deg refused: start not on the turned grid' in plan.describe_choice()
+
+    def nowhere(grid_map):
+        raise PlanningInputError(f'no start on a {grid_map.width} x {grid_map.height} grid')
+
+    # Both refused: the estimate's angle's reason is the one raised.
+    with pytest.raises(PlanningInputError, match='no start on a 90 x 40 grid'):
+        plan_and_sail(lake_map, None, DEFAULT_PLANNER, nowhere)
