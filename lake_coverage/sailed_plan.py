@@ -15,22 +15,23 @@ from dataclasses import dataclass, field
 import math
 import time
 
+from lake_coverage.boat_model import BoatModel, estimated_time_s
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.lanes import align_lanes, aligned_map
 from lake_coverage.planning import plan_coverage
-from lake_coverage.sailing import sail_route
+from lake_coverage.sailing import sail_route, sailed_poses
 
 
 @dataclass
 class Candidate:
     """
-    One lane angle planned and sailed.
+    One lane angle planned, and its path made.
 
     :ivar angle_deg: the lanes' angle from the map x axis, degrees.
-    :ivar estimated_time_s: the sailed path's estimate, or None when the angle was refused.
-    :ivar swept_m2: the area its tool sweeps, or None when refused.
+    :ivar estimated_time_s: the estimated time of its sailed path, or None when refused.
+    :ivar swept_m2: the area its route's cells sweep (``route.sweep.swept_m2``), or None.
     :ivar refused: why the angle could not be planned (a PlanningInputError's text), or None.
-    :ivar seconds: wall time of planning and sailing it.
+    :ivar seconds: wall time of planning it and making its path.
     """
 
     angle_deg: float
@@ -51,7 +52,7 @@ class SailedPlan:
         instead), or None for a fixed angle.
     :ivar route: the ``route.CoverageRoute`` on ``lanes_map``.
     :ivar sailed: the ``sailing.SailedPath`` of ``route``.
-    :ivar candidates: the angles planned and sailed, the kept one included, in order tried.
+    :ivar candidates: the angles planned, the kept one included, in the order tried.
     """
 
     lanes_map: object
@@ -69,8 +70,16 @@ class SailedPlan:
 
     @property
     def comparison_s(self):
-        """Return the wall seconds spent on the angles not kept."""
-        return sum(c.seconds for c in self.candidates if c.angle_deg != self.angle_deg)
+        """
+        Return the wall seconds that comparing angles added: 0 when one angle was planned.
+
+        That is the other angle's plan and path, and the kept angle's path, made once to compare
+        and again, measured, by ``sail_route``.
+        """
+        if len(self.candidates) < 2:
+            return 0.0
+        kept_plan_s = self.route.preparation_time_s + self.route.metrics.planning_time_s
+        return max(0.0, sum(c.seconds for c in self.candidates) - kept_plan_s)
 
     def angle_reason(self, fixed):
         """Return why the lanes run at ``angle_deg``: ``fixed`` for an angle that was set."""
@@ -92,13 +101,17 @@ class SailedPlan:
                                        else f'refused: {c.refused}')
             for c in self.candidates)
         return (f"sailed both the estimate's angle and lanes along x ({tried}); kept "
-                f'{self.angle_deg:g} deg; the other took {self.comparison_s:.2f} s')
+                f'{self.angle_deg:g} deg; comparing took {self.comparison_s:.2f} s')
 
 
 def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivity=None,
                   boat=None, model=None, should_stop=None, refuse_isolated_start=False):
     """
     Return the SailedPlan of a map: lanes, route and sailed path.
+
+    Two angles are compared by their unmeasured paths (``sailing.sailed_poses``): the estimated
+    time of the path over the area its route's cells sweep (``route.sweep.swept_m2``).  Only
+    the kept route is sailed and measured (``sailing.sail_route``).
 
     :param lane_angle_deg: degrees, or None for ``auto`` (the module's docstring).
     :param start_for: callable from the lanes' LakeMap to the start cell on it (or None for
@@ -108,44 +121,47 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
         estimate's angle when lanes along x are refused as well.
     :raises PlanningCancelled: when ``should_stop`` returns True.
     """
-    from lake_coverage.boat_model import BoatModel
     model = model or BoatModel()
-    began = time.perf_counter()
+
+    def planned(grid_map):
+        return plan_coverage(grid_map, planner_name, start_for(grid_map), connectivity,
+                             should_stop=should_stop, boat=boat,
+                             refuse_isolated_start=refuse_isolated_start)
+
     lanes_map, angle, chosen = align_lanes(lake_map, lane_angle_deg, boat, model, should_stop)
-
-    def attempt(grid_map, angle_deg):
-        began = time.perf_counter()
-        route = plan_coverage(grid_map, planner_name, start_for(grid_map), connectivity,
-                              should_stop=should_stop, boat=boat,
-                              refuse_isolated_start=refuse_isolated_start)
-        sailed = sail_route(route, grid_map, model)
-        return route, sailed, Candidate(angle_deg, sailed.estimated_time_s, sailed.swept_m2,
-                                        seconds=time.perf_counter() - began)
-
     if chosen is None or angle == 0.0:
-        route, sailed, candidate = attempt(lanes_map, angle)
-        candidate.seconds = time.perf_counter() - began
-        return SailedPlan(lanes_map, angle, chosen, route, sailed, [candidate])
-    candidates = []
-    kept = None
+        began = time.perf_counter()
+        route = planned(lanes_map)
+        sailed = sail_route(route, lanes_map, model)
+        return SailedPlan(lanes_map, angle, chosen, route, sailed, [Candidate(
+            angle, sailed.estimated_time_s, route.sweep.swept_m2,
+            seconds=time.perf_counter() - began)])
+    candidates, routes = [], {}
     refusal = None
-    for grid_map, angle_deg in ((lanes_map, angle), (None, 0.0)):
+    for angle_deg in (angle, 0.0):
+        began = time.perf_counter()
+        grid_map = lanes_map if angle_deg == angle else aligned_map(lake_map, 0.0)
         try:
-            grid_map = grid_map if grid_map is not None else aligned_map(lake_map, 0.0)
-            route, sailed, candidate = attempt(grid_map, angle_deg)
+            route = planned(grid_map)
+            poses = sailed_poses(route, grid_map, model)
         except PlanningInputError as error:
             refusal = refusal or error
-            candidates.append(Candidate(angle_deg, refused=str(error)))
+            candidates.append(Candidate(angle_deg, refused=str(error),
+                                        seconds=time.perf_counter() - began))
             continue
-        candidates.append(candidate)
-        if kept is None or _seconds_per_m2(sailed) < _seconds_per_m2(kept[2]):
-            kept = (grid_map, route, sailed, angle_deg)
+        resolved = model.resolved(route.grid.boat.tool_width_m)
+        candidates.append(Candidate(angle_deg, estimated_time_s(poses, resolved),
+                                    route.sweep.swept_m2, seconds=time.perf_counter() - began))
+        routes[angle_deg] = (grid_map, route)
+    kept = min((c for c in candidates if c.refused is None), key=_seconds_per_m2, default=None)
     if kept is None:
         raise refusal
-    grid_map, route, sailed, angle_deg = kept
-    return SailedPlan(grid_map, angle_deg, chosen, route, sailed, candidates)
+    grid_map, route = routes[kept.angle_deg]
+    sailed = sail_route(route, grid_map, model)
+    return SailedPlan(grid_map, kept.angle_deg, chosen, route, sailed, candidates)
 
 
-def _seconds_per_m2(sailed):
-    """Return a sailed path's estimated seconds per square metre swept (inf for none)."""
-    return sailed.estimated_time_s / sailed.swept_m2 if sailed.swept_m2 > 0 else math.inf
+def _seconds_per_m2(candidate):
+    """Return a candidate's estimated seconds per square metre swept (inf for none)."""
+    return candidate.estimated_time_s / candidate.swept_m2 if candidate.swept_m2 > 0 else \
+        math.inf

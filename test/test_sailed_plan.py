@@ -18,8 +18,9 @@ def default_start(grid_map):
     return None
 
 
-def seconds_per_m2(sailed):
-    return sailed.estimated_time_s / sailed.swept_m2
+def seconds_per_m2(plan):
+    # Angles are compared by the area their routes' cells sweep.
+    return plan.sailed.estimated_time_s / plan.route.sweep.swept_m2
 
 
 def test_a_fixed_angle_is_planned_once_and_sailed_as_the_stages_do():
@@ -38,30 +39,36 @@ def test_a_fixed_angle_is_planned_once_and_sailed_as_the_stages_do():
 def test_auto_keeps_lanes_along_x_where_they_sail_in_less_time_per_m2():
     lake_map = LAKES['tall-pond-40x90']()
     plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, default_start)
-    along_y = plan_and_sail(lake_map, 90.0, DEFAULT_PLANNER, default_start).sailed
-    along_x = plan_and_sail(lake_map, 0.0, DEFAULT_PLANNER, default_start).sailed
+    along_y = plan_and_sail(lake_map, 90.0, DEFAULT_PLANNER, default_start)
+    along_x = plan_and_sail(lake_map, 0.0, DEFAULT_PLANNER, default_start)
     assert plan.chosen == choose_angle(lake_map)[0] and plan.chosen.angle_deg == 90.0
     assert seconds_per_m2(along_x) < seconds_per_m2(along_y)
     assert plan.angle_deg == 0.0 and plan.lanes_map is lake_map and plan.shift_cells == 0
-    assert plan.sailed.estimated_time_s == along_x.estimated_time_s
+    assert plan.sailed.estimated_time_s == along_x.sailed.estimated_time_s
+    assert np.array_equal(plan.sailed.poses, along_x.sailed.poses)
+    # The unmeasured path's estimate is the measured one's, to the rounding of the map frame.
     assert [(c.angle_deg, c.estimated_time_s, c.swept_m2) for c in plan.candidates] == [
-        (90.0, along_y.estimated_time_s, along_y.swept_m2),
-        (0.0, along_x.estimated_time_s, along_x.swept_m2)]
-    assert plan.comparison_s == plan.candidates[0].seconds > 0.0
+        (90.0, pytest.approx(along_y.sailed.estimated_time_s, rel=1e-12),
+         along_y.route.sweep.swept_m2),
+        (0.0, pytest.approx(along_x.sailed.estimated_time_s, rel=1e-12),
+         along_x.route.sweep.swept_m2)]
+    assert plan.candidates[0].seconds < plan.comparison_s < sum(
+        c.seconds for c in plan.candidates)
     assert plan.angle_reason('x').startswith('auto: the estimate chose 90 deg, but lanes along x')
     assert plan.describe_choice().startswith(
         f"sailed both the estimate's angle and lanes along x (90 deg "
-        f'{along_y.estimated_time_s:,.1f} s, 0 deg {along_x.estimated_time_s:,.1f} s); kept 0 deg')
+        f'{along_y.sailed.estimated_time_s:,.1f} s, 0 deg {along_x.sailed.estimated_time_s:,.1f} '
+        's); kept 0 deg')
 
 
 def test_auto_keeps_the_estimates_angle_where_it_sails_in_less_time_per_m2():
     lake_map = LAKES['bays-90']()
     plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, default_start)
-    along_x = plan_and_sail(lake_map, 0.0, DEFAULT_PLANNER, default_start).sailed
+    along_x = plan_and_sail(lake_map, 0.0, DEFAULT_PLANNER, default_start)
     assert plan.angle_deg == plan.chosen.angle_deg == 90.0
-    assert seconds_per_m2(plan.sailed) < seconds_per_m2(along_x)
+    assert seconds_per_m2(plan) < seconds_per_m2(along_x)
     assert plan.shift_cells == plan.chosen.shift_cells
-    assert plan.comparison_s == plan.candidates[1].seconds > 0.0
+    assert plan.candidates[1].seconds < plan.comparison_s
 
 
 def test_an_angle_whose_grid_refuses_the_start_gives_way_to_the_other():
