@@ -146,8 +146,8 @@ class Result:
     pivoting: object = None
     #: The lanes' angle from the map's x axis, degrees (``lanes.align_lanes``).
     lane_angle_deg: float = 0.0
-    #: With the lane angle auto: seconds spent planning and sailing the angle not kept
-    #: (``sailed_plan.plan_and_sail``); 0 when one angle was planned.
+    #: With the lane angle auto: seconds that comparing two angles added
+    #: (``sailed_plan.SailedPlan.comparison_s``); 0 when one angle was planned.
     angle_comparison_s: float = 0.0
 
     @property
@@ -437,8 +437,8 @@ def sailing_targets(results, million=1_000_000):
             f'planning and smoothing at most 3 s per {million:,} reachable cells',
             f'{per_million:.2f} s per million ({slowest.lake}: {slowest.time_s:.2f} s planning '
             f'+ {slowest.sailed.smoothing_time_s:.2f} s smoothing'
-            + (f' + {slowest.angle_comparison_s:.2f} s planning and sailing the lane angle not '
-               'kept' if slowest.angle_comparison_s else '')
+            + (f' + {slowest.angle_comparison_s:.2f} s comparing lane angles'
+               if slowest.angle_comparison_s else '')
             + f'; measuring the path took {slowest.sailed.measuring_time_s:.2f} s more)',
             per_million <= 3.0))
     return checks

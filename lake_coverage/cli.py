@@ -488,7 +488,7 @@ def command_bench(arguments):
         + ('along x (--lane-angle 0)' if lane_angle == 0 else
            "auto on each lake (--lane-angle auto): the estimate's angle or, where that is "
            'turned and sails in more time per m2 swept, along x (the "other angle" column is '
-           'the time planning and sailing the angle not kept)'
+           'the time comparing the two added)'
            if lane_angle is None else f'at {lane_angle:g} degrees (--lane-angle)')
         + "; every planner plans each lake on its lanes' grid." + boat_line,
         '## Targets\n\n' + benchmark.targets_table(
