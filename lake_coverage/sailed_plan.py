@@ -87,8 +87,11 @@ class SailedPlan:
         if chosen is None:
             return fixed
         if self.angle_deg != chosen.angle_deg:
-            return (f'auto: the estimate chose {chosen.angle_deg:g} deg, but lanes along x sail '
-                    'in less time per m2 swept')
+            refused = any(c.angle_deg == chosen.angle_deg and c.refused is not None
+                          for c in self.candidates)
+            return (f'auto: the estimate chose {chosen.angle_deg:g} deg, '
+                    + ('which was refused; lanes along x' if refused else
+                       'but lanes along x sail in less time per m2 swept'))
         return (f'auto: {chosen.lanes} lanes, the least estimated time per m2 swept '
                 '(lake_coverage.lanes.choose_angle)')
 
@@ -100,7 +103,7 @@ class SailedPlan:
             f'{c.angle_deg:g} deg ' + (f'{c.estimated_time_s:,.1f} s' if c.refused is None
                                        else f'refused: {c.refused}')
             for c in self.candidates)
-        return (f"sailed both the estimate's angle and lanes along x ({tried}); kept "
+        return (f"compared the estimate's angle with lanes along x ({tried}); kept "
                 f'{self.angle_deg:g} deg; comparing took {self.comparison_s:.2f} s')
 
 

@@ -56,7 +56,7 @@ def test_auto_keeps_lanes_along_x_where_they_sail_in_less_time_per_m2():
         c.seconds for c in plan.candidates)
     assert plan.angle_reason('x').startswith('auto: the estimate chose 90 deg, but lanes along x')
     assert plan.describe_choice().startswith(
-        f"sailed both the estimate's angle and lanes along x (90 deg "
+        f"compared the estimate's angle with lanes along x (90 deg "
         f'{along_y.sailed.estimated_time_s:,.1f} s, 0 deg {along_x.sailed.estimated_time_s:,.1f} '
         's); kept 0 deg')
 
@@ -84,6 +84,8 @@ def test_an_angle_whose_grid_refuses_the_start_gives_way_to_the_other():
     assert [(c.angle_deg, c.refused) for c in plan.candidates] == [
         (90.0, 'start not on the turned grid'), (0.0, None)]
     assert '90 deg refused: start not on the turned grid' in plan.describe_choice()
+    assert plan.angle_reason('x') == 'auto: the estimate chose 90 deg, which was refused; ' \
+        'lanes along x'
 
     def nowhere(grid_map):
         raise PlanningInputError(f'no start on a {grid_map.width} x {grid_map.height} grid')
