@@ -1,9 +1,14 @@
 """The lane angle auto keeps, of the estimate's angle and lanes along x, the faster sailed path."""
 
+from pathlib import Path
+import subprocess
+import sys
+
 from lake_coverage import benchmark
 from lake_coverage.boat_model import BoatModel
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.lanes import aligned_map, choose_angle
+from lake_coverage.maps import save_map
 from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
 from lake_coverage.sailed_plan import plan_and_sail
@@ -12,6 +17,7 @@ import numpy as np
 import pytest
 
 LAKES = dict(benchmark.suite())
+COMMAND = Path(sys.executable).parent / 'lake-coverage'
 
 
 def default_start(grid_map):
@@ -93,3 +99,20 @@ def test_an_angle_whose_grid_refuses_the_start_gives_way_to_the_other():
     # Both refused: the estimate's angle's reason is the one raised.
     with pytest.raises(PlanningInputError, match='no start on a 90 x 40 grid'):
         plan_and_sail(lake_map, None, DEFAULT_PLANNER, nowhere)
+
+
+def test_plan_says_which_angle_auto_kept_and_both_times(tmp_path):
+    lake_map = LAKES['tall-pond-40x90']()
+    save_map(lake_map, tmp_path / 'tall.yaml')
+    expected = plan_and_sail(lake_map, None, DEFAULT_PLANNER, default_start)
+    result = subprocess.run([str(COMMAND), 'plan', str(tmp_path / 'tall.yaml')],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    first, second = result.stdout.splitlines()[:2]
+    assert first.startswith('lane angle         0 deg from the map x axis, auto: the estimate '
+                            'chose 90 deg, but lanes along x sail in less time per m2 swept')
+    times = ', '.join(f'{c.angle_deg:g} deg {c.estimated_time_s:,.1f} s'
+                      for c in expected.candidates)
+    assert second.startswith(f"{'':<18} compared the estimate's angle with lanes along x "
+                             f'({times}); kept 0 deg; comparing took ')
+    assert f'estimated time     {expected.sailed.estimated_time_s:,.1f} s' in result.stdout
