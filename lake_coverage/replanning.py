@@ -32,11 +32,11 @@ from lake_coverage.boat_model import estimated_time_s
 from lake_coverage.coverage_grid import build_coverage_grid
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.geometry import cell_centre, cell_centres, points_to_cells, travel_headings
-from lake_coverage.lanes import align_lanes, aligned_map, aligned_start
+from lake_coverage.lanes import aligned_map, aligned_start
 from lake_coverage.planners import get_planner
-from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import prepare_problem, reachable_from
 from lake_coverage.route import route_length_cells
+from lake_coverage.sailed_plan import plan_and_sail
 from lake_coverage.sailing import sail_route, sailed_poses
 from lake_coverage.search import shortest_path, step_is_allowed, steps_for, WaterGraph
 from lake_coverage.sensing import known_map, LakeSensing, Sensor
@@ -325,20 +325,22 @@ def sail_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bou
     Sail ``lake_map`` whose real lake is ``truth``, sensing and replanning; return SailResult.
 
     :param start: (x, y) map cell, or None for the planner's default start on the map.
-    :param lane_angle_deg: degrees, or None for the angle of the least estimated time on the
-        map (then kept for every replan).
+    :param lane_angle_deg: degrees, or None for auto on the map, as ``plan`` chooses it
+        (``sailed_plan.plan_and_sail``; then kept for every replan).
     :raises PlanningInputError: for a truth on another grid, a start on the truth's land, a
         sensor range that is not positive, and whatever ``plan_coverage`` refuses.
     """
     sensing = LakeSensing(lake_map, truth, sensor_range_m, sensor_fov_deg)
     planner = get_planner(planner_name)
     connectivity = planner.default_connectivity if connectivity is None else connectivity
-    lanes_map, angle, chosen = align_lanes(lake_map, lane_angle_deg, boat, model)
-    shift = chosen.shift_cells if chosen is not None else 0
-    aligned_start_cell = aligned_start(lake_map, lanes_map, tuple(start) if start else None)
+    start = tuple(start) if start else None
     began = time.perf_counter()
-    route = plan_coverage(lanes_map, planner_name, aligned_start_cell, connectivity, boat=boat)
+    # The angle and the first route are those the planner node and plan keep.
+    first = plan_and_sail(lake_map, lane_angle_deg, planner_name,
+                          lambda grid_map: aligned_start(lake_map, grid_map, start),
+                          connectivity, boat, model, measure=False)
     first_plan_s = time.perf_counter() - began
+    angle, shift, route = first.angle_deg, first.shift_cells, first.route
     grid = route.grid
     sail = _Sail(sensing, boat, angle, shift, grid)
     truth_grid = build_coverage_grid(sail.aligned(truth), boat)

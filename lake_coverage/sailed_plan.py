@@ -51,7 +51,7 @@ class SailedPlan:
     :ivar chosen: the ``lanes.AngleEstimate`` of ``auto`` (also when lanes along x were kept
         instead), or None for a fixed angle.
     :ivar route: the ``route.CoverageRoute`` on ``lanes_map``.
-    :ivar sailed: the ``sailing.SailedPath`` of ``route``.
+    :ivar sailed: the ``sailing.SailedPath`` of ``route``, or None when not measured.
     :ivar candidates: the angles planned, the kept one included, in the order tried.
     """
 
@@ -108,7 +108,8 @@ class SailedPlan:
 
 
 def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivity=None,
-                  boat=None, model=None, should_stop=None, refuse_isolated_start=False):
+                  boat=None, model=None, should_stop=None, refuse_isolated_start=False,
+                  measure=True):
     """
     Return the SailedPlan of a map: lanes, route and sailed path.
 
@@ -120,6 +121,8 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
     :param start_for: callable from the lanes' LakeMap to the start cell on it (or None for
         the default start); it may raise PlanningInputError.
     :param model: a ``boat_model.BoatModel``; its estimate decides between angles.
+    :param measure: False leaves ``sailed`` None, for a caller that needs only the route: one
+        angle is then only planned.
     :raises PlanningInputError: as ``plan_coverage`` does; with ``auto``, that of the
         estimate's angle when lanes along x are refused as well.
     :raises PlanningCancelled: when ``should_stop`` returns True.
@@ -135,9 +138,9 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
     if chosen is None or angle == 0.0:
         began = time.perf_counter()
         route = planned(lanes_map)
-        sailed = sail_route(route, lanes_map, model)
+        sailed = sail_route(route, lanes_map, model) if measure else None
         return SailedPlan(lanes_map, angle, chosen, route, sailed, [Candidate(
-            angle, sailed.estimated_time_s, route.sweep.swept_m2,
+            angle, sailed.estimated_time_s if measure else None, route.sweep.swept_m2,
             seconds=time.perf_counter() - began)])
     candidates, routes = [], {}
     refusal = None
@@ -160,7 +163,7 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
     if kept is None:
         raise refusal
     grid_map, route = routes[kept.angle_deg]
-    sailed = sail_route(route, grid_map, model)
+    sailed = sail_route(route, grid_map, model) if measure else None
     return SailedPlan(grid_map, kept.angle_deg, chosen, route, sailed, candidates)
 
 

@@ -11,6 +11,7 @@ from lake_coverage.lanes import aligned_map, choose_angle
 from lake_coverage.maps import save_map
 from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
+from lake_coverage.replanning import sail_with_replanning
 from lake_coverage.sailed_plan import plan_and_sail
 from lake_coverage.sailing import sail_route
 import numpy as np
@@ -116,3 +117,15 @@ def test_plan_says_which_angle_auto_kept_and_both_times(tmp_path):
     assert second.startswith(f"{'':<18} compared the estimate's angle with lanes along x "
                              f'({times}); kept 0 deg; comparing took ')
     assert f'estimated time     {expected.sailed.estimated_time_s:,.1f} s' in result.stdout
+
+
+def test_an_unmeasured_plan_and_an_offline_sail_keep_the_angle_plan_keeps():
+    lake_map = LAKES['tall-pond-40x90']()
+    measured = plan_and_sail(lake_map, None, DEFAULT_PLANNER, default_start)
+    unmeasured = plan_and_sail(lake_map, None, DEFAULT_PLANNER, default_start, measure=False)
+    assert unmeasured.sailed is None and unmeasured.angle_deg == measured.angle_deg == 0.0
+    assert np.array_equal(unmeasured.route.cells, measured.route.cells)
+    assert plan_and_sail(lake_map, 90.0, DEFAULT_PLANNER, default_start,
+                         measure=False).sailed is None
+    sailed = sail_with_replanning(lake_map, lake_map, 10.0, DEFAULT_PLANNER)
+    assert sailed.planning['lane_angle_deg'] == 0.0
