@@ -16,11 +16,10 @@ that of the chords between them.
     .venv/bin/python tools/track_sweep.py out/run/bag
 """
 
-import math
 import sys
 
 from lake_coverage.geometry import map_to_grid, points_to_cells
-from lake_coverage.messages import occupancy_grid_to_lake_map
+from lake_coverage.messages import occupancy_grid_to_lake_map, quaternion_to_yaw
 from lake_coverage.recording import read_bag
 from lake_coverage.sailing import LandClearance, sweepable_water, swept_area
 from nav_msgs.msg import OccupancyGrid, Odometry
@@ -35,8 +34,7 @@ def read_track(path):
         if topic == '/boat/odom':
             message = deserialize_message(data, Odometry)
             pose = message.pose.pose
-            yaw = 2.0 * math.atan2(pose.orientation.z, pose.orientation.w)
-            poses.append((pose.position.x, pose.position.y, yaw))
+            poses.append((pose.position.x, pose.position.y, quaternion_to_yaw(pose.orientation)))
             stamps.append(message.header.stamp.sec + 1e-9 * message.header.stamp.nanosec)
         elif topic == '/coverage_grid':
             grid = deserialize_message(data, OccupancyGrid)
