@@ -197,9 +197,11 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
             comparison_s = 0.0
             if lane_angle_deg is None:
                 # The angle is that which auto keeps for the sailed planner: planned and
-                # sailed at the estimate's angle and, if that is turned, along x too.
+                # sailed at the estimate's angle and, if that is turned, along x too.  The kept
+                # route is measured below with the others, so not here.
                 chosen = plan_and_sail(build(), None, sail[0] if sail else DEFAULT_PLANNER,
-                                       lambda grid_map: None, connectivity, boat, model)
+                                       lambda grid_map: None, connectivity, boat, model,
+                                       measure=False)
                 lake_map, angle = chosen.lanes_map, chosen.angle_deg
                 comparison_s = chosen.comparison_s
             else:
