@@ -19,7 +19,7 @@ from lake_coverage.boat_model import BoatModel, estimated_time_s
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.lanes import align_lanes, aligned_map
 from lake_coverage.planning import plan_coverage
-from lake_coverage.sailing import sail_route, sailed_poses
+from lake_coverage.sailing import sail_route, smooth_route
 
 
 @dataclass
@@ -73,13 +73,10 @@ class SailedPlan:
         """
         Return the wall seconds that comparing angles added: 0 when one angle was planned.
 
-        That is the other angle's plan and path, and the kept angle's path, made once to compare
-        and again, measured, by ``sail_route``.
+        That is the plan and the path of the angle not kept.
         """
-        if len(self.candidates) < 2:
-            return 0.0
-        kept_plan_s = self.route.preparation_time_s + self.route.metrics.planning_time_s
-        return max(0.0, sum(c.seconds for c in self.candidates) - kept_plan_s)
+        return sum(c.seconds for c in self.candidates if c.angle_deg != self.angle_deg) \
+            if len(self.candidates) > 1 else 0.0
 
     def angle_reason(self, fixed):
         """Return why the lanes run at ``angle_deg``: ``fixed`` for an angle that was set."""
@@ -113,9 +110,9 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
     """
     Return the SailedPlan of a map: lanes, route and sailed path.
 
-    Two angles are compared by their unmeasured paths (``sailing.sailed_poses``): the estimated
+    Two angles are compared by their unmeasured paths (``sailing.smooth_route``): the estimated
     time of the path over the area its route's cells sweep (``route.sweep.swept_m2``).  Only
-    the kept route is sailed and measured (``sailing.sail_route``).
+    the kept path is measured (``SmoothedPath.measured``).
 
     :param lane_angle_deg: degrees, or None for ``auto`` (the module's docstring).
     :param start_for: callable from the lanes' LakeMap to the start cell on it (or None for
@@ -142,29 +139,28 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
         return SailedPlan(lanes_map, angle, chosen, route, sailed, [Candidate(
             angle, sailed.estimated_time_s if measure else None, route.sweep.swept_m2,
             seconds=time.perf_counter() - began)])
-    candidates, routes = [], {}
+    candidates, paths = [], {}
     refusal = None
     for angle_deg in (angle, 0.0):
         began = time.perf_counter()
         grid_map = lanes_map if angle_deg == angle else aligned_map(lake_map, 0.0)
         try:
             route = planned(grid_map)
-            poses = sailed_poses(route, grid_map, model)
+            path = smooth_route(route, grid_map, model)
         except PlanningInputError as error:
             refusal = refusal or error
             candidates.append(Candidate(angle_deg, refused=str(error),
                                         seconds=time.perf_counter() - began))
             continue
-        resolved = model.resolved(route.grid.boat.tool_width_m)
-        candidates.append(Candidate(angle_deg, estimated_time_s(poses, resolved),
+        candidates.append(Candidate(angle_deg, estimated_time_s(path.poses, path.model),
                                     route.sweep.swept_m2, seconds=time.perf_counter() - began))
-        routes[angle_deg] = (grid_map, route)
+        paths[angle_deg] = (grid_map, path)
     kept = min((c for c in candidates if c.refused is None), key=_seconds_per_m2, default=None)
     if kept is None:
         raise refusal
-    grid_map, route = routes[kept.angle_deg]
-    sailed = sail_route(route, grid_map, model) if measure else None
-    return SailedPlan(grid_map, kept.angle_deg, chosen, route, sailed, candidates)
+    grid_map, path = paths[kept.angle_deg]
+    return SailedPlan(grid_map, kept.angle_deg, chosen, path.route,
+                      path.measured() if measure else None, candidates)
 
 
 def _seconds_per_m2(candidate):

@@ -288,58 +288,7 @@ def sail_route(route, lake_map, model):
         The path turns no tighter than its ``path_turn_radius_m`` (wider in a current).
     :raises PlanningInputError: for a bad model (``BoatModel.resolved``).
     """
-    tool_width = route.grid.boat.tool_width_m
-    model = model.resolved(tool_width)
-    clearance_m = route.grid.boat.clearance_m
-    began = time.perf_counter()
-    land, cells, corners_cleared, builder, local = _smooth(route, lake_map, model)
-    smoothed = time.perf_counter()
-    sailed_metrics = measure_route(cells, route.grid.navigable, tool_width)
-    lengths, turns = piece_lengths_and_turns(local)
-    times = piece_times(local, model)
-    sweepable = sweepable_water(route.grid.navigable, route.start, tool_width)
-    swept, swept_twice = swept_area(local, tool_width, sweepable)
-    reach = tool_reach(sweepable, lake_map, clearance_m, tool_width)
-    poses = _to_map_frame(local, lake_map.origin)
-    # The cells the boat node counts along this path: the path crosses only navigable cells.
-    boat = BoatSimulation(route.grid.lake_map)
-    try:
-        boat.start_path(poses[:, :2])
-    except ValueError as error:
-        raise LakeCoverageError(f'the sailed path is not one the boat can count: {error} (a '
-                                'defect of the sailing stage; please report it)') from None
-    boat.advance(math.inf, 1.0)
-    distances = land.distances(local[:, :2])
-    radii = turn_radii_m(local)
-    return SailedPath(
-        poses=poses,
-        model=model,
-        tool_width_m=tool_width,
-        clearance_m=clearance_m,
-        length_m=float(lengths.sum()),
-        turning_deg=float(np.degrees(turns.sum())),
-        estimated_time_s=float(times.sum()),
-        time_floor_s=time_floor_s(route.sweep.sweepable_m2, tool_width, model),
-        lowest_clearance_m=float(distances.min()),
-        too_close_m=land.too_close_m(local[:, :2], clearance_m, distances),
-        fillets=builder.fillets,
-        dubins_turns=builder.dubins_turns,
-        pivots=builder.pivots,
-        tightest_radius_m=float(radii.min()) if len(radii) else None,
-        sweepable_m2=float(sweepable.area),
-        swept_m2=swept,
-        swept_twice_m2=swept_twice,
-        corners_cleared=corners_cleared,
-        cells=cells,
-        revisits=sailed_metrics.revisits,
-        repetition_rate=sailed_metrics.repetition_rate,
-        boat_coverage=boat.progress(),
-        boat_repetition_rate=boat.repetition_rate(),
-        smoothing_time_s=smoothed - began,
-        measuring_time_s=time.perf_counter() - smoothed,
-        tool_reach_m2=float(reach.area),
-        turning_time_s=float((times - lengths / model.speed_mps).sum()),
-    )
+    return smooth_route(route, lake_map, model).measured()
 
 
 def sailed_poses(route, lake_map, model):
@@ -351,8 +300,104 @@ def sailed_poses(route, lake_map, model):
 
     :raises PlanningInputError: for a bad model (``BoatModel.resolved``).
     """
+    return smooth_route(route, lake_map, model).poses
+
+
+def smooth_route(route, lake_map, model):
+    """
+    Return the SmoothedPath of ``sail_route``: the path made, not yet measured.
+
+    :raises PlanningInputError: for a bad model (``BoatModel.resolved``).
+    """
     model = model.resolved(route.grid.boat.tool_width_m)
-    return _to_map_frame(_smooth(route, lake_map, model)[-1], lake_map.origin)
+    began = time.perf_counter()
+    parts = _smooth(route, lake_map, model)
+    return SmoothedPath(route, lake_map, model, *parts, time.perf_counter() - began)
+
+
+@dataclass
+class SmoothedPath:
+    """
+    A route's sailed path, made and not yet measured (``smooth_route``).
+
+    :ivar model: the resolved ``boat_model.BoatModel`` it was made for.
+    :ivar land: the ``LandClearance`` of ``lake_map``.
+    :ivar cells: the route's cells after ``clear_corners``, and ``corners_cleared`` their count.
+    :ivar builder: the ``_PathBuilder`` that made it (its counts of fillets, Dubins turns and
+        pivots).
+    :ivar local: its poses in grid metres; ``poses`` in the map frame.
+    :ivar smoothing_time_s: wall time of making it, seconds.
+    """
+
+    route: object
+    lake_map: object
+    model: object
+    land: object
+    cells: np.ndarray
+    corners_cleared: int
+    builder: object
+    local: np.ndarray
+    smoothing_time_s: float
+
+    @property
+    def poses(self):
+        """Return the path in the map frame: N x 3 of x, y, yaw."""
+        return _to_map_frame(self.local, self.lake_map.origin)
+
+    def measured(self):
+        """Return the SailedPath of this path, its figures measured, as ``sail_route`` does."""
+        route, lake_map, model = self.route, self.lake_map, self.model
+        land, cells, corners_cleared, builder, local = (
+            self.land, self.cells, self.corners_cleared, self.builder, self.local)
+        tool_width = route.grid.boat.tool_width_m
+        clearance_m = route.grid.boat.clearance_m
+        began = time.perf_counter()
+        sailed_metrics = measure_route(cells, route.grid.navigable, tool_width)
+        lengths, turns = piece_lengths_and_turns(local)
+        times = piece_times(local, model)
+        sweepable = sweepable_water(route.grid.navigable, route.start, tool_width)
+        swept, swept_twice = swept_area(local, tool_width, sweepable)
+        reach = tool_reach(sweepable, lake_map, clearance_m, tool_width)
+        poses = self.poses
+        # The cells the boat node counts along this path: the path crosses only navigable cells.
+        boat = BoatSimulation(route.grid.lake_map)
+        try:
+            boat.start_path(poses[:, :2])
+        except ValueError as error:
+            raise LakeCoverageError(f'the sailed path is not one the boat can count: {error} '
+                                    '(a defect of the sailing stage; please report it)') from None
+        boat.advance(math.inf, 1.0)
+        distances = land.distances(local[:, :2])
+        radii = turn_radii_m(local)
+        return SailedPath(
+            poses=poses,
+            model=model,
+            tool_width_m=tool_width,
+            clearance_m=clearance_m,
+            length_m=float(lengths.sum()),
+            turning_deg=float(np.degrees(turns.sum())),
+            estimated_time_s=float(times.sum()),
+            time_floor_s=time_floor_s(route.sweep.sweepable_m2, tool_width, model),
+            lowest_clearance_m=float(distances.min()),
+            too_close_m=land.too_close_m(local[:, :2], clearance_m, distances),
+            fillets=builder.fillets,
+            dubins_turns=builder.dubins_turns,
+            pivots=builder.pivots,
+            tightest_radius_m=float(radii.min()) if len(radii) else None,
+            sweepable_m2=float(sweepable.area),
+            swept_m2=swept,
+            swept_twice_m2=swept_twice,
+            corners_cleared=corners_cleared,
+            cells=cells,
+            revisits=sailed_metrics.revisits,
+            repetition_rate=sailed_metrics.repetition_rate,
+            boat_coverage=boat.progress(),
+            boat_repetition_rate=boat.repetition_rate(),
+            smoothing_time_s=self.smoothing_time_s,
+            measuring_time_s=time.perf_counter() - began,
+            tool_reach_m2=float(reach.area),
+            turning_time_s=float((times - lengths / model.speed_mps).sum()),
+        )
 
 
 def _smooth(route, lake_map, model):

@@ -59,8 +59,8 @@ def test_auto_keeps_lanes_along_x_where_they_sail_in_less_time_per_m2():
          along_y.route.sweep.swept_m2),
         (0.0, pytest.approx(along_x.sailed.estimated_time_s, rel=1e-12),
          along_x.route.sweep.swept_m2)]
-    assert plan.candidates[0].seconds < plan.comparison_s < sum(
-        c.seconds for c in plan.candidates)
+    # The kept path is measured as it was made to compare: comparing cost the other angle.
+    assert plan.comparison_s == plan.candidates[0].seconds > 0.0
     assert plan.angle_reason('x').startswith('auto: the estimate chose 90 deg, but lanes along x')
     assert plan.describe_choice().startswith(
         f"compared the estimate's angle with lanes along x (90 deg "
@@ -75,7 +75,7 @@ def test_auto_keeps_the_estimates_angle_where_it_sails_in_less_time_per_m2():
     assert plan.angle_deg == plan.chosen.angle_deg == 90.0
     assert seconds_per_m2(plan) < seconds_per_m2(along_x)
     assert plan.shift_cells == plan.chosen.shift_cells
-    assert plan.candidates[1].seconds < plan.comparison_s
+    assert plan.comparison_s == plan.candidates[1].seconds > 0.0
 
 
 def test_an_angle_whose_grid_refuses_the_start_gives_way_to_the_other():
