@@ -200,10 +200,11 @@ def shortest_path(water, start, goal, connectivity=4, check=None):
 
     scipy's Dijkstra runs on the allowed moves inside a window around the two cells, widened
     by a margin that doubles until the path found is provably shortest: a path that left the
-    window would have to travel at least the margin out and back, so a path found inside it no
-    longer than twice the margin is shortest over the whole grid.  The cost is therefore about
-    the area the path's length spans, not the lake's.  None when ``goal`` cannot be reached.
-    ``check``, when given, is called before each window's search and may raise to abandon it.
+    window would cross one of its open sides (``_exit_length``), so a path found inside it no
+    longer than the shortest way out and on to the goal is shortest over the whole grid.  The
+    cost is therefore about the area the path's length spans, not the lake's.  None when
+    ``goal`` cannot be reached.  ``check``, when given, is called before each window's search
+    and may raise to abandon it.
     """
     water = np.asarray(water, dtype=bool)
     height, width = water.shape
@@ -225,8 +226,35 @@ def shortest_path(water, start, goal, connectivity=4, check=None):
         if path is not None:
             steps = np.diff(np.asarray(path), axis=0)
             length = float(np.hypot(steps[:, 0], steps[:, 1]).sum())
-            if whole_grid or length <= 2 * margin:
+            if whole_grid or length <= _exit_length(
+                    start, goal, (low_x, high_x, low_y, high_y), (width, height)):
                 return [(x + low_x, y + low_y) for x, y in path]
         elif whole_grid:
             return None
         margin *= 2
+
+
+def _exit_length(start, goal, window, shape):
+    """
+    Return a lower bound on the length of a path from ``start`` to ``goal`` that leaves a window.
+
+    Such a path steps from a cell of the window (x in [low_x, high_x), y in [low_y, high_y))
+    to one outside, so it crosses one of the window's sides that are not the grid's edge: the
+    line half a cell beyond its outer cells' centres.  No path through a point of a line is
+    shorter than the straight way from ``start`` to the goal mirrored in it, and a grid path is
+    no shorter than the straight line through its cells' centres.  The bound is at least twice
+    the window's margin around the two cells, so it accepts every path the margin did.
+    """
+    (start_x, start_y), (goal_x, goal_y) = start, goal
+    low_x, high_x, low_y, high_y = window
+    width, height = shape
+    bounds = [math.inf]
+    if low_x > 0:
+        bounds.append(math.hypot(start_x + goal_x - 2 * (low_x - 0.5), start_y - goal_y))
+    if high_x < width:
+        bounds.append(math.hypot(2 * (high_x - 0.5) - start_x - goal_x, start_y - goal_y))
+    if low_y > 0:
+        bounds.append(math.hypot(start_x - goal_x, start_y + goal_y - 2 * (low_y - 0.5)))
+    if high_y < height:
+        bounds.append(math.hypot(start_x - goal_x, 2 * (high_y - 0.5) - start_y - goal_y))
+    return min(bounds)

@@ -3,7 +3,7 @@
 import math
 
 from lake_coverage.search import (
-    astar, heuristic, shortest_path, step_is_allowed, steps_for, WaterGraph)
+    _exit_length, astar, heuristic, shortest_path, step_is_allowed, steps_for, WaterGraph)
 import numpy as np
 import pytest
 
@@ -123,6 +123,42 @@ def test_shortest_path_is_as_short_as_astar_and_valid_on_random_grids():
             for (x0, y0), (x1, y1) in zip(path, path[1:]):
                 assert max(abs(x1 - x0), abs(y1 - y0)) == 1
                 assert step_is_allowed(water, x0, y0, x1 - x0, y1 - y0)
+
+
+def test_shortest_path_is_as_short_as_astar_across_large_grids_of_few_obstacles():
+    # Long paths past few obstacles: accepted in windows smaller than the lake, by the bound on
+    # the way out of the window, and still as short as A* over the whole grid.
+    generator = np.random.default_rng(5)
+    for trial in range(12):
+        water = np.ones((150, 200), dtype=bool)
+        for x, y, size in generator.integers(0, [200, 150, 30], size=(8, 3)):
+            water[y:y + size, x:x + 3] = False
+        ys, xs = np.nonzero(water)
+        first, last = generator.integers(len(xs), size=2)
+        start, goal = (int(xs[first]), int(ys[first])), (int(xs[last]), int(ys[last]))
+        windows = []
+        path = shortest_path(water, start, goal, 8, check=lambda: windows.append(1))
+        reference = astar(water, start, goal, 8)
+        assert path_length(path) == pytest.approx(path_length(reference))
+        assert path[0] == start and path[-1] == goal and len(windows) >= 1
+
+
+def test_a_straight_way_across_open_water_is_proved_shortest_in_the_first_window():
+    water = np.ones((60, 200), dtype=bool)
+    windows = []
+    path = shortest_path(water, (50, 30), (150, 30), 8, check=lambda: windows.append(1))
+    # The first window reaches 16 cells round the two: leaving it takes at least
+    # hypot(100, 33) = 105.3 cells, more than the 100 of the straight way.
+    assert path_length(path) == 100.0 and len(windows) == 1
+
+
+def test_the_way_out_of_a_window_is_bounded_by_the_goal_mirrored_in_its_open_sides():
+    # Window x in [3, 11), y in [2, 9) of a 20 x 20 grid; start (5, 5), goal (8, 5).  Mirrored
+    # in x = 2.5 and x = 10.5 the goal is 8 away; in y = 1.5 and y = 8.5, sqrt(3^2 + 7^2).
+    assert _exit_length((5, 5), (8, 5), (3, 11, 2, 9), (20, 20)) == math.hypot(3, 7)
+    # The grid's own edges are no way out: with y from 0 to its height 9, only the x sides.
+    assert _exit_length((5, 5), (8, 5), (3, 11, 0, 9), (20, 9)) == 8.0
+    assert _exit_length((5, 5), (8, 5), (0, 20, 0, 20), (20, 20)) == math.inf
 
 
 def test_shortest_path_widens_its_window_for_a_long_way_round():
