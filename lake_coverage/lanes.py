@@ -30,8 +30,12 @@ CANDIDATE_ANGLES_DEG = tuple(range(0, 180, 5))
 #: apart than the tool width, and the lanes counted scaled up to the tool width.
 SAMPLES_PER_ANGLE = 250_000
 #: The second round (each shortlisted angle on its own coverage grid) runs on maps of at most
-#: this many cells; larger maps are chosen for on the first round alone.
-MEASURED_MAX_CELLS = 4_000_000
+#: this many cells; larger maps are chosen for on the first round alone.  There a turned angle
+#: took 2.65 s to measure on 4,000,000 cells, about as long as planning the lake, and what it
+#: sees shrinks with the lake: on the benchmark's maps of more than 1,000,000 cells the two
+#: rounds' time per square metre of a turned angle differed by at most 0.71 %, against the
+#: TURN_GAIN a turned angle must win by (up to 6.8 % on the small lakes).
+MEASURED_MAX_CELLS = 1_000_000
 #: A turned grid loses and gains cells along the shore: turn only for a clear gain, this
 #: share of the best axis-aligned estimate.
 TURN_GAIN = 0.03
@@ -228,7 +232,9 @@ def choose_angle(lake_map, boat=None, model=None, candidates=CANDIDATE_ANGLES_DE
     time per square metre swept wins, but a turned angle only when it sweeps at least
     ``AREA_KEPT`` of the best axis angle's area and beats its time per square metre by
     ``TURN_GAIN``.  A lane turn is taken as a half circle at the path's turning radius, or two
-    quarter pivots at the yaw rate, whichever is slower.
+    quarter pivots at the yaw rate, whichever is slower.  The turned angles are not measured
+    when the best axis angle's turns add less than ``TURN_GAIN`` to its sweep's time: then no
+    turned angle can win, whatever its lanes.
     """
     boat = (boat or BoatGeometry()).resolved(lake_map.resolution)
     model = (model or BoatModel()).resolved(boat.tool_width_m)
@@ -254,8 +260,8 @@ def choose_angle(lake_map, boat=None, model=None, candidates=CANDIDATE_ANGLES_DE
                     if estimate.angle_deg in (0.0, 90.0)}
         measured.update((estimate.angle_deg, estimate) for estimate in turned[:shortlist])
         shortlist = 0
-    for angle in ([0.0, 90.0] if shortlist else []) + [
-            estimate.angle_deg for estimate in turned[:shortlist]]:
+
+    def measure(angle):
         # A turned grid is tried at up to four shifts across the lanes: where the outermost
         # lanes fall against the shore decides what they sweep.
         shifts = [0] if _axis_quarter_turns(angle) is not None else \
@@ -271,6 +277,19 @@ def choose_angle(lake_map, boat=None, model=None, candidates=CANDIDATE_ANGLES_DE
             if angle not in measured or (estimate.seconds_per_m2, -estimate.area_m2) < \
                     (measured[angle].seconds_per_m2, -measured[angle].area_m2):
                 measured[angle] = estimate
+    if shortlist:
+        measure(0.0)
+        measure(90.0)
+        axis = [measured[angle] for angle in (0.0, 90.0) if angle in measured]
+        # No estimate's time per square metre is below the sweep's own, 1 / (speed x tool
+        # width): its lanes' turns only add to it.  When the best axis angle is within
+        # TURN_GAIN of that, no turned angle can win, so none is measured (on the largest
+        # lakes each takes seconds).
+        floor = 1.0 / (model.speed_mps * boat.tool_width_m)
+        if axis and min(estimate.seconds_per_m2 for estimate in axis) \
+                * (1.0 - TURN_GAIN) > floor:
+            for estimate in turned[:shortlist]:
+                measure(estimate.angle_deg)
     axis = [measured[angle] for angle in (0.0, 90.0) if angle in measured]
     if not axis:
         return _estimate(0.0, np.zeros((1, 1), dtype=bool), boat.tool_width_m, turn_time,

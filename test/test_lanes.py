@@ -91,6 +91,27 @@ def test_lanes_along_a_lake_at_40_degrees_are_chosen_and_sail_faster():
     assert along.too_close_m == 0.0
 
 
+def test_turned_angles_are_not_measured_where_none_can_win():
+    # 200 lanes of 600 m: their 6 s turns add 1.5 % to the sweep's time, so no turned angle can
+    # beat lanes along x by TURN_GAIN, 3 %, however few its lanes.
+    lake_map = lake_from(shapely.box(5, 5, 605, 205), 610, 210)
+    model = BoatModel().resolved(1.0)
+    floor = 1.0 / (model.speed_mps * 1.0)
+    chosen, estimates = lanes.choose_angle(lake_map)
+    assert chosen.angle_deg == 0.0 and chosen.on_grid
+    assert chosen.seconds_per_m2 * (1.0 - lanes.TURN_GAIN) < floor
+    assert all(estimate.seconds_per_m2 > floor for estimate in estimates)
+    assert {estimate.angle_deg for estimate in estimates if estimate.on_grid} == {0.0, 90.0}
+    # Measured as the second round would have, the three fastest turned angles lose.
+    turned = sorted((estimate for estimate in estimates if estimate.angle_deg % 90.0),
+                    key=lambda estimate: estimate.seconds_per_m2)[:3]
+    for estimate in turned:
+        grid = lanes.build_coverage_grid(lanes.aligned_map(lake_map, estimate.angle_deg),
+                                         BoatGeometry().resolved(1.0))
+        measured = lanes._estimate(estimate.angle_deg, grid.navigable, 1.0, 6.0, 1.5, True)
+        assert measured.seconds_per_m2 >= chosen.seconds_per_m2 * (1.0 - lanes.TURN_GAIN)
+
+
 def test_the_paper_lake_keeps_its_axis_lanes_and_0_revisits():
     lake_map = load_map(PAPER_LAKE_YAML)
     chosen, _ = lanes.choose_angle(lake_map)
