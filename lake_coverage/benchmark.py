@@ -146,9 +146,9 @@ class Result:
     pivoting: object = None
     #: The lanes' angle from the map's x axis, degrees (``lanes.align_lanes``).
     lane_angle_deg: float = 0.0
-    #: With the lane angle auto: seconds that comparing two angles added
-    #: (``sailed_plan.SailedPlan.comparison_s``); 0 when one angle was planned.
-    angle_comparison_s: float = 0.0
+    #: Seconds spent on the lanes' angle: the estimate (auto), the map resampled on the lanes'
+    #: grid, and any second angle planned to compare (``SailedPlan.angle_time_s``).
+    angle_time_s: float = 0.0
 
     @property
     def time_s(self):
@@ -194,7 +194,6 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
     results = []
     for name, build in lakes:
         try:
-            comparison_s = 0.0
             if lane_angle_deg is None:
                 # The angle is that which auto keeps for the sailed planner: planned and
                 # sailed at the estimate's angle and, if that is turned, along x too.  The kept
@@ -203,9 +202,12 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
                                        lambda grid_map: None, connectivity, boat, model,
                                        measure=False)
                 lake_map, angle = chosen.lanes_map, chosen.angle_deg
-                comparison_s = chosen.comparison_s
+                angle_s = chosen.angle_time_s
             else:
-                lake_map, angle, _ = align_lanes(build(), lane_angle_deg, boat, model)
+                lake_map = build()
+                began = time.perf_counter()
+                lake_map, angle, _ = align_lanes(lake_map, lane_angle_deg, boat, model)
+                angle_s = time.perf_counter() - began
             grid = build_coverage_grid(lake_map, boat)
             require_sweepable(grid, lake_map.water)
             navigable = grid.navigable
@@ -230,7 +232,7 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
                             times, peak, sweep=route.sweep,
                             preparation_s=[route.preparation_time_s for route in routes],
                             lane_angle_deg=angle,
-                            angle_comparison_s=comparison_s if planner in sail else 0.0)
+                            angle_time_s=angle_s if planner in sail else 0.0)
             if planner in sail:
                 # Only the figures are kept: the poses and cells of every lake would swell this
                 # process, and with it the peak memory measured in the processes it forks.
@@ -373,7 +375,7 @@ def sailing_table(results):
             f'{pivoting.swept_coverage:.2%}', f'{sailed.swept_coverage_bound:.2%}',
             f'{sailed.swept_twice_m2:,.0f}',
             f'{sailed.smoothing_time_s:.2f}', f'{sailed.measuring_time_s:.2f}',
-            f'{result.lane_angle_deg:g}', f'{result.angle_comparison_s:.2f}'])
+            f'{result.lane_angle_deg:g}', f'{result.angle_time_s:.2f}'])
     return _table(['lake', 'planner', 'time (s)', 'time pivoting (s)', 'floor (s)',
                    'time / floor', 'of it turning (s)', 'route turning (deg)',
                    'sailed turning (deg)', 'fillets / Dubins / pivots', 'corners cleared',
@@ -381,7 +383,7 @@ def sailing_table(results):
                    'too close (m)', 'swept coverage', 'swept pivoting', 'tool reach',
                    'swept twice (m2)',
                    'smoothing (s)', 'measuring (s)', 'lane angle (deg)',
-                   'other angle (s)'],
+                   'lane angle (s)'],
                   rows)
 
 
@@ -431,7 +433,7 @@ def sailing_targets(results, million=1_000_000):
     big = [result for result in sailed if result.reachable >= million]
     if big:
         def smoothed_s(result):
-            return result.time_s + result.sailed.smoothing_time_s + result.angle_comparison_s
+            return result.time_s + result.sailed.smoothing_time_s + result.angle_time_s
 
         slowest = max(big, key=lambda result: smoothed_s(result) / result.reachable)
         per_million = smoothed_s(slowest) / slowest.reachable * million
@@ -439,8 +441,7 @@ def sailing_targets(results, million=1_000_000):
             f'planning and smoothing at most 3 s per {million:,} reachable cells',
             f'{per_million:.2f} s per million ({slowest.lake}: {slowest.time_s:.2f} s planning '
             f'+ {slowest.sailed.smoothing_time_s:.2f} s smoothing'
-            + (f' + {slowest.angle_comparison_s:.2f} s comparing lane angles'
-               if slowest.angle_comparison_s else '')
+            + f' + {slowest.angle_time_s:.2f} s on the lane angle'
             + f'; measuring the path took {slowest.sailed.measuring_time_s:.2f} s more)',
             per_million <= 3.0))
     return checks

@@ -487,10 +487,11 @@ def command_bench(arguments):
         'lake once, interpreter and map included.  Lanes: '
         + ('along x (--lane-angle 0)' if lane_angle == 0 else
            "auto on each lake (--lane-angle auto): the estimate's angle or, where that is "
-           'turned and sails in more time per m2 swept, along x (the "other angle" column is '
-           'the time comparing the two added)'
+           'turned and sails in more time per m2 swept, along x'
            if lane_angle is None else f'at {lane_angle:g} degrees (--lane-angle)')
-        + "; every planner plans each lake on its lanes' grid." + boat_line,
+        + "; every planner plans each lake on its lanes' grid (the \"lane angle (s)\" column: "
+        'the estimate, the comparison and the map resampled on that grid, counted as '
+        'planning).' + boat_line,
         '## Targets\n\n' + benchmark.targets_table(
             benchmark.targets(results, ours, baseline)),
         '## Every planner on every lake\n\n' + benchmark.results_table(results),

@@ -9,6 +9,11 @@ found 3 of 10 turned lakes slower, by up to 7.4 %).  So when the estimate turns 
 lake is planned and sailed along x too, and the path of the least estimated time per square
 metre swept is kept: the estimate's own measure, now of the sailed paths.  Where the estimate's
 angle sweeps more water its path may take longer and still be kept.
+
+Comparing plans the lake twice.  It runs where the first plan has at most
+``COMPARED_MAX_CELLS`` reachable cells; on larger lakes the estimate alone decides, so that
+planning stays within its time (the estimate's three wrong angles on the benchmark were on
+lakes of under 30,000 cells).
 """
 
 from dataclasses import dataclass, field
@@ -20,6 +25,10 @@ from lake_coverage.errors import PlanningInputError
 from lake_coverage.lanes import align_lanes, aligned_map
 from lake_coverage.planning import plan_coverage
 from lake_coverage.sailing import sail_route, smooth_route
+
+#: Lanes along x are planned as well only when the estimate's angle planned at most this many
+#: reachable cells: a second plan of 500,000 cells and its path take about 1.5 s.
+COMPARED_MAX_CELLS = 500_000
 
 
 @dataclass
@@ -53,6 +62,8 @@ class SailedPlan:
     :ivar route: the ``route.CoverageRoute`` on ``lanes_map``.
     :ivar sailed: the ``sailing.SailedPath`` of ``route``, or None when not measured.
     :ivar candidates: the angles planned, the kept one included, in the order tried.
+    :ivar aligning_s: wall seconds of ``lanes.align_lanes``: the estimate (with ``auto``) and
+        the map resampled on the lanes' grid.
     """
 
     lanes_map: object
@@ -61,6 +72,12 @@ class SailedPlan:
     route: object
     sailed: object
     candidates: list = field(default_factory=list)
+    aligning_s: float = 0.0
+
+    @property
+    def angle_time_s(self):
+        """Return the wall seconds spent on the lanes' angle: aligning, and comparing."""
+        return self.aligning_s + self.comparison_s
 
     @property
     def shift_cells(self):
@@ -90,12 +107,17 @@ class SailedPlan:
                     + ('which was refused; lanes along x' if refused else
                        'but lanes along x sail in less time per m2 swept'))
         return (f'auto: {chosen.lanes} lanes, the least estimated time per m2 swept '
-                '(lake_coverage.lanes.choose_angle)')
+                f'(lake_coverage.lanes.choose_angle, {self.aligning_s:.2f} s)')
 
     def describe_choice(self):
-        """Return a line on how the angle was kept, or '' when only one was planned."""
+        """Return a line on how the angle was kept, or '' when it was not compared."""
         if len(self.candidates) < 2:
-            return ''
+            if self.chosen is None or self.angle_deg == 0.0:
+                return ''
+            return (f'lanes along x were not planned to compare: '
+                    f'{self.route.metrics.reachable_water_cells:,} reachable cells, over the '
+                    f'{COMPARED_MAX_CELLS:,} that comparing is kept to '
+                    '(lake_coverage.sailed_plan.COMPARED_MAX_CELLS)')
         tried = ', '.join(
             f'{c.angle_deg:g} deg ' + (f'{c.estimated_time_s:,.1f} s' if c.refused is None
                                        else f'refused: {c.refused}')
@@ -119,7 +141,8 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
         the default start); it may raise PlanningInputError.
     :param model: a ``boat_model.BoatModel``; its estimate decides between angles.
     :param measure: False leaves ``sailed`` None, for a caller that needs only the route: one
-        angle is then only planned.
+        angle is then only planned.  Lanes along x are compared only while the estimate's
+        route has at most ``COMPARED_MAX_CELLS`` reachable cells.
     :raises PlanningInputError: as ``plan_coverage`` does; with ``auto``, that of the
         estimate's angle when lanes along x are refused as well.
     :raises PlanningCancelled: when ``should_stop`` returns True.
@@ -131,14 +154,19 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
                              should_stop=should_stop, boat=boat,
                              refuse_isolated_start=refuse_isolated_start)
 
+    began = time.perf_counter()
     lanes_map, angle, chosen = align_lanes(lake_map, lane_angle_deg, boat, model, should_stop)
-    if chosen is None or angle == 0.0:
-        began = time.perf_counter()
-        route = planned(lanes_map)
+    aligning_s = time.perf_counter() - began
+
+    def alone(route, began):
+        # The one angle planned: its path is made only to be measured.
         sailed = sail_route(route, lanes_map, model) if measure else None
         return SailedPlan(lanes_map, angle, chosen, route, sailed, [Candidate(
             angle, sailed.estimated_time_s if measure else None, route.sweep.swept_m2,
-            seconds=time.perf_counter() - began)])
+            seconds=time.perf_counter() - began)], aligning_s)
+    if chosen is None or angle == 0.0:
+        began = time.perf_counter()
+        return alone(planned(lanes_map), began)
     candidates, paths = [], {}
     refusal = None
     for angle_deg in (angle, 0.0):
@@ -146,6 +174,8 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
         grid_map = lanes_map if angle_deg == angle else aligned_map(lake_map, 0.0)
         try:
             route = planned(grid_map)
+            if angle_deg == angle and route.metrics.reachable_water_cells > COMPARED_MAX_CELLS:
+                return alone(route, began)
             path = smooth_route(route, grid_map, model)
         except PlanningInputError as error:
             refusal = refusal or error
@@ -160,7 +190,7 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
         raise refusal
     grid_map, path = paths[kept.angle_deg]
     return SailedPlan(grid_map, kept.angle_deg, chosen, path.route,
-                      path.measured() if measure else None, candidates)
+                      path.measured() if measure else None, candidates, aligning_s)
 
 
 def _seconds_per_m2(candidate):

@@ -157,7 +157,7 @@ def test_bench_plans_every_lake_on_the_lanes_grid_of_its_lane_angle():
         along_y.sailed.estimated_time_s / along_y.sailed.swept_m2
     chosen, = benchmark.run(lakes, [DEFAULT_PLANNER], repeat=1, lane_angle_deg=None,
                             sail=(DEFAULT_PLANNER,))
-    assert chosen.lane_angle_deg == 0.0 and chosen.angle_comparison_s > 0.0
+    assert chosen.lane_angle_deg == 0.0 and chosen.angle_time_s > 0.0
     assert chosen.sailed.estimated_time_s == along_x.sailed.estimated_time_s
 
 

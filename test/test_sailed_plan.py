@@ -4,7 +4,7 @@ from pathlib import Path
 import subprocess
 import sys
 
-from lake_coverage import benchmark
+from lake_coverage import benchmark, sailed_plan
 from lake_coverage.boat_model import BoatModel
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.lanes import aligned_map, choose_angle
@@ -76,6 +76,23 @@ def test_auto_keeps_the_estimates_angle_where_it_sails_in_less_time_per_m2():
     assert seconds_per_m2(plan) < seconds_per_m2(along_x)
     assert plan.shift_cells == plan.chosen.shift_cells
     assert plan.comparison_s == plan.candidates[1].seconds > 0.0
+
+
+def test_lanes_along_x_are_not_planned_to_compare_on_a_lake_over_the_limit(monkeypatch):
+    lake_map = LAKES['tall-pond-40x90']()
+    along_y = plan_and_sail(lake_map, 90.0, DEFAULT_PLANNER, default_start)
+    monkeypatch.setattr(sailed_plan, 'COMPARED_MAX_CELLS', 1439)
+    plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, default_start)
+    # The estimate's 90 degrees stand, though lanes along x sail this lake in less time.
+    assert plan.angle_deg == 90.0 and [c.angle_deg for c in plan.candidates] == [90.0]
+    assert plan.sailed.estimated_time_s == along_y.sailed.estimated_time_s
+    assert plan.comparison_s == 0.0 and plan.angle_time_s == plan.aligning_s > 0.0
+    assert plan.describe_choice() == (
+        'lanes along x were not planned to compare: 1,440 reachable cells, over the 1,439 that '
+        'comparing is kept to (lake_coverage.sailed_plan.COMPARED_MAX_CELLS)')
+    monkeypatch.setattr(sailed_plan, 'COMPARED_MAX_CELLS', 1440)
+    assert plan_and_sail(lake_map, None, DEFAULT_PLANNER, default_start,
+                         measure=False).angle_deg == 0.0
 
 
 def test_an_angle_whose_grid_refuses_the_start_gives_way_to_the_other():
