@@ -370,32 +370,43 @@ class CellTour:
         """
         improved = False
         index = 1
+        tour = None
         while index + length <= len(order):
             count = len(order)
+            if tour is None:
+                # The tour's entries, exits and steps, gathered again only after a move.
+                exit_x = self.exit_x[order, modes]
+                exit_y = self.exit_y[order, modes]
+                entry_x = self.entry_x[order, modes]
+                entry_y = self.entry_y[order, modes]
+                steps = self.distance(exit_x[:-1], exit_y[:-1], entry_x[1:], entry_y[1:])
+                # Cell p is followed by the entry at p + 1, over the step it replaces; the last
+                # cell by nothing.  The stretch's own ``before`` is set, and restored, below.
+                following_x = np.append(entry_x[1:], 0.0)
+                following_y = np.append(entry_y[1:], 0.0)
+                replaced = np.append(steps, 0.0)
+                joined = np.arange(count) < count - 1
+                tour = True
             stretch = slice(index, index + length)
             head, tail = order[index], order[index + length - 1]
             head_mode, tail_mode = modes[index], modes[index + length - 1]
             before = index - 1
             after = index + length
-            exit_x = self.exit_x[order, modes]
-            exit_y = self.exit_y[order, modes]
-            entry_x = self.entry_x[order, modes]
-            entry_y = self.entry_y[order, modes]
             # What taking the stretch out saves.
-            removed = self.distance(exit_x[before], exit_y[before], entry_x[index],
-                                    entry_y[index])
+            removed = steps[before]
             bridge = 0.0
             if after < count:
-                removed = removed + self.distance(exit_x[index + length - 1],
-                                                  exit_y[index + length - 1],
-                                                  entry_x[after], entry_y[after])
+                removed = removed + steps[index + length - 1]
                 bridge = self.distance(exit_x[before], exit_y[before], entry_x[after],
                                        entry_y[after])
             saving = removed - bridge
-            # Where to put it: between cell j and j + 1 of the tour without it.
-            rest = np.concatenate([np.arange(0, index), np.arange(after, count)])
-            rest_next = np.append(rest[1:], -1)
-            joined = rest_next >= 0
+            # Where to put it: after cell p of the tour without it, so before the cell that
+            # then follows p: p + 1, or for p = before the cell after the stretch.
+            if after < count:
+                following_x[before], following_y[before] = entry_x[after], entry_y[after]
+                replaced[before] = bridge
+            else:
+                joined[before] = False
             options = []
             forwards = (self.entry_x[head, head_mode], self.entry_y[head, head_mode],
                         self.exit_x[tail, tail_mode], self.exit_y[tail, tail_mode])
@@ -404,15 +415,14 @@ class CellTour:
             backwards = (self.entry_x[tail, tail_back], self.entry_y[tail, tail_back],
                          self.exit_x[head, head_back], self.exit_y[head, head_back])
             for in_x, in_y, out_x, out_y in (forwards, backwards):
-                added = self.distance(exit_x[rest], exit_y[rest], in_x, in_y)
-                later = np.zeros(len(rest))
-                later[joined] = (self.distance(out_x, out_y, entry_x[rest_next[joined]],
-                                               entry_y[rest_next[joined]])
-                                 - self.distance(exit_x[rest[joined]], exit_y[rest[joined]],
-                                                 entry_x[rest_next[joined]],
-                                                 entry_y[rest_next[joined]]))
+                added = self.distance(exit_x, exit_y, in_x, in_y)
+                later = np.where(joined, self.distance(out_x, out_y, following_x, following_y)
+                                 - replaced, 0.0)
                 options.append(added + later)
+            following_x[before], following_y[before] = entry_x[index], entry_y[index]
+            replaced[before], joined[before] = steps[before], True
             cost = np.minimum(options[0], options[1])
+            cost[stretch] = np.inf
             best = int(np.argmin(cost))
             if saving - cost[best] > 0.5:
                 flipped = options[1][best] < options[0][best]
@@ -422,11 +432,13 @@ class CellTour:
                     cells = cells[::-1]
                 kept_order = np.concatenate([order[:index], order[after:]])
                 kept_modes = np.concatenate([modes[:index], modes[after:]])
-                position = best + 1
+                # ``best`` counts the stretch's cells when it lies beyond them.
+                position = (best if best < index else best - length) + 1
                 order = np.concatenate([kept_order[:position], cells, kept_order[position:]])
                 modes = np.concatenate([kept_modes[:position], cell_modes,
                                         kept_modes[position:]])
                 improved = True
+                tour = None
             index += 1
         return improved, order, modes
 
@@ -434,18 +446,22 @@ class CellTour:
         """Apply improving reversals of order[i + 1 .. j]; return whether any was found."""
         improved = False
         count = len(order)
+        gathered = False
         for index in range(count - 1):
-            exit_x = self.exit_x[order, modes]
-            exit_y = self.exit_y[order, modes]
-            entry_x = self.entry_x[order, modes]
-            entry_y = self.entry_y[order, modes]
-            reversed_modes = self.reversed_mode[order, modes]
-            # Reversed, cell j is entered where it used to be left, and cell i + 1 left where it
-            # used to be entered.
-            new_entry_x = self.entry_x[order, reversed_modes]
-            new_entry_y = self.entry_y[order, reversed_modes]
-            new_exit_x = self.exit_x[order, reversed_modes]
-            new_exit_y = self.exit_y[order, reversed_modes]
+            if not gathered:
+                # Gathered again only after a reversal.
+                exit_x = self.exit_x[order, modes]
+                exit_y = self.exit_y[order, modes]
+                entry_x = self.entry_x[order, modes]
+                entry_y = self.entry_y[order, modes]
+                reversed_modes = self.reversed_mode[order, modes]
+                # Reversed, cell j is entered where it used to be left, and cell i + 1 left
+                # where it used to be entered.
+                new_entry_x = self.entry_x[order, reversed_modes]
+                new_entry_y = self.entry_y[order, reversed_modes]
+                new_exit_x = self.exit_x[order, reversed_modes]
+                new_exit_y = self.exit_y[order, reversed_modes]
+                gathered = True
             ends = np.arange(index + 1, count)
             old = self.distance(exit_x[index], exit_y[index], entry_x[index + 1],
                                 entry_y[index + 1])
@@ -469,4 +485,5 @@ class CellTour:
                 modes[stretch] = reversed_modes[stretch][::-1]
                 order[stretch] = order[stretch][::-1]
                 improved = True
+                gathered = False
         return improved
