@@ -94,17 +94,21 @@ def aligned_map(lake_map, angle_deg, shift_cells=0):
     new_width = int(math.ceil((along.max() - along.min()) / resolution - 1e-9))
     new_height = int(math.ceil((across.max() - across.min()) / resolution - 1e-9)) + shift
     corner = along.min() * u + (across.min() - shift * resolution) * v
-    rows, columns = np.indices((new_height, new_width))
-    centres = corner + ((columns.ravel() + 0.5) * resolution)[:, None] * u \
-        + ((rows.ravel() + 0.5) * resolution)[:, None] * v
-    cells = np.floor(centres / resolution).astype(np.int64)
-    inside = (cells[:, 0] >= 0) & (cells[:, 0] < width) & (cells[:, 1] >= 0) \
-        & (cells[:, 1] < height)
-    occupancy = np.full(len(centres), OCCUPIED, dtype=np.int8)
-    occupancy[inside] = lake_map.occupancy[cells[inside, 1], cells[inside, 0]]
+    if quarter_turns is not None:
+        # The turned grid's cells are the map's, turned: sampling them would find the same.
+        occupancy = np.ascontiguousarray(np.rot90(lake_map.occupancy, quarter_turns))
+    else:
+        rows, columns = np.indices((new_height, new_width))
+        centres = corner + ((columns.ravel() + 0.5) * resolution)[:, None] * u \
+            + ((rows.ravel() + 0.5) * resolution)[:, None] * v
+        cells = np.floor(centres / resolution).astype(np.int64)
+        inside = (cells[:, 0] >= 0) & (cells[:, 0] < width) & (cells[:, 1] >= 0) \
+            & (cells[:, 1] < height)
+        occupancy = np.full(len(centres), OCCUPIED, dtype=np.int8)
+        occupancy[inside] = lake_map.occupancy[cells[inside, 1], cells[inside, 0]]
+        occupancy = occupancy.reshape(new_height, new_width)
     origin_x, origin_y = grid_to_map(corner[None, :], lake_map.origin)[0]
     origin = (float(origin_x), float(origin_y), float(lake_map.origin[2] + theta))
-    occupancy = occupancy.reshape(new_height, new_width)
     if quarter_turns is not None and lake_map.shore is None:
         return LakeMap(occupancy, resolution, origin)
     # The map's water: its water squares, and inside its surveyed shoreline when it has one
