@@ -652,9 +652,9 @@ class _PathBuilder:
         fits = [index for index, (first, last) in enumerate(groups)
                 if turns[index] is None and first == last and angles[first - 1] < math.pi - 1e-6
                 and tangents[first - 1] <= min(lend[first - 1], lend[first]) + _SLACK_M]
-        arcs = [_fillet(corners[groups[i][0]], headings[groups[i][0] - 1],
-                        headings[groups[i][0]], self.radius, tangents[groups[i][0] - 1],
-                        self.spacing) for i in fits]
+        at = np.array([groups[i][0] for i in fits], dtype=np.int64)
+        arcs = _fillets(corners[at], headings[at - 1], headings[at], self.radius,
+                        tangents[at - 1], self.spacing) if fits else []
         for index, arc, ok in zip(fits, arcs, self._sailable(arcs)):
             if ok:
                 turns[index] = arc
@@ -728,31 +728,51 @@ class _PathBuilder:
         return np.array(poses)
 
 
-def _fillet(corner, heading_in, heading_out, radius, tangent, spacing):
+def _fillets(corners, headings_in, headings_out, radius, tangents, spacing):
     """
-    Return poses along the fillet of ``radius`` tangent to both legs of a corner.
+    Return, for each corner, the poses along the fillet of ``radius`` tangent to both legs.
 
     The polyline is the arc's circumscribed polygon: each of its pieces is tangent to the arc,
     so no point of it comes nearer the arc's centre than ``radius`` (an inscribed polygon's
     chords would, and a fillet round a land corner would lose the clearance between them).  Its
     vertices are at most ``spacing`` apart, and each piece turns no tighter than ``radius``.
+    All the corners at once: one at a time, the arithmetic of a few poses cost less than the
+    calls that did it.
+
+    :param corners: (N, 2) corner points; ``headings_in``, ``headings_out`` and ``tangents``
+        (the distance from each corner to the arc's tangent points) have N each.
+    :returns: a list of N arrays (pieces + 2, 3) of x, y, yaw: the tangent points and between
+        them the polygon's vertices.
     """
-    turn = float(wrap_angle(heading_out - heading_in))
-    side = math.copysign(1.0, turn)
-    start = corner - tangent * np.array([math.cos(heading_in), math.sin(heading_in)])
-    end = corner + tangent * np.array([math.cos(heading_out), math.sin(heading_out)])
-    centre = start + radius * side * np.array([-math.sin(heading_in), math.cos(heading_in)])
+    turns = wrap_angle(headings_out - headings_in)
+    sides = np.copysign(1.0, turns)
+    along_in = np.column_stack([np.cos(headings_in), np.sin(headings_in)])
+    along_out = np.column_stack([np.cos(headings_out), np.sin(headings_out)])
+    starts = corners - tangents[:, None] * along_in
+    ends = corners + tangents[:, None] * along_out
+    centres = starts + (radius * sides)[:, None] * np.column_stack([-along_in[:, 1],
+                                                                    along_in[:, 0]])
     # n tangent pieces of angle turn / n between the two tangent points; a middle piece is
     # 2 r tan(turn / 2n) long.
-    pieces = max(1, math.ceil(abs(turn) / (2.0 * math.atan(spacing / (2.0 * radius)))))
-    half_step = turn / (2 * pieces)
+    pieces = np.maximum(1, np.ceil(np.abs(turns) / (2.0 * math.atan(spacing / (2.0 * radius))))
+                        ).astype(np.int64)
+    half_steps = turns / (2 * pieces)
     # Vertex k is where the tangents at headings heading_in + k step and + (k + 1) step meet.
-    yaws = heading_in + (2 * np.arange(pieces) + 1) * half_step
-    reach = radius / math.cos(half_step)
-    xs = centre[0] + side * reach * np.sin(yaws)
-    ys = centre[1] - side * reach * np.cos(yaws)
-    middle = np.column_stack([xs, ys, yaws])
-    return np.vstack([[*start, heading_in], middle, [*end, heading_out]])
+    owner = np.repeat(np.arange(len(corners)), pieces)
+    first = np.cumsum(pieces) - pieces
+    k = np.arange(len(owner)) - first[owner]
+    yaws = headings_in[owner] + (2 * k + 1) * half_steps[owner]
+    reach = (sides * radius / np.cos(half_steps))[owner]
+    middle = np.column_stack([centres[owner, 0] + reach * np.sin(yaws),
+                              centres[owner, 1] - reach * np.cos(yaws), yaws])
+    poses = np.empty((len(owner) + 2 * len(corners), 3))
+    # Fillet i's rows: its start, its pieces' vertices, its end.
+    row_of_start = first + 2 * np.arange(len(corners))
+    poses[row_of_start, :2], poses[row_of_start, 2] = starts, headings_in
+    poses[row_of_start + pieces + 1, :2], poses[row_of_start + pieces + 1, 2] = \
+        ends, headings_out
+    poses[np.arange(len(owner)) + 2 * owner + 1] = middle
+    return np.split(poses, (row_of_start + pieces + 2)[:-1])
 
 
 def _dubins(space, begin, heading_in, end, heading_out, spacing, on_cells=None):

@@ -13,7 +13,7 @@ from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
 from lake_coverage.route import CoverageRoute, measure_route, measure_sweep
 from lake_coverage.sailing import (
-    LandClearance, sail_route, sailed_poses, sweepable_water, tool_reach)
+    _fillets, LandClearance, sail_route, sailed_poses, sweepable_water, tool_reach)
 import numpy as np
 import pytest
 import shapely
@@ -326,3 +326,32 @@ def test_no_route_visits_every_paper_lake_cell_once_without_passing_a_land_corne
     pond = {(x, y) for x in range(3) for y in range(2)}
     route, _ = search(strict_moves(pond), (0, 0))
     assert sorted(route) == sorted(pond) and route[0] == (0, 0)
+
+
+def test_fillets_of_many_corners_are_their_circumscribed_polygons_each():
+    # A left quarter turn at (10, 0) and a right turn of 120 degrees at (0, 5), radius 2,
+    # poses at most 1 m apart: a piece turns at most 2 atan(1 / 4) = 28.07 degrees, so 4 and 5
+    # pieces.
+    corners = np.array([[10.0, 0.0], [0.0, 5.0]])
+    tangent = 2.0 * math.tan(math.radians(60.0))
+    quarter, right = _fillets(corners, np.array([0.0, 0.0]),
+                              np.array([np.pi / 2, -2.0 * np.pi / 3]), 2.0,
+                              np.array([2.0, tangent]), 1.0)
+    assert quarter.shape == (4 + 2, 3) and right.shape == (5 + 2, 3)
+    # The quarter turn: from (8, 0) heading 0 to (10, 2) heading 90 degrees round (8, 2).
+    np.testing.assert_allclose(quarter[0], [8.0, 0.0, 0.0])
+    np.testing.assert_allclose(quarter[-1], [10.0, 2.0, np.pi / 2])
+    step = np.pi / 2 / 4
+    reach = 2.0 / np.cos(step / 2.0)
+    yaws = (2 * np.arange(4) + 1) * step / 2.0
+    np.testing.assert_allclose(quarter[1:-1], np.column_stack(
+        [8.0 + reach * np.sin(yaws), 2.0 - reach * np.cos(yaws), yaws]), atol=1e-12)
+    # The right turn starts a tangent before its corner and turns round (-3.46, 3).
+    np.testing.assert_allclose(right[0], [-tangent, 5.0, 0.0])
+    np.testing.assert_allclose(right[-1], [tangent * math.cos(-2.0 * np.pi / 3),
+                                           5.0 + tangent * math.sin(-2.0 * np.pi / 3),
+                                           -2.0 * np.pi / 3])
+    # Every vertex lies on or outside its arc, and no two poses are over 1 m apart.
+    for poses, (x, y) in ((quarter, (8.0, 2.0)), (right, (-tangent, 3.0))):
+        assert (np.hypot(*np.diff(poses[:, :2], axis=0).T) <= 1.0 + 1e-9).all()
+        assert (np.hypot(poses[:, 0] - x, poses[:, 1] - y) >= 2.0 - 1e-9).all()
