@@ -29,8 +29,8 @@ CANDIDATE_ANGLES_DEG = tuple(range(0, 180, 5))
 #: The first round samples at most this many points per angle: on a large map, rows further
 #: apart than the tool width, and the lanes counted scaled up to the tool width.
 SAMPLES_PER_ANGLE = 250_000
-#: The second round (each shortlisted angle on its own coverage grid) runs on maps of at most
-#: this many cells; larger maps are chosen for on the first round alone.  There a turned angle
+#: The second round measures each shortlisted turned angle on its own coverage grid on maps of
+#: at most this many cells; on larger maps their first round stands.  There a turned angle
 #: took 2.65 s to measure on 4,000,000 cells, about as long as planning the lake, and what it
 #: sees shrinks with the lake: on the benchmark's maps of more than 1,000,000 cells the two
 #: rounds' time per square metre of a turned angle differed by at most 0.71 %, against the
@@ -230,15 +230,15 @@ def choose_angle(lake_map, boat=None, model=None, candidates=CANDIDATE_ANGLES_DE
     Return (the chosen AngleEstimate, [every AngleEstimate]) of the fastest lanes.
 
     Two rounds.  Every candidate is first estimated on the map's safe water sampled at the
-    tool width (``sampled_estimate``); the ``shortlist`` fastest turned angles and 0 and 90
-    degrees are then measured on their own coverage grids (``build_coverage_grid`` of
-    ``aligned_map``), which see what turning loses along the shore.  Of those, the least
-    time per square metre swept wins, but a turned angle only when it sweeps at least
-    ``AREA_KEPT`` of the best axis angle's area and beats its time per square metre by
-    ``TURN_GAIN``.  A lane turn is taken as a half circle at the path's turning radius, or two
-    quarter pivots at the yaw rate, whichever is slower.  The turned angles are not measured
-    when the best axis angle's turns add less than ``TURN_GAIN`` to its sweep's time: then no
-    turned angle can win, whatever its lanes.
+    tool width (``sampled_estimate``); 0 and 90 degrees and, on maps of at most
+    ``MEASURED_MAX_CELLS``, the ``shortlist`` fastest turned angles are then measured on their
+    own coverage grids (``build_coverage_grid`` of ``aligned_map``), which see what turning
+    loses along the shore.  Of those, the least time per square metre swept wins, but a turned
+    angle only when it sweeps at least ``AREA_KEPT`` of the best axis angle's area and beats
+    its time per square metre by ``TURN_GAIN``.  A lane turn is taken as a half circle at the
+    path's turning radius, or two quarter pivots at the yaw rate, whichever is slower.  The
+    turned angles are not measured when the best axis angle's turns add less than
+    ``TURN_GAIN`` to its sweep's time: then no turned angle can win, whatever its lanes.
     """
     boat = (boat or BoatGeometry()).resolved(lake_map.resolution)
     model = (model or BoatModel()).resolved(boat.tool_width_m)
@@ -259,11 +259,6 @@ def choose_angle(lake_map, boat=None, model=None, candidates=CANDIDATE_ANGLES_DE
                     key=lambda estimate: (estimate.seconds_per_m2, estimate.angle_deg))
     measured = {}
     ratio = max(1, int(round(boat.tool_width_m / lake_map.resolution)))
-    if lake_map.width * lake_map.height > MEASURED_MAX_CELLS:
-        measured = {estimate.angle_deg: estimate for estimate in sampled
-                    if estimate.angle_deg in (0.0, 90.0)}
-        measured.update((estimate.angle_deg, estimate) for estimate in turned[:shortlist])
-        shortlist = 0
 
     def measure(angle):
         # A turned grid is tried at up to four shifts across the lanes: where the outermost
@@ -281,20 +276,20 @@ def choose_angle(lake_map, boat=None, model=None, candidates=CANDIDATE_ANGLES_DE
             if angle not in measured or (estimate.seconds_per_m2, -estimate.area_m2) < \
                     (measured[angle].seconds_per_m2, -measured[angle].area_m2):
                 measured[angle] = estimate
-    if shortlist:
-        measure(0.0)
-        measure(90.0)
-        axis = [measured[angle] for angle in (0.0, 90.0) if angle in measured]
-        # No estimate's time per square metre is below the sweep's own, 1 / (speed x tool
-        # width): its lanes' turns only add to it.  When the best axis angle is within
-        # TURN_GAIN of that, no turned angle can win, so none is measured (on the largest
-        # lakes each takes seconds).
-        floor = 1.0 / (model.speed_mps * boat.tool_width_m)
-        if axis and min(estimate.seconds_per_m2 for estimate in axis) \
-                * (1.0 - TURN_GAIN) > floor:
+    # The axis angles' grids are the map's own cells, turned: cheap on any map.
+    measure(0.0)
+    measure(90.0)
+    axis = [measured[angle] for angle in (0.0, 90.0) if angle in measured]
+    # No estimate's time per square metre is below the sweep's own, 1 / (speed x tool width):
+    # its lanes' turns only add to it.  When the best axis angle is within TURN_GAIN of that,
+    # no turned angle can win, so none is measured (on the largest lakes each takes seconds).
+    floor = 1.0 / (model.speed_mps * boat.tool_width_m)
+    if axis and min(estimate.seconds_per_m2 for estimate in axis) * (1.0 - TURN_GAIN) > floor:
+        if lake_map.width * lake_map.height > MEASURED_MAX_CELLS:
+            measured.update((estimate.angle_deg, estimate) for estimate in turned[:shortlist])
+        else:
             for estimate in turned[:shortlist]:
                 measure(estimate.angle_deg)
-    axis = [measured[angle] for angle in (0.0, 90.0) if angle in measured]
     if not axis:
         return _estimate(0.0, np.zeros((1, 1), dtype=bool), boat.tool_width_m, turn_time,
                          model.speed_mps, False), sampled

@@ -202,14 +202,15 @@ def test_plan_cli_prints_the_lane_angle_and_refuses_a_bad_one(tmp_path):
     assert "--lane-angle must be auto or a number of degrees, got 'sideways'" in result.stderr
 
 
-def test_large_maps_are_chosen_for_on_the_sampled_round_and_a_choice_can_be_abandoned(
+def test_large_maps_take_turned_angles_from_the_sampled_round_and_a_choice_can_be_abandoned(
         monkeypatch):
     lake_map = long_lake()
     boat = BoatGeometry(4.0, 2.0, 0.5)
     monkeypatch.setattr(lanes, 'MEASURED_MAX_CELLS', 0)
     chosen, estimates = lanes.choose_angle(lake_map, boat)
     assert chosen.angle_deg == 40.0 and not chosen.on_grid
-    assert not any(estimate.on_grid for estimate in estimates)
+    # The axis angles are still measured on their grids: the map's cells, turned.
+    assert {estimate.angle_deg for estimate in estimates if estimate.on_grid} == {0.0, 90.0}
     # 500 samples an angle: rows 7 m apart stand for lanes 4 m apart, near enough.
     monkeypatch.setattr(lanes, 'SAMPLES_PER_ANGLE', 500)
     coarse, _ = lanes.choose_angle(lake_map, boat)
