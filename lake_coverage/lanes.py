@@ -233,9 +233,11 @@ def choose_angle(lake_map, boat=None, model=None, candidates=CANDIDATE_ANGLES_DE
     tool width (``sampled_estimate``); 0 and 90 degrees and, on maps of at most
     ``MEASURED_MAX_CELLS``, the ``shortlist`` fastest turned angles are then measured on their
     own coverage grids (``build_coverage_grid`` of ``aligned_map``), which see what turning
-    loses along the shore.  Of those, the least time per square metre swept wins, but a turned
-    angle only when it sweeps at least ``AREA_KEPT`` of the best axis angle's area and beats
-    its time per square metre by ``TURN_GAIN``.  A lane turn is taken as a half circle at the
+    loses along the shore.  (A larger map with a surveyed shoreline keeps the first round for
+    0 and 90 degrees too: their grids measure the clearance from it, which takes seconds.)
+    Of those, the least time per square metre swept wins, but a turned angle only when it
+    sweeps at least ``AREA_KEPT`` of the best axis angle's area and beats its time per square
+    metre by ``TURN_GAIN``.  A lane turn is taken as a half circle at the
     path's turning radius, or two quarter pivots at the yaw rate, whichever is slower.  The
     turned angles are not measured when the best axis angle's turns add less than
     ``TURN_GAIN`` to its sweep's time: then no turned angle can win, whatever its lanes.
@@ -276,16 +278,23 @@ def choose_angle(lake_map, boat=None, model=None, candidates=CANDIDATE_ANGLES_DE
             if angle not in measured or (estimate.seconds_per_m2, -estimate.area_m2) < \
                     (measured[angle].seconds_per_m2, -measured[angle].area_m2):
                 measured[angle] = estimate
-    # The axis angles' grids are the map's own cells, turned: cheap on any map.
-    measure(0.0)
-    measure(90.0)
+    large = lake_map.width * lake_map.height > MEASURED_MAX_CELLS
+    if large and lake_map.shore is not None:
+        # Each grid measures its cells' clearance from the surveyed shoreline exactly, which
+        # takes seconds on a large lake (2 s a grid on the 9.4M cells of make geo-bench).
+        measured.update((estimate.angle_deg, estimate) for estimate in sampled
+                        if estimate.angle_deg in (0.0, 90.0))
+    else:
+        # Else the axis angles' grids are the map's own cells, turned: cheap on any map.
+        measure(0.0)
+        measure(90.0)
     axis = [measured[angle] for angle in (0.0, 90.0) if angle in measured]
     # No estimate's time per square metre is below the sweep's own, 1 / (speed x tool width):
     # its lanes' turns only add to it.  When the best axis angle is within TURN_GAIN of that,
     # no turned angle can win, so none is measured (on the largest lakes each takes seconds).
     floor = 1.0 / (model.speed_mps * boat.tool_width_m)
     if axis and min(estimate.seconds_per_m2 for estimate in axis) * (1.0 - TURN_GAIN) > floor:
-        if lake_map.width * lake_map.height > MEASURED_MAX_CELLS:
+        if large:
             measured.update((estimate.angle_deg, estimate) for estimate in turned[:shortlist])
         else:
             for estimate in turned[:shortlist]:

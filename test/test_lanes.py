@@ -211,6 +211,12 @@ def test_large_maps_take_turned_angles_from_the_sampled_round_and_a_choice_can_b
     assert chosen.angle_deg == 40.0 and not chosen.on_grid
     # The axis angles are still measured on their grids: the map's cells, turned.
     assert {estimate.angle_deg for estimate in estimates if estimate.on_grid} == {0.0, 90.0}
+    # But not on a map with a surveyed shoreline (here the map's water, on a turned grid), whose
+    # grids would each measure the clearance from it.
+    surveyed = lanes.aligned_map(lake_map, 10.0)
+    assert surveyed.shore is not None
+    chosen, estimates = lanes.choose_angle(surveyed, boat)
+    assert chosen.angle_deg == 30.0 and not any(estimate.on_grid for estimate in estimates)
     # 500 samples an angle: rows 7 m apart stand for lanes 4 m apart, near enough.
     monkeypatch.setattr(lanes, 'SAMPLES_PER_ANGLE', 500)
     coarse, _ = lanes.choose_angle(lake_map, boat)
