@@ -27,7 +27,8 @@ from lake_coverage.planning import plan_coverage
 from lake_coverage.sailing import sail_route, smooth_route
 
 #: Lanes along x are planned as well only when the estimate's angle planned at most this many
-#: reachable cells: a second plan of 500,000 cells and its path take about 1.5 s.
+#: reachable cells: on the benchmark, planning and smoothing lakes of 300,000 to 530,000 cells
+#: took 0.7 to 1.5 s.
 COMPARED_MAX_CELLS = 500_000
 
 
