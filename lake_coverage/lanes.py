@@ -98,15 +98,16 @@ def aligned_map(lake_map, angle_deg, shift_cells=0):
         # The turned grid's cells are the map's, turned: sampling them would find the same.
         occupancy = np.ascontiguousarray(np.rot90(lake_map.occupancy, quarter_turns))
     else:
-        rows, columns = np.indices((new_height, new_width))
-        centres = corner + ((columns.ravel() + 0.5) * resolution)[:, None] * u \
-            + ((rows.ravel() + 0.5) * resolution)[:, None] * v
-        cells = np.floor(centres / resolution).astype(np.int64)
-        inside = (cells[:, 0] >= 0) & (cells[:, 0] < width) & (cells[:, 1] >= 0) \
-            & (cells[:, 1] < height)
-        occupancy = np.full(len(centres), OCCUPIED, dtype=np.int8)
-        occupancy[inside] = lake_map.occupancy[cells[inside, 1], cells[inside, 0]]
-        occupancy = occupancy.reshape(new_height, new_width)
+        # Each turned cell's centre, corner + (column + 1/2) res u + (row + 1/2) res v, one
+        # coordinate at a time over the grid (broadcast from its row and column).
+        along_m = ((np.arange(new_width) + 0.5) * resolution)[None, :]
+        across_m = ((np.arange(new_height) + 0.5) * resolution)[:, None]
+        xs = np.floor((corner[0] + along_m * u[0] + across_m * v[0]) / resolution)
+        ys = np.floor((corner[1] + along_m * u[1] + across_m * v[1]) / resolution)
+        inside = (xs >= 0) & (xs < width) & (ys >= 0) & (ys < height)
+        occupancy = np.full((new_height, new_width), OCCUPIED, dtype=np.int8)
+        occupancy[inside] = lake_map.occupancy[ys[inside].astype(np.int64),
+                                               xs[inside].astype(np.int64)]
     origin_x, origin_y = grid_to_map(corner[None, :], lake_map.origin)[0]
     origin = (float(origin_x), float(origin_y), float(lake_map.origin[2] + theta))
     if quarter_turns is not None and lake_map.shore is None:
