@@ -51,9 +51,7 @@ def shore_safe(safe, shore, clearance_m, resolution):
     touched[cells[inside, 1], cells[inside, 0]] = True
     touched = ndimage.binary_dilation(touched, np.ones((3, 3), dtype=bool))[1:-1, 1:-1]
     reach = int(math.ceil(clearance_m / resolution)) + 1
-    # Within ``reach`` cells of a touched cell (a distance transform: a dilation by a square
-    # of 2 * reach + 1 cells took gigabytes for a 500 m margin).
-    near = ndimage.distance_transform_edt(~touched) <= reach * math.sqrt(2.0)
+    near = _within(touched, reach * math.sqrt(2.0))
     rows, columns = np.nonzero(safe & near)
     if not len(rows):
         return safe
@@ -74,3 +72,24 @@ def shore_safe(safe, shore, clearance_m, resolution):
     result = safe.copy()
     result[rows[~keep], columns[~keep]] = False
     return result
+
+
+#: Up to this radius, in cells, ``_within`` dilates by a disk; beyond, it takes a distance
+#: transform.  It is ``shore_safe``'s radius for a clearance of up to 3 cells.
+DILATED_MAX_RADIUS = 4 * math.sqrt(2.0)
+
+
+def _within(cells, radius):
+    """
+    Return the cells whose centre is within ``radius`` cells of a True cell's centre.
+
+    A small radius dilates by the disk of the cell offsets within it: 0.22 s against 1.34 s for
+    the distance transform on a grid of 9.4 million cells at radius 2 sqrt 2.  A large one
+    takes the distance transform (a dilation by a square of 2 radius + 1 cells took gigabytes
+    for a 500 m margin).  Both compare the same distances with the same radius.
+    """
+    if radius <= DILATED_MAX_RADIUS:
+        reach = int(math.floor(radius))
+        dy, dx = np.mgrid[-reach:reach + 1, -reach:reach + 1]
+        return ndimage.binary_dilation(cells, np.sqrt(dx * dx + dy * dy) <= radius)
+    return ndimage.distance_transform_edt(~cells) <= radius

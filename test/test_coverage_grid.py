@@ -4,7 +4,7 @@ import math
 
 from conftest import example_count, record_reliability
 from hypothesis import given, settings, strategies as st
-from lake_coverage import coverage_grid
+from lake_coverage import coverage_grid, shore
 from lake_coverage.coverage_grid import BoatGeometry, build_coverage_grid, inflate_obstacles
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.geometry import cell_centres, points_to_cells
@@ -15,6 +15,7 @@ from lake_coverage.route import route_problems
 from lake_coverage.sailing import LandClearance
 import numpy as np
 import pytest
+from scipy import ndimage
 
 
 def lake(rows, resolution=1.0, origin=(0.0, 0.0, 0.0)):
@@ -293,3 +294,13 @@ def test_routes_for_a_boat_with_a_size_stay_clear_and_cover_the_sweepable_water(
     assert route.sweep.swept_m2 == route.metrics.distinct_cells * boat.tool_width_m ** 2
     record_reliability('random boats on random lakes (hypothesis)', 1,
                        'valid, clear of land, complete, areas add up')
+
+
+@pytest.mark.parametrize('radius', [1.0, math.sqrt(2.0), 2.0 * math.sqrt(2.0), 3.0,
+                                    4.0 * math.sqrt(2.0), 5.0 * math.sqrt(2.0), 9.0])
+def test_cells_within_a_radius_are_those_the_distance_transform_finds(radius):
+    # Small radii dilate by a disk, large ones take the distance transform: the same cells.
+    cells = np.random.default_rng(int(radius * 100)).random((90, 130)) < 0.01
+    expected = ndimage.distance_transform_edt(~cells) <= radius
+    np.testing.assert_array_equal(shore._within(cells, radius), expected)
+    assert expected.sum() > cells.sum()
