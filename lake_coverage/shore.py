@@ -14,6 +14,11 @@ from scipy import ndimage
 import shapely
 
 
+#: Up to this radius, in cells, ``_within`` dilates by a disk; beyond, it takes a distance
+#: transform.  It is ``shore_safe``'s radius for a clearance of up to 3 cells.
+DILATED_MAX_RADIUS = 4 * math.sqrt(2.0)
+
+
 def shore_segments(shore):
     """Return the shoreline's segments (exteriors and holes) as an array of LineStrings."""
     pieces = []
@@ -72,11 +77,6 @@ def shore_safe(safe, shore, clearance_m, resolution):
     result = safe.copy()
     result[rows[~keep], columns[~keep]] = False
     return result
-
-
-#: Up to this radius, in cells, ``_within`` dilates by a disk; beyond, it takes a distance
-#: transform.  It is ``shore_safe``'s radius for a clearance of up to 3 cells.
-DILATED_MAX_RADIUS = 4 * math.sqrt(2.0)
 
 
 def _within(cells, radius):

@@ -370,10 +370,10 @@ class CellTour:
         """
         improved = False
         index = 1
-        tour = None
+        gathered = False
         while index + length <= len(order):
             count = len(order)
-            if tour is None:
+            if not gathered:
                 # The tour's entries, exits and steps, gathered again only after a move.
                 exit_x = self.exit_x[order, modes]
                 exit_y = self.exit_y[order, modes]
@@ -386,7 +386,7 @@ class CellTour:
                 following_y = np.append(entry_y[1:], 0.0)
                 replaced = np.append(steps, 0.0)
                 joined = np.arange(count) < count - 1
-                tour = True
+                gathered = True
             stretch = slice(index, index + length)
             head, tail = order[index], order[index + length - 1]
             head_mode, tail_mode = modes[index], modes[index + length - 1]
@@ -438,7 +438,7 @@ class CellTour:
                 modes = np.concatenate([kept_modes[:position], cell_modes,
                                         kept_modes[position:]])
                 improved = True
-                tour = None
+                gathered = False
             index += 1
         return improved, order, modes
 
