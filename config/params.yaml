@@ -37,6 +37,9 @@ planner:
     # Angle of the lanes from the map x axis, degrees (0: along x, 90: along y); .nan: auto, the
     # angle of the least estimated mission time (lake_coverage.lanes.choose_angle).
     lane_angle_deg: .nan
+    # true: the sailed path also goes right round every shore, one cell off land, where the
+    # route first meets it (lake_coverage.shore_pass): the tool sweeps what lane ends leave.
+    shore_pass: false
 
 boat:
   ros__parameters:

@@ -169,7 +169,7 @@ BASELINES = ('zigzag', 'zigzag_turn')
 
 
 def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), baseline_repeat=1,
-        boat=None, model=None, sail=(), lane_angle_deg=0.0):
+        boat=None, model=None, sail=(), lane_angle_deg=0.0, shore_pass=False):
     """
     Plan every lake with every planner and measure it.
 
@@ -189,6 +189,8 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
     :param lane_angle_deg: the lanes' angle, degrees, or None for auto on each lake, as the
         first planner of ``sail`` keeps it (``sailed_plan.plan_and_sail``); 0 is lanes along x.
         Every planner plans the lake on the lanes' grid.
+    :param shore_pass: sail the routes of ``sail`` with the shore pass (``sailing.sail_route``),
+        both boats, and choose an auto angle with it.
     :returns: a list of Result.
     """
     results = []
@@ -200,7 +202,7 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
                 # route is measured below with the others, so not here.
                 chosen = plan_and_sail(build(), None, sail[0] if sail else DEFAULT_PLANNER,
                                        lambda grid_map: None, connectivity, boat, model,
-                                       measure=False)
+                                       measure=False, shore_pass=shore_pass)
                 lake_map, angle = chosen.lanes_map, chosen.angle_deg
                 angle_s = chosen.angle_time_s
             else:
@@ -237,7 +239,8 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
                 # Only the figures are kept: the poses and cells of every lake would swell this
                 # process, and with it the peak memory measured in the processes it forks.
                 result.sailed, result.pivoting = (
-                    replace(sail_route(route, lake_map, sailing_model), poses=None, cells=None)
+                    replace(sail_route(route, lake_map, sailing_model, shore_pass), poses=None,
+                            cells=None)
                     for sailing_model in (model or BoatModel(),
                                           replace(model or BoatModel(), turn_radius_m=0.0)))
             if name in keep:

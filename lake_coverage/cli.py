@@ -98,9 +98,12 @@ def format_sailing(sailed):
                            f'more than {sailed.swept_coverage_bound:.2%} (the tool reaches '
                            'no farther)'),
         ('cells sailed', f'repetition {sailed.repetition_rate:.1%} with '
-                         f'{sailed.corners_cleared} land corners sailed round; as the boat '
-                         f'node counts the path: coverage {sailed.boat_coverage:.1%}, '
-                         f'repetition {sailed.boat_repetition_rate:.1%}'),
+                         f'{sailed.corners_cleared} land corners sailed round'
+                         + (f' and {sailed.shore_loops} shores sailed right round (--shore-pass)'
+                            if sailed.shore_loops else '')
+                         + f'; as the boat node counts the path: coverage '
+                         f'{sailed.boat_coverage:.1%}, repetition '
+                         f'{sailed.boat_repetition_rate:.1%}'),
     ]
     return '\n'.join(f'{label:<18} {value}' for label, value in rows)
 
@@ -143,7 +146,7 @@ def command_plan(arguments):
     plan = plan_and_sail(map_frame_map, parse_lane_angle(arguments.lane_angle),
                          arguments.planner,
                          lambda grid_map: aligned_start(map_frame_map, grid_map, start),
-                         arguments.connectivity, boat, model)
+                         arguments.connectivity, boat, model, shore_pass=arguments.shore_pass)
     lake_map, angle = plan.lanes_map, plan.angle_deg
     route, sailed = plan.route, plan.sailed
     print(format_lanes(plan))
@@ -462,6 +465,9 @@ def command_bench(arguments):
         if parse_lane_angle(arguments.lane_angle) != 0:
             raise LakeCoverageError('--obstacles sails lanes along x, as its omniscient plans '
                                     f'do; --lane-angle {arguments.lane_angle} is not that')
+        if arguments.shore_pass:
+            raise LakeCoverageError('--shore-pass does nothing with --obstacles: it sails the '
+                                    "route's cells, not a sailed path")
         lakes = _bench_lakes(benchmark.suite(arguments.quick), arguments.lakes)
         return _bench_obstacles(arguments, benchmark, lakes, planners[0] if arguments.planners
                                 else DEFAULT_PLANNER, boat if sized else None, model)
@@ -474,7 +480,7 @@ def command_bench(arguments):
                             progress=lambda line: print(line, file=sys.stderr, flush=True),
                             keep=keep, baseline_repeat=arguments.baseline_repeat,
                             boat=boat if sized else None, model=model, sail=(ours,),
-                            lane_angle_deg=lane_angle)
+                            lane_angle_deg=lane_angle, shore_pass=arguments.shore_pass)
     boat_line = (f'  The boat: tool {_width(arguments.tool_width)}, hull '
                  f'{_width(arguments.hull_width)}, safety margin {arguments.safety_margin:g} m; '
                  'every lake is planned on its coverage grid, and the grid sizes and cells '
@@ -510,6 +516,8 @@ def command_bench(arguments):
             + (f', paths held in a current of up to {model.current_mps:g} m/s (turns of at '
                f'least the radius x {(1 + model.current_mps / model.speed_mps) ** 2:.4g})'
                if model.current_mps else '')
+            + (', with the shore pass (--shore-pass: right round every shore, where the '
+               'route first meets it)' if arguments.shore_pass else '')
             + ' (`sailing.sail_route`; times by `boat_model.estimated_time_s`).  "Time '
             'pivoting" and "swept pivoting" are of the same route sailed with radius 0; "tool '
             'reach" is the most any path that keeps the clearance can sweep '
@@ -630,6 +638,15 @@ def add_boat_model_arguments(parser):
                              f'(default {DEFAULT_YAW_RATE_DPS:g})')
 
 
+def add_shore_pass_argument(parser):
+    """Add --shore-pass (the sailed path goes right round every shore) to a command's parser."""
+    parser.add_argument('--shore-pass', action='store_true',
+                        help='sail right round every shore of the covered water too, one cell '
+                             'off land, where the route first meets it: the tool sweeps the '
+                             'water lane ends leave along the shore, for more time (the '
+                             'sailed path only: --json "path", exports)')
+
+
 def build_parser():
     """Return the argument parser of ``lake-coverage``."""
     parser = argparse.ArgumentParser(
@@ -641,6 +658,7 @@ def build_parser():
     add_route_arguments(plan)
     add_boat_arguments(plan)
     add_boat_model_arguments(plan)
+    add_shore_pass_argument(plan)
     plan.add_argument('--steer', action='store_true',
                       help='also sail the path with the kinematic boat (lake_coverage.steering) '
                            'and print what it did')
@@ -760,6 +778,7 @@ def build_parser():
                        help="the lanes' angle from the map x axis, degrees, or auto (the angle "
                             'of the least estimated time on each lake); default 0, lanes along '
                             'x (--obstacles sails lanes along x)')
+    add_shore_pass_argument(bench)
     bench.add_argument('--obstacles', action='store_true',
                        help='sail the lakes among obstacles their maps do not show, replanning, '
                             'against omniscient plans, instead of comparing the planners')

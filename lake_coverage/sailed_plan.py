@@ -129,7 +129,7 @@ class SailedPlan:
 
 def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivity=None,
                   boat=None, model=None, should_stop=None, refuse_isolated_start=False,
-                  measure=True):
+                  measure=True, shore_pass=False):
     """
     Return the SailedPlan of a map: lanes, route and sailed path.
 
@@ -141,6 +141,8 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
     :param start_for: callable from the lanes' LakeMap to the start cell on it (or None for
         the default start); it may raise PlanningInputError.
     :param model: a ``boat_model.BoatModel``; its estimate decides between angles.
+    :param shore_pass: sail the path with the shore pass (``sailing.sail_route``), each angle
+        compared with its own.
     :param measure: False leaves ``sailed`` None, for a caller that needs only the route: one
         angle is then only planned.  Lanes along x are compared only while the estimate's
         route has at most ``COMPARED_MAX_CELLS`` reachable cells.
@@ -161,7 +163,7 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
 
     def alone(route, began):
         # The one angle planned: its path is made only to be measured.
-        sailed = sail_route(route, lanes_map, model) if measure else None
+        sailed = sail_route(route, lanes_map, model, shore_pass) if measure else None
         return SailedPlan(lanes_map, angle, chosen, route, sailed, [Candidate(
             angle, sailed.estimated_time_s if measure else None, route.sweep.swept_m2,
             seconds=time.perf_counter() - began)], aligning_s)
@@ -177,7 +179,7 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
             route = planned(grid_map)
             if angle_deg == angle and route.metrics.reachable_water_cells > COMPARED_MAX_CELLS:
                 return alone(route, began)
-            path = smooth_route(route, grid_map, model)
+            path = smooth_route(route, grid_map, model, shore_pass)
         except PlanningInputError as error:
             refusal = refusal or error
             candidates.append(Candidate(angle_deg, refused=str(error),

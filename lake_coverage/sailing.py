@@ -16,6 +16,10 @@ it (``clear_corners``), then replaces each corner by a turn the boat's turning r
    coverage cells (the grid the boat counts its visits on), or a boat with radius 0, *pivots*
    on the corner instead: two poses at one point.  Pivots are counted in the report.
 
+With ``shore_pass`` the path also goes right round every shore where the route first meets it
+(``lake_coverage.shore_pass``), in straight legs that keep the clearance and the navigable
+cells; a leg that a turn at its end shortens onto cells that are not is sailed cell by cell.
+
 Clearance is measured along the whole path, exactly: the distance from every straight piece
 of the polyline to every square of a cell that is not water and to the map's edge (shapely's
 STRtree of the land squares next to water).  Curves are sampled at most a quarter of the tool
@@ -35,11 +39,12 @@ import time
 from lake_coverage.boat_model import piece_lengths_and_turns, piece_times, STRAIGHT_TURN_RAD
 from lake_coverage.boat_model import time_floor_s, turn_radii_m
 from lake_coverage.errors import LakeCoverageError
-from lake_coverage.geometry import line_cells, wrap_angle
+from lake_coverage.geometry import wrap_angle
 from lake_coverage.lanes import water_polygon
 from lake_coverage.preparation import reachable_from
 from lake_coverage.route import measure_route, merge_consecutive_duplicates, waypoints_of
 from lake_coverage.shore import shore_segments
+from lake_coverage.shore_pass import merged_in_line, pulled_points, shore_loops
 from lake_coverage.simulation import BoatSimulation
 import numpy as np
 from ompl import base as ompl_base
@@ -84,7 +89,7 @@ class SailedPath:
     :ivar corners_cleared: diagonal steps of the route sailed round a land corner instead
         (``clear_corners``).
     :ivar cells: int array (N, 2): the coverage cells the path visits in order, the route's
-        with those detours.
+        with those detours (and the shore loops' cells, with the shore pass).
     :ivar revisits: visits beyond the first of ``cells``.
     :ivar repetition_rate: ``revisits`` / the distinct cells of ``cells``.
     :ivar boat_coverage: the share of the reachable coverage cells the polyline of ``poses``
@@ -95,6 +100,8 @@ class SailedPath:
     :ivar measuring_time_s: wall time of measuring it (clearance, swept area), seconds.
     :ivar tool_reach_m2: the part of the sweepable water the tool can reach at all
         (``tool_reach``): no path sweeps more.
+    :ivar shore_loops: the shore rings the path sails right round (``shore_pass``); 0 when it
+        was made without the shore pass.
     """
 
     poses: np.ndarray
@@ -124,6 +131,7 @@ class SailedPath:
     measuring_time_s: float = 0.0
     tool_reach_m2: float = 0.0
     turning_time_s: float = 0.0
+    shore_loops: int = 0
 
     @property
     def swept_coverage(self):
@@ -164,6 +172,7 @@ class SailedPath:
             'swept_coverage_bound': self.swept_coverage_bound,
             'swept_twice_m2': self.swept_twice_m2,
             'corners_cleared': self.corners_cleared,
+            'shore_loops': self.shore_loops,
             'revisits': self.revisits,
             'repetition_rate': self.repetition_rate,
             'boat_coverage': self.boat_coverage,
@@ -277,7 +286,7 @@ def _segments(starts, ends):
         [np.asarray(starts, dtype=np.float64), np.asarray(ends, dtype=np.float64)], axis=1))
 
 
-def sail_route(route, lake_map, model):
+def sail_route(route, lake_map, model, shore_pass=False):
     """
     Return the SailedPath of a CoverageRoute for the boat of ``model``.
 
@@ -286,12 +295,14 @@ def sail_route(route, lake_map, model):
         clear of.
     :param model: a ``boat_model.BoatModel``; a turning radius of None is half the tool width.
         The path turns no tighter than its ``path_turn_radius_m`` (wider in a current).
+    :param shore_pass: also sail once right round every shore of the covered water, where
+        the route first meets it (``shore_pass``).
     :raises PlanningInputError: for a bad model (``BoatModel.resolved``).
     """
-    return smooth_route(route, lake_map, model).measured()
+    return smooth_route(route, lake_map, model, shore_pass).measured()
 
 
-def sailed_poses(route, lake_map, model):
+def sailed_poses(route, lake_map, model, shore_pass=False):
     """
     Return the poses (N x 3: x, y, yaw in the map frame) of ``sail_route``'s path, unmeasured.
 
@@ -300,10 +311,10 @@ def sailed_poses(route, lake_map, model):
 
     :raises PlanningInputError: for a bad model (``BoatModel.resolved``).
     """
-    return smooth_route(route, lake_map, model).poses
+    return smooth_route(route, lake_map, model, shore_pass).poses
 
 
-def smooth_route(route, lake_map, model):
+def smooth_route(route, lake_map, model, shore_pass=False):
     """
     Return the SmoothedPath of ``sail_route``: the path made, not yet measured.
 
@@ -311,8 +322,9 @@ def smooth_route(route, lake_map, model):
     """
     model = model.resolved(route.grid.boat.tool_width_m)
     began = time.perf_counter()
-    parts = _smooth(route, lake_map, model)
-    return SmoothedPath(route, lake_map, model, *parts, time.perf_counter() - began)
+    *parts, shore_loops = _smooth(route, lake_map, model, shore_pass)
+    return SmoothedPath(route, lake_map, model, *parts, time.perf_counter() - began,
+                        shore_loops)
 
 
 @dataclass
@@ -322,11 +334,13 @@ class SmoothedPath:
 
     :ivar model: the resolved ``boat_model.BoatModel`` it was made for.
     :ivar land: the ``LandClearance`` of ``lake_map``.
-    :ivar cells: the route's cells after ``clear_corners``, and ``corners_cleared`` their count.
+    :ivar cells: the route's cells after ``clear_corners`` (with the shore loops' cells, when
+        made with the shore pass), and ``corners_cleared`` the steps it replaced.
     :ivar builder: the ``_PathBuilder`` that made it (its counts of fillets, Dubins turns and
         pivots).
     :ivar local: its poses in grid metres; ``poses`` in the map frame.
     :ivar smoothing_time_s: wall time of making it, seconds.
+    :ivar shore_loops: the shore rings it sails round (``shore_pass.shore_loops``), or 0.
     """
 
     route: object
@@ -338,6 +352,7 @@ class SmoothedPath:
     builder: object
     local: np.ndarray
     smoothing_time_s: float
+    shore_loops: int = 0
 
     @property
     def poses(self):
@@ -397,20 +412,124 @@ class SmoothedPath:
             measuring_time_s=time.perf_counter() - began,
             tool_reach_m2=float(reach.area),
             turning_time_s=float((times - lengths / model.speed_mps).sum()),
+            shore_loops=self.shore_loops,
         )
 
 
-def _smooth(route, lake_map, model):
-    """Return (land, cells, corners cleared, the _PathBuilder, its poses in grid metres)."""
+def _smooth(route, lake_map, model, shore_pass=False):
+    """
+    Return (land, cells, corners cleared, the _PathBuilder, its poses, shore loops).
+
+    The poses are in grid metres; the shore loops are counted, 0 without the shore pass.
+    """
     tool_width = route.grid.boat.tool_width_m
     clearance_m = route.grid.boat.clearance_m
+    navigable = route.grid.navigable
     land = LandClearance(lake_map.water, lake_map.resolution, lake_map.shore)
-    cells, corners_cleared = clear_corners(route.cells, route.grid.navigable, land, clearance_m,
-                                           tool_width, lake_map.shore is not None)
-    corners = (waypoints_of(cells) + 0.5) * tool_width
-    builder = _PathBuilder(corners, model.path_turn_radius_m, tool_width / 4.0, land, clearance_m,
-                           route.grid.navigable, tool_width)
-    return land, cells, corners_cleared, builder, builder.build()
+
+    def cleared(cells):
+        return clear_corners(cells, navigable, land, clearance_m, tool_width,
+                             lake_map.shore is not None)
+
+    def path(corners):
+        builder = _PathBuilder(corners, model.path_turn_radius_m, tool_width / 4.0, land,
+                               clearance_m, navigable, tool_width)
+        return builder, builder.build()
+    cells, corners_cleared = cleared(route.cells)
+    if not shore_pass:
+        return (land, cells, corners_cleared,
+                *path((waypoints_of(cells) + 0.5) * tool_width), 0)
+
+    def legs_ok(starts, ends):
+        return ~land.segments_within(starts, ends, clearance_m) & on_navigable_cells(
+            list(np.stack([starts, ends], axis=1)), navigable, tool_width)
+    cells, points, kept, cleared_on_pass, loops = _with_shore_pass(route, cells, cleared,
+                                                                   legs_ok)
+    while True:
+        builder, poses = path(points[kept])
+        # A leg that keeps to navigable cells from end to end may not where the turns at its
+        # ends shorten it: the boat counts the cells between the ends of what is left.  Such a
+        # leg gets back the points it left out.
+        restored = _legs_off_cells(points[kept], poses, navigable, tool_width)
+        kept_at = np.flatnonzero(kept)
+        for leg in restored:
+            kept[kept_at[leg]:kept_at[leg + 1]] = True
+        if np.count_nonzero(kept) == len(kept_at):
+            return land, cells, corners_cleared + cleared_on_pass, builder, poses, loops
+
+
+def _legs_off_cells(corners, poses, navigable, cell_m):
+    """
+    Return the legs (index of their first corner) whose straight pieces leave the cells.
+
+    :param corners: (K, 2) the corners the path was built on; ``poses`` (N, 3) the path.
+    """
+    pieces = np.stack([poses[:-1, :2], poses[1:, :2]], axis=1)
+    pieces = pieces[np.hypot(*(pieces[:, 1] - pieces[:, 0]).T) > _SLACK_M]
+    if not len(pieces):
+        return []
+    failed = pieces[~on_navigable_cells(list(pieces), navigable, cell_m)]
+    legs = set()
+    starts, ends = corners[:-1], corners[1:]
+    along = ends - starts
+    spans = np.maximum((along ** 2).sum(axis=1), _SLACK_M)
+    for piece in failed:
+        middle = piece.mean(axis=0)
+        # The leg the piece lies on: the nearest to its middle.
+        fraction = np.clip(((middle - starts) * along).sum(axis=1) / spans, 0.0, 1.0)
+        distances = np.hypot(*(starts + fraction[:, None] * along - middle).T)
+        legs.add(int(np.argmin(distances)))
+    return sorted(legs)
+
+
+#: The shore pass is sailed in straight legs that pass within this many tool widths of its
+#: cells' centres: enough for a staircase shore at 45 degrees, whose centres a straight leg
+#: that keeps the clearance passes at 1 / sqrt(2) of a cell.
+SHORE_PASS_TOLERANCE = 0.75
+
+
+def _with_shore_pass(route, cells, cleared, legs_ok):
+    """
+    Return the route with its shore loops in it: (cells, points, kept, corners cleared, loops).
+
+    :param cells: the route's cells after ``clear_corners``; ``cleared`` clears the corners of
+        a run of cells (``clear_corners`` with the route's grid and land); ``legs_ok`` tells
+        which straight legs keep the clearance and the navigable cells.
+    :returns: the cells sailed (the route's with each loop's between); every point the path
+        may turn at, in grid metres (the route's waypoints, each loop's cell centres) and which
+        of them it does (``kept``: on a loop those ``pulled_points`` keeps); the diagonal steps
+        of the loops sailed round a land corner; the loops' count.
+    """
+    tool_width = route.grid.boat.tool_width_m
+    navigable = route.grid.navigable
+    sailed_cells, points, kept, count, begin = [], [], [], 0, 0
+    loops = shore_loops(cells, reachable_from(navigable, tuple(route.start)))
+    for at, loop in loops:
+        # The route up to the loop's cell, then the loop from that cell back to it; where
+        # they meet, the loop's point.
+        sailed_cells.append(cells[begin:at])
+        waypoints = (waypoints_of(cells[begin:at + 1]) + 0.5) * tool_width
+        points.append(waypoints[:-1])
+        kept.append(np.ones(len(waypoints) - 1, dtype=bool))
+        loop_cells, loop_count = cleared(loop)
+        count += loop_count
+        centres = (loop_cells + 0.5) * tool_width
+        sailed_cells.append(loop_cells[:-1])
+        points.append(centres[:-1])
+        on_loop = np.zeros(len(centres), dtype=bool)
+        on_loop[pulled_points(centres, legs_ok, SHORE_PASS_TOLERANCE * tool_width)] = True
+        kept.append(on_loop[:-1])
+        begin = at
+    sailed_cells.append(cells[begin:])
+    waypoints = (waypoints_of(cells[begin:]) + 0.5) * tool_width
+    points.append(waypoints)
+    kept.append(np.ones(len(waypoints), dtype=bool))
+    points, kept = np.vstack(points), np.concatenate(kept)
+    # Where the path runs straight on through a loop's cell it does not turn there.
+    at = np.flatnonzero(kept)
+    kept[:] = False
+    kept[at[merged_in_line(points[at], np.arange(len(at)), legs_ok)]] = True
+    return np.vstack(sailed_cells), points, kept, count, len(loops)
 
 
 def clear_corners(cells, navigable, land, clearance_m, cell_m, every_diagonal=False):
@@ -609,35 +728,8 @@ class _PathBuilder:
         return sailable
 
     def _on_navigable_cells(self, polylines):
-        """
-        Tell which polylines cross only navigable coverage cells, as the boat counts them.
-
-        The boat counts the cells on the 8-connected line between each two poses' cells
-        (``geometry.line_cells``).  For poses in the same or neighbouring cells those are just
-        the two cells; the few longer pieces are walked cell by cell.
-        """
-        height, width = self.navigable.shape
-        lengths = np.array([len(line) for line in polylines])
-        owner = np.repeat(np.arange(len(polylines)), lengths)
-        cells = np.floor(np.concatenate(polylines) / self.cell_m).astype(np.int64)
-        inside = (cells[:, 0] >= 0) & (cells[:, 0] < width) & \
-            (cells[:, 1] >= 0) & (cells[:, 1] < height)
-        good = inside.copy()
-        good[inside] = self.navigable[cells[inside, 1], cells[inside, 0]]
-        sailable = np.ones(len(polylines), dtype=bool)
-        sailable[owner[~good]] = False
-        # Pieces within one polyline whose ends are two or more cells apart.
-        same_owner = owner[1:] == owner[:-1]
-        apart = np.abs(np.diff(cells, axis=0)).max(axis=1) > 1
-        for at in np.flatnonzero(same_owner & apart):
-            if not sailable[owner[at]]:
-                continue
-            crossed = line_cells(tuple(cells[at]), tuple(cells[at + 1]))
-            within = (crossed[:, 0] >= 0) & (crossed[:, 0] < width) & \
-                (crossed[:, 1] >= 0) & (crossed[:, 1] < height)
-            sailable[owner[at]] = within.all() and \
-                self.navigable[crossed[:, 1], crossed[:, 0]].all()
-        return sailable
+        """Tell which polylines cross only navigable coverage cells (``on_navigable_cells``)."""
+        return on_navigable_cells(polylines, self.navigable, self.cell_m)
 
     def _turn(self, groups, turns, geometry):
         """
@@ -701,6 +793,11 @@ class _PathBuilder:
             groups.append((corner, last))
             corner = last + 1
         turns = [None] * len(groups)
+        for index, (first, last) in enumerate(groups):
+            # A corner the path goes straight through (where two pieces of a path meet in a
+            # line) is no turn: one pose, neither a fillet nor a pivot.
+            if first == last and angles[first - 1] <= STRAIGHT_TURN_RAD:
+                turns[index] = np.array([[*corners[first], headings[first]]])
         if self.radius > 0:
             geometry = (headings, angles, tangents, lend)
             self._turn(groups, turns, geometry)
@@ -726,6 +823,49 @@ class _PathBuilder:
                 self.pivots += 1
         poses.append([*corners[-1], headings[-1]])
         return np.array(poses)
+
+
+def on_navigable_cells(polylines, navigable, cell_m):
+    """
+    Tell which polylines cross only navigable coverage cells, as the boat counts them.
+
+    The boat counts the cells on the 8-connected line between each two poses' cells
+    (``geometry.line_cells``).  For poses in the same or neighbouring cells those are just
+    the two cells; the few longer pieces are walked cell by cell.
+
+    :param polylines: a list of float arrays (K, 2) in grid metres.
+    :param navigable: bool [y, x] over coverage cells of ``cell_m`` metres.
+    """
+    height, width = navigable.shape
+    lengths = np.array([len(line) for line in polylines])
+    owner = np.repeat(np.arange(len(polylines)), lengths)
+    cells = np.floor(np.concatenate(polylines) / cell_m).astype(np.int64)
+    inside = (cells[:, 0] >= 0) & (cells[:, 0] < width) & \
+        (cells[:, 1] >= 0) & (cells[:, 1] < height)
+    good = inside.copy()
+    good[inside] = navigable[cells[inside, 1], cells[inside, 0]]
+    sailable = np.ones(len(polylines), dtype=bool)
+    sailable[owner[~good]] = False
+    # Pieces within one polyline whose ends are two or more cells apart: the cells of
+    # ``line_cells`` for all of them at once, in its arithmetic.
+    same_owner = owner[1:] == owner[:-1]
+    steps = np.diff(cells, axis=0)
+    counts = np.abs(steps).max(axis=1)
+    long = np.flatnonzero(same_owner & (counts > 1))
+    long = long[sailable[owner[long]]]
+    if len(long):
+        piece = np.repeat(np.arange(len(long)), counts[long] + 1)
+        fractions = (np.arange(len(piece)) - np.repeat(np.cumsum(counts[long] + 1)
+                                                       - (counts[long] + 1), counts[long] + 1)
+                     ) / counts[long][piece]
+        begin = cells[long][piece]
+        crossed = np.rint(begin + fractions[:, None] * steps[long][piece]).astype(np.int64)
+        within = (crossed[:, 0] >= 0) & (crossed[:, 0] < width) & \
+            (crossed[:, 1] >= 0) & (crossed[:, 1] < height)
+        good = within.copy()
+        good[within] = navigable[crossed[within, 1], crossed[within, 0]]
+        sailable[owner[long[piece[~good]]]] = False
+    return sailable
 
 
 def _fillets(corners, headings_in, headings_out, radius, tangents, spacing):

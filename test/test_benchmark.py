@@ -177,6 +177,7 @@ def test_bench_plans_every_lake_on_the_lanes_grid_of_its_lane_angle():
     (['--obstacles', '--lane-angle', '30'], '--obstacles sails lanes along x'),
     (['--obstacles', '--repeat', '2'], '--repeat does nothing with --obstacles'),
     (['--obstacles', '--current-speed', '0.3'], '--current-speed does nothing with --obstacles'),
+    (['--obstacles', '--shore-pass'], '--shore-pass does nothing with --obstacles'),
     (['--current-speed', '1.5'], 'current (current_mps) must be a number of m/s from 0 up to, '
      'not including, the speed (1.5 m/s)'),
 ])
@@ -208,6 +209,36 @@ def test_bench_current_speed_widens_the_sailed_turns_as_the_planner_node_does():
         sailed = sail_route(route, lake_map, BoatModel(current_mps=float(current)))
         assert figures[current][1] == f'{sailed.estimated_time_s:,.0f}'
     assert figures['0'][1] != figures['0.3'][1]
+
+
+def test_bench_shore_pass_sails_both_boats_round_the_shores():
+    arguments = ['bench', '--lakes', 'pond-50', '--planners', DEFAULT_PLANNER, '--repeat', '1']
+    figures = {}
+    for option in ([], ['--shore-pass']):
+        completed = subprocess.run([str(COMMAND), *arguments, *option], capture_output=True,
+                                   text=True, timeout=120)
+        assert completed.returncode == 0, completed.stderr
+        sailed = completed.stdout.split('## The sailed path of cell_boustrophedon')[1]
+        header = next(line.split(' | ') for line in sailed.splitlines()
+                      if line.startswith('| lake | planner | time (s)'))
+        row, = (line.split(' | ') for line in sailed.splitlines()
+                if line.startswith(f'| pond-50 | {DEFAULT_PLANNER} | '))
+        figures[bool(option)] = (sailed, {name: row[header.index(name)] for name in (
+            'time (s)', 'time pivoting (s)', 'swept coverage', 'swept pivoting')})
+    assert 'with the shore pass (--shore-pass' in figures[True][0]
+    assert 'with the shore pass' not in figures[False][0]
+    # The columns are those of the route sailed with the pass, by both boats.
+    lake_map = dict(benchmark.suite())['pond-50']()
+    route = plan_coverage(lake_map, DEFAULT_PLANNER)
+    for shore_pass in (False, True):
+        sailed, pivoting = (sail_route(route, lake_map, model, shore_pass) for model in
+                            (BoatModel(), BoatModel(turn_radius_m=0.0)))
+        assert figures[shore_pass][1] == {
+            'time (s)': f'{sailed.estimated_time_s:,.0f}',
+            'time pivoting (s)': f'{pivoting.estimated_time_s:,.0f}',
+            'swept coverage': f'{sailed.swept_coverage:.2%}',
+            'swept pivoting': f'{pivoting.swept_coverage:.2%}'}
+    assert figures[True][1]['swept coverage'] != figures[False][1]['swept coverage']
 
 
 def sail(lake, cells, length, omniscient, latencies, coverage=1.0, entries=0, seed=0):

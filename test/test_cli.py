@@ -126,6 +126,32 @@ def test_plan_sails_the_route_and_writes_the_path_as_json(tmp_path):
     assert f'lowest clearance   {sailing["lowest_clearance_m"]:.3f} m' in result.stdout
 
 
+def test_plan_shore_pass_sails_round_every_shore_and_says_so(tmp_path):
+    from lake_coverage.boat_model import BoatModel
+    from lake_coverage.planning import plan_coverage
+    from lake_coverage.sailing import sail_route
+    documents = {}
+    for option in ([], ['--shore-pass']):
+        result = run('plan', PAPER_LAKE_YAML, *option, '--json', tmp_path / 'route.json')
+        assert result.returncode == 0, result.stderr
+        documents[bool(option)] = (result.stdout,
+                                   json.loads((tmp_path / 'route.json').read_text()))
+        (tmp_path / 'route.json').unlink()
+    lake_map = load_map(PAPER_LAKE_YAML)
+    sailed = sail_route(plan_coverage(lake_map), lake_map, BoatModel(), shore_pass=True)
+    stdout, document = documents[True]
+    # The paper lake: its outer shore and the shores of its five islands.
+    assert sailed.shore_loops == 6
+    assert 'and 6 shores sailed right round (--shore-pass)' in stdout
+    assert document['sailing']['shore_loops'] == 6
+    assert document['sailing']['swept_m2'] == pytest.approx(sailed.swept_m2)
+    assert np.allclose(document['path']['points'], sailed.poses)
+    stdout, document = documents[False]
+    assert 'shores sailed right round' not in stdout
+    assert document['sailing']['shore_loops'] == 0
+    assert document['sailing']['swept_m2'] < sailed.swept_m2
+
+
 def test_plan_steer_sails_the_path_with_the_kinematic_boat(tmp_path):
     result = run('plan', PAPER_LAKE_YAML.parent / 'demo_lake.yaml', '--tool-width', '6',
                  '--hull-width', '4', '--safety-margin', '2', '--turn-radius', '6', '--steer',

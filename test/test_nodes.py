@@ -134,6 +134,18 @@ def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(g
     assert np.allclose(np.cos(yaws), np.cos(sailed.poses[:, 2]))
     assert np.allclose(np.sin(yaws), np.sin(sailed.poses[:, 2]))
     boat.wait_for_log(r'path done: coverage \d', timeout=120)
+    # With the shore pass the planner publishes that path, and says how many shores it sails.
+    results = graph.set_parameters('planner', [Parameter('shore_pass', value=True)])
+    assert results[0].successful
+    with_pass = sail_route(plan_coverage(lake_map, boat=BoatGeometry(6.0, 3.0, 1.5)), lake_map,
+                           BoatModel(turn_radius_m=3.0), shore_pass=True)
+    planner.wait_for_log(re.escape(
+        f'sailed path: estimated time {with_pass.estimated_time_s:.1f} s') + '.*'
+        + re.escape(f'; {with_pass.shore_loops} shores sailed right round (shore_pass)'),
+        timeout=120)
+    graph.receive(Path, '/coverage_path', LATCHED_QOS, lambda message: len(
+        message.poses) == len(with_pass.poses) and np.allclose(
+        path_to_points(message), with_pass.poses[:, :2]))
     for name, value in (('turn_radius_m', -1.0), ('yaw_rate_dps', 0.0), ('speed_mps', 0.0)):
         results = graph.set_parameters('planner', [Parameter(name, value=value)])
         assert not results[0].successful, name

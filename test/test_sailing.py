@@ -241,25 +241,25 @@ def dense_samples(poses, spacing):
 
 @st.composite
 def sailing_boats_on_lakes(draw):
-    """Draw a random lake and boat of test_coverage_grid, a turning radius and a current."""
+    """Draw a random lake and boat of test_coverage_grid, a radius, a current, a shore pass."""
     lake_map, boat = draw(boats_on_lakes())
     radius = draw(st.sampled_from([None, 0.0, 0.5, 1.0, 3.0]))
     tool_width = boat.resolved(lake_map.resolution).tool_width_m
     current = draw(st.sampled_from([0.0, 0.0, 0.3, 1.0]))
     model = BoatModel(turn_radius_m=None if radius is None else radius * tool_width,
                       current_mps=current)
-    return lake_map, boat, model
+    return lake_map, boat, model, draw(st.booleans())
 
 
 @settings(max_examples=example_count(150))
 @given(case=sailing_boats_on_lakes())
 def test_sailed_paths_turn_within_the_radius_and_measure_their_clearance_exactly(case):
-    lake_map, boat, model = case
+    lake_map, boat, model, shore_pass = case
     try:
         route = plan_coverage(lake_map, DEFAULT_PLANNER, boat=boat)
     except PlanningInputError:
         return  # no sweepable water for this boat: test_coverage_grid covers the refusal
-    sailed = sail_route(route, lake_map, model)
+    sailed = sail_route(route, lake_map, model, shore_pass)
     # The path's radius: the boat's, widened for the current it must be held in.
     radius = sailed.model.turn_radius_m * (1 + model.current_mps / model.speed_mps) ** 2
     lengths, turns = piece_lengths_and_turns(sailed.poses)

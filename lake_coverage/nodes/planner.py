@@ -8,7 +8,8 @@ which sets those parameters.  The route runs over the coverage grid of the boat'
 ``/coverage_grid`` before each path.  Every route is also sailed by the boat model
 (``speed_mps``, ``turn_radius_m``, ``yaw_rate_dps``, and ``current_mps``, the current its turns
 must allow for; ``lake_coverage.sailing``) and its time and clearance logged;
-``path_mode: sailed`` publishes that curve.  Bad input is logged and the last good path stays
+``path_mode: sailed`` publishes that curve, and ``shore_pass: true`` sails it right round every
+shore too (``lake_coverage.shore_pass``).  Bad input is logged and the last good path stays
 published.
 
 When ``/map_geo_reference`` (from map_server) places the map on the Earth, the plan keeps the
@@ -63,7 +64,7 @@ BOAT_STATE_WAIT_S = 3.0
 BOAT_DISCOVERY_WAIT_S = 1.5
 PLAN_PARAMETERS = ('planner', 'connectivity', 'start_x', 'start_y', 'path_mode', 'tool_width_m',
                    'hull_width_m', 'safety_margin_m', 'speed_mps', 'turn_radius_m',
-                   'yaw_rate_dps', 'current_mps', 'lane_angle_deg')
+                   'yaw_rate_dps', 'current_mps', 'lane_angle_deg', 'shore_pass')
 
 
 def start_cell(lake_map, start_x, start_y):
@@ -144,6 +145,10 @@ class Planner(LakeCoverageNode):
         self.declare_parameter('lane_angle_deg', math.nan, describe(
             'angle of the lanes from the map x axis, degrees (0 and 90: along x and y); NaN: '
             'auto, the angle of the least estimated time'))
+        self.declare_parameter('shore_pass', False, describe(
+            'the sailed path (path_mode sailed, the logged figures, /coverage_path_geo) also '
+            'goes right round every shore, one cell off land, where the route first meets it; '
+            'a replanned rest of the path does not'))
         self.add_on_set_parameters_callback(self._check_parameters)
         self.add_post_set_parameters_callback(self._parameters_set)
         self.lake_map = None
@@ -299,7 +304,8 @@ class Planner(LakeCoverageNode):
                 self.get_parameter('turn_radius_m').value,
                 self.get_parameter('yaw_rate_dps').value,
                 self.get_parameter('current_mps').value),
-            self.get_parameter('lane_angle_deg').value)
+            self.get_parameter('lane_angle_deg').value,
+            self.get_parameter('shore_pass').value)
         with self._wake:
             self._pending = request
             self._cancel.set()
@@ -337,7 +343,7 @@ class Planner(LakeCoverageNode):
                 request.lake_map, angle, request.planner,
                 lambda grid_map: start_cell(grid_map, request.start_x, request.start_y),
                 request.connectivity, request.boat, request.model, self._cancel.is_set,
-                refuse_isolated_start=True)
+                refuse_isolated_start=True, shore_pass=request.shore_pass)
             lanes_map, angle, route, sailed = plan.lanes_map, plan.angle_deg, plan.route, \
                 plan.sailed
             stamp = self.get_clock().now().to_msg()
@@ -422,7 +428,9 @@ class Planner(LakeCoverageNode):
             f'{sailed.swept_coverage_bound:.1%}), {sailed.swept_twice_m2:.1f} m2 swept twice; '
             f'{sailed.turning_time_s:.1f} s turning slower than the speed allows; turns '
             f'no tighter than {sailed.model.path_turn_radius_m:.3g} m (current_mps '
-            f'{sailed.model.current_mps:g})')
+            f'{sailed.model.current_mps:g})'
+            + (f'; {sailed.shore_loops} shores sailed right round (shore_pass)'
+               if request.shore_pass else ''))
 
     def _resume(self):
         """
@@ -499,6 +507,9 @@ class Planner(LakeCoverageNode):
         stamp = self.get_clock().now().to_msg()
         mode = plan.path_mode
         if mode == 'sailed':
+            if plan.shore_pass:
+                self.get_logger().info('the rest is sailed without the shore pass: the boat '
+                                       'has sailed the shores it met already')
             try:
                 poses = remainder.sailed_poses(plan.model)
             except LakeCoverageError as error:
@@ -546,6 +557,7 @@ class PlanRequest(NamedTuple):
     boat: BoatGeometry
     model: BoatModel
     lane_angle_deg: float
+    shore_pass: bool = False
 
 
 class RemainderRequest(NamedTuple):
