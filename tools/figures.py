@@ -2,8 +2,9 @@
 Draw the pictures of the README and docs/.
 
 The cells of a suite lake and its route (README), the demo lake's sailed path with one
-stretch of it up close (docs/sailing.md), and a lake at 40 degrees swept in lanes at the angle
-``--lane-angle auto`` chooses, with one end of it up close.
+stretch of it up close (docs/sailing.md), a lake at 40 degrees swept in lanes at the angle
+``--lane-angle auto`` chooses, with one end of it up close, and a suite pond sailed with the
+shore pass, with a stretch of its shore up close.
 """
 
 import os
@@ -32,6 +33,9 @@ CLOSE_UP = (330.0, 240.0, 400.0, 290.0)
 #: The lake at an angle: 400 m x 60 m at 40 degrees, 1 m cells, and the same kind of boat.
 ANGLED_BOAT = BoatGeometry(4.0, 2.0, 0.5)
 ANGLED_CLOSE_UP = (310.0, 245.0, 370.0, 290.0)
+#: The pond of the shore pass's picture, and the window of its close-up.
+SHORE_PASS_LAKE = 'pond-50'
+SHORE_PASS_CLOSE_UP = (14.0, 30.0, 30.0, 46.0)
 
 
 def angled_lake():
@@ -85,6 +89,23 @@ def main():
         swept, _ = swept_area(path.poses, ANGLED_BOAT.tool_width_m, polygon)
         print(f'{name}: {path.estimated_time_s:,.0f} s, turning {path.turning_deg:,.0f} deg, '
               f'sweeps {swept / polygon.area:.1%} of the lake polygon')
+    draw_shore_pass(out / 'pond_50_shore_pass.png')
+    print(f'wrote {out / "pond_50_shore_pass.png"}')
+
+
+def draw_shore_pass(path):
+    """Draw a suite pond sailed with the shore pass, its figures against those without it."""
+    spec = next(spec for spec in SUITE if spec.name == SHORE_PASS_LAKE)
+    lake_map = spec.build()
+    route = plan_coverage(lake_map)
+    without = sail_route(route, lake_map, BoatModel())
+    sailed = sail_route(route, lake_map, BoatModel(), shore_pass=True)
+    draw_sailed_path(
+        lake_map, sailed, path,
+        f'{SHORE_PASS_LAKE} with the shore pass ({sailed.shore_loops} shore sailed right '
+        f'round): swept {sailed.swept_coverage:.2%} in {sailed.estimated_time_s:,.0f} s\n'
+        f'(without it: {without.swept_coverage:.2%} in {without.estimated_time_s:,.0f} s; the '
+        f'tool reaches {sailed.swept_coverage_bound:.2%})', SHORE_PASS_CLOSE_UP)
 
 
 if __name__ == '__main__':
