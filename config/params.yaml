@@ -40,6 +40,9 @@ planner:
     # true: the sailed path also goes right round every shore, one cell off land, where the
     # route first meets it (lake_coverage.shore_pass): the tool sweeps what lane ends leave.
     shore_pass: false
+    # false: the boat cannot turn on the spot, so where no turn from a corner fits the sailed
+    # path cuts the lane end short on a curve, and pivots only where no curve fits at all.
+    can_pivot: true
 
 boat:
   ros__parameters:

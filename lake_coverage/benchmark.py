@@ -242,7 +242,8 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
                     replace(sail_route(route, lake_map, sailing_model, shore_pass), poses=None,
                             cells=None)
                     for sailing_model in (model or BoatModel(),
-                                          replace(model or BoatModel(), turn_radius_m=0.0)))
+                                          replace(model or BoatModel(), turn_radius_m=0.0,
+                                                  can_pivot=True)))
             if name in keep:
                 result.lake_map, result.route = lake_map, route
             results.append(result)

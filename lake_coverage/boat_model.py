@@ -48,12 +48,16 @@ class BoatModel:
     :ivar yaw_rate_dps: highest turn rate, degrees per second.
     :ivar current_mps: the strongest steady current the path must be sailable in, m/s over the
         ground; 0 is still water.  The path turns no tighter than ``path_turn_radius_m``.
+    :ivar can_pivot: whether a boat with a turning radius may still turn on the spot where no
+        curve fits.  False: the path turns such corners on a curve that begins or ends short of
+        them (``sailing``), and pivots only where none does.  A radius of 0 needs True.
     """
 
     speed_mps: float = DEFAULT_SPEED_MPS
     turn_radius_m: object = None
     yaw_rate_dps: float = DEFAULT_YAW_RATE_DPS
     current_mps: float = 0.0
+    can_pivot: bool = True
 
     def resolved(self, tool_width_m):
         """
@@ -61,7 +65,8 @@ class BoatModel:
 
         :raises PlanningInputError: naming the parameter, for a speed or yaw rate that is not a
             positive finite number, a radius that is negative or not finite, or a current that
-            is negative, not finite or not slower than the speed.
+            is negative, not finite or not slower than the speed, or a boat that cannot pivot
+            with a radius of 0.
         """
         for name, unit in (('speed_mps', 'm/s'), ('yaw_rate_dps', 'deg/s')):
             value = getattr(self, name)
@@ -80,8 +85,15 @@ class BoatModel:
                 f'{_LABELS["current_mps"]} must be a number of m/s from 0 up to, not including, '
                 f'the speed ({self.speed_mps:g} m/s): a boat no faster than the current cannot '
                 f'hold its line upstream; got {current!r}')
+        if not isinstance(self.can_pivot, bool):
+            raise PlanningInputError(f'{_LABELS["can_pivot"]} must be true or false, '
+                                     f'got {self.can_pivot!r}')
+        if not self.can_pivot and radius == 0:
+            raise PlanningInputError(
+                f'{_LABELS["can_pivot"]} is false, but the {_LABELS["turn_radius_m"]} is 0: a '
+                f'boat with no turning radius turns only on the spot')
         return BoatModel(float(self.speed_mps), float(radius), float(self.yaw_rate_dps),
-                         float(current))
+                         float(current), self.can_pivot)
 
     @property
     def path_turn_radius_m(self):
@@ -104,7 +116,8 @@ class BoatModel:
 
 
 _LABELS = {'speed_mps': 'speed (speed_mps)', 'turn_radius_m': 'turning radius (turn_radius_m)',
-           'yaw_rate_dps': 'yaw rate (yaw_rate_dps)', 'current_mps': 'current (current_mps)'}
+           'yaw_rate_dps': 'yaw rate (yaw_rate_dps)', 'current_mps': 'current (current_mps)',
+           'can_pivot': 'pivoting (can_pivot)'}
 
 
 def _is_number(value):
@@ -154,7 +167,7 @@ def path_turn_radius_in_m(model, current_mps):
     if not current_mps < model.speed_mps:
         return math.inf
     return BoatModel(model.speed_mps, model.turn_radius_m, model.yaw_rate_dps,
-                     float(current_mps)).path_turn_radius_m
+                     float(current_mps), model.can_pivot).path_turn_radius_m
 
 
 def piece_times(poses, model):

@@ -80,14 +80,19 @@ def format_sailing(sailed):
                        f'yaw rate {model.yaw_rate_dps:g} deg/s'
                        + (f'; in a current of {model.current_mps:g} m/s the path turns no '
                           f'tighter than {model.path_turn_radius_m:.3g} m'
-                          if model.current_mps > 0 else '')),
+                          if model.current_mps > 0 else '')
+                       + ('; it cannot pivot (--no-pivot)' if not model.can_pivot else '')),
         ('estimated time', f'{sailed.estimated_time_s:,.1f} s, {sailed.time_over_floor:.3f} x '
                            f'the floor of {sailed.time_floor_s:,.1f} s (sweepable area / '
                            f'(tool width x speed)); {sailed.turning_time_s:,.1f} s of it '
                            'turning slower than the speed allows'),
         ('sailed length', f'{sailed.length_m:,.2f} m ({len(sailed.poses)} poses)'),
         ('sailed turning', f'{sailed.turning_deg:,.0f} deg: {sailed.fillets} fillets, '
-                           f'{sailed.dubins_turns} Dubins turns, {sailed.pivots} pivots'
+                           f'{sailed.dubins_turns} Dubins turns'
+                           + (f' ({sailed.cut_turns} of them cut short of a corner)'
+                              if not model.can_pivot else '')
+                           + f', {sailed.pivots} pivots'
+                           + (' where no curve fits' if not model.can_pivot else '')
                            + (f'; tightest radius {radius:g} m' if radius is not None else '')),
         ('lowest clearance', f'{sailed.lowest_clearance_m:.3f} m from land along the path '
                              f'(needs {sailed.clearance_m:g} m); {sailed.too_close_m:,.2f} m '
@@ -134,7 +139,7 @@ def command_plan(arguments):
     # The path's turns are planned for the current it is to be sailed in.
     current = checked_current(arguments.current)
     model = BoatModel(arguments.speed, arguments.turn_radius, arguments.yaw_rate,
-                      math.hypot(*current))
+                      math.hypot(*current), arguments.can_pivot)
     # Check the model and the exports before planning, so that a bad value costs no planning.
     model.resolved(boat.resolved(lake_map.resolution).tool_width_m)
     reference = export_reference(arguments) if arguments.export else None
@@ -226,6 +231,9 @@ def command_sail(arguments):
     if arguments.bag:
         from lake_coverage.recording import refuse_existing
         refuse_existing(arguments.bag)
+    if not arguments.can_pivot:
+        raise LakeCoverageError("--no-pivot does nothing with sail: it sails the route's "
+                                'cells, not a sailed path')
     boat = BoatGeometry(arguments.tool_width, arguments.hull_width, arguments.safety_margin)
     model = BoatModel(arguments.speed, arguments.turn_radius, arguments.yaw_rate)
     model.resolved(boat.resolved(lake_map.resolution).tool_width_m)
@@ -453,7 +461,7 @@ def command_bench(arguments):
     # Check the widths given before any lake is built; None stays the map's resolution.
     boat.resolved(1.0)
     model = BoatModel(arguments.speed, arguments.turn_radius, arguments.yaw_rate,
-                      arguments.current_speed or 0.0)
+                      arguments.current_speed or 0.0, arguments.can_pivot)
     model.resolved(1.0)
     if arguments.obstacles:
         if arguments.planners is not None and len(planners) != 1:
@@ -465,9 +473,11 @@ def command_bench(arguments):
         if parse_lane_angle(arguments.lane_angle) != 0:
             raise LakeCoverageError('--obstacles sails lanes along x, as its omniscient plans '
                                     f'do; --lane-angle {arguments.lane_angle} is not that')
-        if arguments.shore_pass:
-            raise LakeCoverageError('--shore-pass does nothing with --obstacles: it sails the '
-                                    "route's cells, not a sailed path")
+        for option, given in (('--shore-pass', arguments.shore_pass),
+                              ('--no-pivot', not arguments.can_pivot)):
+            if given:
+                raise LakeCoverageError(f'{option} does nothing with --obstacles: it sails the '
+                                        "route's cells, not a sailed path")
         lakes = _bench_lakes(benchmark.suite(arguments.quick), arguments.lakes)
         return _bench_obstacles(arguments, benchmark, lakes, planners[0] if arguments.planners
                                 else DEFAULT_PLANNER, boat if sized else None, model)
@@ -518,6 +528,8 @@ def command_bench(arguments):
                if model.current_mps else '')
             + (', with the shore pass (--shore-pass: right round every shore, where the '
                'route first meets it)' if arguments.shore_pass else '')
+            + (', a boat that cannot pivot (--no-pivot: lane ends cut short where no turn from '
+               'a corner fits)' if not model.can_pivot else '')
             + ' (`sailing.sail_route`; times by `boat_model.estimated_time_s`).  "Time '
             'pivoting" and "swept pivoting" are of the same route sailed with radius 0; "tool '
             'reach" is the most any path that keeps the clearance can sweep '
@@ -627,7 +639,7 @@ def add_boat_arguments(parser):
 
 
 def add_boat_model_arguments(parser):
-    """Add --speed, --turn-radius and --yaw-rate (the boat model) to a command's parser."""
+    """Add --speed, --turn-radius, --yaw-rate and --no-pivot (the boat model) to a parser."""
     parser.add_argument('--speed', type=float, default=DEFAULT_SPEED_MPS, metavar='M/S',
                         help=f'cruise speed, m/s (default {DEFAULT_SPEED_MPS:g})')
     parser.add_argument('--turn-radius', type=float, metavar='M',
@@ -636,6 +648,10 @@ def add_boat_model_arguments(parser):
     parser.add_argument('--yaw-rate', type=float, default=DEFAULT_YAW_RATE_DPS, metavar='DEG/S',
                         help=f'highest turn rate, degrees per second '
                              f'(default {DEFAULT_YAW_RATE_DPS:g})')
+    parser.add_argument('--no-pivot', action='store_false', dest='can_pivot',
+                        help='the boat cannot turn on the spot: where no turn from a corner '
+                             'fits, the path cuts the lane end short on a curve, and pivots '
+                             'only where no curve fits at all')
 
 
 def add_shore_pass_argument(parser):

@@ -12,7 +12,10 @@ it (``clear_corners``), then replaces each corner by a turn the boat's turning r
 2. otherwise a *Dubins turn*: two corners too close for their fillets are taken together, and
    the shortest curve of bounded curvature (OMPL's Dubins state space) joins the first corner,
    heading in, to the last, heading out; a reversal becomes a bulb turn beyond its corner;
-3. a turn whose curve would come closer to land than the clearance or leave the navigable
+3. for a boat that cannot pivot (``BoatModel.can_pivot`` False), a *cut turn*: a Dubins curve
+   that begins up to ``CUT_REACH_RADII`` radii before the first corner or ends as far after the
+   last, so that it cuts the lane ends short where no turn from the corner itself fits;
+4. a turn whose curve would come closer to land than the clearance or leave the navigable
    coverage cells (the grid the boat counts its visits on), or a boat with radius 0, *pivots*
    on the corner instead: two poses at one point.  Pivots are counted in the report.
 
@@ -79,7 +82,9 @@ class SailedPath:
     :ivar lowest_clearance_m: the smallest distance from the path to land or the map's edge.
     :ivar too_close_m: metres of path closer to land than ``clearance_m``.
     :ivar fillets: corners turned on an arc of the turning radius.
-    :ivar dubins_turns: groups of corners turned on a Dubins curve.
+    :ivar dubins_turns: groups of corners turned on a Dubins curve, cut turns included.
+    :ivar cut_turns: of those, the turns that begin before their first corner or end after
+        their last (a boat that cannot pivot): they cut a lane end short.
     :ivar pivots: corners turned on the spot.
     :ivar tightest_radius_m: the smallest radius of curvature of a curved piece, or None.
     :ivar sweepable_m2: the navigable water reachable from the start (the route's).
@@ -132,6 +137,7 @@ class SailedPath:
     tool_reach_m2: float = 0.0
     turning_time_s: float = 0.0
     shore_loops: int = 0
+    cut_turns: int = 0
 
     @property
     def swept_coverage(self):
@@ -163,6 +169,7 @@ class SailedPath:
             'too_close_m': self.too_close_m,
             'fillets': self.fillets,
             'dubins_turns': self.dubins_turns,
+            'cut_turns': self.cut_turns,
             'pivots': self.pivots,
             'tightest_radius_m': self.tightest_radius_m,
             'sweepable_m2': self.sweepable_m2,
@@ -397,6 +404,7 @@ class SmoothedPath:
             too_close_m=land.too_close_m(local[:, :2], clearance_m, distances),
             fillets=builder.fillets,
             dubins_turns=builder.dubins_turns,
+            cut_turns=builder.cut_turns,
             pivots=builder.pivots,
             tightest_radius_m=float(radii.min()) if len(radii) else None,
             sweepable_m2=float(sweepable.area),
@@ -433,7 +441,7 @@ def _smooth(route, lake_map, model, shore_pass=False):
 
     def path(corners):
         builder = _PathBuilder(corners, model.path_turn_radius_m, tool_width / 4.0, land,
-                               clearance_m, navigable, tool_width)
+                               clearance_m, navigable, tool_width, not model.can_pivot)
         return builder, builder.build()
     cells, corners_cleared = cleared(route.cells)
     if not shore_pass:
@@ -480,6 +488,14 @@ def _legs_off_cells(corners, poses, navigable, cell_m):
         distances = np.hypot(*(starts + fraction[:, None] * along - middle).T)
         legs.add(int(np.argmin(distances)))
     return sorted(legs)
+
+
+#: A boat that cannot pivot may begin a turn up to this many turning radii before its corner,
+#: or end it as far after.  The shortest Dubins curve between opposite lanes one radius apart
+#: reaches 2.32 radii beyond where it begins, so a U-turn cut short by up to three clears the
+#: shore its lanes end at.  Up to 6 or 12 radii turned no more corners of scale-250 (the
+#: benchmark's), for the default boat or for one of radius 3 cells.
+CUT_REACH_RADII = 3.0
 
 
 #: The shore pass is sailed in straight legs that pass within this many tool widths of its
@@ -698,10 +714,11 @@ class _PathBuilder:
     Turn the corners of a polyline into fillets, Dubins turns and pivots; count each.
 
     The candidate turns of all corners are made first and checked together (one query of the
-    land index for all of them), fillets before Dubins curves.
+    land index for all of them), fillets before Dubins curves, and with ``cut`` cut turns last.
     """
 
-    def __init__(self, corners, radius, spacing, land, clearance_m, navigable, cell_m):
+    def __init__(self, corners, radius, spacing, land, clearance_m, navigable, cell_m,
+                 cut=False):
         self.corners = np.asarray(corners, dtype=np.float64).reshape(-1, 2)
         self.radius = radius
         self.spacing = spacing
@@ -709,7 +726,8 @@ class _PathBuilder:
         self.clearance_m = clearance_m
         self.navigable = navigable
         self.cell_m = cell_m
-        self.fillets = self.dubins_turns = self.pivots = 0
+        self.cut = cut
+        self.fillets = self.dubins_turns = self.cut_turns = self.pivots = 0
 
     def _sailable(self, curves):
         """Tell which turns keep the clearance and cross only navigable coverage cells."""
@@ -764,6 +782,53 @@ class _PathBuilder:
             if ok:
                 turns[index] = curve
                 self.dubins_turns += 1
+        if self.cut:
+            self._cut_turns(groups, turns, geometry)
+
+    def _cut_turns(self, groups, turns, geometry):
+        """
+        Turn each group whose turn is still None with a Dubins curve that cuts a lane end short.
+
+        The curve begins ``cut_in`` before the first corner, on the leg in, and ends ``cut_out``
+        after the last, on the leg out: for ``d`` a spacing, then two, up to
+        ``CUT_REACH_RADII`` radii, the cuts (d, 0), (0, d) and (d, d), each within what the leg
+        lends the turn (half of it, so that it never meets the turn at the leg's other end).
+        The first that keeps the clearance and the navigable cells is taken: the least cut.
+        """
+        corners = self.corners
+        headings, _, _, lend = geometry
+        along = np.column_stack([np.cos(headings), np.sin(headings)])
+        curves = _MovedDubinsCurves(self.radius, self.spacing)
+        waiting = [index for index, turn in enumerate(turns) if turn is None]
+        steps = math.ceil(CUT_REACH_RADII * self.radius / self.spacing - _SLACK_M)
+        for step in range(1, steps + 1):
+            if not waiting:
+                return
+            cut = step * self.spacing
+            owners, legs_in, legs_out, cuts_in, cuts_out = [], [], [], [], []
+            for index in waiting:
+                first, last = groups[index]
+                for cut_in, cut_out in ((cut, 0.0), (0.0, cut), (cut, cut)):
+                    if cut_in > lend[first - 1] + _SLACK_M or cut_out > lend[last] + _SLACK_M:
+                        continue
+                    owners.append(index)
+                    legs_in.append(first - 1)
+                    legs_out.append(last)
+                    cuts_in.append(cut_in)
+                    cuts_out.append(cut_out)
+            if not owners:
+                continue
+            legs_in, legs_out = np.array(legs_in), np.array(legs_out)
+            made = curves.between(
+                corners[legs_in + 1] - np.array(cuts_in)[:, None] * along[legs_in],
+                headings[legs_in], corners[legs_out] + np.array(cuts_out)[:, None] *
+                along[legs_out], headings[legs_out])
+            for index, curve, ok in zip(owners, made, self._sailable(made)):
+                if ok and turns[index] is None:
+                    turns[index] = curve
+                    self.dubins_turns += 1
+                    self.cut_turns += 1
+            waiting = [index for index in waiting if turns[index] is None]
 
     def build(self):
         corners = self.corners
@@ -913,6 +978,57 @@ def _fillets(corners, headings_in, headings_out, radius, tangents, spacing):
         ends, headings_out
     poses[np.arange(len(owner)) + 2 * owner + 1] = middle
     return np.split(poses, (row_of_start + pieces + 2)[:-1])
+
+
+class _MovedDubinsCurves:
+    """
+    Shortest Dubins curves of one radius, each made once per relative pose and moved into place.
+
+    A Dubins curve depends only on where its end lies in the frame of its start.  The cut
+    turns of a grid route try the same few hundred such poses thousands of times, and OMPL
+    makes each pose of a curve in a call from Python: so each is made once, from the origin
+    heading along x, and rotated and moved with numpy, all of a batch at once.
+    """
+
+    def __init__(self, radius, spacing):
+        self.space = ompl_base.DubinsStateSpace(radius)
+        self.spacing = spacing
+        self.made = {}
+
+    def between(self, begins, headings_in, ends, headings_out):
+        """
+        Return the curves from each of ``begins``, heading in, to ``ends``, heading out.
+
+        :param begins: (N, 2) and ``ends`` (N, 2), metres; the headings (N,), radians.
+        :returns: a list of N arrays (K, 3) of x, y, yaw, the ends exactly as given.
+        """
+        cos, sin = np.cos(headings_in), np.sin(headings_in)
+        dx, dy = (ends - begins).T
+        relative = np.column_stack([cos * dx + sin * dy, cos * dy - sin * dx,
+                                    wrap_angle(headings_out - headings_in)])
+        keys, first, inverse = np.unique(np.round(relative, 9), axis=0, return_index=True,
+                                         return_inverse=True)
+        shapes = []
+        for key, at in zip(map(tuple, keys), first):
+            if key not in self.made:
+                self.made[key] = _dubins(self.space, (0.0, 0.0), 0.0, relative[at, :2],
+                                         relative[at, 2], self.spacing)
+            shapes.append(self.made[key])
+        sizes = np.array([len(shape) for shape in shapes])
+        starts = np.cumsum(sizes) - sizes
+        counts = sizes[inverse.ravel()]
+        owner = np.repeat(np.arange(len(begins)), counts)
+        offsets = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
+        local = np.concatenate(shapes)[starts[inverse.ravel()][owner] + offsets]
+        c, s = cos[owner], sin[owner]
+        poses = np.column_stack([begins[owner, 0] + c * local[:, 0] - s * local[:, 1],
+                                 begins[owner, 1] + s * local[:, 0] + c * local[:, 1],
+                                 local[:, 2] + headings_in[owner]])
+        # The ends exactly on the legs, as _dubins makes them.
+        lasts = np.cumsum(counts) - 1
+        poses[lasts - counts + 1] = np.column_stack([begins, headings_in])
+        poses[lasts] = np.column_stack([ends, headings_out])
+        return np.split(poses, np.cumsum(counts)[:-1])
 
 
 def _dubins(space, begin, heading_in, end, heading_out, spacing, on_cells=None):

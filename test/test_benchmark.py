@@ -178,6 +178,7 @@ def test_bench_plans_every_lake_on_the_lanes_grid_of_its_lane_angle():
     (['--obstacles', '--repeat', '2'], '--repeat does nothing with --obstacles'),
     (['--obstacles', '--current-speed', '0.3'], '--current-speed does nothing with --obstacles'),
     (['--obstacles', '--shore-pass'], '--shore-pass does nothing with --obstacles'),
+    (['--obstacles', '--no-pivot'], '--no-pivot does nothing with --obstacles'),
     (['--current-speed', '1.5'], 'current (current_mps) must be a number of m/s from 0 up to, '
      'not including, the speed (1.5 m/s)'),
 ])

@@ -63,6 +63,8 @@ def test_in_a_current_the_path_turns_wider_by_the_square_of_one_plus_current_ove
 def test_the_turning_radius_defaults_to_half_the_tool_width():
     assert BoatModel().resolved(3.0) == BoatModel(1.5, 1.5, 30.0)
     assert BoatModel(turn_radius_m=0).resolved(3.0).turn_radius_m == 0.0
+    # Whether it may pivot is kept as given.
+    assert BoatModel(can_pivot=False).resolved(3.0) == BoatModel(1.5, 1.5, 30.0, 0.0, False)
 
 
 @pytest.mark.parametrize('model, message', [
@@ -78,6 +80,10 @@ def test_the_turning_radius_defaults_to_half_the_tool_width():
     (BoatModel(current_mps=1.5), 'current (current_mps) must be a number of m/s from 0 up to, '
                                  'not including, the speed (1.5 m/s)'),
     (BoatModel(current_mps=math.nan), 'current (current_mps) must be a number of m/s'),
+    (BoatModel(can_pivot='no'), "pivoting (can_pivot) must be true or false, got 'no'"),
+    (BoatModel(turn_radius_m=0.0, can_pivot=False),
+     'pivoting (can_pivot) is false, but the turning radius (turn_radius_m) is 0: a boat with '
+     'no turning radius turns only on the spot'),
 ])
 def test_bad_models_name_the_parameter(model, message):
     with pytest.raises(PlanningInputError) as raised:

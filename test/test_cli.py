@@ -117,7 +117,8 @@ def test_plan_sails_the_route_and_writes_the_path_as_json(tmp_path):
     sailing, path = document['sailing'], document['path']
     assert path['frame'] == 'map' and len(path['points'][0]) == 3
     assert sailing['boat_model'] == {'speed_mps': 1.5, 'turn_radius_m': 3.0,
-                                     'yaw_rate_dps': 30.0, 'current_mps': 0.0}
+                                     'yaw_rate_dps': 30.0, 'current_mps': 0.0,
+                                     'can_pivot': True}
     assert sailing['too_close_m'] == 0.0 and sailing['lowest_clearance_m'] >= 3.0
     # The figures are the path's own: its length, and the time of the time model.
     points = np.array(path['points'])
@@ -150,6 +151,37 @@ def test_plan_shore_pass_sails_round_every_shore_and_says_so(tmp_path):
     assert 'shores sailed right round' not in stdout
     assert document['sailing']['shore_loops'] == 0
     assert document['sailing']['swept_m2'] < sailed.swept_m2
+
+
+def test_plan_no_pivot_cuts_lane_ends_short_instead_and_says_so(tmp_path):
+    from lake_coverage.boat_model import BoatModel
+    from lake_coverage.coverage_grid import BoatGeometry
+    from lake_coverage.planning import plan_coverage
+    from lake_coverage.sailing import sail_route
+    demo = PAPER_LAKE_YAML.parent / 'demo_lake.yaml'
+    boat = ['--tool-width', '6', '--hull-width', '4', '--safety-margin', '2', '--turn-radius',
+            '6', '--lane-angle', '0']
+    result = run('plan', demo, *boat, '--no-pivot', '--json', tmp_path / 'route.json')
+    assert result.returncode == 0, result.stderr
+    document = json.loads((tmp_path / 'route.json').read_text())
+    lake_map = load_map(demo)
+    route = plan_coverage(lake_map, boat=BoatGeometry(6.0, 4.0, 2.0))
+    pivoting, cut = (sail_route(route, lake_map, BoatModel(turn_radius_m=6.0, can_pivot=flag))
+                     for flag in (True, False))
+    assert document['sailing']['boat_model']['can_pivot'] is False
+    assert (document['sailing']['cut_turns'], document['sailing']['pivots']) == \
+        (cut.cut_turns, cut.pivots)
+    assert np.allclose(document['path']['points'], cut.poses)
+    # Lanes 6 m apart are closer than twice the 6 m radius: most U-turns at the shore pivot
+    # unless a curve begins before the lane's end.
+    assert cut.cut_turns > 0 and cut.pivots < pivoting.pivots / 2
+    assert f'({cut.cut_turns} of them cut short of a corner), {cut.pivots} pivots where no ' \
+        'curve fits' in result.stdout
+    assert 'it cannot pivot (--no-pivot)' in result.stdout
+    refused = run('plan', demo, '--turn-radius', '0', '--no-pivot')
+    assert refused.returncode == 2
+    assert 'can_pivot) is false, but the turning radius (turn_radius_m) is 0' in refused.stderr
+    assert 'Traceback' not in refused.stderr
 
 
 def test_plan_steer_sails_the_path_with_the_kinematic_boat(tmp_path):

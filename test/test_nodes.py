@@ -29,6 +29,16 @@ pytestmark = pytest.mark.ros
 DEMO_LAKE_YAML = REPOSITORY / 'config' / 'maps' / 'demo_lake.yaml'
 
 
+def assert_plan_refused_and_path_kept(graph, planner, parameter, error_pattern, kept_points):
+    """Set a parameter the planner takes but cannot plan with: one error, the path stays."""
+    results = graph.set_parameters('planner', [parameter])
+    assert results[0].successful
+    planner.wait_for_log(r'\[ERROR\].*' + error_pattern)
+    assert planner.alive()
+    assert np.array_equal(path_to_points(graph.receive(Path, '/coverage_path', LATCHED_QOS)),
+                          kept_points)
+
+
 def test_three_nodes_cover_the_lake_and_stop_cleanly(graph):
     map_server = graph.start('map_server', '-p', f'yaml_filename:={DEMO_LAKE_YAML}')
     planner = graph.start('planner')
@@ -102,13 +112,10 @@ def test_a_boat_with_a_size_is_planned_and_sailed_on_the_tool_width_grid(graph):
     last_good = path_to_points(graph.receive(Path, '/coverage_path', LATCHED_QOS))
     results = graph.set_parameters('planner', [Parameter('hull_width_m', value=-1.0)])
     assert not results[0].successful
-    results = graph.set_parameters('planner', [Parameter('hull_width_m', value=1000.0)])
-    assert results[0].successful
-    planner.wait_for_log(r'\[ERROR\].*cannot plan: no water is sweepable: no 2 m tool cell '
-                         r'fits on water that keeps 501\.5 m')
-    assert planner.alive()
-    assert np.array_equal(path_to_points(graph.receive(Path, '/coverage_path', LATCHED_QOS)),
-                          last_good)
+    assert_plan_refused_and_path_kept(
+        graph, planner, Parameter('hull_width_m', value=1000.0),
+        r'cannot plan: no water is sweepable: no 2 m tool cell fits on water that keeps '
+        r'501\.5 m', last_good)
     record_reliability('planner: hull too wide for any water', 1,
                        'one error line, last good path kept')
 
@@ -146,6 +153,26 @@ def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(g
     graph.receive(Path, '/coverage_path', LATCHED_QOS, lambda message: len(
         message.poses) == len(with_pass.poses) and np.allclose(
         path_to_points(message), with_pass.poses[:, :2]))
+    # A boat that cannot pivot: the lane ends cut short where it would, counted in the log.
+    results = graph.set_parameters('planner', [Parameter('shore_pass', value=False),
+                                               Parameter('can_pivot', value=False)])
+    assert all(result.successful for result in results)
+    cut = sail_route(plan_coverage(lake_map, boat=BoatGeometry(6.0, 3.0, 1.5)), lake_map,
+                     BoatModel(turn_radius_m=3.0, can_pivot=False))
+    assert cut.cut_turns > 0
+    planner.wait_for_log(re.escape(
+        f'sailed path: estimated time {cut.estimated_time_s:.1f} s') + '.*' + re.escape(
+        f'{cut.dubins_turns} Dubins turns ({cut.cut_turns} cut short of a corner, can_pivot '
+        f'false), {cut.pivots} pivots)'), timeout=120)
+    cut_path = graph.receive(Path, '/coverage_path', LATCHED_QOS, lambda message: len(
+        message.poses) == len(cut.poses) and np.allclose(path_to_points(message),
+                                                         cut.poses[:, :2]))
+    # Radius 0 and no pivots is no boat: refused, and the last good path stays.
+    assert_plan_refused_and_path_kept(
+        graph, planner, Parameter('turn_radius_m', value=0.0),
+        r'pivoting \(can_pivot\) is false, but the turning radius \(turn_radius_m\) is 0',
+        path_to_points(cut_path))
+    graph.set_parameters('planner', [Parameter('turn_radius_m', value=3.0)])
     for name, value in (('turn_radius_m', -1.0), ('yaw_rate_dps', 0.0), ('speed_mps', 0.0)):
         results = graph.set_parameters('planner', [Parameter(name, value=value)])
         assert not results[0].successful, name

@@ -408,6 +408,13 @@ def test_obstacles_and_sail_on_the_command_line(tmp_path):
     assert wrong.returncode == 2
     assert wrong.stderr == 'lake-coverage: error: the truth map is 10 x 10 cells, the map ' \
         '60 x 44: they must be the same grid\n'
+    # The sail follows the route's cells: an option of the sailed path is refused, not dropped.
+    refused = subprocess.run([str(COMMAND), 'sail', str(tmp_path / 'lake.yaml'), '--truth',
+                              str(tmp_path / 'lake.yaml'), '--no-pivot'], capture_output=True,
+                             text=True, timeout=120)
+    assert refused.returncode == 2
+    assert refused.stderr == 'lake-coverage: error: --no-pivot does nothing with sail: it ' \
+        "sails the route's cells, not a sailed path\n"
 
 
 def test_a_route_is_mended_round_cells_no_longer_navigable_keeping_the_rest_in_order():

@@ -71,6 +71,40 @@ def test_a_u_turn_between_lanes_one_tool_apart_is_a_half_circle():
     assert (sailed.boat_coverage, sailed.boat_repetition_rate) == (1.0, 0.0)
 
 
+def test_a_boat_that_cannot_pivot_begins_a_tight_u_turn_before_the_lane_end():
+    # Lanes 1 m apart, a radius of 1 m, and the map's edge half a metre beyond the lanes' ends:
+    # no curve from the corners fits, so a boat that may pivots twice at x = 9.5.
+    pond = lake(['..........'] * 4)
+    cells = [(x, 2) for x in range(10)] + [(x, 1) for x in range(9, -1, -1)]
+    route = route_of(pond, cells)
+    pivoting = sail_route(route, pond, BoatModel(turn_radius_m=1.0))
+    assert (pivoting.fillets, pivoting.dubins_turns, pivoting.cut_turns, pivoting.pivots) == \
+        (0, 0, 0, 2)
+    sailed = sail_route(route, pond, BoatModel(turn_radius_m=1.0, can_pivot=False))
+    assert (sailed.fillets, sailed.dubins_turns, sailed.cut_turns, sailed.pivots) == (0, 1, 1, 0)
+    # The bulb reaches 2.32 m beyond where it begins: it begins and ends 2.5 m short, the first
+    # quarter metre (the path's spacing) that keeps 0.5 m from the edge.
+    assert sailed.poses[1].tolist() == pytest.approx([7.0, 2.5, 0.0])
+    assert sailed.poses[-2, :2].tolist() == pytest.approx([7.0, 1.5])
+    assert math.cos(sailed.poses[-2, 2]) == pytest.approx(-1.0)
+    assert 9.25 < sailed.poses[:, 0].max() <= 9.5
+    lengths, turns = piece_lengths_and_turns(sailed.poses)
+    assert np.all(lengths > 0)
+    assert sailed.tightest_radius_m >= 1.0 - 1e-9
+    assert sailed.lowest_clearance_m == pytest.approx(0.5)
+    assert sailed.too_close_m == 0.0
+    # The cells of the lane ends it cuts short it still enters.
+    assert sailed.boat_coverage == pivoting.boat_coverage
+    assert sailed.estimated_time_s == pytest.approx(
+        np.maximum(lengths / 1.5, turns / math.radians(30.0)).sum())
+
+
+def test_a_boat_that_cannot_pivot_sails_a_turn_that_fits_as_any_boat_does():
+    route = route_of(TWO_LANES, U_TURN)
+    assert np.array_equal(sail_route(route, TWO_LANES, BoatModel(can_pivot=False)).poses,
+                          sail_route(route, TWO_LANES, BoatModel()).poses)
+
+
 def test_the_unmeasured_path_is_the_measured_one():
     demo = load_map(PAPER_LAKE_YAML.parent / 'demo_lake.yaml')
     route = plan_coverage(demo)
@@ -241,13 +275,15 @@ def dense_samples(poses, spacing):
 
 @st.composite
 def sailing_boats_on_lakes(draw):
-    """Draw a random lake and boat of test_coverage_grid, a radius, a current, a shore pass."""
+    """Draw a random lake and boat of test_coverage_grid, a boat model, a shore pass."""
     lake_map, boat = draw(boats_on_lakes())
     radius = draw(st.sampled_from([None, 0.0, 0.5, 1.0, 3.0]))
     tool_width = boat.resolved(lake_map.resolution).tool_width_m
     current = draw(st.sampled_from([0.0, 0.0, 0.3, 1.0]))
+    # A boat with a radius may or may not pivot where no curve fits; one without must.
+    can_pivot = True if radius == 0.0 else draw(st.booleans())
     model = BoatModel(turn_radius_m=None if radius is None else radius * tool_width,
-                      current_mps=current)
+                      current_mps=current, can_pivot=can_pivot)
     return lake_map, boat, model, draw(st.booleans())
 
 
@@ -268,6 +304,9 @@ def test_sailed_paths_turn_within_the_radius_and_measure_their_clearance_exactly
     curved = (lengths > 1e-9) & (turns > 1e-9)
     assert np.all(lengths[curved] / (2 * np.sin(turns[curved] / 2)) >= radius * (1 - 1e-6))
     assert np.count_nonzero((lengths <= 1e-9) & (turns > 1e-9)) == sailed.pivots
+    # Turns cut short of a corner are Dubins turns, and only a boat that cannot pivot cuts.
+    assert 0 <= sailed.cut_turns <= sailed.dubins_turns
+    assert model.can_pivot is False or sailed.cut_turns == 0
     # The clearance against a brute-force distance at samples a tenth of a map cell apart:
     # the reported lowest is exact, so no sample is below it and the nearest is within half
     # the spacing above it (the distance changes by at most the distance moved).

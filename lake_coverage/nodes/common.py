@@ -27,10 +27,10 @@ LATCHED_QOS = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
-def boat_model(speed_mps, turn_radius_m, yaw_rate_dps, current_mps=0.0):
+def boat_model(speed_mps, turn_radius_m, yaw_rate_dps, current_mps=0.0, can_pivot=True):
     """Return the BoatModel of a node's parameters, where a NaN radius is the default."""
     return BoatModel(speed_mps, None if math.isnan(turn_radius_m) else turn_radius_m,
-                     yaw_rate_dps, current_mps)
+                     yaw_rate_dps, current_mps, can_pivot)
 
 
 def turn_radius_refused(parameter):

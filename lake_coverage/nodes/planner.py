@@ -8,8 +8,9 @@ which sets those parameters.  The route runs over the coverage grid of the boat'
 ``/coverage_grid`` before each path.  Every route is also sailed by the boat model
 (``speed_mps``, ``turn_radius_m``, ``yaw_rate_dps``, and ``current_mps``, the current its turns
 must allow for; ``lake_coverage.sailing``) and its time and clearance logged;
-``path_mode: sailed`` publishes that curve, and ``shore_pass: true`` sails it right round every
-shore too (``lake_coverage.shore_pass``).  Bad input is logged and the last good path stays
+``path_mode: sailed`` publishes that curve, ``shore_pass: true`` sails it right round every
+shore too (``lake_coverage.shore_pass``), and ``can_pivot: false`` turns it on curves cut short
+of a corner where the boat would otherwise pivot.  Bad input is logged and the last good path stays
 published.
 
 When ``/map_geo_reference`` (from map_server) places the map on the Earth, the plan keeps the
@@ -64,7 +65,7 @@ BOAT_STATE_WAIT_S = 3.0
 BOAT_DISCOVERY_WAIT_S = 1.5
 PLAN_PARAMETERS = ('planner', 'connectivity', 'start_x', 'start_y', 'path_mode', 'tool_width_m',
                    'hull_width_m', 'safety_margin_m', 'speed_mps', 'turn_radius_m',
-                   'yaw_rate_dps', 'current_mps', 'lane_angle_deg', 'shore_pass')
+                   'yaw_rate_dps', 'current_mps', 'lane_angle_deg', 'shore_pass', 'can_pivot')
 
 
 def start_cell(lake_map, start_x, start_y):
@@ -149,6 +150,9 @@ class Planner(LakeCoverageNode):
             'the sailed path (path_mode sailed, the logged figures, /coverage_path_geo) also '
             'goes right round every shore, one cell off land, where the route first meets it; '
             'a replanned rest of the path does not'))
+        self.declare_parameter('can_pivot', True, describe(
+            'the boat may turn on the spot where no curve fits; false: the sailed path cuts '
+            'such lane ends short on a curve, and pivots only where no curve fits at all'))
         self.add_on_set_parameters_callback(self._check_parameters)
         self.add_post_set_parameters_callback(self._parameters_set)
         self.lake_map = None
@@ -303,7 +307,8 @@ class Planner(LakeCoverageNode):
                 self.get_parameter('speed_mps').value,
                 self.get_parameter('turn_radius_m').value,
                 self.get_parameter('yaw_rate_dps').value,
-                self.get_parameter('current_mps').value),
+                self.get_parameter('current_mps').value,
+                self.get_parameter('can_pivot').value),
             self.get_parameter('lane_angle_deg').value,
             self.get_parameter('shore_pass').value)
         with self._wake:
@@ -421,7 +426,10 @@ class Planner(LakeCoverageNode):
             f'sailed path: estimated time {sailed.estimated_time_s:.1f} s, '
             f'{sailed.time_over_floor:.3f} x its floor of {sailed.time_floor_s:.1f} s; length '
             f'{sailed.length_m:.1f} m, turning {sailed.turning_deg:.0f} deg ({sailed.fillets} '
-            f'fillets, {sailed.dubins_turns} Dubins turns, {sailed.pivots} pivots); lowest '
+            f'fillets, {sailed.dubins_turns} Dubins turns'
+            + (f' ({sailed.cut_turns} cut short of a corner, can_pivot false)'
+               if not sailed.model.can_pivot else '')
+            + f', {sailed.pivots} pivots); lowest '
             f'clearance {sailed.lowest_clearance_m:.3f} m of {sailed.clearance_m:g} m, '
             f'{sailed.too_close_m:.1f} m of path closer; swept coverage '
             f'{sailed.swept_coverage:.1%} (the tool reaches at most '
