@@ -491,11 +491,21 @@ def _legs_off_cells(corners, poses, navigable, cell_m):
 
 
 #: A boat that cannot pivot may begin a turn up to this many turning radii before its corner,
-#: or end it as far after.  The shortest Dubins curve between opposite lanes one radius apart
-#: reaches 2.32 radii beyond where it begins, so a U-turn cut short by up to three clears the
-#: shore its lanes end at.  Up to 6 or 12 radii turned no more corners of scale-250 (the
-#: benchmark's), for the default boat or for one of radius 3 cells.
-CUT_REACH_RADII = 3.0
+#: or end it as far after.  On ragged-2000 (the benchmark's) with the default boat, 3 radii
+#: left 616 corners pivoting, 6 left 179 and 12 as many; 6 took no longer than 3 (1.7 s).
+CUT_REACH_RADII = 6.0
+
+
+def _cut_pairs(step, step_m):
+    """
+    Return the (cut in, cut out) pairs, metres, whose larger cut is ``step`` steps of ``step_m``.
+
+    Each cut is a whole number of steps; the pairs of the least sum come first, and of
+    those the most even (where two are as even, the one that cuts the leg in less).
+    """
+    cuts = [(other * step_m, step * step_m) for other in range(step + 1)]
+    pairs = cuts + [(cut_out, cut_in) for cut_in, cut_out in cuts if cut_in != cut_out]
+    return sorted(pairs, key=lambda pair: (pair[0] + pair[1], abs(pair[0] - pair[1])))
 
 
 #: The shore pass is sailed in straight legs that pass within this many tool widths of its
@@ -736,14 +746,20 @@ class _PathBuilder:
         sailable = self._on_navigable_cells([curve[:, :2] for curve in curves])
         # The exact clearance only for the turns that stay on navigable cells: it costs more.
         kept = np.flatnonzero(sailable)
-        if len(kept):
-            points = [curves[index][:, :2] for index in kept]
+        sailable[kept] = self._clear_of_land([curves[index] for index in kept])
+        return sailable
+
+    def _clear_of_land(self, curves):
+        """Tell which turns keep the clearance from land along every piece (exactly)."""
+        clear = np.ones(len(curves), dtype=bool)
+        if curves:
+            points = [curve[:, :2] for curve in curves]
             owner = np.concatenate([np.full(len(curve) - 1, index)
-                                    for index, curve in zip(kept, points)])
+                                    for index, curve in enumerate(points)])
             starts = np.concatenate([curve[:-1] for curve in points])
             ends = np.concatenate([curve[1:] for curve in points])
-            sailable[owner[self.land.segments_within(starts, ends, self.clearance_m)]] = False
-        return sailable
+            clear[owner[self.land.segments_within(starts, ends, self.clearance_m)]] = False
+        return clear
 
     def _on_navigable_cells(self, polylines):
         """Tell which polylines cross only navigable coverage cells (``on_navigable_cells``)."""
@@ -790,25 +806,30 @@ class _PathBuilder:
         Turn each group whose turn is still None with a Dubins curve that cuts a lane end short.
 
         The curve begins ``cut_in`` before the first corner, on the leg in, and ends ``cut_out``
-        after the last, on the leg out: for ``d`` a spacing, then two, up to
-        ``CUT_REACH_RADII`` radii, the cuts (d, 0), (0, d) and (d, d), each within what the leg
-        lends the turn (half of it, so that it never meets the turn at the leg's other end).
-        The first that keeps the clearance and the navigable cells is taken: the least cut.
+        after the last, on the leg out.  The larger cut grows a step at a time (a spacing, or a
+        quarter radius if that is more) up to ``CUT_REACH_RADII`` radii; at each, every pair of
+        cuts in steps with that larger one is tried, the least in all first (``_cut_pairs``),
+        each within what the leg lends the turn (half of it, so that it never meets the turn at
+        the leg's other end).  The first curve that keeps the clearance and the navigable cells
+        is taken.
         """
         corners = self.corners
         headings, _, _, lend = geometry
         along = np.column_stack([np.cos(headings), np.sin(headings)])
         curves = _MovedDubinsCurves(self.radius, self.spacing)
         waiting = [index for index, turn in enumerate(turns) if turn is None]
-        steps = math.ceil(CUT_REACH_RADII * self.radius / self.spacing - _SLACK_M)
+        # Steps of a spacing, or of a quarter radius for a radius of more than a tool width:
+        # so that the candidates of a corner stay a few hundred whatever the radius.
+        step_m = max(self.spacing, self.radius / 4.0)
+        steps = math.ceil(CUT_REACH_RADII * self.radius / step_m - _SLACK_M)
         for step in range(1, steps + 1):
             if not waiting:
                 return
-            cut = step * self.spacing
             owners, legs_in, legs_out, cuts_in, cuts_out = [], [], [], [], []
+            pairs = _cut_pairs(step, step_m)
             for index in waiting:
                 first, last = groups[index]
-                for cut_in, cut_out in ((cut, 0.0), (0.0, cut), (cut, cut)):
+                for cut_in, cut_out in pairs:
                     if cut_in > lend[first - 1] + _SLACK_M or cut_out > lend[last] + _SLACK_M:
                         continue
                     owners.append(index)
@@ -823,12 +844,30 @@ class _PathBuilder:
                 corners[legs_in + 1] - np.array(cuts_in)[:, None] * along[legs_in],
                 headings[legs_in], corners[legs_out] + np.array(cuts_out)[:, None] *
                 along[legs_out], headings[legs_out])
-            for index, curve, ok in zip(owners, made, self._sailable(made)):
-                if ok and turns[index] is None:
-                    turns[index] = curve
-                    self.dubins_turns += 1
-                    self.cut_turns += 1
+            # The first of each group's candidates that stays on the cells is checked against
+            # the land first, and the group's others only if it fails: most pass, and the
+            # exact clearance is what costs.
+            on_cells = {}
+            for at, ok in enumerate(self._on_navigable_cells([curve[:, :2] for curve in made])):
+                if ok:
+                    on_cells.setdefault(owners[at], []).append(at)
+            firsts = [candidates[0] for candidates in on_cells.values()]
+            rest = []
+            for at, ok in zip(firsts, self._clear_of_land([made[at] for at in firsts])):
+                if ok:
+                    self._take_cut(turns, owners[at], made[at])
+                else:
+                    rest += on_cells[owners[at]][1:]
+            for at, ok in zip(rest, self._clear_of_land([made[at] for at in rest])):
+                if ok and turns[owners[at]] is None:
+                    self._take_cut(turns, owners[at], made[at])
             waiting = [index for index in waiting if turns[index] is None]
+
+    def _take_cut(self, turns, index, curve):
+        """Turn group ``index`` on the cut turn ``curve``, and count it."""
+        turns[index] = curve
+        self.dubins_turns += 1
+        self.cut_turns += 1
 
     def build(self):
         corners = self.corners

@@ -82,19 +82,21 @@ def test_a_boat_that_cannot_pivot_begins_a_tight_u_turn_before_the_lane_end():
         (0, 0, 0, 2)
     sailed = sail_route(route, pond, BoatModel(turn_radius_m=1.0, can_pivot=False))
     assert (sailed.fillets, sailed.dubins_turns, sailed.cut_turns, sailed.pivots) == (0, 1, 1, 0)
-    # The bulb reaches 2.32 m beyond where it begins: it begins and ends 2.5 m short, the first
-    # quarter metre (the path's spacing) that keeps 0.5 m from the edge.
-    assert sailed.poses[1].tolist() == pytest.approx([7.0, 2.5, 0.0])
+    # No curve whose cuts are both at most 2.25 m keeps 0.5 m from the edge.  Of those with a
+    # cut of 2.5 m (ten steps of the path's quarter metre), the least in all begins 2.25 m and
+    # ends 2.5 m short of the lane ends, and comes within 0.07 m of the clearance's limit.
+    assert sailed.poses[1].tolist() == pytest.approx([7.25, 2.5, 0.0])
     assert sailed.poses[-2, :2].tolist() == pytest.approx([7.0, 1.5])
     assert math.cos(sailed.poses[-2, 2]) == pytest.approx(-1.0)
-    assert 9.25 < sailed.poses[:, 0].max() <= 9.5
+    assert 9.43 < sailed.poses[:, 0].max() <= 9.5
     lengths, turns = piece_lengths_and_turns(sailed.poses)
     assert np.all(lengths > 0)
     assert sailed.tightest_radius_m >= 1.0 - 1e-9
     assert sailed.lowest_clearance_m == pytest.approx(0.5)
     assert sailed.too_close_m == 0.0
-    # The cells of the lane ends it cuts short it still enters.
-    assert sailed.boat_coverage == pivoting.boat_coverage
+    # It still enters the cells of the lane ends it cuts short (the 20 of the two lanes), and
+    # its bulb one cell of the row below: 21 of the 40 cells.
+    assert (pivoting.boat_coverage, sailed.boat_coverage) == (0.5, 0.525)
     assert sailed.estimated_time_s == pytest.approx(
         np.maximum(lengths / 1.5, turns / math.radians(30.0)).sum())
 
