@@ -176,7 +176,8 @@ def command_plan(arguments):
     if arguments.png:
         from lake_coverage.render import draw_route, route_title
         _ensure_folder(arguments.png)
-        draw_route(route.grid.lake_map, route.cells, arguments.png, route_title(route))
+        draw_route(route.grid.lake_map, route.cells, arguments.png, route_title(route),
+                   sailed=sailed.poses)
     if arguments.export:
         export_route(arguments, lake_map, route, sailed, model, reference, map_frame_map)
     if arguments.bag:
@@ -687,7 +688,8 @@ def build_parser():
     plan.add_argument('--json', type=Path, metavar='OUT.json',
                       help='write planner, start, route cells and metrics as JSON')
     plan.add_argument('--png', type=Path, metavar='OUT.png',
-                      help='draw the route coloured by visit count, as the paper does')
+                      help='draw the route coloured by visit count, as the paper does, and '
+                           'the sailed path over it with its pivots circled')
     plan.add_argument('--export', type=Path, action='append', default=[], metavar='FILE',
                       help='write the route in latitude and longitude; the format comes from '
                            'the extension: .geojson, .gpx, .waypoints (QGC WPL 110), .plan '

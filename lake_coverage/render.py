@@ -1,6 +1,7 @@
 """Paper-style route figures (the seed paper's Figures 4-7) as PNG files."""
 
-from lake_coverage.geometry import cell_centres
+from lake_coverage.boat_model import piece_lengths_and_turns, STRAIGHT_TURN_RAD
+from lake_coverage.geometry import cell_centres, map_to_grid
 from lake_coverage.route import merge_consecutive_duplicates
 import matplotlib
 
@@ -33,12 +34,28 @@ def cell_categories(occupancy, counts):
     return categories
 
 
-def draw_route(lake_map, cells, path, title, counts=None):
+def sailed_in_cells(poses, lake_map):
+    """
+    Return the sailed path and its pivots in the cell units ``draw_route`` plots.
+
+    :param poses: (N, 3) the sailed path in the map frame (``SailedPath.poses``).
+    :param lake_map: the grid the route's cells are on; cell (x, y)'s centre is at (x, y).
+    :returns: (points (N, 2), pivots (K, 2)): the path's points, and where it turns on the spot.
+    """
+    poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
+    points = map_to_grid(poses[:, :2], lake_map.origin) / lake_map.resolution - 0.5
+    lengths, turns = piece_lengths_and_turns(poses)
+    on_the_spot = np.flatnonzero((lengths <= 1e-9) & (turns > STRAIGHT_TURN_RAD))
+    return points, points[on_the_spot]
+
+
+def draw_route(lake_map, cells, path, title, counts=None, sailed=None):
     """
     Write a PNG of ``lake_map`` with the route ``cells`` drawn over it.
 
     Cells are coloured by visit count: the route's own, or ``counts`` (int [y, x]) when given,
-    for example what the simulated boat reported.
+    for example what the simulated boat reported.  ``sailed``, the sailed path's poses in the
+    map frame, is drawn over the route with its pivots marked.
     """
     if counts is None:
         counts = visit_counts(cells, lake_map.occupancy.shape)
@@ -64,6 +81,15 @@ def draw_route(lake_map, cells, path, title, counts=None):
                   label='start')
         axes.plot(*route[-1], marker='X', color='#a01090', markersize=9, linestyle='none',
                   label='end')
+    if sailed is not None and len(sailed):
+        points, pivots = sailed_in_cells(sailed, lake_map)
+        small = max(width, height) <= 60
+        axes.plot(points[:, 0], points[:, 1], color='#1b3a8a', linewidth=1.0 if small else 0.3,
+                  label='sailed path')
+        if len(pivots):
+            axes.plot(pivots[:, 0], pivots[:, 1], marker='o', markerfacecolor='none',
+                      markeredgecolor='#c01010', markersize=6 if small else 2,
+                      linestyle='none', label=f'pivots ({len(pivots)})')
     present = set(np.unique(categories).tolist())
     handles = [Patch(facecolor=colour, edgecolor='#555555', label=label)
                for index, (colour, label) in enumerate(zip(CATEGORY_COLOURS, CATEGORY_LABELS))

@@ -107,6 +107,24 @@ def test_a_boat_that_cannot_pivot_sails_a_turn_that_fits_as_any_boat_does():
                           sail_route(route, TWO_LANES, BoatModel()).poses)
 
 
+def test_the_picture_draws_the_sailed_path_on_the_routes_cells_with_its_pivots(tmp_path):
+    from lake_coverage.render import draw_route, sailed_in_cells
+    route = route_of(TWO_LANES, U_TURN)
+    sailed = sail_route(route, TWO_LANES, BoatModel(turn_radius_m=0.0))
+    points, pivots = sailed_in_cells(sailed.poses, route.grid.lake_map)
+    # Cell (x, y)'s centre is plotted at (x, y): the lanes run along y = 1 and y = 0, and the
+    # boat pivots twice on each of the two corners at x = 7.
+    assert points[[0, -1]].tolist() == [[0.0, 1.0], [0.0, 0.0]]
+    assert pivots.tolist() == [[7.0, 1.0], [7.0, 0.0]]
+    # On a map whose grid is turned, the points are the grid's, not the map frame's.
+    turned = LakeMap(TWO_LANES.occupancy, 2.0, (10.0, -4.0, math.pi / 2))
+    on_turned = sail_route(route_of(turned, U_TURN), turned, BoatModel(turn_radius_m=0.0))
+    assert sailed_in_cells(on_turned.poses, turned)[0] == pytest.approx(points)
+    draw_route(route.grid.lake_map, route.cells, tmp_path / 'route.png', 'U-turn',
+               sailed=sailed.poses)
+    assert (tmp_path / 'route.png').read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+
+
 def test_the_unmeasured_path_is_the_measured_one():
     demo = load_map(PAPER_LAKE_YAML.parent / 'demo_lake.yaml')
     route = plan_coverage(demo)
