@@ -3,10 +3,12 @@ Draw the pictures of the README and docs/.
 
 The cells of a suite lake and its route (README), the demo lake's sailed path with one
 stretch of it up close (docs/sailing.md), a lake at 40 degrees swept in lanes at the angle
-``--lane-angle auto`` chooses, with one end of it up close, and a suite pond sailed with the
-shore pass, with a stretch of its shore up close.
+``--lane-angle auto`` chooses, with one end of it up close, a suite pond sailed with the
+shore pass, with a stretch of its shore up close, and the demo lake sailed by a boat that
+cannot pivot, with a stretch of its cut turns up close.
 """
 
+from dataclasses import replace
 import os
 from pathlib import Path
 
@@ -36,6 +38,10 @@ ANGLED_CLOSE_UP = (310.0, 245.0, 370.0, 290.0)
 #: The pond of the shore pass's picture, and the window of its close-up.
 SHORE_PASS_LAKE = 'pond-50'
 SHORE_PASS_CLOSE_UP = (14.0, 30.0, 30.0, 46.0)
+#: The boat of the no-pivot picture (the issue's second boat on 2 m cells), and its close-up.
+NO_PIVOT_BOAT = BoatGeometry(6.0, 4.0, 2.0)
+NO_PIVOT_MODEL = BoatModel(turn_radius_m=6.0)
+NO_PIVOT_CLOSE_UP = (180.0, 120.0, 240.0, 180.0)
 
 
 def angled_lake():
@@ -91,6 +97,22 @@ def main():
               f'sweeps {swept / polygon.area:.1%} of the lake polygon')
     draw_shore_pass(out / 'pond_50_shore_pass.png')
     print(f'wrote {out / "pond_50_shore_pass.png"}')
+    draw_no_pivot(demo, out / 'demo_lake_no_pivot.png')
+    print(f'wrote {out / "demo_lake_no_pivot.png"}')
+
+
+def draw_no_pivot(demo, path):
+    """Draw the demo lake sailed by a boat that cannot pivot, against one that can."""
+    route = plan_coverage(demo, boat=NO_PIVOT_BOAT)
+    pivoting = sail_route(route, demo, NO_PIVOT_MODEL)
+    sailed = sail_route(route, demo, replace(NO_PIVOT_MODEL, can_pivot=False))
+    draw_sailed_path(
+        demo, sailed, path,
+        f'demo lake, tool 6 m, hull 4 m, margin 2 m, radius 6 m, --no-pivot: '
+        f'{sailed.cut_turns} cut turns, {sailed.pivots} pivots left\n'
+        f'{sailed.estimated_time_s:,.0f} s, swept {sailed.swept_coverage:.2%} (pivoting: '
+        f'{pivoting.pivots} pivots, {pivoting.estimated_time_s:,.0f} s, '
+        f'{pivoting.swept_coverage:.2%})', NO_PIVOT_CLOSE_UP)
 
 
 def draw_shore_pass(path):
