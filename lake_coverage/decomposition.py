@@ -8,6 +8,7 @@ and one below is a *cell* (Choset's boustrophedon cell), which one zigzag sweeps
 
 from dataclasses import dataclass
 
+from lake_coverage.arrays import ragged_ranges
 import numpy as np
 
 
@@ -41,8 +42,7 @@ def segment_links(rows, first, last, width):
     lowest = np.searchsorted(last_key, above + first, side='left')
     highest = np.searchsorted(first_key, above + last, side='right')
     counts = np.maximum(highest - lowest, 0)
-    lower = np.repeat(np.arange(len(rows)), counts)
-    offsets = np.arange(int(counts.sum())) - np.repeat(np.cumsum(counts) - counts, counts)
+    lower, offsets = ragged_ranges(counts)
     upper = np.repeat(lowest, counts) + offsets
     return lower, upper
 

@@ -19,6 +19,7 @@ import json
 import math
 from pathlib import Path
 
+from lake_coverage.arrays import ragged_ranges
 from lake_coverage.errors import LakeCoverageError, MapLoadError
 from lake_coverage.files import all_or_nothing, temporary_name
 from lake_coverage.geometry import grid_to_map, map_to_grid
@@ -487,10 +488,10 @@ def rasterise(geometry, origin, resolution, width, height):
         low, high = np.clip(low, 0, height).astype(np.int64), \
             np.clip(high, 0, height).astype(np.int64)
         spans = high - low
-        edge = np.repeat(np.arange(len(spans)), spans)
+        edge, along_span = ragged_ranges(spans)
         if not len(edge):
             continue
-        row = low[edge] + (np.arange(len(edge)) - np.repeat(np.cumsum(spans) - spans, spans))
+        row = low[edge] + along_span
         centre_y = origin_y + (row + 0.5) * resolution
         t = (centre_y - y1[edge]) / (y2[edge] - y1[edge])
         crossing_x = x1[edge] + t * (x2[edge] - x1[edge])

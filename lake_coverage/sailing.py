@@ -39,6 +39,7 @@ import math
 import os
 import time
 
+from lake_coverage.arrays import ragged_ranges
 from lake_coverage.boat_model import piece_lengths_and_turns, piece_times, STRAIGHT_TURN_RAD
 from lake_coverage.boat_model import time_floor_s, turn_radii_m
 from lake_coverage.errors import LakeCoverageError
@@ -958,10 +959,8 @@ def on_navigable_cells(polylines, navigable, cell_m):
     long = np.flatnonzero(same_owner & (counts > 1))
     long = long[sailable[owner[long]]]
     if len(long):
-        piece = np.repeat(np.arange(len(long)), counts[long] + 1)
-        fractions = (np.arange(len(piece)) - np.repeat(np.cumsum(counts[long] + 1)
-                                                       - (counts[long] + 1), counts[long] + 1)
-                     ) / counts[long][piece]
+        piece, along = ragged_ranges(counts[long] + 1)
+        fractions = along / counts[long][piece]
         begin = cells[long][piece]
         crossed = np.rint(begin + fractions[:, None] * steps[long][piece]).astype(np.int64)
         within = (crossed[:, 0] >= 0) & (crossed[:, 0] < width) & \
@@ -1002,9 +1001,8 @@ def _fillets(corners, headings_in, headings_out, radius, tangents, spacing):
                         ).astype(np.int64)
     half_steps = turns / (2 * pieces)
     # Vertex k is where the tangents at headings heading_in + k step and + (k + 1) step meet.
-    owner = np.repeat(np.arange(len(corners)), pieces)
+    owner, k = ragged_ranges(pieces)
     first = np.cumsum(pieces) - pieces
-    k = np.arange(len(owner)) - first[owner]
     yaws = headings_in[owner] + (2 * k + 1) * half_steps[owner]
     reach = (sides * radius / np.cos(half_steps))[owner]
     middle = np.column_stack([centres[owner, 0] + reach * np.sin(yaws),
@@ -1056,8 +1054,7 @@ class _MovedDubinsCurves:
         sizes = np.array([len(shape) for shape in shapes])
         starts = np.cumsum(sizes) - sizes
         counts = sizes[inverse.ravel()]
-        owner = np.repeat(np.arange(len(begins)), counts)
-        offsets = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
+        owner, offsets = ragged_ranges(counts)
         local = np.concatenate(shapes)[starts[inverse.ravel()][owner] + offsets]
         c, s = cos[owner], sin[owner]
         poses = np.column_stack([begins[owner, 0] + c * local[:, 0] - s * local[:, 1],

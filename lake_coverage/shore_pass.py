@@ -18,6 +18,7 @@ The pass is made of coverage cells, and sailed by the sailing stage like the rou
   (``pulled_points``): a staircase shore is sailed as a slope, not a step at a time.
 """
 
+from lake_coverage.arrays import ragged_ranges
 from lake_coverage.lanes import water_polygon
 from lake_coverage.search import shortest_path
 import numpy as np
@@ -47,8 +48,7 @@ def _cells_inside(corners):
     legs = np.diff(corners, axis=0)
     lengths = np.abs(legs).sum(axis=1)
     units = legs // np.maximum(lengths, 1)[:, None]
-    owner = np.repeat(np.arange(len(legs)), lengths)
-    along = np.arange(len(owner)) - (np.cumsum(lengths) - lengths)[owner]
+    owner, along = ragged_ranges(lengths)
     starts = corners[owner] + units[owner] * along[:, None]
     unit = units[owner]
     # The unit square on the left of the edge from p along u has its lowest corner at

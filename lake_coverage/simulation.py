@@ -9,6 +9,7 @@ exactly the route's visits, so the boat's repetition rate equals the planner's.
 
 import math
 
+from lake_coverage.arrays import ragged_ranges
 from lake_coverage.geometry import points_to_cells, travel_headings
 from lake_coverage.preparation import reachable_from
 from lake_coverage.route import distinct_values, repetition_rate
@@ -32,9 +33,8 @@ def first_land_along(points, lake_map):
     cumulative = np.concatenate([[0.0], np.cumsum(lengths)])
     spacing = lake_map.resolution / LAND_SAMPLES_PER_CELL
     pieces = np.maximum(1, np.ceil(lengths / spacing).astype(np.int64))
-    segment = np.repeat(np.arange(len(lengths)), pieces)
-    fraction = (np.arange(len(segment)) - np.repeat(np.cumsum(pieces) - pieces, pieces)) \
-        / np.repeat(pieces, pieces)
+    segment, along_piece = ragged_ranges(pieces)
+    fraction = along_piece / pieces[segment]
     samples = np.concatenate([points[segment] + fraction[:, None] *
                               (points[segment + 1] - points[segment]), points[-1:]])
     along = np.concatenate([cumulative[segment] + fraction * lengths[segment],
@@ -189,8 +189,8 @@ class BoatSimulation(VisitCounts):
         # how far along the path the boat is when it enters it: all segments at once.
         steps = np.diff(cells, axis=0)
         counts = np.abs(steps).max(axis=1) if len(steps) else np.zeros(0, dtype=np.int64)
-        segment = np.repeat(np.arange(len(counts)), counts)
-        step = np.arange(len(segment)) - np.repeat(np.cumsum(counts) - counts, counts) + 1
+        segment, step = ragged_ranges(counts)
+        step += 1
         fraction = step / counts[segment] if len(segment) else np.zeros(0)
         entry_x = np.rint(cells[segment, 0] + fraction * steps[segment, 0]).astype(np.int64)
         entry_y = np.rint(cells[segment, 1] + fraction * steps[segment, 1]).astype(np.int64)
