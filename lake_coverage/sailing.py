@@ -491,24 +491,6 @@ def _legs_off_cells(corners, poses, navigable, cell_m):
     return sorted(legs)
 
 
-#: A boat that cannot pivot may begin a turn up to this many turning radii before its corner,
-#: or end it as far after.  On ragged-2000 (the benchmark's) with the default boat, 3 radii
-#: left 616 corners pivoting, 6 left 179 and 12 as many; 6 took no longer than 3 (1.7 s).
-CUT_REACH_RADII = 6.0
-
-
-def _cut_pairs(step, step_m):
-    """
-    Return the (cut in, cut out) pairs, metres, whose larger cut is ``step`` steps of ``step_m``.
-
-    Each cut is a whole number of steps; the pairs of the least sum come first, and of
-    those the most even (where two are as even, the one that cuts the leg in less).
-    """
-    cuts = [(other * step_m, step * step_m) for other in range(step + 1)]
-    pairs = cuts + [(cut_out, cut_in) for cut_in, cut_out in cuts if cut_in != cut_out]
-    return sorted(pairs, key=lambda pair: (pair[0] + pair[1], abs(pair[0] - pair[1])))
-
-
 #: The shore pass is sailed in straight legs that pass within this many tool widths of its
 #: cells' centres: enough for a staircase shore at 45 degrees, whose centres a straight leg
 #: that keeps the clearance passes at 1 / sqrt(2) of a cell.
@@ -720,6 +702,24 @@ def _to_map_frame(local, origin):
                             wrap_angle(local[:, 2] + yaw)])
 
 
+#: A boat that cannot pivot may begin a turn up to this many turning radii before its corner,
+#: or end it as far after.  On ragged-2000 (the benchmark's) with the default boat, 3 radii
+#: left 616 corners pivoting, 6 left 179 and 12 as many; 6 took no longer than 3 (1.7 s).
+CUT_REACH_RADII = 6.0
+
+
+def _cut_pairs(step, step_m):
+    """
+    Return the (cut in, cut out) pairs, metres, whose larger cut is ``step`` steps of ``step_m``.
+
+    Each cut is a whole number of steps; the pairs of the least sum come first, and of
+    those the most even (where two are as even, the one that cuts the leg in less).
+    """
+    cuts = [(other * step_m, step * step_m) for other in range(step + 1)]
+    pairs = cuts + [(cut_out, cut_in) for cut_in, cut_out in cuts if cut_in != cut_out]
+    return sorted(pairs, key=lambda pair: (pair[0] + pair[1], abs(pair[0] - pair[1])))
+
+
 class _PathBuilder:
     """
     Turn the corners of a polyline into fillets, Dubins turns and pivots; count each.
@@ -738,6 +738,8 @@ class _PathBuilder:
         self.navigable = navigable
         self.cell_m = cell_m
         self.cut = cut
+        # The cut turns' curves, each shape made once for both rounds of turns (``build``).
+        self._cut_curves = _MovedDubinsCurves(radius, spacing) if cut else None
         self.fillets = self.dubins_turns = self.cut_turns = self.pivots = 0
 
     def _sailable(self, curves):
@@ -817,7 +819,7 @@ class _PathBuilder:
         corners = self.corners
         headings, _, _, lend = geometry
         along = np.column_stack([np.cos(headings), np.sin(headings)])
-        curves = _MovedDubinsCurves(self.radius, self.spacing)
+        curves = self._cut_curves
         waiting = [index for index, turn in enumerate(turns) if turn is None]
         # Steps of a spacing, or of a quarter radius for a radius of more than a tool width:
         # so that the candidates of a corner stay a few hundred whatever the radius.
