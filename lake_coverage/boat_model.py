@@ -157,6 +157,19 @@ def turn_radii_m(poses):
     return lengths[curved] / (2.0 * np.sin(turns[curved] / 2.0))
 
 
+def pivot_pieces(poses):
+    """
+    Return the indices of the pieces of a pose path that turn on the spot: its pivots.
+
+    A pivot is two poses at one point whose headings differ (``turn_radii_m``'s curved pieces
+    are the turning pieces with a length).
+
+    :param poses: float array (N, 3) of x, y, yaw.
+    """
+    lengths, turns = piece_lengths_and_turns(poses)
+    return np.flatnonzero((lengths == 0) & (turns > STRAIGHT_TURN_RAD))
+
+
 def path_turn_radius_in_m(model, current_mps):
     """
     Return the tightest turn (m) the boat of a resolved ``model`` holds in a current, or inf.

@@ -1,6 +1,6 @@
 """Paper-style route figures (the seed paper's Figures 4-7) as PNG files."""
 
-from lake_coverage.boat_model import piece_lengths_and_turns, STRAIGHT_TURN_RAD
+from lake_coverage.boat_model import pivot_pieces
 from lake_coverage.geometry import cell_centres, map_to_grid
 from lake_coverage.route import merge_consecutive_duplicates
 import matplotlib
@@ -44,9 +44,7 @@ def sailed_in_cells(poses, lake_map):
     """
     poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
     points = map_to_grid(poses[:, :2], lake_map.origin) / lake_map.resolution - 0.5
-    lengths, turns = piece_lengths_and_turns(poses)
-    on_the_spot = np.flatnonzero((lengths <= 1e-9) & (turns > STRAIGHT_TURN_RAD))
-    return points, points[on_the_spot]
+    return points, points[pivot_pieces(poses)]
 
 
 def draw_route(lake_map, cells, path, title, counts=None, sailed=None):

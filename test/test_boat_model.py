@@ -3,7 +3,7 @@
 import math
 
 from lake_coverage.boat_model import (
-    BoatModel, estimated_time_s, piece_times, time_floor_s)
+    BoatModel, estimated_time_s, piece_times, pivot_pieces, time_floor_s)
 from lake_coverage.errors import PlanningInputError
 import numpy as np
 import pytest
@@ -41,6 +41,13 @@ def test_a_half_circle_is_limited_by_the_speed_when_the_radius_is_large():
     chords = 64 * 2 * 10.0 * math.sin(math.pi / 128)
     assert estimated_time_s(half_circle(10.0, 64), MODEL) == pytest.approx(chords / 1.5)
     assert chords / 1.5 == pytest.approx(10.0 * math.pi / 1.5, rel=1e-3)
+
+
+def test_pivots_are_the_pieces_that_turn_without_moving():
+    # Straight, a pivot of 90 degrees, a curved piece, a standstill with no turn, a pivot back.
+    poses = [[0, 0, 0], [1, 0, 0], [1, 0, math.pi / 2], [2, 1, 0.0], [2, 1, 0.0],
+             [2, 1, math.pi]]
+    assert pivot_pieces(poses).tolist() == [1, 4]
 
 
 def test_piece_times_take_the_slower_limit_piece_by_piece():
