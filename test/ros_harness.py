@@ -26,6 +26,8 @@ from rclpy.node import Node
 ROS2 = shutil.which('ros2') or str(Path(sys.executable).parent / 'ros2')
 #: The domain ids the test graphs use: all below 101, which Fast DDS maps to distinct ports.
 DOMAIN_IDS = range(1, 101)
+#: A service request unanswered for this many seconds is sent again (``RosGraph._call``).
+RESEND_AFTER_S = 5.0
 
 
 def _domain_ids():
@@ -135,28 +137,42 @@ class RosGraph:
     def set_parameters(self, node_name, parameters, timeout=30.0):
         """Call ``/node_name/set_parameters``; return the list of SetParametersResult."""
         from rcl_interfaces.srv import SetParameters
-        client = self.node.create_client(SetParameters, f'/{node_name}/set_parameters')
-        try:
-            assert self.spin_until(lambda: client.service_is_ready(), timeout), \
-                f'/{node_name}/set_parameters not available'
-            request = SetParameters.Request(
-                parameters=[parameter.to_parameter_msg() for parameter in parameters])
-            future = client.call_async(request)
-            assert self.spin_until(future.done, timeout), 'set_parameters did not answer'
-            return future.result().results
-        finally:
-            self.node.destroy_client(client)
+        request = SetParameters.Request(
+            parameters=[parameter.to_parameter_msg() for parameter in parameters])
+        return self._call(SetParameters, f'/{node_name}/set_parameters', request,
+                          timeout).results
 
     def get_parameters(self, node_name, names, timeout=30.0):
         """Call ``/node_name/get_parameters``; return the values in the order of ``names``."""
         from rcl_interfaces.srv import GetParameters
         from rclpy.parameter import parameter_value_to_python
-        client = self.node.create_client(GetParameters, f'/{node_name}/get_parameters')
+        response = self._call(GetParameters, f'/{node_name}/get_parameters',
+                              GetParameters.Request(names=list(names)), timeout)
+        return [parameter_value_to_python(value) for value in response.values]
+
+    def _call(self, service_type, name, request, timeout):
+        """
+        Call the service ``name`` and return its response, within ``timeout`` seconds in all.
+
+        On Fast DDS a client can see a service ready before the service has matched the
+        client's reply reader, and the reply to a request sent then is lost (a set_parameters
+        right after a node started went unanswered for 30 s, once in a full run).  A request
+        unanswered after ``RESEND_AFTER_S`` is sent again.  A repeated set_parameters sets the
+        same values again: the node answers it as it did the first, and a planner may plan
+        twice.
+        """
+        client = self.node.create_client(service_type, name)
         try:
-            assert self.spin_until(lambda: client.service_is_ready(), timeout)
-            future = client.call_async(GetParameters.Request(names=list(names)))
-            assert self.spin_until(future.done, timeout), 'get_parameters did not answer'
-            return [parameter_value_to_python(value) for value in future.result().values]
+            assert self.spin_until(lambda: client.service_is_ready(), timeout), \
+                f'{name} not available'
+            deadline = time.monotonic() + timeout
+            while True:
+                future = client.call_async(request)
+                wait = max(0.0, min(RESEND_AFTER_S, deadline - time.monotonic()))
+                if self.spin_until(future.done, wait):
+                    return future.result()
+                client.remove_pending_request(future)
+                assert time.monotonic() < deadline, f'{name} did not answer'
         finally:
             self.node.destroy_client(client)
 
