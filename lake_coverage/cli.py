@@ -93,6 +93,9 @@ def format_sailing(sailed):
                               if not model.can_pivot else '')
                            + f', {sailed.pivots} pivots'
                            + (' where no curve fits' if not model.can_pivot else '')
+                           + (f' ({sailed.shore_corner_pivots} of them on convex corners of '
+                              'the shore pass, which only a pivot sweeps)'
+                              if sailed.shore_corner_pivots else '')
                            + (f'; tightest radius {radius:g} m' if radius is not None else '')),
         ('lowest clearance', f'{sailed.lowest_clearance_m:.3f} m from land along the path '
                              f'(needs {sailed.clearance_m:g} m); {sailed.too_close_m:,.2f} m '
@@ -659,9 +662,10 @@ def add_shore_pass_argument(parser):
     """Add --shore-pass (the sailed path goes right round every shore) to a command's parser."""
     parser.add_argument('--shore-pass', action='store_true',
                         help='sail right round every shore of the covered water too, one cell '
-                             'off land, where the route first meets it: the tool sweeps the '
-                             'water lane ends leave along the shore, for more time (the '
-                             'sailed path only: --json "path", exports)')
+                             'off land, where the route first meets it, pivoting on its convex '
+                             'corners unless --no-pivot: the tool sweeps the water lane ends '
+                             'leave along the shore, for more time (the sailed path only: '
+                             '--json "path", exports)')
 
 
 def build_parser():

@@ -22,6 +22,8 @@ it (``clear_corners``), then replaces each corner by a turn the boat's turning r
 With ``shore_pass`` the path also goes right round every shore where the route first meets it
 (``lake_coverage.shore_pass``), in straight legs that keep the clearance and the navigable
 cells; a leg that a turn at its end shortens onto cells that are not is sailed cell by cell.
+A boat that can pivot pivots on the pass's convex corners (left turns of at least
+``SHORE_PIVOT_MIN_TURN_DEG``): a curve there leaves the corner of the water unswept.
 
 Clearance is measured along the whole path, exactly: the distance from every straight piece
 of the polyline to every square of a cell that is not water and to the map's edge (shapely's
@@ -108,6 +110,8 @@ class SailedPath:
         (``tool_reach``): no path sweeps more.
     :ivar shore_loops: the shore rings the path sails right round (``shore_pass``); 0 when it
         was made without the shore pass.
+    :ivar shore_corner_pivots: of the pivots, those on the shore pass's convex corners, where
+        a boat that can pivot turns on the spot to sweep the corner (``sail_route``).
     """
 
     poses: np.ndarray
@@ -139,6 +143,7 @@ class SailedPath:
     turning_time_s: float = 0.0
     shore_loops: int = 0
     cut_turns: int = 0
+    shore_corner_pivots: int = 0
 
     @property
     def swept_coverage(self):
@@ -181,6 +186,7 @@ class SailedPath:
             'swept_twice_m2': self.swept_twice_m2,
             'corners_cleared': self.corners_cleared,
             'shore_loops': self.shore_loops,
+            'shore_corner_pivots': self.shore_corner_pivots,
             'revisits': self.revisits,
             'repetition_rate': self.repetition_rate,
             'boat_coverage': self.boat_coverage,
@@ -422,6 +428,7 @@ class SmoothedPath:
             tool_reach_m2=float(reach.area),
             turning_time_s=float((times - lengths / model.speed_mps).sum()),
             shore_loops=self.shore_loops,
+            shore_corner_pivots=builder.chosen_pivots,
         )
 
 
@@ -440,9 +447,13 @@ def _smooth(route, lake_map, model, shore_pass=False):
         return clear_corners(cells, navigable, land, clearance_m, tool_width,
                              lake_map.shore is not None)
 
-    def path(corners):
+    def path(corners, on_loop=None):
+        pivot_at = None
+        if on_loop is not None and model.can_pivot:
+            pivot_at = on_loop & _convex_corners(corners)
         builder = _PathBuilder(corners, model.path_turn_radius_m, tool_width / 4.0, land,
-                               clearance_m, navigable, tool_width, not model.can_pivot)
+                               clearance_m, navigable, tool_width, not model.can_pivot,
+                               pivot_at)
         return builder, builder.build()
     cells, corners_cleared = cleared(route.cells)
     if not shore_pass:
@@ -452,10 +463,10 @@ def _smooth(route, lake_map, model, shore_pass=False):
     def legs_ok(starts, ends):
         return ~land.segments_within(starts, ends, clearance_m) & on_navigable_cells(
             list(np.stack([starts, ends], axis=1)), navigable, tool_width)
-    cells, points, kept, cleared_on_pass, loops = _with_shore_pass(route, cells, cleared,
-                                                                   legs_ok)
+    cells, points, kept, on_loop, cleared_on_pass, loops = _with_shore_pass(
+        route, cells, cleared, legs_ok)
     while True:
-        builder, poses = path(points[kept])
+        builder, poses = path(points[kept], on_loop[kept])
         # A leg that keeps to navigable cells from end to end may not where the turns at its
         # ends shorten it: the boat counts the cells between the ends of what is left.  Such a
         # leg gets back the points it left out.
@@ -497,21 +508,42 @@ def _legs_off_cells(corners, poses, navigable, cell_m):
 SHORE_PASS_TOLERANCE = 0.75
 
 
+def _convex_corners(corners):
+    """
+    Return bool per corner of a polyline: it turns left by ``SHORE_PIVOT_MIN_TURN_DEG`` or more.
+
+    On a shore loop, which keeps the water on its left, those are the convex corners of the
+    water, whose outer corner only a pivot sweeps.  The polyline's ends are not corners.
+    """
+    convex = np.zeros(len(corners), dtype=bool)
+    if len(corners) > 2:
+        legs = np.diff(corners, axis=0)
+        headings = np.arctan2(legs[:, 1], legs[:, 0])
+        least = math.radians(SHORE_PIVOT_MIN_TURN_DEG) - STRAIGHT_TURN_RAD
+        convex[1:-1] = wrap_angle(np.diff(headings)) >= least
+    return convex
+
+
+#: A boat that can pivot pivots on the shore pass's left turns of at least this many degrees.
+SHORE_PIVOT_MIN_TURN_DEG = 45.0
+
+
 def _with_shore_pass(route, cells, cleared, legs_ok):
     """
-    Return the route with its shore loops in it: (cells, points, kept, corners cleared, loops).
+    Return the route with its shore loops in it: cells, points, kept, on loop, cleared, loops.
 
     :param cells: the route's cells after ``clear_corners``; ``cleared`` clears the corners of
         a run of cells (``clear_corners`` with the route's grid and land); ``legs_ok`` tells
         which straight legs keep the clearance and the navigable cells.
     :returns: the cells sailed (the route's with each loop's between); every point the path
         may turn at, in grid metres (the route's waypoints, each loop's cell centres) and which
-        of them it does (``kept``: on a loop those ``pulled_points`` keeps); the diagonal steps
-        of the loops sailed round a land corner; the loops' count.
+        of them it does (``kept``: on a loop those ``pulled_points`` keeps); which of them are
+        a loop's (``on loop``); the diagonal steps of the loops sailed round a land corner; the
+        loops' count.
     """
     tool_width = route.grid.boat.tool_width_m
     navigable = route.grid.navigable
-    sailed_cells, points, kept, count, begin = [], [], [], 0, 0
+    sailed_cells, points, kept, on_loops, count, begin = [], [], [], [], 0, 0
     loops = shore_loops(cells, reachable_from(navigable, tuple(route.start)))
     for at, loop in loops:
         # The route up to the loop's cell, then the loop from that cell back to it; where
@@ -520,25 +552,28 @@ def _with_shore_pass(route, cells, cleared, legs_ok):
         waypoints = (waypoints_of(cells[begin:at + 1]) + 0.5) * tool_width
         points.append(waypoints[:-1])
         kept.append(np.ones(len(waypoints) - 1, dtype=bool))
+        on_loops.append(np.zeros(len(waypoints) - 1, dtype=bool))
         loop_cells, loop_count = cleared(loop)
         count += loop_count
         centres = (loop_cells + 0.5) * tool_width
         sailed_cells.append(loop_cells[:-1])
         points.append(centres[:-1])
-        on_loop = np.zeros(len(centres), dtype=bool)
-        on_loop[pulled_points(centres, legs_ok, SHORE_PASS_TOLERANCE * tool_width)] = True
-        kept.append(on_loop[:-1])
+        pulled = np.zeros(len(centres), dtype=bool)
+        pulled[pulled_points(centres, legs_ok, SHORE_PASS_TOLERANCE * tool_width)] = True
+        kept.append(pulled[:-1])
+        on_loops.append(np.ones(len(centres) - 1, dtype=bool))
         begin = at
     sailed_cells.append(cells[begin:])
     waypoints = (waypoints_of(cells[begin:]) + 0.5) * tool_width
     points.append(waypoints)
     kept.append(np.ones(len(waypoints), dtype=bool))
+    on_loops.append(np.zeros(len(waypoints), dtype=bool))
     points, kept = np.vstack(points), np.concatenate(kept)
     # Where the path runs straight on through a loop's cell it does not turn there.
     at = np.flatnonzero(kept)
     kept[:] = False
     kept[at[merged_in_line(points[at], np.arange(len(at)), legs_ok)]] = True
-    return np.vstack(sailed_cells), points, kept, count, len(loops)
+    return np.vstack(sailed_cells), points, kept, np.concatenate(on_loops), count, len(loops)
 
 
 def clear_corners(cells, navigable, land, clearance_m, cell_m, every_diagonal=False):
@@ -720,6 +755,10 @@ def _cut_pairs(step, step_m):
     return sorted(pairs, key=lambda pair: (pair[0] + pair[1], abs(pair[0] - pair[1])))
 
 
+#: The turn of a corner that ``_PathBuilder.pivot_at`` makes pivot.
+_CHOSEN_PIVOT = object()
+
+
 class _PathBuilder:
     """
     Turn the corners of a polyline into fillets, Dubins turns and pivots; count each.
@@ -729,8 +768,11 @@ class _PathBuilder:
     """
 
     def __init__(self, corners, radius, spacing, land, clearance_m, navigable, cell_m,
-                 cut=False):
+                 cut=False, pivot_at=None):
         self.corners = np.asarray(corners, dtype=np.float64).reshape(-1, 2)
+        #: bool per corner: pivot there whatever fits (the shore pass's convex corners).
+        self.pivot_at = np.zeros(len(self.corners), dtype=bool) if pivot_at is None else \
+            np.asarray(pivot_at, dtype=bool)
         self.radius = radius
         self.spacing = spacing
         self.land = land
@@ -741,6 +783,8 @@ class _PathBuilder:
         # The cut turns' curves, each shape made once for both rounds of turns (``build``).
         self._cut_curves = _MovedDubinsCurves(radius, spacing) if cut else None
         self.fillets = self.dubins_turns = self.cut_turns = self.pivots = 0
+        #: Of the pivots, those ``pivot_at`` asked for.
+        self.chosen_pivots = 0
 
     def _sailable(self, curves):
         """Tell which turns keep the clearance and cross only navigable coverage cells."""
@@ -895,7 +939,8 @@ class _PathBuilder:
             last = corner
             if corner + 1 < len(corners) - 1 and \
                     tangents[corner - 1] + tangents[corner] > lengths[corner] + _SLACK_M and \
-                    lengths[corner] <= 2.0 * self.radius + _SLACK_M:
+                    lengths[corner] <= 2.0 * self.radius + _SLACK_M and \
+                    not self.pivot_at[corner:corner + 2].any():
                 last = corner + 1
             groups.append((corner, last))
             corner = last + 1
@@ -905,6 +950,8 @@ class _PathBuilder:
             # line) is no turn: one pose, neither a fillet nor a pivot.
             if first == last and angles[first - 1] <= STRAIGHT_TURN_RAD:
                 turns[index] = np.array([[*corners[first], headings[first]]])
+            elif self.pivot_at[first]:
+                turns[index] = _CHOSEN_PIVOT
         if self.radius > 0:
             geometry = (headings, angles, tangents, lend)
             self._turn(groups, turns, geometry)
@@ -920,7 +967,9 @@ class _PathBuilder:
                 self._turn(groups, turns, geometry)
         poses = [[*corners[0], headings[0]]]
         for (first, last), turn in zip(groups, turns):
-            if turn is not None:
+            if turn is _CHOSEN_PIVOT:
+                self.chosen_pivots += 1
+            elif turn is not None:
                 poses.extend(turn)
                 continue
             # Pivot on every corner of the group, sailing the legs between them straight.

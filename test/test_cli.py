@@ -145,11 +145,17 @@ def test_plan_shore_pass_sails_round_every_shore_and_says_so(tmp_path):
     assert sailed.shore_loops == 6
     assert 'and 6 shores sailed right round (--shore-pass)' in stdout
     assert document['sailing']['shore_loops'] == 6
+    # The default boat pivots, so it pivots on the pass's convex corners, and says so.
+    assert sailed.shore_corner_pivots == 12
+    assert (f'{sailed.pivots} pivots (12 of them on convex corners of the shore pass, which '
+            'only a pivot sweeps)') in stdout
+    assert document['sailing']['shore_corner_pivots'] == 12
     assert document['sailing']['swept_m2'] == pytest.approx(sailed.swept_m2)
     assert np.allclose(document['path']['points'], sailed.poses)
     stdout, document = documents[False]
-    assert 'shores sailed right round' not in stdout
+    assert 'shores sailed right round' not in stdout and 'convex corners' not in stdout
     assert document['sailing']['shore_loops'] == 0
+    assert document['sailing']['shore_corner_pivots'] == 0
     assert document['sailing']['swept_m2'] < sailed.swept_m2
 
 

@@ -148,8 +148,10 @@ def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(g
                            BoatModel(turn_radius_m=3.0), shore_pass=True)
     planner.wait_for_log(re.escape(
         f'sailed path: estimated time {with_pass.estimated_time_s:.1f} s') + '.*'
-        + re.escape(f'; {with_pass.shore_loops} shores sailed right round (shore_pass)'),
+        + re.escape(f'; {with_pass.shore_loops} shores sailed right round (shore_pass), '
+                    f'pivoting on {with_pass.shore_corner_pivots} of their convex corners'),
         timeout=120)
+    assert with_pass.shore_corner_pivots > 0
     graph.receive(Path, '/coverage_path', LATCHED_QOS, lambda message: len(
         message.poses) == len(with_pass.poses) and np.allclose(
         path_to_points(message), with_pass.poses[:, :2]))

@@ -2,11 +2,11 @@
 
 from conftest import PAPER_LAKE_YAML
 from lake_coverage.benchmark import suite
-from lake_coverage.boat_model import BoatModel
+from lake_coverage.boat_model import BoatModel, pivot_pieces
 from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import reachable_from
-from lake_coverage.sailing import sail_route
+from lake_coverage.sailing import _convex_corners, sail_route
 from lake_coverage.shore_pass import pulled_points, shore_loops, shore_rings
 import numpy as np
 import pytest
@@ -156,3 +156,40 @@ def test_a_boat_with_a_margin_sails_the_shore_pass_off_land():
     sailed = sail_route(route, lake_map, BoatModel(turn_radius_m=0.5), shore_pass=True)
     assert sailed.shore_loops == 2
     assert sailed.too_close_m == 0.0 and sailed.lowest_clearance_m >= 0.75 - 1e-9
+
+
+def test_a_boat_that_can_pivot_pivots_on_the_shore_pass_convex_corners_and_sweeps_them():
+    # A 6 m x 4 m lake of open water, its map edge the shore; the route starts in the corner
+    # cell (0, 3), where the pass begins and ends.
+    lake_map = lake(['......'] * 4)
+    route = plan_coverage(lake_map)
+    assert tuple(route.start) == (0, 3)
+    pivoting = sail_route(route, lake_map, BoatModel(), shore_pass=True)
+    curving = sail_route(route, lake_map, BoatModel(can_pivot=False), shore_pass=True)
+    # The pass pivots on the other three corners of the water; the fourth pivot is where it
+    # comes back to the start and turns onto the first lane, a reversal no curve fits.
+    assert (pivoting.shore_corner_pivots, pivoting.pivots, pivoting.fillets) == (3, 4, 6)
+    assert (curving.shore_corner_pivots, curving.pivots, curving.fillets) == (0, 0, 9)
+    corners = pivoting.poses[pivot_pieces(pivoting.poses), :2]
+    assert corners.tolist() == [[0.5, 0.5], [5.5, 0.5], [5.5, 3.5], [0.5, 3.5]]
+    # On curves the tool leaves 0.63 m2 the tool can reach at the corners; pivoting, 0.005.
+    assert pivoting.tool_reach_m2 == curving.tool_reach_m2
+    assert curving.tool_reach_m2 - curving.swept_m2 == pytest.approx(0.6337, abs=1e-4)
+    assert pivoting.tool_reach_m2 - pivoting.swept_m2 == pytest.approx(0.0049, abs=1e-4)
+    assert pivoting.too_close_m == curving.too_close_m == 0.0
+    # A pivot of 90 degrees takes as long as the fillet it replaces, whose radius is too tight
+    # for the speed; the pivot's path is shorter.
+    assert pivoting.estimated_time_s < curving.estimated_time_s
+    assert pivoting.report()['shore_corner_pivots'] == 3
+
+
+def test_the_convex_corners_are_the_left_turns_of_45_degrees_or_more():
+    def turning(degrees):
+        """Return a polyline of unit legs from heading 0 turning ``degrees`` at its corners."""
+        headings = np.radians(np.cumsum([0.0, *degrees]))
+        legs = np.column_stack([np.cos(headings), np.sin(headings)])
+        return np.vstack([[0.0, 0.0], np.cumsum(legs, axis=0)])
+    # Left by 90, right by 90, left by 45, left by 44, right by 135: the ends are no corners.
+    corners = turning([90.0, -90.0, 45.0, 44.0, -135.0])
+    assert _convex_corners(corners).tolist() == [False, True, False, True, False, False, False]
+    assert _convex_corners(corners[:2]).tolist() == [False, False]

@@ -148,8 +148,9 @@ class Planner(LakeCoverageNode):
             'auto, the angle of the least estimated time'))
         self.declare_parameter('shore_pass', False, describe(
             'the sailed path (path_mode sailed, the logged figures, /coverage_path_geo) also '
-            'goes right round every shore, one cell off land, where the route first meets it; '
-            'a replanned rest of the path does not'))
+            'goes right round every shore, one cell off land, where the route first meets it, '
+            'pivoting on its convex corners unless can_pivot is false; a replanned rest of the '
+            'path does not'))
         self.declare_parameter('can_pivot', True, describe(
             'the boat may turn on the spot where no curve fits; false: the sailed path cuts '
             'such lane ends short on a curve, and pivots only where no curve fits at all'))
@@ -437,8 +438,9 @@ class Planner(LakeCoverageNode):
             f'{sailed.turning_time_s:.1f} s turning slower than the speed allows; turns '
             f'no tighter than {sailed.model.path_turn_radius_m:.3g} m (current_mps '
             f'{sailed.model.current_mps:g})'
-            + (f'; {sailed.shore_loops} shores sailed right round (shore_pass)'
-               if request.shore_pass else ''))
+            + (f'; {sailed.shore_loops} shores sailed right round (shore_pass), pivoting on '
+               f'{sailed.shore_corner_pivots} of their convex corners' if request.shore_pass
+               else ''))
 
     def _resume(self):
         """
