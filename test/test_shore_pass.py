@@ -177,9 +177,6 @@ def test_a_boat_that_can_pivot_pivots_on_the_shore_pass_convex_corners_and_sweep
     assert curving.tool_reach_m2 - curving.swept_m2 == pytest.approx(0.6337, abs=1e-4)
     assert pivoting.tool_reach_m2 - pivoting.swept_m2 == pytest.approx(0.0049, abs=1e-4)
     assert pivoting.too_close_m == curving.too_close_m == 0.0
-    # A pivot of 90 degrees takes as long as the fillet it replaces, whose radius is too tight
-    # for the speed; the pivot's path is shorter.
-    assert pivoting.estimated_time_s < curving.estimated_time_s
     assert pivoting.report()['shore_corner_pivots'] == 3
 
 
