@@ -39,6 +39,7 @@ planner:
     lane_angle_deg: .nan
     # true: the sailed path also goes right round every shore, one cell off land, where the
     # route first meets it (lake_coverage.shore_pass): the tool sweeps what lane ends leave.
+    # A boat that can pivot (can_pivot) pivots on the pass's convex corners to sweep them.
     shore_pass: false
     # false: the boat cannot turn on the spot, so where no turn from a corner fits the sailed
     # path cuts the lane end short on a curve, and pivots only where no curve fits at all.
