@@ -37,7 +37,7 @@ from lake_coverage.planners import get_planner
 from lake_coverage.preparation import prepare_problem, reachable_from
 from lake_coverage.route import route_length_cells
 from lake_coverage.sailed_plan import plan_and_sail
-from lake_coverage.sailing import sail_route, sailed_poses
+from lake_coverage.sailing import sail_route, smooth_route
 from lake_coverage.search import shortest_path, step_is_allowed, steps_for, WaterGraph
 from lake_coverage.sensing import known_map, LakeSensing, Sensor
 import numpy as np
@@ -456,6 +456,7 @@ class Remainder:
         the boat cannot reach from where it is.
     :ivar grid: the coverage grid of the lake as it is now known, which ``cells`` lie on.
     :ivar known_lanes_map: the lake as now known, on the lanes' grid: what a path keeps clear of.
+    :ivar visited: bool [y, x] over ``grid``: the cells the boat had visited (its visit counts).
     """
 
     cells: object
@@ -464,19 +465,23 @@ class Remainder:
     start: tuple
     grid: object = None
     known_lanes_map: object = None
+    visited: object = None
 
-    def sailed(self, model):
+    def sailed(self, model, shore_pass=False):
         """
         Return the ``sailing.SailedPath`` of the remainder's cells for a boat of ``model``.
 
         The same sailing stage as a whole route's: turns within the radius, and the clearance
-        from the land as now known along the whole path.
+        from the land as now known along the whole path.  With ``shore_pass`` it sails right
+        round every shore the boat has not met yet (``visited``; ``sailing.sail_route``).
         """
-        return sail_route(self._cell_route(), self.known_lanes_map, model)
+        return sail_route(self._cell_route(), self.known_lanes_map, model, shore_pass,
+                          self.visited)
 
-    def sailed_poses(self, model):
-        """Return the poses of ``sailed``'s path only (``sailing.sailed_poses``): no figures."""
-        return sailed_poses(self._cell_route(), self.known_lanes_map, model)
+    def smoothed(self, model, shore_pass=False):
+        """Return ``sailed``'s path made but not measured (``sailing.smooth_route``)."""
+        return smooth_route(self._cell_route(), self.known_lanes_map, model, shore_pass,
+                            self.visited)
 
     def _cell_route(self):
         # The time floor of the remainder is that of the cells it sweeps.
@@ -564,7 +569,7 @@ def remainder_for_observation(lake_map, observed, lane_angle_deg, lane_shift, bo
     freed = bool((navigable & reachable & (counts == 0) & ~on_route).any())
     if not (blocked or freed or always):
         return Remainder(None, 'nothing left to sail is changed', unreachable, start, grid,
-                         known_lanes_map)
+                         known_lanes_map, counts > 0)
     if blocked and not freed and not always and counts is visit_counts:
         # As the sail loop does: the route's unswept cells in their order from the boat, round
         # what was found, or a fresh plan when that is shorter.
@@ -572,8 +577,8 @@ def remainder_for_observation(lake_map, observed, lane_angle_deg, lane_shift, bo
                                      navigable, counts, planner_name, connectivity,
                                      reachable=reachable)
         return Remainder(cells, f'land on the route: {how}', unreachable, start, grid,
-                         known_lanes_map)
+                         known_lanes_map, counts > 0)
     cells = plan_remainder(navigable, navigable & (counts == 0), start, planner_name,
                            connectivity)
     reason = 'land on the route' if blocked else 'new water' if freed else 'what is left'
-    return Remainder(cells, reason, unreachable, start, grid, known_lanes_map)
+    return Remainder(cells, reason, unreachable, start, grid, known_lanes_map, counts > 0)

@@ -300,7 +300,7 @@ def _segments(starts, ends):
         [np.asarray(starts, dtype=np.float64), np.asarray(ends, dtype=np.float64)], axis=1))
 
 
-def sail_route(route, lake_map, model, shore_pass=False):
+def sail_route(route, lake_map, model, shore_pass=False, visited=None):
     """
     Return the SailedPath of a CoverageRoute for the boat of ``model``.
 
@@ -311,12 +311,15 @@ def sail_route(route, lake_map, model, shore_pass=False):
         The path turns no tighter than its ``path_turn_radius_m`` (wider in a current).
     :param shore_pass: also sail once right round every shore of the covered water, where
         the route first meets it (``shore_pass``).
+    :param visited: None, or bool [y, x] over the route's coverage grid: the cells a boat has
+        sailed already, for the rest of a path after a replan.  With ``shore_pass``, only the
+        shores none of whose cells it has visited are sailed round (``shore_pass.shore_loops``).
     :raises PlanningInputError: for a bad model (``BoatModel.resolved``).
     """
-    return smooth_route(route, lake_map, model, shore_pass).measured()
+    return smooth_route(route, lake_map, model, shore_pass, visited).measured()
 
 
-def sailed_poses(route, lake_map, model, shore_pass=False):
+def sailed_poses(route, lake_map, model, shore_pass=False, visited=None):
     """
     Return the poses (N x 3: x, y, yaw in the map frame) of ``sail_route``'s path, unmeasured.
 
@@ -325,10 +328,10 @@ def sailed_poses(route, lake_map, model, shore_pass=False):
 
     :raises PlanningInputError: for a bad model (``BoatModel.resolved``).
     """
-    return smooth_route(route, lake_map, model, shore_pass).poses
+    return smooth_route(route, lake_map, model, shore_pass, visited).poses
 
 
-def smooth_route(route, lake_map, model, shore_pass=False):
+def smooth_route(route, lake_map, model, shore_pass=False, visited=None):
     """
     Return the SmoothedPath of ``sail_route``: the path made, not yet measured.
 
@@ -336,7 +339,7 @@ def smooth_route(route, lake_map, model, shore_pass=False):
     """
     model = model.resolved(route.grid.boat.tool_width_m)
     began = time.perf_counter()
-    *parts, shore_loops = _smooth(route, lake_map, model, shore_pass)
+    *parts, shore_loops = _smooth(route, lake_map, model, shore_pass, visited)
     return SmoothedPath(route, lake_map, model, *parts, time.perf_counter() - began,
                         shore_loops)
 
@@ -432,7 +435,7 @@ class SmoothedPath:
         )
 
 
-def _smooth(route, lake_map, model, shore_pass=False):
+def _smooth(route, lake_map, model, shore_pass=False, visited=None):
     """
     Return (land, cells, corners cleared, the _PathBuilder, its poses, shore loops).
 
@@ -464,7 +467,7 @@ def _smooth(route, lake_map, model, shore_pass=False):
         return ~land.segments_within(starts, ends, clearance_m) & on_navigable_cells(
             list(np.stack([starts, ends], axis=1)), navigable, tool_width)
     cells, points, kept, on_loop, cleared_on_pass, loops = _with_shore_pass(
-        route, cells, cleared, legs_ok)
+        route, cells, cleared, legs_ok, visited)
     while True:
         builder, poses = path(points[kept], on_loop[kept])
         # A leg that keeps to navigable cells from end to end may not where the turns at its
@@ -528,13 +531,14 @@ def _convex_corners(corners):
 SHORE_PIVOT_MIN_TURN_DEG = 45.0
 
 
-def _with_shore_pass(route, cells, cleared, legs_ok):
+def _with_shore_pass(route, cells, cleared, legs_ok, visited=None):
     """
     Return the route with its shore loops in it: cells, points, kept, on loop, cleared, loops.
 
     :param cells: the route's cells after ``clear_corners``; ``cleared`` clears the corners of
         a run of cells (``clear_corners`` with the route's grid and land); ``legs_ok`` tells
-        which straight legs keep the clearance and the navigable cells.
+        which straight legs keep the clearance and the navigable cells; ``visited`` as
+        ``sail_route`` has it.
     :returns: the cells sailed (the route's with each loop's between); every point the path
         may turn at, in grid metres (the route's waypoints, each loop's cell centres) and which
         of them it does (``kept``: on a loop those ``pulled_points`` keeps); which of them are
@@ -544,7 +548,7 @@ def _with_shore_pass(route, cells, cleared, legs_ok):
     tool_width = route.grid.boat.tool_width_m
     navigable = route.grid.navigable
     sailed_cells, points, kept, on_loops, count, begin = [], [], [], [], 0, 0
-    loops = shore_loops(cells, reachable_from(navigable, tuple(route.start)))
+    loops = shore_loops(cells, reachable_from(navigable, tuple(route.start)), visited)
     for at, loop in loops:
         # The route up to the loop's cell, then the loop from that cell back to it; where
         # they meet, the loop's point.

@@ -63,12 +63,17 @@ def _cells_inside(corners):
     return cells[keep] if keep.any() else cells[:1]
 
 
-def shore_loops(cells, covered):
+def shore_loops(cells, covered, sailed=None):
     """
     Return where the route ``cells`` meets each shore ring, and the loop it sails round it there.
 
     :param cells: int array (N, 2) of (x, y), the route; it covers ``covered`` (bool [y, x]),
         so it visits the cells of every ring of its outline (``shore_rings``).
+    :param sailed: None, or bool [y, x]: the cells a boat has visited already, when ``cells``
+        is the rest of a route after a replan.  Only a ring none of whose cells it has visited
+        gets a loop.  The boat met the others already, and the pass went round each where it
+        met it; a replan that cut a loop short does not sail it again from the start, which on
+        a shore with many things found too late would begin it over and over.
     :returns: a list of (index, loop) pairs in the order of ``index``: the first cell of
         ``cells`` on the ring, and the ring's cells from it right round and back to it, with
         both ends.  A diagonal step of a ring beside no covered cell (where the water touches
@@ -84,6 +89,8 @@ def shore_loops(cells, covered):
     visited, first = np.unique(flat, return_index=True)
     loops = []
     for ring in rings:
+        if sailed is not None and sailed[ring[:, 1], ring[:, 0]].any():
+            continue
         ring_flat = ring[:, 1] * width + ring[:, 0]
         where = np.searchsorted(visited, ring_flat)
         where = np.minimum(where, len(visited) - 1)

@@ -40,6 +40,9 @@ def test_the_boat_finds_obstacles_the_planner_replans_and_the_truth_is_covered(g
     assert graph.spin_until(lambda: 'path done: coverage 100.0%' in boat.log(), 240), \
         boat.log()[-3000:] + planner.log()[-3000:]
     assert 'replanned the rest (land on the route: ' in planner.log()
+    # Each rest says how many shores it sails right round: those the boat has not met yet.
+    assert re.search(r'the rest sails right round \d+ shores \(shore_pass\): those the boat '
+                     'has not met yet', planner.log()), planner.log()[-3000:]
     assert 'the path runs into land' not in boat.log() or 'stopped at' in boat.log()
     # Every pose heard is on the truth's water, and so is every cell visited.
     assert len(poses) > 100
@@ -254,7 +257,8 @@ def test_an_observation_that_arrives_while_a_plan_runs_is_merged_before_it_is_pu
 
 def test_the_kinematic_boat_keeps_its_hull_off_the_truths_land_and_finishes(graph, tmp_path):
     # The demo lake with moored boats and buoys its map does not show, sailed by the steered
-    # boat of the kinematic node test: tool 6 m, hull 4 m, margin 2 m, radius 6 m.
+    # boat of the kinematic node test (tool 6 m, hull 4 m, margin 2 m, radius 6 m), with the
+    # shore pass.
     lake = load_map(DEMO_LAKE_YAML)
     route = plan_coverage(lake, boat=BoatGeometry(6.0, 4.0, 2.0))
     start, = points_to_cells(cell_centres([route.start], route.grid.lake_map), lake)
@@ -264,7 +268,8 @@ def test_the_kinematic_boat_keeps_its_hull_off_the_truths_land_and_finishes(grap
     graph.start('map_server', '-p', f'yaml_filename:={DEMO_LAKE_YAML}')
     planner = graph.start('planner', '-p', 'tool_width_m:=6.0', '-p', 'hull_width_m:=4.0',
                           '-p', 'safety_margin_m:=2.0', '-p', 'turn_radius_m:=6.0',
-                          '-p', 'lane_angle_deg:=0.0', '-p', 'path_mode:=sailed')
+                          '-p', 'lane_angle_deg:=0.0', '-p', 'path_mode:=sailed',
+                          '-p', 'shore_pass:=true')
     boat = graph.start('boat', '-p', 'steer:=true', '-p', 'hull_width_m:=4.0',
                        '-p', 'turn_radius_m:=6.0', '-p', 'time_scale:=1000.0',
                        '-p', f'truth_map_yaml:={tmp_path / "truth.yaml"}')
@@ -277,6 +282,9 @@ def test_the_kinematic_boat_keeps_its_hull_off_the_truths_land_and_finishes(grap
         boat.log()[-3000:] + planner.log()[-3000:]
     done = re.findall(r'path done: .*', boat.log())
     assert 'replanned the rest (land on the route: ' in planner.log()
+    # Each rest says how many shores it sails right round: those the boat has not met yet.
+    assert re.search(r'the rest sails right round \d+ shores \(shore_pass\): those the boat '
+                     'has not met yet', planner.log()), planner.log()[-3000:]
     assert len(done) >= 2 and 'stopped: the next step would bring its hull' in done[0]
     coverage = float(re.search(r'coverage ([\d.]+)%', done[-1]).group(1))
     assert coverage >= 95.0, done[-1]

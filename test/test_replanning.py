@@ -1,5 +1,6 @@
 """Obstacles the map does not show: the generator, the sensor, the remainder and the sail."""
 
+from dataclasses import replace
 import json
 import math
 from pathlib import Path
@@ -258,12 +259,21 @@ def test_an_observation_of_land_on_the_route_is_sailed_round_from_the_boat():
     # the boat now knows it (a fillet round a land corner exactly at it, to rounding), and
     # starts at the boat's cell.
     sailed = remainder.sailed(BoatModel(turn_radius_m=1.0))
-    assert np.array_equal(remainder.sailed_poses(BoatModel(turn_radius_m=1.0)), sailed.poses)
+    assert np.array_equal(remainder.smoothed(BoatModel(turn_radius_m=1.0)).poses, sailed.poses)
     assert sailed.too_close_m == 0.0
     assert sailed.lowest_clearance_m == pytest.approx(sailed.clearance_m) or \
         sailed.lowest_clearance_m > sailed.clearance_m
     assert sailed.poses[0, :2].tolist() == [1.5, 2.5]
     assert sailed.tightest_radius_m is None or sailed.tightest_radius_m >= 1.0 - 1e-9
+    # With the shore pass the rest sails round the shores the boat has not met: the land it
+    # found at (4, 5), not the basin's shore, which it sailed along in its first two rows.
+    with_pass = remainder.sailed(BoatModel(turn_radius_m=1.0), shore_pass=True)
+    assert with_pass.shore_loops == 1 and with_pass.too_close_m == 0.0
+    assert with_pass.swept_m2 > sailed.swept_m2
+    met = remainder.visited.copy()
+    met[4, 4] = True  # as if it had sailed past the new land already
+    assert replace(remainder, visited=met).sailed(
+        BoatModel(turn_radius_m=1.0), shore_pass=True).shore_loops == 0
     # Without the boat's visit counts, the unswept water is planned anew; with nothing on
     # what is left to sail, not at all.
     anew = remainder_for_observation(lake, observed, 0.0, 0, None, route, None, (1.5, 2.5),

@@ -83,6 +83,28 @@ def test_a_ring_that_touches_itself_at_a_corner_is_sailed_round_the_corner():
     assert {(2, 3), (3, 2), (4, 3), (4, 1), (3, 1), (1, 3)} <= {tuple(c) for c in loop.tolist()}
 
 
+def test_after_a_replan_only_the_rings_the_boat_has_not_met_get_a_loop():
+    covered = grid(['#########',
+                    '#.......#',
+                    '#.......#',
+                    '#.......#',
+                    '#.....#.#',
+                    '#.......#',
+                    '#########'])
+    # The rest of a route over the three bottom rows, which meets the island's ring at (6, 1).
+    rest = np.array([(x, 1) for x in range(1, 8)] + [(x, 2) for x in range(7, 0, -1)]
+                    + [(x, 3) for x in range(1, 8)])
+    assert [len(loop) for _, loop in shore_loops(rest, covered)] == [21, 5]
+    # The boat has visited the two top rows: it met the outer ring there, not the island's.
+    visited = np.zeros_like(covered)
+    visited[4:6] = covered[4:6]
+    (at, island), = shore_loops(rest, covered, visited)
+    assert rest[at].tolist() == [6, 1] and len(island) == 5
+    # Once it has visited one cell of the island's ring, that ring has none either.
+    visited[3, 6] = True
+    assert shore_loops(rest, covered, visited) == []
+
+
 def test_a_route_that_never_meets_a_ring_has_no_loop_round_it():
     assert shore_loops(np.array([(2, 2)]), grid(['.....'] * 5)) == []
 

@@ -150,7 +150,7 @@ class Planner(LakeCoverageNode):
             'the sailed path (path_mode sailed, the logged figures, /coverage_path_geo) also '
             'goes right round every shore, one cell off land, where the route first meets it, '
             'pivoting on its convex corners unless can_pivot is false; a replanned rest of the '
-            'path does not'))
+            'path goes round the shores the boat has not met yet'))
         self.declare_parameter('can_pivot', True, describe(
             'the boat may turn on the spot where no curve fits; false: the sailed path cuts '
             'such lane ends short on a curve, and pivots only where no curve fits at all'))
@@ -517,15 +517,16 @@ class Planner(LakeCoverageNode):
         stamp = self.get_clock().now().to_msg()
         mode = plan.path_mode
         if mode == 'sailed':
-            if plan.shore_pass:
-                self.get_logger().info('the rest is sailed without the shore pass: the boat '
-                                       'has sailed the shores it met already')
             try:
-                poses = remainder.sailed_poses(plan.model)
+                smoothed = remainder.smoothed(plan.model, plan.shore_pass)
             except LakeCoverageError as error:
                 self.get_logger().error(f'cannot sail the rest: {error}; keeping the path')
                 return False
-            path = poses_to_path(poses, plan.frame_id, stamp)
+            if plan.shore_pass:
+                self.get_logger().info(
+                    f'the rest sails right round {smoothed.shore_loops} shores (shore_pass): '
+                    'those the boat has not met yet')
+            path = poses_to_path(smoothed.poses, plan.frame_id, stamp)
         else:
             path = route_to_path(remainder.cells, grid_map, plan.frame_id, stamp, mode)
         if self._pending is not None and isinstance(self._pending, PlanRequest):
