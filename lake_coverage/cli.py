@@ -623,10 +623,10 @@ def add_route_arguments(parser):
                              'estimated time')
 
 
-def add_max_map_cells_argument(parser):
-    """Add --max-map-cells, the largest map image a command reads, to its parser."""
+def add_max_map_cells_argument(parser, what='map image'):
+    """Add --max-map-cells, the largest ``what`` a command reads or makes, to its parser."""
     parser.add_argument('--max-map-cells', type=int, default=DEFAULT_MAX_MAP_CELLS, metavar='N',
-                        help='largest map image accepted, width * height '
+                        help=f'largest {what} accepted, width * height '
                              f'(default {DEFAULT_MAX_MAP_CELLS})')
 
 
@@ -780,9 +780,7 @@ def build_parser():
     shoreline.add_argument('--no-go-where', metavar='KEY=VALUE',
                            help='features of the shoreline file whose property KEY is VALUE are '
                                 'no-go zones')
-    shoreline.add_argument('--max-map-cells', type=int, default=DEFAULT_MAX_MAP_CELLS,
-                           metavar='N', help='largest grid accepted, width * height '
-                                             f'(default {DEFAULT_MAX_MAP_CELLS})')
+    add_max_map_cells_argument(shoreline, 'grid')
     shoreline.set_defaults(handler=command_import)
 
     planners = commands.add_parser('planners', help='list the registered planners')
