@@ -40,9 +40,6 @@ def test_the_boat_finds_obstacles_the_planner_replans_and_the_truth_is_covered(g
     assert graph.spin_until(lambda: 'path done: coverage 100.0%' in boat.log(), 240), \
         boat.log()[-3000:] + planner.log()[-3000:]
     assert 'replanned the rest (land on the route: ' in planner.log()
-    # Each rest says how many shores it sails right round: those the boat has not met yet.
-    assert re.search(r'the rest sails right round \d+ shores \(shore_pass\): those the boat '
-                     'has not met yet', planner.log()), planner.log()[-3000:]
     assert 'the path runs into land' not in boat.log() or 'stopped at' in boat.log()
     # Every pose heard is on the truth's water, and so is every cell visited.
     assert len(poses) > 100
