@@ -506,9 +506,12 @@ def _legs_off_cells(corners, poses, navigable, cell_m):
 
 
 #: The shore pass is sailed in straight legs that pass within this many tool widths of its
-#: cells' centres: enough for a staircase shore at 45 degrees, whose centres a straight leg
-#: that keeps the clearance passes at 1 / sqrt(2) of a cell.
-SHORE_PASS_TOLERANCE = 0.75
+#: cells' centres.  Not enough for a staircase shore at 45 degrees, whose centres a straight
+#: leg passes at 1 / sqrt(2) of a cell: such a leg cuts the steps' convex corners, and the tool
+#: leaves them unswept, so a staircase is sailed step by step, pivoting on its corners.  At
+#: 0.75, slopes and all, the benchmark suite's mean swept coverage with the pass was 99.62 %
+#: against 99.78 % now, for 2.0 % less time (docs/sailing.md).
+SHORE_PASS_TOLERANCE = 0.5
 
 
 def _convex_corners(corners):

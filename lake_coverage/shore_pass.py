@@ -15,7 +15,7 @@ The pass is made of coverage cells, and sailed by the sailing stage like the rou
 - the route visits every cell it covers, so it meets every ring: where it first does, it sails
   right round the ring and back to that cell, and goes on (``shore_loops``);
 - its cells are then joined in straight legs where a leg keeps close to them
-  (``pulled_points``): a staircase shore is sailed as a slope, not a step at a time;
+  (``pulled_points``): a straight shore in one leg, a shallow slope in few;
 - a boat that can pivot pivots on the pass's convex corners, the left turns of its loop
   (``sailing``): a curve there cuts the corner, and the tool leaves the water's corner unswept.
 """
