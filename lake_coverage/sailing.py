@@ -319,21 +319,12 @@ def sail_route(route, lake_map, model, shore_pass=False, visited=None):
     return smooth_route(route, lake_map, model, shore_pass, visited).measured()
 
 
-def sailed_poses(route, lake_map, model, shore_pass=False, visited=None):
-    """
-    Return the poses (N x 3: x, y, yaw in the map frame) of ``sail_route``'s path, unmeasured.
-
-    The same path, for a caller that needs only the path: measuring it (the swept area, the
-    clearance along it, the cells the boat counts) takes longer than making it.
-
-    :raises PlanningInputError: for a bad model (``BoatModel.resolved``).
-    """
-    return smooth_route(route, lake_map, model, shore_pass, visited).poses
-
-
 def smooth_route(route, lake_map, model, shore_pass=False, visited=None):
     """
     Return the SmoothedPath of ``sail_route``: the path made, not yet measured.
+
+    For a caller that needs only the path (its ``poses``): measuring it (the swept area, the
+    clearance along it, the cells the boat counts) takes longer than making it.
 
     :raises PlanningInputError: for a bad model (``BoatModel.resolved``).
     """

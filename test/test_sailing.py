@@ -13,7 +13,7 @@ from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
 from lake_coverage.route import CoverageRoute, measure_route, measure_sweep
 from lake_coverage.sailing import (
-    _fillets, LandClearance, sail_route, sailed_poses, sweepable_water, tool_reach)
+    _fillets, LandClearance, sail_route, smooth_route, sweepable_water, tool_reach)
 import numpy as np
 import pytest
 import shapely
@@ -129,7 +129,7 @@ def test_the_unmeasured_path_is_the_measured_one():
     demo = load_map(PAPER_LAKE_YAML.parent / 'demo_lake.yaml')
     route = plan_coverage(demo)
     for model in (BoatModel(), BoatModel(turn_radius_m=0.0), BoatModel(current_mps=0.5)):
-        assert np.array_equal(sailed_poses(route, demo, model),
+        assert np.array_equal(smooth_route(route, demo, model).poses,
                               sail_route(route, demo, model).poses)
 
 
