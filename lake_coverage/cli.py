@@ -71,6 +71,18 @@ def format_lanes(plan):
     return line + (f'\n{"":<18} {choice}' if choice else '')
 
 
+def _pivot_reasons(sailed):
+    """Return what made the pivots of a boat that can pivot pivots, in parentheses, or ''."""
+    reasons = [(count, why) for count, why in (
+        (sailed.quicker_pivots, 'where a Dubins turn would take longer'),
+        (sailed.shore_corner_pivots, 'on convex corners of the shore pass, which only a pivot '
+                                     'sweeps')) if count]
+    if not reasons:
+        return ''
+    (count, why), rest = reasons[0], reasons[1:]
+    return f' ({count} of them {why}' + ''.join(f', {n} {w}' for n, w in rest) + ')'
+
+
 def format_sailing(sailed):
     """Return the table of the sailed path that ``plan`` prints below the route's."""
     model = sailed.model
@@ -93,9 +105,7 @@ def format_sailing(sailed):
                               if not model.can_pivot else '')
                            + f', {sailed.pivots} pivots'
                            + (' where no curve fits' if not model.can_pivot else '')
-                           + (f' ({sailed.shore_corner_pivots} of them on convex corners of '
-                              'the shore pass, which only a pivot sweeps)'
-                              if sailed.shore_corner_pivots else '')
+                           + _pivot_reasons(sailed)
                            + (f'; tightest radius {radius:g} m' if radius is not None else '')),
         ('lowest clearance', f'{sailed.lowest_clearance_m:.3f} m from land along the path '
                              f'(needs {sailed.clearance_m:g} m); {sailed.too_close_m:,.2f} m '

@@ -19,6 +19,10 @@ it (``clear_corners``), then replaces each corner by a turn the boat's turning r
    coverage cells (the grid the boat counts its visits on), or a boat with radius 0, *pivots*
    on the corner instead: two poses at one point.  Pivots are counted in the report.
 
+A boat that can pivot also pivots where the Dubins turn would take longer than the pivots
+under the time model (``boat_model``): a Dubins turn that loops round a reversal turns far
+more than its corners' 180 degrees, at the yaw rate.  Fillets never take longer.
+
 With ``shore_pass`` the path also goes right round every shore where the route first meets it
 (``lake_coverage.shore_pass``), in straight legs that keep the clearance and the navigable
 cells; a leg that a turn at its end shortens onto cells that are not is sailed cell by cell.
@@ -112,6 +116,8 @@ class SailedPath:
         was made without the shore pass.
     :ivar shore_corner_pivots: of the pivots, those on the shore pass's convex corners, where
         a boat that can pivot turns on the spot to sweep the corner (``sail_route``).
+    :ivar quicker_pivots: of the pivots, those of a boat that can pivot where the Dubins turn
+        of their corners would take longer under the time model (``sail_route``).
     """
 
     poses: np.ndarray
@@ -144,6 +150,7 @@ class SailedPath:
     shore_loops: int = 0
     cut_turns: int = 0
     shore_corner_pivots: int = 0
+    quicker_pivots: int = 0
 
     @property
     def swept_coverage(self):
@@ -187,6 +194,7 @@ class SailedPath:
             'corners_cleared': self.corners_cleared,
             'shore_loops': self.shore_loops,
             'shore_corner_pivots': self.shore_corner_pivots,
+            'quicker_pivots': self.quicker_pivots,
             'revisits': self.revisits,
             'repetition_rate': self.repetition_rate,
             'boat_coverage': self.boat_coverage,
@@ -423,6 +431,7 @@ class SmoothedPath:
             turning_time_s=float((times - lengths / model.speed_mps).sum()),
             shore_loops=self.shore_loops,
             shore_corner_pivots=builder.chosen_pivots,
+            quicker_pivots=builder.quicker_pivots,
         )
 
 
@@ -447,7 +456,7 @@ def _smooth(route, lake_map, model, shore_pass=False, visited=None):
             pivot_at = on_loop & _convex_corners(corners)
         builder = _PathBuilder(corners, model.path_turn_radius_m, tool_width / 4.0, land,
                                clearance_m, navigable, tool_width, not model.can_pivot,
-                               pivot_at)
+                               pivot_at, model if model.can_pivot else None)
         return builder, builder.build()
     cells, corners_cleared = cleared(route.cells)
     if not shore_pass:
@@ -766,8 +775,13 @@ class _PathBuilder:
     """
 
     def __init__(self, corners, radius, spacing, land, clearance_m, navigable, cell_m,
-                 cut=False, pivot_at=None):
+                 cut=False, pivot_at=None, pivoting_model=None):
         self.corners = np.asarray(corners, dtype=np.float64).reshape(-1, 2)
+        #: None, or the ``BoatModel`` of a boat that can pivot, whose times decide: a group
+        #: of corners is pivoted where its Dubins turn would take longer than the pivots.
+        self.pivoting_model = pivoting_model
+        #: bool per corner: its Dubins turn was left for taking longer than pivoting.
+        self._dubins_slower = np.zeros(len(self.corners), dtype=bool)
         #: bool per corner: pivot there whatever fits (the shore pass's convex corners).
         self.pivot_at = np.zeros(len(self.corners), dtype=bool) if pivot_at is None else \
             np.asarray(pivot_at, dtype=bool)
@@ -783,6 +797,8 @@ class _PathBuilder:
         self.fillets = self.dubins_turns = self.cut_turns = self.pivots = 0
         #: Of the pivots, those ``pivot_at`` asked for.
         self.chosen_pivots = 0
+        #: Of the pivots, those where a Dubins turn would take longer (``pivoting_model``).
+        self.quicker_pivots = 0
 
     def _sailable(self, curves):
         """Tell which turns keep the clearance and cross only navigable coverage cells."""
@@ -839,12 +855,36 @@ class _PathBuilder:
                           lambda points: self._on_navigable_cells([points])[0])
                   for i in rest]
         made = [(index, curve) for index, curve in zip(rest, curves) if curve is not None]
+        if self.pivoting_model is not None:
+            made = [(index, curve) for index, curve in made
+                    if not self._slower_than_pivots(groups[index], curve, geometry)]
         for (index, curve), ok in zip(made, self._sailable([curve for _, curve in made])):
             if ok:
                 turns[index] = curve
                 self.dubins_turns += 1
         if self.cut:
             self._cut_turns(groups, turns, geometry)
+
+    def _slower_than_pivots(self, group, curve, geometry):
+        """
+        Tell whether the Dubins ``curve`` of ``group`` takes longer than pivoting its corners.
+
+        Pivoting turns each corner on the spot and sails the leg between them straight; the
+        curve joins the same first and last corner, so the rest of the path is the same.  A
+        Dubins turn that loops round (most turn 240 to 400 degrees where the corners turn
+        180) is slower under the time model whenever the yaw rate limits its speed.  The
+        group's corners are marked, so that their pivots are counted as quicker.
+        """
+        first, last = group
+        _, angles, _, _ = geometry
+        model = self.pivoting_model
+        legs = np.diff(self.corners[first:last + 1], axis=0)
+        pivots_s = angles[first - 1:last].sum() / model.yaw_rate_rps + \
+            np.hypot(legs[:, 0], legs[:, 1]).sum() / model.speed_mps
+        slower = piece_times(curve, model).sum() > pivots_s + _SLACK_M
+        if slower:
+            self._dubins_slower[first:last + 1] = True
+        return slower
 
     def _cut_turns(self, groups, turns, geometry):
         """
@@ -975,6 +1015,7 @@ class _PathBuilder:
                 poses.append([*corners[corner], headings[corner - 1]])
                 poses.append([*corners[corner], headings[corner]])
                 self.pivots += 1
+                self.quicker_pivots += int(turn is None and self._dubins_slower[corner])
         poses.append([*corners[-1], headings[-1]])
         return np.array(poses)
 

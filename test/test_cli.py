@@ -147,8 +147,10 @@ def test_plan_shore_pass_sails_round_every_shore_and_says_so(tmp_path):
     assert document['sailing']['shore_loops'] == 6
     # The default boat pivots, so it pivots on the pass's convex corners, and says so.
     assert sailed.shore_corner_pivots == 12
-    assert (f'{sailed.pivots} pivots (12 of them on convex corners of the shore pass, which '
-            'only a pivot sweeps)') in stdout
+    assert sailed.quicker_pivots > 0
+    assert (f'{sailed.pivots} pivots ({sailed.quicker_pivots} of them where a Dubins turn would '
+            'take longer, 12 on convex corners of the shore pass, which only a pivot sweeps)') \
+        in stdout
     assert document['sailing']['shore_corner_pivots'] == 12
     assert document['sailing']['swept_m2'] == pytest.approx(sailed.swept_m2)
     assert np.allclose(document['path']['points'], sailed.poses)

@@ -132,8 +132,11 @@ def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(g
     planner.wait_for_log(re.escape(
         f'sailed path: estimated time {sailed.estimated_time_s:.1f} s, '
         f'{sailed.time_over_floor:.3f} x its floor of {sailed.time_floor_s:.1f} s') + '.*'
-        + re.escape(f'lowest clearance {sailed.lowest_clearance_m:.3f} m of 3 m, 0.0 m of '
-                    'path closer'), timeout=120)
+        + re.escape(f'{sailed.pivots} pivots, {sailed.quicker_pivots} of them where a Dubins '
+                    f'turn would take longer); lowest clearance '
+                    f'{sailed.lowest_clearance_m:.3f} m of 3 m, 0.0 m of path closer'),
+        timeout=120)
+    assert sailed.quicker_pivots > 0
     path = graph.receive(Path, '/coverage_path', LATCHED_QOS)
     assert np.allclose(path_to_points(path), sailed.poses[:, :2])
     yaws = [2.0 * math.atan2(pose.pose.orientation.z, pose.pose.orientation.w)
@@ -216,9 +219,14 @@ def test_the_kinematic_boat_sails_a_lake_in_a_current_off_land_and_reports_its_e
     # not, and the boat says so with both radii: 6 m against 6 x (1 + 0.3 / 1.5)^2 m.
     assert 'turns as tight as' not in boat.log()
     assert graph.set_parameters('planner', [Parameter('current_mps', value=0.0)])[0].successful
-    boat.wait_for_log(r'\[WARN\].*this path turns as tight as 6\.00 m, and this boat holds '
-                      r'turns of 8\.64 m or wider \(turn_radius_m 6 m in a current of 0\.3 m/s\)',
-                      timeout=120)
+    still_water = sail_route(plan_coverage(lake_map, boat=BoatGeometry(6.0, 4.0, 2.0)),
+                             lake_map, BoatModel(turn_radius_m=6.0))
+    assert 6.0 - 1e-9 <= still_water.tightest_radius_m < 8.64
+    boat.wait_for_log(re.escape(
+        '[WARN]') + '.*' + re.escape(
+        f'this path turns as tight as {still_water.tightest_radius_m:.2f} m, and this boat '
+        'holds turns of 8.64 m or wider (turn_radius_m 6 m in a current of 0.3 m/s)'),
+        timeout=120)
     record_reliability('boat: kinematic, in a 0.3 m/s current', 1,
                        'sails the lake off land, reports its cross-track error; warns of a path '
                        'planned without the current')

@@ -154,10 +154,31 @@ def test_a_reversal_with_no_room_for_a_bulb_pivots():
 def test_a_reversal_in_open_water_is_a_bulb_turn_within_the_radius():
     open_water = lake(['.' * 12] * 7)
     cells = [(x, 3) for x in range(7)] + [(x, 3) for x in range(5, -1, -1)]
-    sailed = sail_route(route_of(open_water, cells), open_water, BoatModel(turn_radius_m=1.0))
-    assert (sailed.fillets, sailed.dubins_turns, sailed.pivots) == (0, 1, 0)
+    no_pivot = BoatModel(turn_radius_m=1.0, can_pivot=False)
+    sailed = sail_route(route_of(open_water, cells), open_water, no_pivot)
+    assert (sailed.fillets, sailed.dubins_turns, sailed.cut_turns, sailed.pivots) == \
+        (0, 1, 0, 0)
     assert sailed.tightest_radius_m >= 1.0 - 1e-9
     assert sailed.too_close_m == 0.0
+    # The bulb turns 180 degrees and twice the angle it swings out by, at the yaw rate.
+    assert sailed.turning_deg > 180.0 + 1.0
+
+
+def test_a_boat_that_can_pivot_pivots_where_the_bulb_turn_would_take_longer():
+    # The reversal of the test above: a pivot turns its 180 degrees in pi / yaw rate = 6 s;
+    # the bulb turns more at the same yaw rate (a radius of 1 m x 30 deg/s < 1.5 m/s).
+    open_water = lake(['.' * 12] * 7)
+    cells = [(x, 3) for x in range(7)] + [(x, 3) for x in range(5, -1, -1)]
+    route = route_of(open_water, cells)
+    bulb = sail_route(route, open_water, BoatModel(turn_radius_m=1.0, can_pivot=False))
+    sailed = sail_route(route, open_water, BoatModel(turn_radius_m=1.0))
+    assert (sailed.fillets, sailed.dubins_turns, sailed.pivots, sailed.quicker_pivots) == \
+        (0, 0, 1, 1)
+    # Out 6 m to x = 6.5 and back 6 m to x = 0.5, at 1.5 m/s, and the pivot.
+    assert sailed.estimated_time_s == pytest.approx(12.0 / 1.5 + 6.0)
+    assert bulb.estimated_time_s > sailed.estimated_time_s + 1.0
+    assert sailed.report()['quicker_pivots'] == 1
+    assert bulb.quicker_pivots == 0
 
 
 def test_a_reversal_and_the_corner_a_long_leg_after_it_are_turned_apart():
@@ -167,7 +188,8 @@ def test_a_reversal_and_the_corner_a_long_leg_after_it_are_turned_apart():
     open_water = lake(['.' * 14] * 9)
     cells = [(x, 3) for x in range(10)] + [(x, 3) for x in range(8, 2, -1)] + \
         [(3, y) for y in range(4, 8)]
-    sailed = sail_route(route_of(open_water, cells), open_water, BoatModel(turn_radius_m=1.0))
+    sailed = sail_route(route_of(open_water, cells), open_water,
+                        BoatModel(turn_radius_m=1.0, can_pivot=False))
     assert (sailed.fillets, sailed.dubins_turns, sailed.pivots) == (1, 1, 0)
     # The leg is one straight piece: from the bulb's end to the fillet's start.
     points = sailed.poses[:, :2].round(9).tolist()

@@ -430,7 +430,10 @@ class Planner(LakeCoverageNode):
             f'fillets, {sailed.dubins_turns} Dubins turns'
             + (f' ({sailed.cut_turns} cut short of a corner, can_pivot false)'
                if not sailed.model.can_pivot else '')
-            + f', {sailed.pivots} pivots); lowest '
+            + f', {sailed.pivots} pivots'
+            + (f', {sailed.quicker_pivots} of them where a Dubins turn would take longer'
+               if sailed.model.can_pivot else '')
+            + '); lowest '
             f'clearance {sailed.lowest_clearance_m:.3f} m of {sailed.clearance_m:g} m, '
             f'{sailed.too_close_m:.1f} m of path closer; swept coverage '
             f'{sailed.swept_coverage:.1%} (the tool reaches at most '
