@@ -41,6 +41,7 @@ planner:
     # route first meets it (lake_coverage.shore_pass): the tool sweeps what lane ends leave.
     # A boat that can pivot (can_pivot) pivots on the pass's convex corners to sweep them.
     shore_pass: false
+    # true: the boat pivots where no curve fits, and where a Dubins turn would take longer.
     # false: the boat cannot turn on the spot, so where no turn from a corner fits the sailed
     # path cuts the lane end short on a curve, and pivots only where no curve fits at all.
     can_pivot: true
