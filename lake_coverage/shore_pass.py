@@ -122,6 +122,10 @@ def _cells(cells):
 #: legs of this many points in a line, which are then merged.
 PULL_REACH = 64
 
+#: ``pulled_points`` starts a chain of legs ahead of time every this many points of a loop,
+#: and runs it at most two such stretches on.
+PULL_STRETCH = 256
+
 
 def pulled_points(points, legs_ok, tolerance):
     """
@@ -129,37 +133,69 @@ def pulled_points(points, legs_ok, tolerance):
 
     From each kept point the next is the farthest of the ``PULL_REACH`` points after it whose
     leg passes within ``tolerance`` of every point it leaves out and is accepted by
-    ``legs_ok(starts, ends)`` (a bool per leg, checked for all the candidates at once).  Where
-    none is, the next point is kept: the step to it is the polyline's own.  Kept points in a
-    straight line are then merged, where their legs run on in the same direction
-    (``merged_in_line``).
+    ``legs_ok(starts, ends)`` (a bool per leg).  Where none is, the next point is kept: the
+    step to it is the polyline's own.  Kept points in a straight line are then merged, where
+    their legs run on in the same direction (``merged_in_line``).
+
+    Each step depends on the one before, and what costs is the call of ``legs_ok``, so the
+    steps are made in rounds, one call a round.  Besides the chain from the first point, each
+    round also steps chains started ahead, every ``PULL_STRETCH`` points.  The next step from
+    a point is the same whichever chain reached it, so where the first chain reaches a point
+    another chain went through, it follows that chain's steps: the result is that of one chain
+    stepped alone.
 
     :param points: float (N, 2); the first and last are always kept.
     :returns: int array of increasing indices.
     """
     points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     last = len(points) - 1
+    following = {}
+    begins = range(PULL_STRETCH, last, PULL_STRETCH)
+    ahead = [(begin, begin + 2 * PULL_STRETCH) for begin in begins]
     kept, at = [0], 0
-    while at < last:
-        ends = np.arange(at + 1, min(at + PULL_REACH, last) + 1)
-        legs = points[ends] - points[at]
-        spans = np.hypot(legs[:, 0], legs[:, 1])
-        # Every candidate's leg against the points between: row j, column i < j.
-        offsets = points[ends[:-1]] - points[at]
-        spans_safe = np.maximum(spans, 1e-12)[:, None]
-        across = np.abs(legs[:, None, 0] * offsets[None, :, 1]
-                        - legs[:, None, 1] * offsets[None, :, 0]) / spans_safe
-        along = (legs[:, None, 0] * offsets[None, :, 0]
-                 + legs[:, None, 1] * offsets[None, :, 1]) / spans_safe
-        skipped = np.arange(len(offsets))[None, :] < np.arange(len(ends))[:, None]
-        astray = skipped & ((across > tolerance) | (along < -tolerance)
-                            | (along > spans[:, None] + tolerance))
-        candidates = np.flatnonzero(~astray.any(axis=1) & (spans > 0))
-        good = candidates[legs_ok(np.repeat(points[at:at + 1], len(candidates), axis=0),
-                                  points[ends[candidates]])] if len(candidates) else []
-        at = int(ends[good[-1]]) if len(good) else at + 1
-        kept.append(at)
+    while True:
+        while at in following:
+            at = following[at]
+            kept.append(at)
+        if at >= last:
+            break
+        # A chain ahead stops where it has met a step made already, or run its stretches.
+        ahead = [(head, stop) for head, stop in ahead
+                 if head not in following and head < min(stop, last)]
+        heads = list(dict.fromkeys([at] + [head for head, _ in ahead]))
+        following.update(zip(heads, _next_kept(points, heads, legs_ok, tolerance)))
+        ahead = [(following[head], stop) for head, stop in ahead]
     return merged_in_line(points, np.array(kept), legs_ok)
+
+
+def _next_kept(points, heads, legs_ok, tolerance):
+    """Return the point kept after each of ``heads`` (``pulled_points``), one ``legs_ok``."""
+    last = len(points) - 1
+    heads = np.asarray(heads, dtype=np.int64)
+    # Row h, column j: the leg from head h to the point j + 1 after it.
+    ends = heads[:, None] + np.arange(1, PULL_REACH + 1)[None, :]
+    real = ends <= last
+    ends = np.minimum(ends, last)
+    legs = points[ends] - points[heads][:, None, :]
+    spans = np.hypot(legs[..., 0], legs[..., 1])
+    # Every candidate's leg against the points it leaves out: [h, j, i] for i < j.
+    offsets = legs[:, None, :-1, :]
+    spans_safe = np.maximum(spans, 1e-12)[:, :, None]
+    across = np.abs(legs[:, :, None, 0] * offsets[..., 1]
+                    - legs[:, :, None, 1] * offsets[..., 0]) / spans_safe
+    along = (legs[:, :, None, 0] * offsets[..., 0]
+             + legs[:, :, None, 1] * offsets[..., 1]) / spans_safe
+    skipped = np.arange(PULL_REACH - 1)[None, :] < np.arange(PULL_REACH)[:, None]
+    astray = skipped[None] & ((across > tolerance) | (along < -tolerance)
+                              | (along > spans[:, :, None] + tolerance))
+    owners, columns = np.nonzero(real & ~astray.any(axis=2) & (spans > 0))
+    nexts = heads + 1
+    if len(owners):
+        candidates = ends[owners, columns]
+        good = legs_ok(points[heads[owners]], points[candidates])
+        # The farthest good candidate of each head.
+        np.maximum.at(nexts, owners[good], candidates[good])
+    return nexts.tolist()
 
 
 def merged_in_line(points, kept, legs_ok):

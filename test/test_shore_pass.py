@@ -1,6 +1,7 @@
 """The shore pass: the rings of the covered water, the loops a route sails round them."""
 
 from conftest import PAPER_LAKE_YAML
+from lake_coverage import shore_pass
 from lake_coverage.benchmark import suite
 from lake_coverage.boat_model import BoatModel, pivot_pieces
 from lake_coverage.coverage_grid import BoatGeometry
@@ -149,6 +150,35 @@ def test_a_refused_leg_is_left_out_and_a_shorter_one_kept():
         return np.hypot(*(ends - starts).T) < 4.0
     # Legs of three points in a line, then merged into legs the check accepts: none is.
     assert pulled_points(points, shorter_than_four, 1.0).tolist() == [0, 3, 6, 9]
+
+
+def test_the_chains_made_ahead_give_the_points_of_one_chain_in_fewer_checks(monkeypatch):
+    # A ragged shore of 3,000 cell centres, and a check that refuses a leg by where it runs,
+    # as the land would: so a step depends on the one before.
+    rng = np.random.default_rng(7)
+    turns = rng.choice([0, 1, 3], size=3000, p=[0.6, 0.2, 0.2])
+    headings = np.cumsum(turns) % 4
+    steps = np.array([(1, 0), (0, 1), (-1, 0), (0, -1)], dtype=np.float64)[headings]
+    points = np.cumsum(steps, axis=0)
+
+    def refuses_some(starts, ends):
+        calls.append(len(starts))
+        middle = np.floor((starts + ends) / 2.0)
+        return (middle[:, 0] * 7 + middle[:, 1] * 3) % 5 != 0
+
+    results = {}
+    for stretch in (10 ** 6, 256, 7):
+        monkeypatch.setattr(shore_pass, 'PULL_STRETCH', stretch)
+        calls = []
+        results[stretch] = (pulled_points(points, refuses_some, 0.5).tolist(), len(calls))
+    alone, alone_calls = results[10 ** 6]
+    # One chain alone: a check per step, and every kept point after the first is a step's.
+    assert alone_calls >= len(alone) - 1
+    assert 1000 < len(alone) < 3000
+    for stretch in (256, 7):
+        kept, checks = results[stretch]
+        assert kept == alone
+        assert checks < alone_calls / 4
 
 
 @pytest.mark.parametrize('name', ['paper', 'pond-50', 'islands-100'])
