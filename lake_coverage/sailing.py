@@ -782,6 +782,8 @@ class _PathBuilder:
         self.pivoting_model = pivoting_model
         #: bool per corner: its Dubins turn was left for taking longer than pivoting.
         self._dubins_slower = np.zeros(len(self.corners), dtype=bool)
+        #: The time of the Dubins curve to each end pose in the frame of its start.
+        self._dubins_times = {}
         #: bool per corner: pivot there whatever fits (the shore pass's convex corners).
         self.pivot_at = np.zeros(len(self.corners), dtype=bool) if pivot_at is None else \
             np.asarray(pivot_at, dtype=bool)
@@ -850,14 +852,13 @@ class _PathBuilder:
         # would cut off the end of a lane, and the tool would leave it unswept.
         space = ompl_base.DubinsStateSpace(self.radius)
         rest = [index for index, turn in enumerate(turns) if turn is None]
+        if self.pivoting_model is not None:
+            rest = self._quicker_than_pivots(space, groups, rest, geometry)
         curves = [_dubins(space, corners[groups[i][0]], headings[groups[i][0] - 1],
                           corners[groups[i][1]], headings[groups[i][1]], self.spacing,
                           lambda points: self._on_navigable_cells([points])[0])
                   for i in rest]
         made = [(index, curve) for index, curve in zip(rest, curves) if curve is not None]
-        if self.pivoting_model is not None:
-            made = [(index, curve) for index, curve in made
-                    if not self._slower_than_pivots(groups[index], curve, geometry)]
         for (index, curve), ok in zip(made, self._sailable([curve for _, curve in made])):
             if ok:
                 turns[index] = curve
@@ -865,26 +866,44 @@ class _PathBuilder:
         if self.cut:
             self._cut_turns(groups, turns, geometry)
 
-    def _slower_than_pivots(self, group, curve, geometry):
+    def _quicker_than_pivots(self, space, groups, rest, geometry):
         """
-        Tell whether the Dubins ``curve`` of ``group`` takes longer than pivoting its corners.
+        Return the groups of ``rest`` whose Dubins turn takes no longer than pivoting.
 
         Pivoting turns each corner on the spot and sails the leg between them straight; the
         curve joins the same first and last corner, so the rest of the path is the same.  A
         Dubins turn that loops round (most turn 240 to 400 degrees where the corners turn
-        180) is slower under the time model whenever the yaw rate limits its speed.  The
-        group's corners are marked, so that their pivots are counted as quicker.
+        180) is slower under the time model whenever the yaw rate limits its speed.  A curve
+        depends only on where its end lies in the frame of its start, and a grid route has few
+        such ends, so each one's time is worked out once, on the curve from the origin
+        (``_dubins``), and the curves that would be slower are never made.  The corners of the
+        groups left out are marked, so that their pivots are counted as quicker.
         """
-        first, last = group
-        _, angles, _, _ = geometry
+        if not rest:
+            return rest
+        firsts, lasts = np.array([groups[index] for index in rest]).T
+        headings, angles, _, _ = geometry
         model = self.pivoting_model
-        legs = np.diff(self.corners[first:last + 1], axis=0)
-        pivots_s = angles[first - 1:last].sum() / model.yaw_rate_rps + \
-            np.hypot(legs[:, 0], legs[:, 1]).sum() / model.speed_mps
-        slower = piece_times(curve, model).sum() > pivots_s + _SLACK_M
-        if slower:
-            self._dubins_slower[first:last + 1] = True
-        return slower
+        begins, ends = self.corners[firsts], self.corners[lasts]
+        heading_in, heading_out = headings[firsts - 1], headings[lasts]
+        # A group is one corner or two, and the leg between two is from the first to the last.
+        pivots_s = (angles[firsts - 1] + np.where(lasts > firsts, angles[lasts - 1], 0.0)) / \
+            model.yaw_rate_rps + np.hypot(*(ends - begins).T) / model.speed_mps
+        cos, sin = np.cos(heading_in), np.sin(heading_in)
+        dx, dy = (ends - begins).T
+        relative = np.round(np.column_stack([cos * dx + sin * dy, cos * dy - sin * dx,
+                                             wrap_angle(heading_out - heading_in)]), 9)
+        quicker = []
+        for index, first, last, key, limit_s in zip(rest, firsts, lasts, map(tuple, relative),
+                                                    pivots_s):
+            if key not in self._dubins_times:
+                shape = _dubins(space, (0.0, 0.0), 0.0, key[:2], key[2], self.spacing)
+                self._dubins_times[key] = float(piece_times(shape, model).sum())
+            if self._dubins_times[key] > limit_s + _SLACK_M:
+                self._dubins_slower[first:last + 1] = True
+            else:
+                quicker.append(index)
+        return quicker
 
     def _cut_turns(self, groups, turns, geometry):
         """
