@@ -124,7 +124,7 @@ PULL_REACH = 64
 
 #: ``pulled_points`` starts a chain of legs ahead of time every this many points of a loop,
 #: and runs it at most two such stretches on.
-PULL_STRETCH = 256
+PULL_STRETCH = 64
 
 
 def pulled_points(points, legs_ok, tolerance):

@@ -167,7 +167,7 @@ def test_the_chains_made_ahead_give_the_points_of_one_chain_in_fewer_checks(monk
         return (middle[:, 0] * 7 + middle[:, 1] * 3) % 5 != 0
 
     results = {}
-    for stretch in (10 ** 6, 256, 7):
+    for stretch in (10 ** 6, 64, 7):
         monkeypatch.setattr(shore_pass, 'PULL_STRETCH', stretch)
         calls = []
         results[stretch] = (pulled_points(points, refuses_some, 0.5).tolist(), len(calls))
@@ -175,7 +175,7 @@ def test_the_chains_made_ahead_give_the_points_of_one_chain_in_fewer_checks(monk
     # One chain alone: a check per step, and every kept point after the first is a step's.
     assert alone_calls >= len(alone) - 1
     assert 1000 < len(alone) < 3000
-    for stretch in (256, 7):
+    for stretch in (64, 7):
         kept, checks = results[stretch]
         assert kept == alone
         assert checks < alone_calls / 4
