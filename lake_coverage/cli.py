@@ -72,7 +72,7 @@ def format_lanes(plan):
 
 
 def _pivot_reasons(sailed):
-    """Return what made the pivots of a boat that can pivot pivots, in parentheses, or ''."""
+    """Return, in parentheses, how many pivots were chosen and why, or '' if none was."""
     reasons = [(count, why) for count, why in (
         (sailed.quicker_pivots, 'where a Dubins turn would take longer'),
         (sailed.shore_corner_pivots, 'on convex corners of the shore pass, which only a pivot '
