@@ -5,7 +5,7 @@ import sys
 
 from conftest import example_count, PAPER_LAKE_YAML, record_reliability, REPOSITORY
 from hypothesis import given, settings, strategies as st
-from lake_coverage.boat_model import BoatModel, piece_lengths_and_turns
+from lake_coverage.boat_model import BoatModel, estimated_time_s, piece_lengths_and_turns
 from lake_coverage.coverage_grid import build_coverage_grid
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.maps import LakeMap, load_map
@@ -377,6 +377,13 @@ def test_sailed_paths_turn_within_the_radius_and_measure_their_clearance_exactly
     # It starts and ends where the route does.
     centres = (route.cells[[0, -1]] + 0.5) * route.grid.boat.tool_width_m
     assert sailed.poses[[0, -1], :2] == pytest.approx(centres)
+    # A boat that can pivot is never slower than the same route pivoting at every corner: a
+    # fillet never takes longer than the pivot it replaces, and a Dubins turn is kept only
+    # where it is quicker (issue 11: no lake slower than today's route).
+    if model.can_pivot and not shore_pass:
+        pivoting = BoatModel(model.speed_mps, 0.0, model.yaw_rate_dps)
+        pivoted = smooth_route(route, lake_map, pivoting).poses
+        assert sailed.estimated_time_s <= estimated_time_s(pivoted, model) * (1 + 1e-9) + 1e-9
     record_reliability('random boats sailed on random lakes (hypothesis)', 1,
                        'turns within the radius or counted pivots, clearance measured exactly')
 
