@@ -74,7 +74,7 @@ def format_lanes(plan):
 def _pivot_reasons(sailed):
     """Return, in parentheses, how many pivots were chosen and why, or '' if none was."""
     reasons = [(count, why) for count, why in (
-        (sailed.quicker_pivots, 'where a Dubins turn would take longer'),
+        (sailed.quicker_pivots, 'where a Dubins turn fits but takes longer'),
         (sailed.shore_corner_pivots, 'on convex corners of the shore pass, which only a pivot '
                                      'sweeps')) if count]
     if not reasons:

@@ -116,8 +116,9 @@ class SailedPath:
         was made without the shore pass.
     :ivar shore_corner_pivots: of the pivots, those on the shore pass's convex corners, where
         a boat that can pivot turns on the spot to sweep the corner (``sail_route``).
-    :ivar quicker_pivots: of the pivots, those of a boat that can pivot where the Dubins turn
-        of their corners would take longer under the time model (``sail_route``).
+    :ivar quicker_pivots: of the pivots, those of a boat that can pivot where it could sail a
+        Dubins turn that keeps the clearance, but one that would take longer under the time
+        model (``sail_route``).
     """
 
     poses: np.ndarray
@@ -431,7 +432,7 @@ class SmoothedPath:
             turning_time_s=float((times - lengths / model.speed_mps).sum()),
             shore_loops=self.shore_loops,
             shore_corner_pivots=builder.chosen_pivots,
-            quicker_pivots=builder.quicker_pivots,
+            quicker_pivots=builder.quicker_pivot_count(),
         )
 
 
@@ -780,8 +781,11 @@ class _PathBuilder:
         #: None, or the ``BoatModel`` of a boat that can pivot, whose times decide: a group
         #: of corners is pivoted where its Dubins turn would take longer than the pivots.
         self.pivoting_model = pivoting_model
-        #: bool per corner: its Dubins turn was left for taking longer than pivoting.
-        self._dubins_slower = np.zeros(len(self.corners), dtype=bool)
+        #: (first, last, heading in, heading out) of each group whose Dubins turn was left
+        #: for taking longer than pivoting (``quicker_pivot_count``).
+        self._slower_groups = []
+        #: bool per corner: turned on the spot because no turn was taken (not ``pivot_at``).
+        self._pivoted = np.zeros(len(self.corners), dtype=bool)
         #: The time of the Dubins curve to each end pose in the frame of its start.
         self._dubins_times = {}
         #: bool per corner: pivot there whatever fits (the shore pass's convex corners).
@@ -799,8 +803,6 @@ class _PathBuilder:
         self.fillets = self.dubins_turns = self.cut_turns = self.pivots = 0
         #: Of the pivots, those ``pivot_at`` asked for.
         self.chosen_pivots = 0
-        #: Of the pivots, those where a Dubins turn would take longer (``pivoting_model``).
-        self.quicker_pivots = 0
 
     def _sailable(self, curves):
         """Tell which turns keep the clearance and cross only navigable coverage cells."""
@@ -876,8 +878,8 @@ class _PathBuilder:
         180) is slower under the time model whenever the yaw rate limits its speed.  A curve
         depends only on where its end lies in the frame of its start, and a grid route has few
         such ends, so each one's time is worked out once, on the curve from the origin
-        (``_dubins``), and the curves that would be slower are never made.  The corners of the
-        groups left out are marked, so that their pivots are counted as quicker.
+        (``_dubins``), and the curves that would be slower are never made.  The groups left
+        out are kept, for ``quicker_pivot_count``.
         """
         if not rest:
             return rest
@@ -900,10 +902,31 @@ class _PathBuilder:
                 shape = _dubins(space, (0.0, 0.0), 0.0, key[:2], key[2], self.spacing)
                 self._dubins_times[key] = float(piece_times(shape, model).sum())
             if self._dubins_times[key] > limit_s + _SLACK_M:
-                self._dubins_slower[first:last + 1] = True
+                self._slower_groups.append((first, last, headings[first - 1], headings[last]))
             else:
                 quicker.append(index)
         return quicker
+
+    def quicker_pivot_count(self):
+        """
+        Return how many of the pivots replace a Dubins turn the boat could sail, but slower.
+
+        Those are the corners pivoted (after ``build``) of a group whose Dubins turn was left
+        for taking longer (``_quicker_than_pivots``) and which keeps the clearance and the
+        navigable cells.  Checking that costs what leaving the curves unmade saves, so it is
+        done here, when the path is measured, with the curves' shapes each made once and
+        moved into place (``_MovedDubinsCurves``).
+        """
+        if not self._slower_groups:
+            return 0
+        firsts, lasts, headings_in, headings_out = (np.array(values) for values in
+                                                    zip(*self._slower_groups))
+        curves = _MovedDubinsCurves(self.radius, self.spacing).between(
+            self.corners[firsts], headings_in, self.corners[lasts], headings_out)
+        replaced = np.zeros(len(self.corners), dtype=bool)
+        for first, last, sailable in zip(firsts, lasts, self._sailable(curves)):
+            replaced[first:last + 1] |= sailable
+        return int(np.count_nonzero(replaced & self._pivoted))
 
     def _cut_turns(self, groups, turns, geometry):
         """
@@ -1034,7 +1057,7 @@ class _PathBuilder:
                 poses.append([*corners[corner], headings[corner - 1]])
                 poses.append([*corners[corner], headings[corner]])
                 self.pivots += 1
-                self.quicker_pivots += int(turn is None and self._dubins_slower[corner])
+                self._pivoted[corner] = turn is None
         poses.append([*corners[-1], headings[-1]])
         return np.array(poses)
 

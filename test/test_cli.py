@@ -127,6 +127,18 @@ def test_plan_sails_the_route_and_writes_the_path_as_json(tmp_path):
     assert f'lowest clearance   {sailing["lowest_clearance_m"]:.3f} m' in result.stdout
 
 
+def test_the_sailed_turning_line_says_why_the_boat_pivots_where_it_chose_to():
+    from types import SimpleNamespace
+    from lake_coverage.cli import _pivot_reasons
+    both = SimpleNamespace(quicker_pivots=3, shore_corner_pivots=2)
+    assert _pivot_reasons(both) == (' (3 of them where a Dubins turn fits but takes longer, 2 on '
+                                    'convex corners of the shore pass, which only a pivot '
+                                    'sweeps)')
+    assert _pivot_reasons(SimpleNamespace(quicker_pivots=0, shore_corner_pivots=2)) == \
+        ' (2 of them on convex corners of the shore pass, which only a pivot sweeps)'
+    assert _pivot_reasons(SimpleNamespace(quicker_pivots=0, shore_corner_pivots=0)) == ''
+
+
 def test_plan_shore_pass_sails_round_every_shore_and_says_so(tmp_path):
     from lake_coverage.boat_model import BoatModel
     from lake_coverage.planning import plan_coverage
@@ -147,10 +159,10 @@ def test_plan_shore_pass_sails_round_every_shore_and_says_so(tmp_path):
     assert document['sailing']['shore_loops'] == 6
     # The default boat pivots, so it pivots on the pass's convex corners, and says so.
     assert sailed.shore_corner_pivots == 12
-    assert sailed.quicker_pivots > 0
-    assert (f'{sailed.pivots} pivots ({sailed.quicker_pivots} of them where a Dubins turn would '
-            'take longer, 12 on convex corners of the shore pass, which only a pivot sweeps)') \
-        in stdout
+    # No Dubins turn fits on this lake, so none of its pivots is there for being quicker.
+    assert sailed.quicker_pivots == 0
+    assert (f'{sailed.pivots} pivots (12 of them on convex corners of the shore pass, which '
+            'only a pivot sweeps)') in stdout
     assert document['sailing']['shore_corner_pivots'] == 12
     assert document['sailing']['swept_m2'] == pytest.approx(sailed.swept_m2)
     assert np.allclose(document['path']['points'], sailed.poses)

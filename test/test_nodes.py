@@ -133,7 +133,7 @@ def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(g
         f'sailed path: estimated time {sailed.estimated_time_s:.1f} s, '
         f'{sailed.time_over_floor:.3f} x its floor of {sailed.time_floor_s:.1f} s') + '.*'
         + re.escape(f'{sailed.pivots} pivots, {sailed.quicker_pivots} of them where a Dubins '
-                    f'turn would take longer); lowest clearance '
+                    f'turn fits but takes longer); lowest clearance '
                     f'{sailed.lowest_clearance_m:.3f} m of 3 m, 0.0 m of path closer'),
         timeout=120)
     assert sailed.quicker_pivots > 0

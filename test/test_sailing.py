@@ -148,6 +148,8 @@ def test_a_reversal_with_no_room_for_a_bulb_pivots():
     cells = [(x, 0) for x in range(6)] + [(x, 0) for x in range(4, -1, -1)]
     sailed = sail_route(route_of(corridor, cells), corridor, BoatModel())
     assert (sailed.fillets, sailed.dubins_turns, sailed.pivots) == (0, 0, 1)
+    # A bulb would take longer too, but none fits: the pivot is not one chosen for its time.
+    assert sailed.quicker_pivots == 0
     assert sailed.lowest_clearance_m == pytest.approx(0.5)
 
 

@@ -431,7 +431,7 @@ class Planner(LakeCoverageNode):
             + (f' ({sailed.cut_turns} cut short of a corner, can_pivot false)'
                if not sailed.model.can_pivot else '')
             + f', {sailed.pivots} pivots'
-            + (f', {sailed.quicker_pivots} of them where a Dubins turn would take longer'
+            + (f', {sailed.quicker_pivots} of them where a Dubins turn fits but takes longer'
                if sailed.model.can_pivot else '')
             + '); lowest '
             f'clearance {sailed.lowest_clearance_m:.3f} m of {sailed.clearance_m:g} m, '
