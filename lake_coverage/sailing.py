@@ -786,7 +786,7 @@ class _PathBuilder:
         self._slower_groups = []
         #: bool per corner: turned on the spot because no turn was taken (not ``pivot_at``).
         self._pivoted = np.zeros(len(self.corners), dtype=bool)
-        #: The time of the Dubins curve to each end pose in the frame of its start.
+        #: The time of the Dubins curve of each shape of ``_curves``, by its key.
         self._dubins_times = {}
         #: bool per corner: pivot there whatever fits (the shore pass's convex corners).
         self.pivot_at = np.zeros(len(self.corners), dtype=bool) if pivot_at is None else \
@@ -798,8 +798,9 @@ class _PathBuilder:
         self.navigable = navigable
         self.cell_m = cell_m
         self.cut = cut
-        # The cut turns' curves, each shape made once for both rounds of turns (``build``).
-        self._cut_curves = _MovedDubinsCurves(radius, spacing) if cut else None
+        # The Dubins curves' shapes, each made once: for the cut turns of both rounds of turns
+        # (``build``), and for timing the turns against pivots and counting those pivots.
+        self._curves = _MovedDubinsCurves(radius, spacing) if radius > 0 else None
         self.fillets = self.dubins_turns = self.cut_turns = self.pivots = 0
         #: Of the pivots, those ``pivot_at`` asked for.
         self.chosen_pivots = 0
@@ -855,7 +856,7 @@ class _PathBuilder:
         space = ompl_base.DubinsStateSpace(self.radius)
         rest = [index for index, turn in enumerate(turns) if turn is None]
         if self.pivoting_model is not None:
-            rest = self._quicker_than_pivots(space, groups, rest, geometry)
+            rest = self._quicker_than_pivots(groups, rest, geometry)
         curves = [_dubins(space, corners[groups[i][0]], headings[groups[i][0] - 1],
                           corners[groups[i][1]], headings[groups[i][1]], self.spacing,
                           lambda points: self._on_navigable_cells([points])[0])
@@ -868,7 +869,7 @@ class _PathBuilder:
         if self.cut:
             self._cut_turns(groups, turns, geometry)
 
-    def _quicker_than_pivots(self, space, groups, rest, geometry):
+    def _quicker_than_pivots(self, groups, rest, geometry):
         """
         Return the groups of ``rest`` whose Dubins turn takes no longer than pivoting.
 
@@ -877,9 +878,9 @@ class _PathBuilder:
         Dubins turn that loops round (most turn 240 to 400 degrees where the corners turn
         180) is slower under the time model whenever the yaw rate limits its speed.  A curve
         depends only on where its end lies in the frame of its start, and a grid route has few
-        such ends, so each one's time is worked out once, on the curve from the origin
-        (``_dubins``), and the curves that would be slower are never made.  The groups left
-        out are kept, for ``quicker_pivot_count``.
+        such ends, so each one's time is worked out once, on its shape (``_MovedDubinsCurves``),
+        and the curves that would be slower are never made.  The groups left out are kept, for
+        ``quicker_pivot_count``.
         """
         if not rest:
             return rest
@@ -891,16 +892,13 @@ class _PathBuilder:
         # A group is one corner or two, and the leg between two is from the first to the last.
         pivots_s = (angles[firsts - 1] + np.where(lasts > firsts, angles[lasts - 1], 0.0)) / \
             model.yaw_rate_rps + np.hypot(*(ends - begins).T) / model.speed_mps
-        cos, sin = np.cos(heading_in), np.sin(heading_in)
-        dx, dy = (ends - begins).T
-        relative = np.round(np.column_stack([cos * dx + sin * dy, cos * dy - sin * dx,
-                                             wrap_angle(heading_out - heading_in)]), 9)
+        relative, rounded = self._curves.relative(begins, heading_in, ends, heading_out)
         quicker = []
-        for index, first, last, key, limit_s in zip(rest, firsts, lasts, map(tuple, relative),
-                                                    pivots_s):
+        for index, first, last, key, at, limit_s in zip(rest, firsts, lasts, map(tuple, rounded),
+                                                        relative, pivots_s):
             if key not in self._dubins_times:
-                shape = _dubins(space, (0.0, 0.0), 0.0, key[:2], key[2], self.spacing)
-                self._dubins_times[key] = float(piece_times(shape, model).sum())
+                self._dubins_times[key] = float(piece_times(self._curves.shape(key, at),
+                                                            model).sum())
             if self._dubins_times[key] > limit_s + _SLACK_M:
                 self._slower_groups.append((first, last, headings[first - 1], headings[last]))
             else:
@@ -914,15 +912,15 @@ class _PathBuilder:
         Those are the corners pivoted (after ``build``) of a group whose Dubins turn was left
         for taking longer (``_quicker_than_pivots``) and which keeps the clearance and the
         navigable cells.  Checking that costs what leaving the curves unmade saves, so it is
-        done here, when the path is measured, with the curves' shapes each made once and
+        done here, when the path is measured, with the shapes ``_quicker_than_pivots`` timed
         moved into place (``_MovedDubinsCurves``).
         """
         if not self._slower_groups:
             return 0
         firsts, lasts, headings_in, headings_out = (np.array(values) for values in
                                                     zip(*self._slower_groups))
-        curves = _MovedDubinsCurves(self.radius, self.spacing).between(
-            self.corners[firsts], headings_in, self.corners[lasts], headings_out)
+        curves = self._curves.between(self.corners[firsts], headings_in, self.corners[lasts],
+                                      headings_out)
         replaced = np.zeros(len(self.corners), dtype=bool)
         for first, last, sailable in zip(firsts, lasts, self._sailable(curves)):
             replaced[first:last + 1] |= sailable
@@ -943,7 +941,7 @@ class _PathBuilder:
         corners = self.corners
         headings, _, _, lend = geometry
         along = np.column_stack([np.cos(headings), np.sin(headings)])
-        curves = self._cut_curves
+        curves = self._curves
         waiting = [index for index, turn in enumerate(turns) if turn is None]
         # Steps of a spacing, or of a quarter radius for a radius of more than a tool width:
         # so that the candidates of a corner stay a few hundred whatever the radius.
@@ -1164,6 +1162,26 @@ class _MovedDubinsCurves:
         self.spacing = spacing
         self.made = {}
 
+    @staticmethod
+    def relative(begins, headings_in, ends, headings_out):
+        """
+        Return where each end lies in the frame of its begin, and that rounded: its shape's key.
+
+        :returns: two float arrays (N, 3) of x, y (metres) and the heading out, radians.
+        """
+        cos, sin = np.cos(headings_in), np.sin(headings_in)
+        dx, dy = (ends - begins).T
+        relative = np.column_stack([cos * dx + sin * dy, cos * dy - sin * dx,
+                                    wrap_angle(headings_out - headings_in)])
+        return relative, np.round(relative, 9)
+
+    def shape(self, key, relative):
+        """Return the curve from the origin to ``relative``, made the first time ``key`` is."""
+        if key not in self.made:
+            self.made[key] = _dubins(self.space, (0.0, 0.0), 0.0, relative[:2], relative[2],
+                                     self.spacing)
+        return self.made[key]
+
     def between(self, begins, headings_in, ends, headings_out):
         """
         Return the curves from each of ``begins``, heading in, to ``ends``, heading out.
@@ -1172,17 +1190,10 @@ class _MovedDubinsCurves:
         :returns: a list of N arrays (K, 3) of x, y, yaw, the ends exactly as given.
         """
         cos, sin = np.cos(headings_in), np.sin(headings_in)
-        dx, dy = (ends - begins).T
-        relative = np.column_stack([cos * dx + sin * dy, cos * dy - sin * dx,
-                                    wrap_angle(headings_out - headings_in)])
-        keys, first, inverse = np.unique(np.round(relative, 9), axis=0, return_index=True,
+        relative, rounded = self.relative(begins, headings_in, ends, headings_out)
+        keys, first, inverse = np.unique(rounded, axis=0, return_index=True,
                                          return_inverse=True)
-        shapes = []
-        for key, at in zip(map(tuple, keys), first):
-            if key not in self.made:
-                self.made[key] = _dubins(self.space, (0.0, 0.0), 0.0, relative[at, :2],
-                                         relative[at, 2], self.spacing)
-            shapes.append(self.made[key])
+        shapes = [self.shape(key, relative[at]) for key, at in zip(map(tuple, keys), first)]
         sizes = np.array([len(shape) for shape in shapes])
         starts = np.cumsum(sizes) - sizes
         counts = sizes[inverse.ravel()]
