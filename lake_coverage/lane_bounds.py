@@ -32,6 +32,11 @@ farthest any point of the region moves when turned by half the step about the mi
 bounding box) still lies in the region when turned to any angle of its interval, with the same
 pieces.
 
+**Coming about at every lane end.**  A route that comes about between every two of its N lanes
+(the planners' boustrophedon routes do) turns at least 180 (N - 1) degrees and takes at least
+its lanes' length over the speed plus N - 1 come-abouts (``come_about_time_s``).  Given N, this
+holds for every angle: the projected boundary is at most the perimeter.  N is the caller's.
+
 What is not bounded: routes whose lanes stop short of the shore, lanes at several angles, and
 routes of no lanes.  Only the turning bound (and not the time's) then still holds for the lanes
 that cross the cross-section whole.
@@ -136,6 +141,23 @@ def lanes_on_cross_sections(region, angle_rad, tool_width_m, section_step_m):
     lengths = shapely.length(parts)
     crossed = np.maximum(np.ceil(lengths / tool_width_m - 1e-12) - 1.0, 0.0)
     return int(np.bincount(owners, weights=crossed, minlength=len(positions)).max())
+
+
+def come_about_time_s(region, tool_width_m, lanes, model=None):
+    """
+    Return the least time (s) of a route of ``lanes`` whole lanes that comes about after each.
+
+    Its lanes are at least (area - half the tool width x the perimeter) / tool width long, at
+    any angle, and its N - 1 come-abouts take pi / yaw rate each.
+    """
+    model = model or BoatModel()
+    if region.is_empty:
+        return max(0, lanes - 1) * math.pi / math.radians(model.yaw_rate_dps)
+    edges = _edges(region)
+    perimeter = float(np.hypot(edges[:, 0], edges[:, 1]).sum())
+    length = max(0.0, region.area - tool_width_m / 2.0 * perimeter) / tool_width_m
+    return length / model.speed_mps + max(0, lanes - 1) * math.pi / math.radians(
+        model.yaw_rate_dps)
 
 
 def lane_route_bound(region, tool_width_m, model=None, step_deg=1.0, section_step_m=None):

@@ -5,8 +5,8 @@ import math
 from conftest import example_count
 from hypothesis import given, settings, strategies as st
 from lake_coverage.boat_model import BoatModel
-from lake_coverage.lane_bounds import lane_route_bound, lanes_on_cross_sections, \
-    navigable_region
+from lake_coverage.lane_bounds import come_about_time_s, lane_route_bound, \
+    lanes_on_cross_sections, navigable_region
 from lake_coverage.maps import LakeMap
 import numpy as np
 import pytest
@@ -42,6 +42,13 @@ def test_the_bound_on_a_square_pond_by_hand():
     assert bound.lane_length_m == pytest.approx(100 - 0.5 * projected, rel=1e-12)
     assert bound.time_s == pytest.approx((100 - 0.5 * projected) / 1.5 + 8 * 6.0, rel=1e-12)
     assert bound.area_m2 == 100.0
+
+
+def test_coming_about_after_each_of_ten_lanes_of_a_square_pond():
+    # Lanes at least (100 - 0.5 x 40) m long at 1.5 m/s, and 9 come-abouts of 6 s.
+    assert come_about_time_s(shapely.box(0, 0, 10, 10), 1.0, 10) == pytest.approx(
+        80 / 1.5 + 9 * 6.0, rel=1e-12)
+    assert come_about_time_s(shapely.Polygon(), 1.0, 3) == pytest.approx(12.0, rel=1e-12)
 
 
 def test_an_empty_region_bounds_nothing():
@@ -84,6 +91,7 @@ def test_a_boustrophedon_along_a_rectangle_is_never_quicker_than_the_bound(
         + (lanes - 1) * (come_about_s + tool / model.speed_mps)
     assert bound.turning_deg <= 180.0 * (lanes - 1)
     assert bound.time_s <= route_s
+    assert come_about_time_s(rectangle, tool, lanes, model) <= route_s
     # And the bound is not empty: it counts at least the lanes that fit across the narrower
     # side once the rectangle is eroded by half a degree's turn of its half diagonal.
     epsilon = math.hypot(length, width) / 2 * math.radians(0.5) * 1.01 * 1.001
