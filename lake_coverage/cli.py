@@ -83,6 +83,16 @@ def _pivot_reasons(sailed):
     return f' ({count} of them {why}' + ''.join(f', {n} {w}' for n, w in rest) + ')'
 
 
+def _unsailable_row(sailed):
+    """Return [the warning row] for pivots a boat that cannot pivot would meet, or []."""
+    count, first = sailed.unsailable_pivots
+    if not count:
+        return []
+    return [('warning', f'{count} pivots where no curve fits, which a boat that cannot pivot '
+                        'must turn some other way (reversing, say) or leave out; the first at '
+                        f'({first[0]:.1f}, {first[1]:.1f}) m')]
+
+
 def format_sailing(sailed):
     """Return the table of the sailed path that ``plan`` prints below the route's."""
     model = sailed.model
@@ -107,6 +117,7 @@ def format_sailing(sailed):
                            + (' where no curve fits' if not model.can_pivot else '')
                            + _pivot_reasons(sailed)
                            + (f'; tightest radius {radius:g} m' if radius is not None else '')),
+        *_unsailable_row(sailed),
         ('lowest clearance', f'{sailed.lowest_clearance_m:.3f} m from land along the path '
                              f'(needs {sailed.clearance_m:g} m); {sailed.too_close_m:,.2f} m '
                              'of path closer'),

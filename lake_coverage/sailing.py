@@ -46,8 +46,8 @@ import os
 import time
 
 from lake_coverage.arrays import ragged_ranges
-from lake_coverage.boat_model import piece_lengths_and_turns, piece_times, STRAIGHT_TURN_RAD
-from lake_coverage.boat_model import time_floor_s, turn_radii_m
+from lake_coverage.boat_model import piece_lengths_and_turns, piece_times, pivot_pieces
+from lake_coverage.boat_model import STRAIGHT_TURN_RAD, time_floor_s, turn_radii_m
 from lake_coverage.errors import LakeCoverageError
 from lake_coverage.geometry import wrap_angle
 from lake_coverage.lanes import water_polygon
@@ -168,6 +168,20 @@ class SailedPath:
         """Return the estimated time over its floor (1 is the best any route can do)."""
         return self.estimated_time_s / self.time_floor_s if self.time_floor_s else 0.0
 
+    @property
+    def unsailable_pivots(self):
+        """
+        Return (how many, the first's map-frame x and y) of the pivots the boat cannot sail.
+
+        A boat that cannot pivot still gets a pivot where no curve fits (a dead end narrower
+        than its turning circle): it must turn there some other way, by reversing, say.  For a
+        boat that can pivot, and a path without pivots, (0, None).
+        """
+        if self.model.can_pivot or not self.pivots:
+            return 0, None
+        first = pivot_pieces(self.poses)[0]
+        return self.pivots, (float(self.poses[first, 0]), float(self.poses[first, 1]))
+
     def report(self):
         """Return the figures (no poses) as a plain dictionary, for JSON and logs."""
         return {
@@ -185,6 +199,7 @@ class SailedPath:
             'dubins_turns': self.dubins_turns,
             'cut_turns': self.cut_turns,
             'pivots': self.pivots,
+            'unsailable_pivots': self.unsailable_pivots[0],
             'tightest_radius_m': self.tightest_radius_m,
             'sweepable_m2': self.sweepable_m2,
             'swept_m2': self.swept_m2,

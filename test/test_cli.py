@@ -198,6 +198,16 @@ def test_plan_no_pivot_cuts_lane_ends_short_instead_and_says_so(tmp_path):
     assert f'({cut.cut_turns} of them cut short of a corner), {cut.pivots} pivots where no ' \
         'curve fits' in result.stdout
     assert 'it cannot pivot (--no-pivot)' in result.stdout
+    # Where no curve fits it still pivots, and says that this boat cannot sail those corners.
+    count, (x, y) = cut.unsailable_pivots
+    assert count == cut.pivots > 0 and document['sailing']['unsailable_pivots'] == count
+    first = np.flatnonzero(np.all(cut.poses[1:, :2] == cut.poses[:-1, :2], axis=1)
+                           & (cut.poses[1:, 2] != cut.poses[:-1, 2]))[0]
+    assert (x, y) == tuple(cut.poses[first, :2])
+    assert (f'warning            {count} pivots where no curve fits, which a boat that cannot '
+            f'pivot must turn some other way (reversing, say) or leave out; the first at '
+            f'({x:.1f}, {y:.1f}) m') in result.stdout
+    assert pivoting.unsailable_pivots == (0, None) and pivoting.pivots > 0
     refused = run('plan', demo, '--turn-radius', '0', '--no-pivot')
     assert refused.returncode == 2
     assert 'can_pivot) is false, but the turning radius (turn_radius_m) is 0' in refused.stderr

@@ -169,6 +169,13 @@ def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(g
         f'sailed path: estimated time {cut.estimated_time_s:.1f} s') + '.*' + re.escape(
         f'{cut.dubins_turns} Dubins turns ({cut.cut_turns} cut short of a corner, can_pivot '
         f'false), {cut.pivots} pivots)'), timeout=120)
+    # Where no curve fits it still pivots, and warns that this boat cannot sail those corners.
+    count, first = cut.unsailable_pivots
+    assert count > 0
+    planner.wait_for_log(re.escape(
+        f'the sailed path pivots at {count} corners where no curve fits, which a boat that '
+        f'cannot pivot (can_pivot false) must turn some other way (reversing, say) or leave '
+        f'out; the first at ({first[0]:.1f}, {first[1]:.1f}) m'), timeout=60)
     cut_path = graph.receive(Path, '/coverage_path', LATCHED_QOS, lambda message: len(
         message.poses) == len(cut.poses) and np.allclose(path_to_points(message),
                                                          cut.poses[:, :2]))

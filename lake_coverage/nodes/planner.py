@@ -444,6 +444,12 @@ class Planner(LakeCoverageNode):
             + (f'; {sailed.shore_loops} shores sailed right round (shore_pass), pivoting on '
                f'{sailed.shore_corner_pivots} of their convex corners' if request.shore_pass
                else ''))
+        unsailable, first = sailed.unsailable_pivots
+        if unsailable:
+            self.get_logger().warn(
+                f'the sailed path pivots at {unsailable} corners where no curve fits, which a '
+                f'boat that cannot pivot (can_pivot false) must turn some other way (reversing, '
+                f'say) or leave out; the first at ({first[0]:.1f}, {first[1]:.1f}) m')
 
     def _resume(self):
         """
