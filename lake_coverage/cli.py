@@ -67,8 +67,8 @@ def format_lanes(plan):
                                     f'turned by {angle:g} deg')
     line = (f'{"lane angle":<18} {angle:g} deg from the map x axis, '
             f'{plan.angle_reason("as asked (--lane-angle)")}{grid}')
-    choice = plan.describe_choice()
-    return line + (f'\n{"":<18} {choice}' if choice else '')
+    notes = [text for text in (plan.describe_choice(), plan.describe_route_lanes()) if text]
+    return line + ''.join(f'\n{"":<18} {text}' for text in notes)
 
 
 def _pivot_reasons(sailed):
@@ -190,6 +190,7 @@ def command_plan(arguments):
         document['map'] = str(arguments.map)
         document['resolution'] = lake_map.resolution
         document['lane_angle_deg'] = angle
+        document['route_lane_angle_deg'] = plan.route_lane_angle_deg
         # Where the lanes' grid lies in the map frame: its cells are those of "cells".
         document['lane_grid_origin'] = list(lake_map.origin)
         document['sailing'] = sailed.report()

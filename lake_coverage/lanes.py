@@ -184,6 +184,28 @@ class AngleEstimate:
         return self.time_s / self.area_m2 if self.area_m2 > 0 else math.inf
 
 
+def route_lanes(cells):
+    """
+    Return (the grid axis a route's lanes run along, 0 for x or 90 for y; how many runs).
+
+    Measured from the route's cells: the axis of more single steps along it is the lanes'
+    (the other axis's steps are the lane changes), and each maximal run of steps along it
+    counts one lane.  A planner may sweep along either axis of the lanes' grid: the planners
+    choose by their own cost (``cell_boustrophedon`` counts revisits and lanes), not by the
+    angle's estimate.  (0, 0) for a route of fewer than two cells.
+
+    :param cells: int array (N, 2) of (x, y) cells in route order.
+    """
+    steps = np.diff(np.asarray(cells, dtype=np.int64).reshape(-1, 2), axis=0)
+    along_x = (steps[:, 1] == 0) & (steps[:, 0] != 0)
+    along_y = (steps[:, 0] == 0) & (steps[:, 1] != 0)
+    along, axis = (along_y, 90) if along_y.sum() > along_x.sum() else (along_x, 0)
+    if not along.any():
+        return 0, 0
+    starts = along & ~np.concatenate([[False], along[:-1]])
+    return axis, int(starts.sum())
+
+
 def _lanes_of(rows_of_cells):
     """Return the number of runs of True along the rows of a bool grid."""
     padded = np.pad(rows_of_cells, ((0, 0), (1, 0)), constant_values=False).astype(np.int8)

@@ -22,7 +22,7 @@ import time
 
 from lake_coverage.boat_model import BoatModel, estimated_time_s
 from lake_coverage.errors import PlanningInputError
-from lake_coverage.lanes import align_lanes, aligned_map
+from lake_coverage.lanes import align_lanes, aligned_map, route_lanes
 from lake_coverage.planning import plan_coverage
 from lake_coverage.sailing import sail_route, smooth_route
 
@@ -95,6 +95,26 @@ class SailedPlan:
         """
         return sum(c.seconds for c in self.candidates if c.angle_deg != self.angle_deg) \
             if len(self.candidates) > 1 else 0.0
+
+    @property
+    def route_lane_angle_deg(self):
+        """
+        Return the angle (degrees from the map's x axis, in [0, 180)) the route's lanes run at.
+
+        ``angle_deg`` is that of the lanes' grid; the planner may sweep across it
+        (``lanes.route_lanes``).
+        """
+        axis, _ = route_lanes(self.route.cells)
+        return (self.angle_deg + axis) % 180.0
+
+    def describe_route_lanes(self):
+        """Return a line on the route's lanes when they run across the grid's, or ''."""
+        axis, runs = route_lanes(self.route.cells)
+        if not axis:
+            return ''
+        return (f"the route's lanes run across the lanes' grid, at "
+                f'{self.route_lane_angle_deg:g} deg ({runs:,} runs along it): the planner '
+                'chose that way by its own cost, not by the estimate')
 
     def angle_reason(self, fixed):
         """Return why the lanes run at ``angle_deg``: ``fixed`` for an angle that was set."""

@@ -7,7 +7,7 @@ import sys
 from lake_coverage import benchmark, sailed_plan
 from lake_coverage.boat_model import BoatModel
 from lake_coverage.errors import PlanningInputError
-from lake_coverage.lanes import aligned_map, choose_angle
+from lake_coverage.lanes import aligned_map, choose_angle, route_lanes
 from lake_coverage.maps import save_map
 from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
@@ -134,6 +134,40 @@ def test_plan_says_which_angle_auto_kept_and_both_times(tmp_path):
     assert second.startswith(f"{'':<18} compared the estimate's angle with lanes along x "
                              f'({times}); kept 0 deg; comparing took ')
     assert f'estimated time     {expected.sailed.estimated_time_s:,.1f} s' in result.stdout
+
+
+def test_a_route_swept_across_the_lanes_grid_is_said_so(tmp_path):
+    # A long thin lake: auto keeps lanes along x (64 of them, the estimate), but the planner
+    # sweeps it along y, where it revisits less.
+    lake_map = LAKES['long-thin-400x40']()
+    plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, default_start, measure=False)
+    assert (plan.angle_deg, plan.chosen.lanes) == (0.0, 64)
+    axis, runs = route_lanes(plan.route.cells)
+    assert axis == 90 and runs > 64 and plan.route_lane_angle_deg == 90.0
+    save_map(lake_map, tmp_path / 'thin.yaml')
+    result = subprocess.run([str(COMMAND), 'plan', str(tmp_path / 'thin.yaml'), '--json',
+                             str(tmp_path / 'thin.json')], capture_output=True, text=True,
+                            timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.splitlines()[1] == (
+        f"{'':<18} the route's lanes run across the lanes' grid, at 90 deg ({runs:,} runs "
+        'along it): the planner chose that way by its own cost, not by the estimate')
+    import json
+    document = json.loads((tmp_path / 'thin.json').read_text())
+    assert (document['lane_angle_deg'], document['route_lane_angle_deg']) == (0.0, 90.0)
+    # Lanes along the grid's lanes: no such line.
+    tall = plan_and_sail(LAKES['tall-pond-40x90'](), None, DEFAULT_PLANNER, default_start,
+                         measure=False)
+    assert tall.describe_route_lanes() == '' and tall.route_lane_angle_deg == tall.angle_deg
+
+
+def test_route_lanes_are_the_axis_of_more_steps_and_its_runs():
+    along_y = [(0, 0), (0, 1), (0, 2), (1, 2), (1, 1), (1, 0), (2, 0), (2, 1)]
+    assert route_lanes(along_y) == (90, 3)
+    assert route_lanes([(y, x) for x, y in along_y]) == (0, 3)
+    # Diagonal steps are neither; a route of one cell has no lanes.
+    assert route_lanes([(0, 0), (1, 1), (2, 2)]) == (0, 0)
+    assert route_lanes([(4, 4)]) == (0, 0)
 
 
 def test_an_unmeasured_plan_and_an_offline_sail_keep_the_angle_plan_keeps():

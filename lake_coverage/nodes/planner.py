@@ -419,10 +419,10 @@ class Planner(LakeCoverageNode):
             f'{sweep.areas.unsweepable_m2:.1f} of {sweep.areas.water_m2:.1f} m2 '
             f'({sweep.areas.clearance_m2:.1f} within the '
             f'clearance, {sweep.areas.footprint_m2:.1f} where no whole tool cell fits)')
-        choice = plan.describe_choice()
+        notes = [text for text in (plan.describe_choice(), plan.describe_route_lanes()) if text]
         reason = plan.angle_reason('as set in lane_angle_deg')
         self.get_logger().info(f'lane angle {angle:g} deg ({reason})'
-                               + (f'; {choice}' if choice else ''))
+                               + ''.join(f'; {text}' for text in notes))
         self.get_logger().info(
             f'sailed path: estimated time {sailed.estimated_time_s:.1f} s, '
             f'{sailed.time_over_floor:.3f} x its floor of {sailed.time_floor_s:.1f} s; length '
