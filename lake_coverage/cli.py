@@ -137,9 +137,17 @@ def format_sailing(sailed):
     return '\n'.join(f'{label:<18} {value}' for label, value in rows)
 
 
-def format_steering(steered, sailed):
-    """Return the table of the kinematic boat that ``plan --steer`` prints."""
+def format_steering(steered, sailed, safety_margin_m=None):
+    """
+    Return the table of the kinematic boat that ``plan --steer`` prints.
+
+    :param safety_margin_m: the boat's margin (metres): with 0, a stop short of land says why.
+    """
     state = 'reached the end' if steered.finished else f'stopped: {steered.stopped}'
+    if not steered.finished and safety_margin_m == 0 and 'of land' in (steered.stopped or ''):
+        state += ('; with no safety margin the path runs exactly half the hull from land, so '
+                  'any tracking error there is contact: give the boat a margin '
+                  '(--safety-margin)')
     cx, cy = steered.current
     rows = [
         ('steered boat', f'current ({cx:g}, {cy:g}) m/s; {state}'),
@@ -184,7 +192,8 @@ def command_plan(arguments):
     steered = None
     if arguments.steer:
         steered = steer(route, map_frame_map, sailed, current)
-        print(format_steering(steered, sailed))
+        print(format_steering(steered, sailed, boat.resolved(lake_map.resolution)
+                              .safety_margin_m))
     if arguments.json:
         document = route.as_dict()
         document['map'] = str(arguments.map)

@@ -2,6 +2,7 @@
 
 import json
 from pathlib import Path
+import re
 import subprocess
 import sys
 
@@ -228,6 +229,19 @@ def test_plan_steer_sails_the_path_with_the_kinematic_boat(tmp_path):
     assert steering['max_cross_track_m'] <= 3.0
     assert 'steered boat       current (0.3, 0) m/s; reached the end' in result.stdout
     assert f'max {steering["max_cross_track_m"]:.3f} m' in result.stdout
+
+
+def test_plan_steer_with_no_margin_stops_short_of_land_and_says_why():
+    # The default boat's path runs exactly half the hull from land: any tracking error there
+    # would touch it.
+    result = run('plan', PAPER_LAKE_YAML, '--steer')
+    assert result.returncode == 0, result.stderr
+    line = next(line for line in result.stdout.splitlines() if line.startswith('steered boat'))
+    assert re.fullmatch(r'steered boat       current \(0, 0\) m/s; stopped: the next step would '
+                        r'bring its hull within 0.5 m of land at \([0-9.]+, [0-9.]+\); with no '
+                        r'safety margin the path runs exactly half the hull from land, so any '
+                        r'tracking error there is contact: give the boat a margin '
+                        r'\(--safety-margin\)', line), line
 
 
 def test_malformed_yaml_and_unreadable_image(tmp_path):
