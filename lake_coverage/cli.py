@@ -651,7 +651,8 @@ def add_route_arguments(parser):
     parser.add_argument('--lane-angle', default='auto', metavar='auto|DEG',
                         help='angle of the lanes from the map x axis, degrees; 0 and 90 give '
                              'lanes along x and y; auto (the default): the angle of the least '
-                             'estimated time')
+                             "estimated time.  It turns the lanes' grid: the planner may sweep "
+                             'along either of its axes, and plan says when it does')
 
 
 def add_max_map_cells_argument(parser, what='map image'):

@@ -145,7 +145,9 @@ class Planner(LakeCoverageNode):
                 FloatingPointRange(from_value=0.0, to_value=1000.0)]))
         self.declare_parameter('lane_angle_deg', math.nan, describe(
             'angle of the lanes from the map x axis, degrees (0 and 90: along x and y); NaN: '
-            'auto, the angle of the least estimated time'))
+            "auto, the angle of the least estimated time. It turns the lanes' grid: the "
+            'planner may sweep along either of its axes, and the lane angle log line says '
+            'when it does'))
         self.declare_parameter('shore_pass', False, describe(
             'the sailed path (path_mode sailed, the logged figures, /coverage_path_geo) also '
             'goes right round every shore, one cell off land, where the route first meets it, '
