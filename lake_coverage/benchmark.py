@@ -204,8 +204,10 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
                                        lambda grid_map: None, connectivity, boat, model,
                                        measure=False, shore_pass=shore_pass)
                 lake_map, angle = chosen.lanes_map, chosen.angle_deg
+                along_lanes = chosen.along_lanes
                 angle_s = chosen.angle_time_s
             else:
+                along_lanes = False
                 lake_map = build()
                 began = time.perf_counter()
                 lake_map, angle, _ = align_lanes(lake_map, lane_angle_deg, boat, model)
@@ -225,8 +227,9 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
             baseline = planner in BASELINES
             if baseline and width * height > BASELINE_MAX_CELLS:
                 continue
-            peak = peak_memory(lake_map, planner, connectivity, boat)
-            routes = [plan_coverage(lake_map, planner, None, connectivity, boat=boat)
+            peak = peak_memory(lake_map, planner, connectivity, boat, along_lanes)
+            routes = [plan_coverage(lake_map, planner, None, connectivity, boat=boat,
+                                    lanes_along_x=along_lanes)
                       for _ in range(baseline_repeat if baseline else repeat)]
             times = [route.metrics.planning_time_s for route in routes]
             route = routes[0]
@@ -253,7 +256,7 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
     return results
 
 
-def peak_memory(lake_map, planner, connectivity, boat=None):
+def peak_memory(lake_map, planner, connectivity, boat=None, lanes_along_x=False):
     """
     Return the peak resident memory, bytes, of a forked process that plans the lake once.
 
@@ -263,7 +266,7 @@ def peak_memory(lake_map, planner, connectivity, boat=None):
     context = multiprocessing.get_context('fork')
     receive, send = context.Pipe(duplex=False)
     child = context.Process(target=_plan_and_report,
-                            args=(send, lake_map, planner, connectivity, boat))
+                            args=(send, lake_map, planner, connectivity, boat, lanes_along_x))
     child.start()
     send.close()
     try:
@@ -276,8 +279,8 @@ def peak_memory(lake_map, planner, connectivity, boat=None):
     return peak
 
 
-def _plan_and_report(send, lake_map, planner, connectivity, boat):
-    plan_coverage(lake_map, planner, None, connectivity, boat=boat)
+def _plan_and_report(send, lake_map, planner, connectivity, boat, lanes_along_x):
+    plan_coverage(lake_map, planner, None, connectivity, boat=boat, lanes_along_x=lanes_along_x)
     # ru_maxrss is in KiB on Linux.
     send.send(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)
     send.close()

@@ -11,7 +11,7 @@ import numpy as np
 
 
 def plan_coverage(lake_map, planner_name=DEFAULT_PLANNER, start=None, connectivity=None,
-                  should_stop=None, boat=None, refuse_isolated_start=False):
+                  should_stop=None, boat=None, refuse_isolated_start=False, lanes_along_x=False):
     """
     Plan a coverage route over a LakeMap and measure it.
 
@@ -29,6 +29,8 @@ def plan_coverage(lake_map, planner_name=DEFAULT_PLANNER, start=None, connectivi
     :param boat: a ``coverage_grid.BoatGeometry``, or None for the map's resolution.
     :param refuse_isolated_start: raise PlanningInputError when the start's coverage cell has
         no navigable neighbour although other cells are navigable.
+    :param lanes_along_x: sweep lanes along the grid's x axis, where the planner would choose
+        (``preparation.CoverageProblem.lanes_along_x``).
     :raises ValueError: for an unknown planner name.
     :raises PlanningInputError: for a map without water, a start outside the map, on land or
         within the clearance of land, or a bad boat geometry.
@@ -39,7 +41,8 @@ def plan_coverage(lake_map, planner_name=DEFAULT_PLANNER, start=None, connectivi
     grid = build_coverage_grid(lake_map, boat)
     require_sweepable(grid, lake_map.water)
     coverage_start = None if start is None else _coverage_start(lake_map, grid, start)
-    problem = prepare_problem(grid.navigable, coverage_start, connectivity, should_stop)
+    problem = prepare_problem(grid.navigable, coverage_start, connectivity, should_stop,
+                              lanes_along_x)
     preparation_time_s = time.perf_counter() - preparing
     if refuse_isolated_start and problem.reachable.sum() == 1 and grid.navigable.sum() > 1:
         raise PlanningInputError(

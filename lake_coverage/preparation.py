@@ -18,6 +18,8 @@ class CoverageProblem:
     :ivar connectivity: 4 or 8 neighbours per step.
     :ivar should_stop: called now and then while planning; when it returns True the planner
         raises PlanningCancelled.
+    :ivar lanes_along_x: True: sweep lanes along the grid's x axis, for a planner that would
+        otherwise choose the axis itself (``cell_boustrophedon``); the others sweep along x.
     """
 
     water: np.ndarray
@@ -25,6 +27,7 @@ class CoverageProblem:
     start: tuple
     connectivity: int
     should_stop: object = None
+    lanes_along_x: bool = False
 
     def check_stop(self):
         """Raise PlanningCancelled if the caller asked the planner to stop."""
@@ -87,7 +90,7 @@ def check_start(water, start):
     return x, y
 
 
-def prepare_problem(water, start=None, connectivity=4, should_stop=None):
+def prepare_problem(water, start=None, connectivity=4, should_stop=None, lanes_along_x=False):
     """Build the CoverageProblem for a water grid and an optional start cell."""
     water = np.asarray(water, dtype=bool)
     if connectivity not in (4, 8):
@@ -95,4 +98,5 @@ def prepare_problem(water, start=None, connectivity=4, should_stop=None):
     if not water.any():
         raise PlanningInputError('the map has no water cells (occupancy 0) to cover')
     start = default_start(water) if start is None else check_start(water, start)
-    return CoverageProblem(water, reachable_from(water, start), start, connectivity, should_stop)
+    return CoverageProblem(water, reachable_from(water, start), start, connectivity, should_stop,
+                           lanes_along_x)

@@ -10,7 +10,12 @@ lake is planned and sailed along x too, and the path of the least estimated time
 metre swept is kept: the estimate's own measure, now of the sailed paths.  Where the estimate's
 angle sweeps more water its path may take longer and still be kept.
 
-Comparing plans the lake twice.  It runs where the first plan has at most
+The planner may sweep across the estimate's lanes (``cell_boustrophedon`` weighs revisits, and
+lanes only a little).  So when ``auto``'s route runs across the lanes' grid, the lake is also
+planned along the estimate's lanes (``planning.plan_coverage`` with ``lanes_along_x``), and the
+faster path per square metre swept is kept, the same way.
+
+Comparing plans the lake twice or three times.  It runs where the first plan has at most
 ``COMPARED_MAX_CELLS`` reachable cells; on larger lakes the estimate alone decides, so that
 planning stays within its time (the estimate's three wrong angles on the benchmark were on
 lakes of under 30,000 cells).
@@ -42,6 +47,8 @@ class Candidate:
     :ivar swept_m2: the area its route's cells sweep (``route.sweep.swept_m2``), or None.
     :ivar refused: why the angle could not be planned (a PlanningInputError's text), or None.
     :ivar seconds: wall time of planning it and making its path.
+    :ivar along_lanes: planned along the grid's lanes (``lanes_along_x``), not the way the
+        planner chose.
     """
 
     angle_deg: float
@@ -49,6 +56,13 @@ class Candidate:
     swept_m2: object = None
     refused: object = None
     seconds: float = 0.0
+    along_lanes: bool = False
+
+    @property
+    def label(self):
+        """Return how the candidate is named in the report: its angle, and how it was planned."""
+        return f'{self.angle_deg:g} deg' + (" along the estimate's lanes" if self.along_lanes
+                                            else '')
 
 
 @dataclass
@@ -65,6 +79,7 @@ class SailedPlan:
     :ivar candidates: the angles planned, the kept one included, in the order tried.
     :ivar aligning_s: wall seconds of ``lanes.align_lanes``: the estimate (with ``auto``) and
         the map resampled on the lanes' grid.
+    :ivar along_lanes: the route was planned along the grid's lanes (``Candidate.along_lanes``).
     """
 
     lanes_map: object
@@ -74,6 +89,7 @@ class SailedPlan:
     sailed: object
     candidates: list = field(default_factory=list)
     aligning_s: float = 0.0
+    along_lanes: bool = False
 
     @property
     def angle_time_s(self):
@@ -93,7 +109,8 @@ class SailedPlan:
 
         That is the plan and the path of the angle not kept.
         """
-        return sum(c.seconds for c in self.candidates if c.angle_deg != self.angle_deg) \
+        return sum(c.seconds for c in self.candidates
+                   if (c.angle_deg, c.along_lanes) != (self.angle_deg, self.along_lanes)) \
             if len(self.candidates) > 1 else 0.0
 
     @property
@@ -133,18 +150,26 @@ class SailedPlan:
     def describe_choice(self):
         """Return a line on how the angle was kept, or '' when it was not compared."""
         if len(self.candidates) < 2:
-            if self.chosen is None or self.angle_deg == 0.0:
+            if self.chosen is None or (self.angle_deg == 0.0 and not route_lanes(
+                    self.route.cells)[0]):
                 return ''
-            return (f'lanes along x were not planned to compare: '
+            return (f'no other way was planned to compare: '
                     f'{self.route.metrics.reachable_water_cells:,} reachable cells, over the '
                     f'{COMPARED_MAX_CELLS:,} that comparing is kept to '
                     '(lake_coverage.sailed_plan.COMPARED_MAX_CELLS)')
         tried = ', '.join(
-            f'{c.angle_deg:g} deg ' + (f'{c.estimated_time_s:,.1f} s' if c.refused is None
-                                       else f'refused: {c.refused}')
+            f'{c.label} ' + (f'{c.estimated_time_s:,.1f} s' if c.refused is None
+                             else f'refused: {c.refused}')
             for c in self.candidates)
-        return (f"compared the estimate's angle with lanes along x ({tried}); kept "
-                f'{self.angle_deg:g} deg; comparing took {self.comparison_s:.2f} s')
+        compared = []
+        if any(c.along_lanes for c in self.candidates):
+            compared.append("the planner's own route with one along the estimate's lanes")
+        if any(c.angle_deg != self.chosen.angle_deg for c in self.candidates):
+            compared.append("the estimate's angle with lanes along x")
+        kept = next(c for c in self.candidates if (c.angle_deg, c.along_lanes) == (
+            self.angle_deg, self.along_lanes))
+        return (f'compared {" and ".join(compared)} ({tried}); kept {kept.label}; comparing '
+                f'took {self.comparison_s:.2f} s')
 
 
 def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivity=None,
@@ -153,9 +178,10 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
     """
     Return the SailedPlan of a map: lanes, route and sailed path.
 
-    Two angles are compared by their unmeasured paths (``sailing.smooth_route``): the estimated
-    time of the path over the area its route's cells sweep (``route.sweep.swept_m2``).  Only
-    the kept path is measured (``SmoothedPath.measured``).
+    The ways tried (the module's docstring) are compared by their unmeasured paths
+    (``sailing.smooth_route``): the estimated time of the path over the area its route's cells
+    sweep (``route.sweep.swept_m2``).  Only the kept path is measured
+    (``SmoothedPath.measured``).
 
     :param lane_angle_deg: degrees, or None for ``auto`` (the module's docstring).
     :param start_for: callable from the lanes' LakeMap to the start cell on it (or None for
@@ -172,10 +198,11 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
     """
     model = model or BoatModel()
 
-    def planned(grid_map):
+    def planned(grid_map, along_lanes=False):
         return plan_coverage(grid_map, planner_name, start_for(grid_map), connectivity,
                              should_stop=should_stop, boat=boat,
-                             refuse_isolated_start=refuse_isolated_start)
+                             refuse_isolated_start=refuse_isolated_start,
+                             lanes_along_x=along_lanes)
 
     began = time.perf_counter()
     lanes_map, angle, chosen = align_lanes(lake_map, lane_angle_deg, boat, model, should_stop)
@@ -187,33 +214,46 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
         return SailedPlan(lanes_map, angle, chosen, route, sailed, [Candidate(
             angle, sailed.estimated_time_s if measure else None, route.sweep.swept_m2,
             seconds=time.perf_counter() - began)], aligning_s)
-    if chosen is None or angle == 0.0:
+    if chosen is None:
         began = time.perf_counter()
         return alone(planned(lanes_map), began)
     candidates, paths = [], {}
     refusal = None
-    for angle_deg in (angle, 0.0):
+    # The estimate's angle the planner's way; along its lanes too if that way runs across
+    # them; and lanes along x (the planner's way) if the estimate turned them.
+    tries = [(angle, False)] + ([(0.0, False)] if angle != 0.0 else [])
+    while tries:
+        angle_deg, along_lanes = tries.pop(0)
         began = time.perf_counter()
         grid_map = lanes_map if angle_deg == angle else aligned_map(lake_map, 0.0)
         try:
-            route = planned(grid_map)
-            if angle_deg == angle and route.metrics.reachable_water_cells > COMPARED_MAX_CELLS:
+            route = planned(grid_map, along_lanes)
+            first = (angle_deg, along_lanes) == (angle, False)
+            if first and route.metrics.reachable_water_cells > COMPARED_MAX_CELLS:
+                return alone(route, began)
+            if first and route_lanes(route.cells)[0]:
+                tries.insert(0, (angle, True))
+            elif first and not tries:
+                # One way only: its path is made only to be measured.
                 return alone(route, began)
             path = smooth_route(route, grid_map, model, shore_pass)
         except PlanningInputError as error:
             refusal = refusal or error
             candidates.append(Candidate(angle_deg, refused=str(error),
-                                        seconds=time.perf_counter() - began))
+                                        seconds=time.perf_counter() - began,
+                                        along_lanes=along_lanes))
             continue
         candidates.append(Candidate(angle_deg, estimated_time_s(path.poses, path.model),
-                                    route.sweep.swept_m2, seconds=time.perf_counter() - began))
-        paths[angle_deg] = (grid_map, path)
+                                    route.sweep.swept_m2, seconds=time.perf_counter() - began,
+                                    along_lanes=along_lanes))
+        paths[angle_deg, along_lanes] = (grid_map, path)
     kept = min((c for c in candidates if c.refused is None), key=_seconds_per_m2, default=None)
     if kept is None:
         raise refusal
-    grid_map, path = paths[kept.angle_deg]
+    grid_map, path = paths[kept.angle_deg, kept.along_lanes]
     return SailedPlan(grid_map, kept.angle_deg, chosen, path.route,
-                      path.measured() if measure else None, candidates, aligning_s)
+                      path.measured() if measure else None, candidates, aligning_s,
+                      kept.along_lanes)
 
 
 def _seconds_per_m2(candidate):

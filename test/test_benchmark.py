@@ -15,7 +15,9 @@ from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import default_start
 from lake_coverage.replanning import sail_with_replanning
 from lake_coverage.route import RouteMetrics
+from lake_coverage.sailed_plan import plan_and_sail
 from lake_coverage.sailing import sail_route
+import numpy as np
 import pytest
 
 COMMAND = Path(sys.executable).parent / 'lake-coverage'
@@ -150,15 +152,19 @@ def test_bench_plans_every_lake_on_the_lanes_grid_of_its_lane_angle():
     header, _, *rows = benchmark.sailing_table([along_x, along_y]).splitlines()
     column = header.split(' | ').index('lane angle (deg)')
     assert [row.split(' | ')[column] for row in rows] == ['0', '90']
-    # Auto: the estimate turns this lake's lanes to 90 degrees, but along x the sailed path
-    # takes less time per square metre swept, so auto keeps lanes along x.
+    # Auto: the estimate turns this lake's lanes to 90 degrees.  The planner would sweep
+    # that grid across its lanes, and along x the sailed path takes less time per square metre
+    # swept; but along the estimate's lanes it takes less still, and bench plans it so.
     assert choose_angle(lakes[0][1]())[0].angle_deg == 90.0
     assert along_x.sailed.estimated_time_s / along_x.sailed.swept_m2 < \
         along_y.sailed.estimated_time_s / along_y.sailed.swept_m2
     chosen, = benchmark.run(lakes, [DEFAULT_PLANNER], repeat=1, lane_angle_deg=None,
-                            sail=(DEFAULT_PLANNER,))
-    assert chosen.lane_angle_deg == 0.0 and chosen.angle_time_s > 0.0
-    assert chosen.sailed.estimated_time_s == along_x.sailed.estimated_time_s
+                            sail=(DEFAULT_PLANNER,), keep=('tall-pond-40x90',))
+    kept = plan_and_sail(lakes[0][1](), None, DEFAULT_PLANNER, lambda grid_map: None)
+    assert kept.along_lanes and chosen.lane_angle_deg == 90.0 and chosen.angle_time_s > 0.0
+    assert np.array_equal(chosen.route.cells, kept.route.cells)
+    assert chosen.sailed.estimated_time_s == kept.sailed.estimated_time_s < \
+        along_x.sailed.estimated_time_s
 
 
 @pytest.mark.parametrize('arguments, message', [

@@ -17,6 +17,7 @@ from lake_coverage.nodes.common import LATCHED_QOS
 from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
 from lake_coverage.route import cells_between_waypoints, measure_route, waypoints_of
+from lake_coverage.sailed_plan import plan_and_sail
 from lake_coverage.sailing import LandClearance, sail_route
 from nav_msgs.msg import OccupancyGrid, Odometry, Path
 import numpy as np
@@ -51,7 +52,10 @@ def test_three_nodes_cover_the_lake_and_stop_cleanly(graph):
     assert np.array_equal(lake_map.occupancy, load_map(DEMO_LAKE_YAML).occupancy)
     path = graph.receive(Path, '/coverage_path', LATCHED_QOS)
     assert path.header.frame_id == 'map'
-    expected = plan_coverage(lake_map)
+    # The planner's default lane angle is auto: the route plan_and_sail keeps (along x here).
+    plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, lambda grid_map: None, measure=False)
+    assert plan.angle_deg == 0.0
+    expected = plan.route
     points = path_to_points(path)
     # The default path_mode publishes waypoints; straight lines between them are the route.
     assert np.allclose(points, cell_centres(waypoints_of(expected.cells), lake_map))

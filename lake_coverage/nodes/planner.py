@@ -379,7 +379,8 @@ class Planner(LakeCoverageNode):
         # The grid first: a boat that counts visits on it should have it before the path.
         self.grid_publisher.publish(grid)
         self.sailing = Sailing(request.lake_map, angle, plan.shift_cells,
-                               request.boat, route.cells, route.grid.lake_map, request)
+                               request.boat, route.cells, route.grid.lake_map, request,
+                               plan.along_lanes)
         if not self._resume():
             self.path_publisher.publish(path)
         self.unreachable_publisher.publish(visited_grid_cells(
@@ -518,7 +519,7 @@ class Planner(LakeCoverageNode):
                 sailing.lake_map, request.observed, sailing.lane_angle_deg, sailing.lane_shift,
                 sailing.boat, sailing.cells, request.visit_counts, request.boat_xy,
                 plan.planner, plan.connectivity or get_planner(plan.planner).default_connectivity,
-                always)
+                always, sailing.lanes_along_x)
         except LakeCoverageError as error:
             self.get_logger().error(f'cannot replan the rest: {error}; keeping the path')
             return False
@@ -601,6 +602,8 @@ class Sailing(NamedTuple):
     cells: object
     grid_map: object
     request: PlanRequest
+    #: The plan was made along the lanes' grid (``SailedPlan.along_lanes``): so is a replan.
+    lanes_along_x: bool = False
 
 
 def main(args=None):

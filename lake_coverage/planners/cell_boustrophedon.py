@@ -13,6 +13,8 @@ cell_boustrophedon: boustrophedon cells in a tour that keeps transits short, lan
 5. Steps 1 to 4 are done with lanes along x and along y, each with a second tour that also
    charges for every lane sailed; the route is sailed (``planners.route_builder``) for the
    one of the four tours with the fewest expected revisits plus ``LANE_WORTH`` per lane.
+   A problem with ``lanes_along_x`` weighs only the two along x (``sailed_plan`` asks for it
+   to sail along the lanes ``auto`` estimated).
 
 A lake of at most ``EXACT_SEARCH_CELLS`` cells whose route still revisits then gets a bounded
 exact search for a route that visits every cell once (``planners.exact_search``): the paper's
@@ -145,12 +147,15 @@ class CellBoustrophedonPlanner(CoveragePlanner):
         Lanes along x and lanes along y (on the transposed grid, then ``transposed`` is
         True), each with a tour of revisits only and one that also charges
         ``FRUGAL_LANE_COST`` per lane.  The cheapest in expected revisits plus
-        ``LANE_WORTH`` per lane sailed wins.  Only its route is ever built.
+        ``LANE_WORTH`` per lane sailed wins.  Only its route is ever built.  With
+        ``problem.lanes_along_x`` only the two tours along x are weighed.
         """
         start = problem.start
         plans = []
-        for reachable, plan_start, transposed in ((problem.reachable, start, False),
-                                                  (problem.reachable.T, start[::-1], True)):
+        orientations = ((problem.reachable, start, False),
+                        (problem.reachable.T, start[::-1], True))
+        for reachable, plan_start, transposed in orientations[:1 if problem.lanes_along_x
+                                                              else 2]:
             revisits_only = LanePlan(problem, reachable, plan_start)
             frugal = LanePlan(problem, reachable, plan_start, revisits_only.sweeps,
                               FRUGAL_LANE_COST)
