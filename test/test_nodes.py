@@ -54,8 +54,12 @@ def test_three_nodes_cover_the_lake_and_stop_cleanly(graph):
     assert path.header.frame_id == 'map'
     # The planner's default lane angle is auto: the route plan_and_sail keeps (along x here).
     plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, lambda grid_map: None, measure=False)
-    assert plan.angle_deg == 0.0
+    assert plan.angle_deg == 0.0 and plan.along_lanes
     expected = plan.route
+    # The planner swept across the estimate's lanes on its own, so they were compared.
+    planner.wait_for_log(re.escape("compared the planner's own route with one along the "
+                                   "estimate's lanes (0 deg ") + '.*' + re.escape(
+        "; kept 0 deg along the estimate's lanes"), timeout=10)
     points = path_to_points(path)
     # The default path_mode publishes waypoints; straight lines between them are the route.
     assert np.allclose(points, cell_centres(waypoints_of(expected.cells), lake_map))
