@@ -46,7 +46,7 @@ from dataclasses import dataclass
 import math
 
 from lake_coverage.boat_model import BoatModel
-from lake_coverage.lanes import water_polygon
+from lake_coverage.lanes import map_water
 import numpy as np
 import shapely
 
@@ -93,9 +93,7 @@ def navigable_region(lake_map, clearance_m, points):
     holds on the true one.  Pieces joined only where the region is a line (a channel exactly two
     clearances wide) are pieces of their own; a path that sails the channel passes through both.
     """
-    water = water_polygon(lake_map.water, lake_map.resolution)
-    if lake_map.shore is not None:
-        water = shapely.intersection(water, lake_map.shore)
+    water = map_water(lake_map)
     region = water.buffer(-clearance_m * _GROW, quad_segs=_QUAD_SEGMENTS) \
         if clearance_m > 0 else water
     pieces = np.array([piece for piece in getattr(region, 'geoms', [region])
@@ -153,9 +151,7 @@ def come_about_time_s(region, tool_width_m, lanes, model=None):
     model = model or BoatModel()
     if region.is_empty:
         return max(0, lanes - 1) * math.pi / math.radians(model.yaw_rate_dps)
-    edges = _edges(region)
-    perimeter = float(np.hypot(edges[:, 0], edges[:, 1]).sum())
-    length = max(0.0, region.area - tool_width_m / 2.0 * perimeter) / tool_width_m
+    length = max(0.0, region.area - tool_width_m / 2.0 * region.length) / tool_width_m
     return length / model.speed_mps + max(0, lanes - 1) * math.pi / math.radians(
         model.yaw_rate_dps)
 
@@ -184,7 +180,7 @@ def lane_route_bound(region, tool_width_m, model=None, step_deg=1.0, section_ste
     epsilon = reach * half_step * _EPSILON_SLACK
     searched = region.buffer(-epsilon * _GROW, quad_segs=_QUAD_SEGMENTS)
     edges = _edges(region)
-    perimeter = float(np.hypot(edges[:, 0], edges[:, 1]).sum())
+    perimeter = float(region.length)
     area = float(region.area)
     come_about_s = math.pi / math.radians(model.yaw_rate_dps)
     fewest = best = None

@@ -112,11 +112,7 @@ def aligned_map(lake_map, angle_deg, shift_cells=0):
     origin = (float(origin_x), float(origin_y), float(lake_map.origin[2] + theta))
     if quarter_turns is not None and lake_map.shore is None:
         return LakeMap(occupancy, resolution, origin)
-    # The map's water: its water squares, and inside its surveyed shoreline when it has one
-    # (land is then both the land cells and everything outside the shoreline).
-    water = water_polygon(lake_map.water, resolution)
-    if lake_map.shore is not None:
-        water = shapely.intersection(water, lake_map.shore)
+    water = map_water(lake_map)
     # The map's water, from the map's grid metres to the turned grid's.
     turned = shapely.transform(water, lambda xy: map_to_grid(
         grid_to_map(xy, lake_map.origin), origin))
@@ -135,6 +131,19 @@ def water_polygon(water, resolution):
     boxes = shapely.box(starts * resolution, rows * resolution, ends * resolution,
                         (rows + 1) * resolution)
     return shapely.union_all(boxes)
+
+
+def map_water(lake_map):
+    """
+    Return a LakeMap's water as a shapely geometry in grid metres.
+
+    That is the union of its water squares, within its surveyed shoreline when it has one:
+    land is then both the land cells and everything outside the shoreline.
+    """
+    water = water_polygon(lake_map.water, lake_map.resolution)
+    if lake_map.shore is not None:
+        water = shapely.intersection(water, lake_map.shore)
+    return water
 
 
 def aligned_start(lake_map, aligned, cell):

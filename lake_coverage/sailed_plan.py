@@ -22,6 +22,7 @@ lakes of under 30,000 cells).
 """
 
 from dataclasses import dataclass, field
+from functools import cached_property
 import math
 import time
 
@@ -113,6 +114,11 @@ class SailedPlan:
                    if (c.angle_deg, c.along_lanes) != (self.angle_deg, self.along_lanes)) \
             if len(self.candidates) > 1 else 0.0
 
+    @cached_property
+    def route_lanes(self):
+        """Return ``lanes.route_lanes`` of the route: (its lanes' grid axis, their runs)."""
+        return route_lanes(self.route.cells)
+
     @property
     def route_lane_angle_deg(self):
         """
@@ -121,12 +127,11 @@ class SailedPlan:
         ``angle_deg`` is that of the lanes' grid; the planner may sweep across it
         (``lanes.route_lanes``).
         """
-        axis, _ = route_lanes(self.route.cells)
-        return (self.angle_deg + axis) % 180.0
+        return (self.angle_deg + self.route_lanes[0]) % 180.0
 
     def describe_route_lanes(self):
         """Return a line on the route's lanes when they run across the grid's, or ''."""
-        axis, runs = route_lanes(self.route.cells)
+        axis, runs = self.route_lanes
         if not axis:
             return ''
         return (f"the route's lanes run across the lanes' grid, at "
@@ -150,8 +155,7 @@ class SailedPlan:
     def describe_choice(self):
         """Return a line on how the angle was kept, or '' when it was not compared."""
         if len(self.candidates) < 2:
-            if self.chosen is None or (self.angle_deg == 0.0 and not route_lanes(
-                    self.route.cells)[0]):
+            if self.chosen is None or (self.angle_deg == 0.0 and not self.route_lanes[0]):
                 return ''
             return (f'no other way was planned to compare: '
                     f'{self.route.metrics.reachable_water_cells:,} reachable cells, over the '

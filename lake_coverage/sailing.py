@@ -50,7 +50,7 @@ from lake_coverage.boat_model import piece_lengths_and_turns, piece_times, pivot
 from lake_coverage.boat_model import STRAIGHT_TURN_RAD, time_floor_s, turn_radii_m
 from lake_coverage.errors import LakeCoverageError
 from lake_coverage.geometry import wrap_angle
-from lake_coverage.lanes import water_polygon
+from lake_coverage.lanes import map_water, water_polygon
 from lake_coverage.preparation import reachable_from
 from lake_coverage.route import measure_route, merge_consecutive_duplicates, waypoints_of
 from lake_coverage.shore import shore_segments
@@ -684,9 +684,7 @@ def tool_reach(sweepable, lake_map, clearance_m, tool_width):
     :param sweepable: the sweepable water (``sweepable_water``), in grid metres.
     :param lake_map: the LakeMap the path was planned on (its water and ``shore``).
     """
-    water = water_polygon(lake_map.water, lake_map.resolution)
-    if lake_map.shore is not None:
-        water = shapely.intersection(water, lake_map.shore)
+    water = map_water(lake_map)
     slack = 1e-3 * lake_map.resolution
     centres = water.buffer(-max(0.0, clearance_m - slack), quad_segs=_REACH_QUAD_SEGMENTS) \
         if clearance_m > slack else water

@@ -40,7 +40,7 @@ def _grid_key(message):
     info = message.info
     origin = info.origin.position
     return (info.width, info.height, round(info.resolution, 9), round(origin.x, 9),
-            round(origin.y, 9), bytes(np.asarray(message.data, dtype=np.int8).tobytes()))
+            round(origin.y, 9), np.asarray(message.data, dtype=np.int8).tobytes())
 
 
 def _describe(messages, begin_ns):
