@@ -76,7 +76,9 @@ def _pivot_reasons(sailed):
     reasons = [(count, why) for count, why in (
         (sailed.quicker_pivots, 'where a Dubins turn fits but takes longer'),
         (sailed.shore_corner_pivots, 'on convex corners of the shore pass, which only a pivot '
-                                     'sweeps')) if count]
+                                     'sweeps'),
+        (sailed.sweeping_pivots, 'on corners of lane ends whose outer corner a fillet would '
+                                 'leave unswept')) if count]
     if not reasons:
         return ''
     (count, why), rest = reasons[0], reasons[1:]

@@ -19,6 +19,10 @@ it (``clear_corners``), then replaces each corner by a turn the boat's turning r
    coverage cells (the grid the boat counts its visits on), or a boat with radius 0, *pivots*
    on the corner instead: two poses at one point.  Pivots are counted in the report.
 
+A boat that can pivot also pivots on a corner whose fillet would leave unswept at least
+``SWEEPING_PIVOT_CELLS`` of a cell that the pivot sweeps and nothing else on the path does: the
+outer corner of a lane's end at the shore, which a fillet cuts across.
+
 A boat that can pivot also pivots where the Dubins turn would take longer than the pivots
 under the time model (``boat_model``): a Dubins turn that loops round a reversal turns far
 more than its corners' 180 degrees, at the yaw rate.  Fillets never take longer.
@@ -119,6 +123,9 @@ class SailedPath:
     :ivar quicker_pivots: of the pivots, those of a boat that can pivot where it could sail a
         Dubins turn that keeps the clearance, but one that would take longer under the time
         model (``sail_route``).
+    :ivar sweeping_pivots: of the pivots, those of a boat that can pivot on a corner where a
+        fillet fits, but would leave water unswept that only the pivot sweeps: the outer corner
+        of a lane's end at the shore (``SWEEPING_PIVOT_CELLS``).
     """
 
     poses: np.ndarray
@@ -152,6 +159,7 @@ class SailedPath:
     cut_turns: int = 0
     shore_corner_pivots: int = 0
     quicker_pivots: int = 0
+    sweeping_pivots: int = 0
 
     @property
     def swept_coverage(self):
@@ -211,6 +219,7 @@ class SailedPath:
             'shore_loops': self.shore_loops,
             'shore_corner_pivots': self.shore_corner_pivots,
             'quicker_pivots': self.quicker_pivots,
+            'sweeping_pivots': self.sweeping_pivots,
             'revisits': self.revisits,
             'repetition_rate': self.repetition_rate,
             'boat_coverage': self.boat_coverage,
@@ -448,6 +457,7 @@ class SmoothedPath:
             shore_loops=self.shore_loops,
             shore_corner_pivots=builder.chosen_pivots,
             quicker_pivots=builder.quicker_pivot_count(),
+            sweeping_pivots=builder.sweeping_pivots,
         )
 
 
@@ -472,7 +482,9 @@ def _smooth(route, lake_map, model, shore_pass=False, visited=None):
             pivot_at = on_loop & _convex_corners(corners)
         builder = _PathBuilder(corners, model.path_turn_radius_m, tool_width / 4.0, land,
                                clearance_m, navigable, tool_width, not model.can_pivot,
-                               pivot_at, model if model.can_pivot else None)
+                               pivot_at, model if model.can_pivot else None,
+                               SWEEPING_PIVOT_CELLS * tool_width ** 2 if model.can_pivot
+                               else None)
         return builder, builder.build()
     cells, corners_cleared = cleared(route.cells)
     if not shore_pass:
@@ -519,6 +531,14 @@ def _legs_off_cells(corners, poses, navigable, cell_m):
         distances = np.hypot(*(starts + fraction[:, None] * along - middle).T)
         legs.add(int(np.argmin(distances)))
     return sorted(legs)
+
+
+#: A boat that can pivot pivots on a corner where that sweeps at least this share of a
+#: coverage cell that its fillet leaves unswept (``_PathBuilder._pivot_where_fillets_miss``).
+#: On the default boat's lane ends a fillet leaves either none of its cell or about 0.11 of
+#: it; on the benchmark suite a threshold of 0.005 to 0.08 pivots the same corners
+#: (docs/sailing.md).
+SWEEPING_PIVOT_CELLS = 0.02
 
 
 #: The shore pass is sailed in straight legs that pass within this many tool widths of its
@@ -694,15 +714,14 @@ def tool_reach(sweepable, lake_map, clearance_m, tool_width):
     return shapely.intersection(sweepable, reach)
 
 
-def swept_area(poses, tool_width, water):
+def tool_pieces(poses, tool_width):
     """
-    Return what the tool sweeps of ``water`` along a pose path: (once or more, more than once).
+    Return what the tool sweeps along a pose path, as an object array of shapely polygons.
 
     The tool is a segment of ``tool_width``, across the heading and centred on the path.  Along
     a piece between two poses it sweeps the quadrilateral between its positions at both ends;
-    on a pivot it sweeps the two sectors its halves turn through.  Areas are square metres: the
-    first is of ``water``; the second counts area swept n times n - 1 times, wherever the tool
-    sweeps it (over the water within the clearance too).
+    on a pivot it sweeps the two sectors its halves turn through.  The pieces overlap where
+    the path sweeps the same water twice.
     """
     poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
     half = tool_width / 2.0
@@ -711,21 +730,44 @@ def swept_area(poses, tool_width, water):
     lengths, turns = piece_lengths_and_turns(poses)
     moving = lengths > _SLACK_M
     index = np.flatnonzero(moving)
-    quads = shapely.polygons(np.stack([left[index], left[index + 1], right[index + 1],
-                                       right[index]], axis=1))
+    rings = np.stack([left[index], left[index + 1], right[index + 1], right[index]], axis=1)
+    quads = shapely.polygons(rings)
     # A quadrilateral whose tool positions cross (a curve tighter than half the tool) is valid
-    # as the two triangles it folds into.
-    pieces = list(shapely.make_valid(quads))
-    for at in np.flatnonzero(~moving & (turns > STRAIGHT_TURN_RAD)):
-        centre, start = poses[at, :2], poses[at, 2]
-        turn = wrap_angle(poses[at + 1, 2] - start)
-        angles = start + np.linspace(0.0, float(turn), max(2, math.ceil(abs(turn) * 16)))
-        rim = np.column_stack([-np.sin(angles), np.cos(angles)]) * half
+    # as the two triangles it folds into.  A convex one (its corners all turn one way) is
+    # valid as it is, and most are.
+    edges = np.roll(rings, -1, axis=1) - rings
+    following = np.roll(edges, -1, axis=1)
+    corner_turns = edges[..., 0] * following[..., 1] - edges[..., 1] * following[..., 0]
+    folded = ~((corner_turns > 0).all(axis=1) | (corner_turns < 0).all(axis=1))
+    quads[folded] = shapely.make_valid(quads[folded])
+    pieces = [quads]
+    at = np.flatnonzero(~moving & (turns > STRAIGHT_TURN_RAD))
+    pivot_turns = wrap_angle(poses[at + 1, 2] - poses[at, 2])
+    rim_points = np.maximum(2, np.ceil(np.abs(pivot_turns) * 16)).astype(np.int64)
+    # The pivots' sectors, those of one count of rim points at a time.
+    for count in np.unique(rim_points):
+        of_count = rim_points == count
+        centres = poses[at[of_count], :2]
+        angles = poses[at[of_count], 2][:, None] + \
+            pivot_turns[of_count][:, None] * np.linspace(0.0, 1.0, count)[None, :]
+        rims = np.stack([-np.sin(angles), np.cos(angles)], axis=2) * half
         for side in (1.0, -1.0):
-            pieces.append(shapely.Polygon(np.vstack([centre, centre + side * rim])))
-    if not pieces:
+            pieces.append(shapely.polygons(np.concatenate(
+                [centres[:, None, :], centres[:, None, :] + side * rims], axis=1)))
+    return np.concatenate(pieces)
+
+
+def swept_area(poses, tool_width, water):
+    """
+    Return what the tool sweeps of ``water`` along a pose path: (once or more, more than once).
+
+    The tool sweeps the pieces of ``tool_pieces``.  Areas are square metres: the first is of
+    ``water``; the second counts area swept n times n - 1 times, wherever the tool sweeps it
+    (over the water within the clearance too).
+    """
+    pieces = tool_pieces(poses, tool_width)
+    if not len(pieces):
         return 0.0, 0.0
-    pieces = np.array(pieces, dtype=object)
     # The union of every piece, tile by tile: square tiles of _SWEEP_TILE tool widths part the
     # plane, so the areas add up exactly, and many small unions cost less than one large one.
     tile = _SWEEP_TILE * tool_width
@@ -778,6 +820,51 @@ def _cut_pairs(step, step_m):
 
 #: The turn of a corner that ``_PathBuilder.pivot_at`` makes pivot.
 _CHOSEN_PIVOT = object()
+#: The turn of a corner pivoted for the water a fillet leaves (``sweeping_pivot_m2``).
+_SWEEPING_PIVOT = object()
+
+#: ``outer_sectors_unswept`` samples each sector at this many radii and this many headings.
+_SECTOR_RADII, _SECTOR_HEADINGS = 3, 4
+
+
+def outer_sectors_unswept(corners, headings_in, turns, poses, tool_width):
+    """
+    Return, per corner, about how much of its outer sector a path leaves unswept, in m2.
+
+    The outer sector of a corner is what the tool's half on the outside of the turn sweeps
+    when the boat pivots there: the sector of radius half ``tool_width`` centred on the corner,
+    from the heading in to the heading out, on the side away from the turn.  It is sampled at
+    ``_SECTOR_RADII`` x ``_SECTOR_HEADINGS`` points, each in the middle of a piece of equal
+    area (rings of equal area, at equal angles), and the area returned is the sector's times
+    the share of its points no piece covers: a figure to decide by, not one to report.
+
+    :param corners: (K, 2) points; ``headings_in`` and ``turns`` (left positive) K radians.
+    :param poses: (N, 3) the path, which sweeps its ``tool_pieces``.
+    """
+    turns = np.asarray(turns, dtype=np.float64)
+    radius = tool_width / 2.0
+    rings = radius * np.sqrt((np.arange(_SECTOR_RADII) + 0.5) / _SECTOR_RADII)
+    steps = (np.arange(_SECTOR_HEADINGS) + 0.5) / _SECTOR_HEADINGS
+    # The tool's heading at each sample, and how far out of the turn the sample lies: the
+    # outer half of the tool points right of the heading on a left turn, left on a right.
+    angles = np.repeat(headings_in[:, None] + turns[:, None] * steps[None, :], _SECTOR_RADII,
+                       axis=1)
+    outward = -np.sign(turns)[:, None] * np.tile(rings, _SECTOR_HEADINGS)[None, :]
+    points = np.stack([-np.sin(angles) * outward, np.cos(angles) * outward], axis=2) + \
+        corners[:, None, :]
+    samples = _SECTOR_RADII * _SECTOR_HEADINGS
+    # The path's pieces whose boxes meet a sector's box, then each of its points in each.
+    low, high = points.min(axis=1), points.max(axis=1)
+    pieces = tool_pieces(poses, tool_width)
+    sector_of, piece_of = shapely.STRtree(pieces).query(
+        shapely.box(low[:, 0], low[:, 1], high[:, 0], high[:, 1]))
+    inside = shapely.contains_xy(np.repeat(pieces[piece_of], samples),
+                                 points[sector_of, :, 0].ravel(),
+                                 points[sector_of, :, 1].ravel())
+    covered = np.zeros(len(corners) * samples, dtype=bool)
+    covered[(sector_of[:, None] * samples + np.arange(samples)).ravel()[inside]] = True
+    unswept = samples - covered.reshape(-1, samples).sum(axis=1)
+    return np.abs(turns) / 2.0 * radius ** 2 * unswept / samples
 
 
 class _PathBuilder:
@@ -789,8 +876,13 @@ class _PathBuilder:
     """
 
     def __init__(self, corners, radius, spacing, land, clearance_m, navigable, cell_m,
-                 cut=False, pivot_at=None, pivoting_model=None):
+                 cut=False, pivot_at=None, pivoting_model=None, sweeping_pivot_m2=None):
         self.corners = np.asarray(corners, dtype=np.float64).reshape(-1, 2)
+        #: None, or the least area in m2 a pivot must sweep that a fillet leaves unswept
+        #: (``_pivot_where_fillets_miss``), for the corner to be pivoted instead.
+        self.sweeping_pivot_m2 = sweeping_pivot_m2
+        #: bool per corner: turned on a fillet (before ``_pivot_where_fillets_miss``).
+        self._filleted = np.zeros(len(self.corners), dtype=bool)
         #: None, or the ``BoatModel`` of a boat that can pivot, whose times decide: a group
         #: of corners is pivoted where its Dubins turn would take longer than the pivots.
         self.pivoting_model = pivoting_model
@@ -815,8 +907,9 @@ class _PathBuilder:
         # (``build``), and for timing the turns against pivots and counting those pivots.
         self._curves = _MovedDubinsCurves(radius, spacing) if radius > 0 else None
         self.fillets = self.dubins_turns = self.cut_turns = self.pivots = 0
-        #: Of the pivots, those ``pivot_at`` asked for.
-        self.chosen_pivots = 0
+        #: Of the pivots, those ``pivot_at`` asked for, and those on a corner whose water
+        #: only a pivot sweeps (``sweeping_pivot_m2``).
+        self.chosen_pivots = self.sweeping_pivots = 0
 
     def _sailable(self, curves):
         """Tell which turns keep the clearance and cross only navigable coverage cells."""
@@ -864,6 +957,7 @@ class _PathBuilder:
             if ok:
                 turns[index] = arc
                 self.fillets += 1
+                self._filleted[groups[index][0]] = True
         # From the first corner to the last: a Dubins curve that began before the corner
         # would cut off the end of a lane, and the tool would leave it unswept.
         space = ompl_base.DubinsStateSpace(self.radius)
@@ -1056,21 +1150,55 @@ class _PathBuilder:
             if len(split) > len(groups):
                 groups, turns = [group for group, _ in split], [turn for _, turn in split]
                 self._turn(groups, turns, geometry)
+        if self.sweeping_pivot_m2 is not None and self.fillets:
+            self._pivot_where_fillets_miss(groups, turns, headings)
+        for (first, last), turn in zip(groups, turns):
+            if turn is None or turn is _CHOSEN_PIVOT or turn is _SWEEPING_PIVOT:
+                self.pivots += last - first + 1
+                self._pivoted[first:last + 1] = turn is None
+            self.chosen_pivots += turn is _CHOSEN_PIVOT
+            self.sweeping_pivots += turn is _SWEEPING_PIVOT
+        return self._poses(groups, turns, headings)
+
+    def _poses(self, groups, turns, headings):
+        """Return the path's poses: each group's turn, or pivots on its corners."""
+        corners = self.corners
         poses = [[*corners[0], headings[0]]]
         for (first, last), turn in zip(groups, turns):
-            if turn is _CHOSEN_PIVOT:
-                self.chosen_pivots += 1
-            elif turn is not None:
+            if not (turn is None or turn is _CHOSEN_PIVOT or turn is _SWEEPING_PIVOT):
                 poses.extend(turn)
                 continue
             # Pivot on every corner of the group, sailing the legs between them straight.
             for corner in range(first, last + 1):
                 poses.append([*corners[corner], headings[corner - 1]])
                 poses.append([*corners[corner], headings[corner]])
-                self.pivots += 1
-                self._pivoted[corner] = turn is None
         poses.append([*corners[-1], headings[-1]])
         return np.array(poses)
+
+    def _pivot_where_fillets_miss(self, groups, turns, headings):
+        """
+        Pivot instead of each fillet whose corner a pivot sweeps ``sweeping_pivot_m2`` more of.
+
+        Pivoting on a corner, the tool's outer half sweeps the sector of half the tool width
+        between the two headings; a fillet cuts across it, and where the corner ends a lane at
+        the shore, nothing else on the path sweeps the part it leaves.  Each filleted corner's
+        sector is measured against the path with all its fillets (``outer_sectors_unswept``);
+        those where it leaves at least ``sweeping_pivot_m2`` unswept are pivoted.  The sector
+        lies in the corner's own coverage cell, which the route visits, so all of it is water
+        the boat should sweep.  Sets their turns to ``_SWEEPING_PIVOT``.
+        """
+        filleted = [index for index, (first, last) in enumerate(groups)
+                    if first == last and self._filleted[first]
+                    and turns[index] is not None and len(turns[index]) > 1]
+        if not filleted:
+            return
+        at = np.array([groups[index][0] for index in filleted])
+        unswept = outer_sectors_unswept(
+            self.corners[at], headings[at - 1], wrap_angle(headings[at] - headings[at - 1]),
+            self._poses(groups, turns, headings), self.cell_m)
+        for index in np.array(filleted)[unswept >= self.sweeping_pivot_m2]:
+            turns[index] = _SWEEPING_PIVOT
+            self.fillets -= 1
 
 
 def on_navigable_cells(polylines, navigable, cell_m):

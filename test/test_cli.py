@@ -131,13 +131,19 @@ def test_plan_sails_the_route_and_writes_the_path_as_json(tmp_path):
 def test_the_sailed_turning_line_says_why_the_boat_pivots_where_it_chose_to():
     from types import SimpleNamespace
     from lake_coverage.cli import _pivot_reasons
-    both = SimpleNamespace(quicker_pivots=3, shore_corner_pivots=2)
-    assert _pivot_reasons(both) == (' (3 of them where a Dubins turn fits but takes longer, 2 on '
-                                    'convex corners of the shore pass, which only a pivot '
-                                    'sweeps)')
-    assert _pivot_reasons(SimpleNamespace(quicker_pivots=0, shore_corner_pivots=2)) == \
+    every = SimpleNamespace(quicker_pivots=3, shore_corner_pivots=2, sweeping_pivots=4)
+    assert _pivot_reasons(every) == (' (3 of them where a Dubins turn fits but takes longer, 2 on '
+                                     'convex corners of the shore pass, which only a pivot '
+                                     'sweeps, 4 on corners of lane ends whose outer corner a '
+                                     'fillet would leave unswept)')
+    assert _pivot_reasons(SimpleNamespace(quicker_pivots=0, shore_corner_pivots=2,
+                                          sweeping_pivots=0)) == \
         ' (2 of them on convex corners of the shore pass, which only a pivot sweeps)'
-    assert _pivot_reasons(SimpleNamespace(quicker_pivots=0, shore_corner_pivots=0)) == ''
+    assert _pivot_reasons(SimpleNamespace(quicker_pivots=0, shore_corner_pivots=0,
+                                          sweeping_pivots=1)) == \
+        ' (1 of them on corners of lane ends whose outer corner a fillet would leave unswept)'
+    assert _pivot_reasons(SimpleNamespace(quicker_pivots=0, shore_corner_pivots=0,
+                                          sweeping_pivots=0)) == ''
 
 
 def test_plan_shore_pass_sails_round_every_shore_and_says_so(tmp_path):

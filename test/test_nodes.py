@@ -141,10 +141,11 @@ def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(g
         f'sailed path: estimated time {sailed.estimated_time_s:.1f} s, '
         f'{sailed.time_over_floor:.3f} x its floor of {sailed.time_floor_s:.1f} s') + '.*'
         + re.escape(f'{sailed.pivots} pivots, {sailed.quicker_pivots} of them where a Dubins '
-                    f'turn fits but takes longer); lowest clearance '
+                    f'turn fits but takes longer and {sailed.sweeping_pivots} where a fillet '
+                    f'would leave the outer corner unswept); lowest clearance '
                     f'{sailed.lowest_clearance_m:.3f} m of 3 m, 0.0 m of path closer'),
         timeout=120)
-    assert sailed.quicker_pivots > 0
+    assert sailed.quicker_pivots > 0 and sailed.sweeping_pivots > 0
     path = graph.receive(Path, '/coverage_path', LATCHED_QOS)
     assert np.allclose(path_to_points(path), sailed.poses[:, :2])
     yaws = [2.0 * math.atan2(pose.pose.orientation.z, pose.pose.orientation.w)

@@ -13,7 +13,8 @@ from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
 from lake_coverage.route import CoverageRoute, measure_route, measure_sweep
 from lake_coverage.sailing import (
-    _fillets, LandClearance, sail_route, smooth_route, sweepable_water, tool_reach)
+    _fillets, LandClearance, outer_sectors_unswept, sail_route, smooth_route, sweepable_water,
+    tool_reach)
 import numpy as np
 import pytest
 import shapely
@@ -41,7 +42,8 @@ U_TURN = [(x, 1) for x in range(8)] + [(x, 0) for x in range(7, -1, -1)]
 
 
 def test_a_u_turn_between_lanes_one_tool_apart_is_a_half_circle():
-    sailed = sail_route(route_of(TWO_LANES, U_TURN), TWO_LANES, BoatModel())
+    # A boat that cannot pivot: one that can pivots here instead (the test below).
+    sailed = sail_route(route_of(TWO_LANES, U_TURN), TWO_LANES, BoatModel(can_pivot=False))
     assert (sailed.fillets, sailed.dubins_turns, sailed.pivots) == (2, 0, 0)
     assert 0.5 <= sailed.tightest_radius_m <= 0.51
     # Straight to x = 7, a half circle of radius 0.5 round (7, 1), straight back.
@@ -101,10 +103,46 @@ def test_a_boat_that_cannot_pivot_begins_a_tight_u_turn_before_the_lane_end():
         np.maximum(lengths / 1.5, turns / math.radians(30.0)).sum())
 
 
-def test_a_boat_that_cannot_pivot_sails_a_turn_that_fits_as_any_boat_does():
+def test_a_boat_that_can_pivot_pivots_where_a_half_circle_leaves_the_lane_ends_corners():
     route = route_of(TWO_LANES, U_TURN)
-    assert np.array_equal(sail_route(route, TWO_LANES, BoatModel(can_pivot=False)).poses,
-                          sail_route(route, TWO_LANES, BoatModel()).poses)
+    curving = sail_route(route, TWO_LANES, BoatModel(can_pivot=False))
+    sailed = sail_route(route, TWO_LANES, BoatModel())
+    assert (sailed.fillets, sailed.dubins_turns, sailed.pivots, sailed.sweeping_pivots) == \
+        (0, 0, 2, 2)
+    assert sailed.report()['sweeping_pivots'] == 2 and curving.sweeping_pivots == 0
+    # To the lane's end at x = 7.5, a quarter turn on the spot, one cell down, another, back.
+    assert sailed.poses[:, :2].ravel().tolist() == pytest.approx(
+        [0.5, 1.5, 7.5, 1.5, 7.5, 1.5, 7.5, 0.5, 7.5, 0.5, 0.5, 0.5])
+    assert np.cos(sailed.poses[:, 2]) == pytest.approx([1.0, 1.0, 0.0, 0.0, -1.0, -1.0])
+    assert np.sin(sailed.poses[:, 2]) == pytest.approx([0.0, 0.0, -1.0, -1.0, 0.0, 0.0])
+    # The tool sweeps both lanes from x = 0.5 to 7.5, the half cell between the two corners
+    # beyond them, and the quarter circles the tool's outer half turns through at each (drawn
+    # as 26 pieces: 1.3e-4 m2 short of a circle's).  The half circle sweeps the half disc of
+    # radius 1 round (7, 1) beyond x = 7: 0.32 m2 less.
+    assert sailed.swept_m2 == pytest.approx(14.5 + math.pi / 8, abs=3e-4)
+    assert sailed.swept_m2 - curving.swept_m2 == pytest.approx(1.5 - 3 * math.pi / 8, abs=0.01)
+    # 15 m straight and two quarter turns at 30 deg/s: 1.33 s more than the half circle.
+    assert sailed.estimated_time_s == pytest.approx(15.0 / 1.5 + 6.0)
+    assert curving.estimated_time_s == pytest.approx(13.0 / 1.5 + 6.0)
+
+
+def test_the_outer_sector_of_a_corner_is_what_nothing_else_on_the_path_sweeps():
+    corners = np.array([[7.5, 1.5], [7.5, 0.5]])
+    headings_in, turns = np.array([0.0, -math.pi / 2]), np.array([-math.pi / 2, -math.pi / 2])
+    route = route_of(TWO_LANES, U_TURN)
+    # A path that does not come near: all of each quarter circle of radius 0.5.
+    far = np.array([[0.5, 5.0, 0.0], [3.0, 5.0, 0.0]])
+    assert outer_sectors_unswept(corners, headings_in, turns, far, 1.0).tolist() == \
+        pytest.approx([math.pi / 16] * 2)
+    # The tool on the half circle reaches 1 m from (7, 1): of each sector's 12 points, the 4
+    # on its inner ring, 0.20 m from the corner, and none of the 8 at 0.35 and 0.46 m.  The
+    # pivots leave none.
+    curving = sail_route(route, TWO_LANES, BoatModel(can_pivot=False))
+    assert outer_sectors_unswept(corners, headings_in, turns, curving.poses, 1.0).tolist() == \
+        pytest.approx([math.pi / 16 * 8 / 12] * 2)
+    pivoting = sail_route(route, TWO_LANES, BoatModel())
+    assert outer_sectors_unswept(corners, headings_in, turns, pivoting.poses, 1.0).tolist() == \
+        [0.0, 0.0]
 
 
 def test_the_picture_draws_the_sailed_path_on_the_routes_cells_with_its_pivots(tmp_path):
@@ -234,12 +272,17 @@ def test_a_corner_before_a_pocket_is_a_fillet_though_the_pocket_pivots():
 def test_a_diagonal_step_past_a_land_corner_is_sailed_round_it():
     corner = lake(['..',
                    '.#'])
-    sailed = sail_route(route_of(corner, [(0, 0), (1, 1)]), corner, BoatModel())
+    sailed = sail_route(route_of(corner, [(0, 0), (1, 1)]), corner, BoatModel(can_pivot=False))
     # The diagonal from (0.5, 0.5) to (1.5, 1.5) would touch the land square at (1, 1); the
     # path goes through cell (0, 1) instead, a quarter circle of radius 0.5 round that corner.
     assert sailed.corners_cleared == 1
     assert sailed.cells.tolist() == [[0, 0], [0, 1], [1, 1]]
     assert sailed.fillets == 1
+    # A boat that can pivot turns on the spot there instead, to sweep the corner of the water
+    # at the top left.
+    pivoting = sail_route(route_of(corner, [(0, 0), (1, 1)]), corner, BoatModel())
+    assert (pivoting.fillets, pivoting.pivots, pivoting.sweeping_pivots) == (0, 1, 1)
+    assert pivoting.swept_m2 > sailed.swept_m2
     assert sailed.lowest_clearance_m == pytest.approx(0.5)
     assert sailed.too_close_m == 0.0
     assert (sailed.revisits, sailed.repetition_rate) == (0, 0.0)

@@ -435,7 +435,8 @@ class Planner(LakeCoverageNode):
                if not sailed.model.can_pivot else '')
             + f', {sailed.pivots} pivots'
             + (f', {sailed.quicker_pivots} of them where a Dubins turn fits but takes longer'
-               if sailed.model.can_pivot else '')
+               f' and {sailed.sweeping_pivots} where a fillet would leave the outer corner '
+               'unswept' if sailed.model.can_pivot else '')
             + '); lowest '
             f'clearance {sailed.lowest_clearance_m:.3f} m of {sailed.clearance_m:g} m, '
             f'{sailed.too_close_m:.1f} m of path closer; swept coverage '
