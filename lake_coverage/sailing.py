@@ -21,7 +21,8 @@ it (``clear_corners``), then replaces each corner by a turn the boat's turning r
 
 A boat that can pivot also pivots on a corner whose fillet would leave unswept at least
 ``SWEEPING_PIVOT_CELLS`` of a cell that the pivot sweeps and nothing else on the path does: the
-outer corner of a lane's end at the shore, which a fillet cuts across.
+outer corner of a lane's end at the shore, which a fillet cuts across.  Not with the shore pass,
+which sweeps those corners itself.
 
 A boat that can pivot also pivots where the Dubins turn would take longer than the pivots
 under the time model (``boat_model``): a Dubins turn that loops round a reversal turns far
@@ -480,11 +481,13 @@ def _smooth(route, lake_map, model, shore_pass=False, visited=None):
         pivot_at = None
         if on_loop is not None and model.can_pivot:
             pivot_at = on_loop & _convex_corners(corners)
+        # The shore pass sweeps the lane ends' corners along the shore itself: pivoting for
+        # them as well swept 0.03 points more of the suite, for 1 s more per million cells.
+        sweeping_pivot_m2 = SWEEPING_PIVOT_CELLS * tool_width ** 2 \
+            if model.can_pivot and on_loop is None else None
         builder = _PathBuilder(corners, model.path_turn_radius_m, tool_width / 4.0, land,
                                clearance_m, navigable, tool_width, not model.can_pivot,
-                               pivot_at, model if model.can_pivot else None,
-                               SWEEPING_PIVOT_CELLS * tool_width ** 2 if model.can_pivot
-                               else None)
+                               pivot_at, model if model.can_pivot else None, sweeping_pivot_m2)
         return builder, builder.build()
     cells, corners_cleared = cleared(route.cells)
     if not shore_pass:
@@ -535,8 +538,8 @@ def _legs_off_cells(corners, poses, navigable, cell_m):
 
 #: A boat that can pivot pivots on a corner where that sweeps at least this share of a
 #: coverage cell that its fillet leaves unswept (``_PathBuilder._pivot_where_fillets_miss``).
-#: On the default boat's lane ends a fillet leaves either none of its cell or about 0.11 of
-#: it; on the benchmark suite a threshold of 0.005 to 0.08 pivots the same corners
+#: On the default boat's lane ends a fillet leaves either none of the sector or about 0.11
+#: of a cell; on the quick lakes thresholds of 0.005 to 0.08 pivot the same corners
 #: (docs/sailing.md).
 SWEEPING_PIVOT_CELLS = 0.02
 

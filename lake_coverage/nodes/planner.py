@@ -154,8 +154,10 @@ class Planner(LakeCoverageNode):
             'pivoting on its convex corners unless can_pivot is false; a replanned rest of the '
             'path goes round the shores the boat has not met yet'))
         self.declare_parameter('can_pivot', True, describe(
-            'the boat may turn on the spot where no curve fits; false: the sailed path cuts '
-            'such lane ends short on a curve, and pivots only where no curve fits at all'))
+            'the boat may turn on the spot: where no curve fits, where a Dubins turn takes '
+            'longer, and on lane ends whose outer corner a fillet would leave unswept; false: '
+            'the sailed path cuts such lane ends short on a curve, and pivots only where no '
+            'curve fits at all'))
         self.add_on_set_parameters_callback(self._check_parameters)
         self.add_post_set_parameters_callback(self._parameters_set)
         self.lake_map = None
