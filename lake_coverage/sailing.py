@@ -482,7 +482,7 @@ def _smooth(route, lake_map, model, shore_pass=False, visited=None):
         if on_loop is not None and model.can_pivot:
             pivot_at = on_loop & _convex_corners(corners)
         # The shore pass sweeps the lane ends' corners along the shore itself: pivoting for
-        # them as well swept 0.03 points more of the suite, for 1 s more per million cells.
+        # them as well swept 0.03 points more of the suite, for 0.7 s more per million cells.
         sweeping_pivot_m2 = SWEEPING_PIVOT_CELLS * tool_width ** 2 \
             if model.can_pivot and on_loop is None else None
         builder = _PathBuilder(corners, model.path_turn_radius_m, tool_width / 4.0, land,
