@@ -21,8 +21,7 @@ it (``clear_corners``), then replaces each corner by a turn the boat's turning r
 
 A boat that can pivot also pivots on a corner whose fillet would leave unswept at least
 ``SWEEPING_PIVOT_CELLS`` of a cell that the pivot sweeps and nothing else on the path does: the
-outer corner of a lane's end at the shore, which a fillet cuts across.  Not with the shore pass,
-which sweeps those corners itself.
+outer corner of a lane's end at the shore, which a fillet cuts across.
 
 A boat that can pivot also pivots where the Dubins turn would take longer than the pivots
 under the time model (``boat_model``): a Dubins turn that loops round a reversal turns far
@@ -481,10 +480,9 @@ def _smooth(route, lake_map, model, shore_pass=False, visited=None):
         pivot_at = None
         if on_loop is not None and model.can_pivot:
             pivot_at = on_loop & _convex_corners(corners)
-        # The shore pass sweeps the lane ends' corners along the shore itself: pivoting for
-        # them as well swept 0.03 points more of the suite, for 0.7 s more per million cells.
-        sweeping_pivot_m2 = SWEEPING_PIVOT_CELLS * tool_width ** 2 \
-            if model.can_pivot and on_loop is None else None
+        # With the shore pass too: a replanned rest goes round only the shores the boat has
+        # not met, and the corners its loops sweep are found swept.
+        sweeping_pivot_m2 = SWEEPING_PIVOT_CELLS * tool_width ** 2 if model.can_pivot else None
         builder = _PathBuilder(corners, model.path_turn_radius_m, tool_width / 4.0, land,
                                clearance_m, navigable, tool_width, not model.can_pivot,
                                pivot_at, model if model.can_pivot else None, sweeping_pivot_m2)
