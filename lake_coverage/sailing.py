@@ -487,10 +487,14 @@ def _smooth(route, lake_map, model, shore_pass=False, visited=None):
                                clearance_m, navigable, tool_width, not model.can_pivot,
                                pivot_at, model if model.can_pivot else None, sweeping_pivot_m2)
         return builder, builder.build()
+
+    def with_sweeping_pivots(builder, poses):
+        pivoted = builder.pivot_where_fillets_miss()
+        return poses if pivoted is None else pivoted
     cells, corners_cleared = cleared(route.cells)
     if not shore_pass:
-        return (land, cells, corners_cleared,
-                *path((waypoints_of(cells) + 0.5) * tool_width), 0)
+        builder, poses = path((waypoints_of(cells) + 0.5) * tool_width)
+        return land, cells, corners_cleared, builder, with_sweeping_pivots(builder, poses), 0
 
     def legs_ok(starts, ends):
         return ~land.segments_within(starts, ends, clearance_m) & on_navigable_cells(
@@ -507,7 +511,8 @@ def _smooth(route, lake_map, model, shore_pass=False, visited=None):
         for leg in restored:
             kept[kept_at[leg]:kept_at[leg + 1]] = True
         if np.count_nonzero(kept) == len(kept_at):
-            return land, cells, corners_cleared + cleared_on_pass, builder, poses, loops
+            return (land, cells, corners_cleared + cleared_on_pass, builder,
+                    with_sweeping_pivots(builder, poses), loops)
 
 
 def _legs_off_cells(corners, poses, navigable, cell_m):
@@ -535,7 +540,7 @@ def _legs_off_cells(corners, poses, navigable, cell_m):
 
 
 #: A boat that can pivot pivots on a corner where that sweeps at least this share of a
-#: coverage cell that its fillet leaves unswept (``_PathBuilder._pivot_where_fillets_miss``).
+#: coverage cell that its fillet leaves unswept (``_PathBuilder.pivot_where_fillets_miss``).
 #: On the default boat's lane ends a fillet leaves either none of the sector or about 0.11
 #: of a cell; on the quick lakes thresholds of 0.005 to 0.08 pivot the same corners
 #: (docs/sailing.md).
@@ -880,9 +885,9 @@ class _PathBuilder:
                  cut=False, pivot_at=None, pivoting_model=None, sweeping_pivot_m2=None):
         self.corners = np.asarray(corners, dtype=np.float64).reshape(-1, 2)
         #: None, or the least area in m2 a pivot must sweep that a fillet leaves unswept
-        #: (``_pivot_where_fillets_miss``), for the corner to be pivoted instead.
+        #: (``pivot_where_fillets_miss``), for the corner to be pivoted instead.
         self.sweeping_pivot_m2 = sweeping_pivot_m2
-        #: bool per corner: turned on a fillet (before ``_pivot_where_fillets_miss``).
+        #: bool per corner: turned on a fillet (before ``pivot_where_fillets_miss``).
         self._filleted = np.zeros(len(self.corners), dtype=bool)
         #: None, or the ``BoatModel`` of a boat that can pivot, whose times decide: a group
         #: of corners is pivoted where its Dubins turn would take longer than the pivots.
@@ -1151,8 +1156,8 @@ class _PathBuilder:
             if len(split) > len(groups):
                 groups, turns = [group for group, _ in split], [turn for _, turn in split]
                 self._turn(groups, turns, geometry)
-        if self.sweeping_pivot_m2 is not None and self.fillets:
-            self._pivot_where_fillets_miss(groups, turns, headings)
+        # Kept for ``pivot_where_fillets_miss``, which turns some fillets into pivots.
+        self._assembly = (groups, turns, headings)
         for (first, last), turn in zip(groups, turns):
             if turn is None or turn is _CHOSEN_PIVOT or turn is _SWEEPING_PIVOT:
                 self.pivots += last - first + 1
@@ -1176,9 +1181,13 @@ class _PathBuilder:
         poses.append([*corners[-1], headings[-1]])
         return np.array(poses)
 
-    def _pivot_where_fillets_miss(self, groups, turns, headings):
+    def pivot_where_fillets_miss(self):
         """
         Pivot instead of each fillet whose corner a pivot sweeps ``sweeping_pivot_m2`` more of.
+
+        Called after ``build``, on the path it made: the shore pass builds its path until its
+        legs keep to the cells, and these pivots, which sail each leg to its corner, change
+        none of that.  Returns the poses with those pivots, or None when none is made.
 
         Pivoting on a corner, the tool's outer half sweeps the sector of half the tool width
         between the two headings; a fillet cuts across it, and where the corner ends a lane at
@@ -1186,20 +1195,29 @@ class _PathBuilder:
         sector is measured against the path with all its fillets (``outer_sectors_unswept``);
         those where it leaves at least ``sweeping_pivot_m2`` unswept are pivoted.  The sector
         lies in the corner's own coverage cell, which the route visits, so all of it is water
-        the boat should sweep.  Sets their turns to ``_SWEEPING_PIVOT``.
+        the boat should sweep.
         """
+        if self.sweeping_pivot_m2 is None or not self.fillets:
+            return None
+        groups, turns, headings = self._assembly
         filleted = [index for index, (first, last) in enumerate(groups)
                     if first == last and self._filleted[first]
                     and turns[index] is not None and len(turns[index]) > 1]
         if not filleted:
-            return
+            return None
         at = np.array([groups[index][0] for index in filleted])
         unswept = outer_sectors_unswept(
             self.corners[at], headings[at - 1], wrap_angle(headings[at] - headings[at - 1]),
             self._poses(groups, turns, headings), self.cell_m)
-        for index in np.array(filleted)[unswept >= self.sweeping_pivot_m2]:
+        chosen = np.array(filleted)[unswept >= self.sweeping_pivot_m2]
+        if not len(chosen):
+            return None
+        for index in chosen:
             turns[index] = _SWEEPING_PIVOT
-            self.fillets -= 1
+        self.fillets -= len(chosen)
+        self.pivots += len(chosen)
+        self.sweeping_pivots += len(chosen)
+        return self._poses(groups, turns, headings)
 
 
 def on_navigable_cells(polylines, navigable, cell_m):
