@@ -542,7 +542,7 @@ def _legs_off_cells(corners, poses, navigable, cell_m):
 #: A boat that can pivot pivots on a corner where that sweeps at least this share of a
 #: coverage cell that its fillet leaves unswept (``_PathBuilder.pivot_where_fillets_miss``).
 #: On the default boat's lane ends a fillet leaves either none of the sector or about 0.11
-#: of a cell; on the quick lakes thresholds of 0.005 to 0.08 pivot the same corners
+#: of a cell; on the quick lakes thresholds of 0.02 to 0.08 pivot the same corners
 #: (docs/sailing.md).
 SWEEPING_PIVOT_CELLS = 0.02
 
