@@ -1200,9 +1200,10 @@ class _PathBuilder:
         if self.sweeping_pivot_m2 is None or not self.fillets:
             return None
         groups, turns, headings = self._assembly
+        # Fillets still: not the corners an earlier call pivoted.
         filleted = [index for index, (first, last) in enumerate(groups)
                     if first == last and self._filleted[first]
-                    and turns[index] is not None and len(turns[index]) > 1]
+                    and isinstance(turns[index], np.ndarray) and len(turns[index]) > 1]
         if not filleted:
             return None
         at = np.array([groups[index][0] for index in filleted])
