@@ -487,14 +487,11 @@ def _smooth(route, lake_map, model, shore_pass=False, visited=None):
                                clearance_m, navigable, tool_width, not model.can_pivot,
                                pivot_at, model if model.can_pivot else None, sweeping_pivot_m2)
         return builder, builder.build()
-
-    def with_sweeping_pivots(builder, poses):
-        pivoted = builder.pivot_where_fillets_miss()
-        return poses if pivoted is None else pivoted
     cells, corners_cleared = cleared(route.cells)
     if not shore_pass:
         builder, poses = path((waypoints_of(cells) + 0.5) * tool_width)
-        return land, cells, corners_cleared, builder, with_sweeping_pivots(builder, poses), 0
+        return (land, cells, corners_cleared, builder, builder.pivot_where_fillets_miss(poses),
+                0)
 
     def legs_ok(starts, ends):
         return ~land.segments_within(starts, ends, clearance_m) & on_navigable_cells(
@@ -512,7 +509,7 @@ def _smooth(route, lake_map, model, shore_pass=False, visited=None):
             kept[kept_at[leg]:kept_at[leg + 1]] = True
         if np.count_nonzero(kept) == len(kept_at):
             return (land, cells, corners_cleared + cleared_on_pass, builder,
-                    with_sweeping_pivots(builder, poses), loops)
+                    builder.pivot_where_fillets_miss(poses), loops)
 
 
 def _legs_off_cells(corners, poses, navigable, cell_m):
@@ -828,6 +825,12 @@ def _cut_pairs(step, step_m):
 _CHOSEN_PIVOT = object()
 #: The turn of a corner pivoted for the water a fillet leaves (``sweeping_pivot_m2``).
 _SWEEPING_PIVOT = object()
+
+
+def _pivots(turn):
+    """Tell whether a group's turn is pivots on its corners: none fits, or one was chosen."""
+    return turn is None or turn is _CHOSEN_PIVOT or turn is _SWEEPING_PIVOT
+
 
 #: ``outer_sectors_unswept`` samples each sector at this many radii and this many headings.
 _SECTOR_RADII, _SECTOR_HEADINGS = 3, 4
@@ -1159,7 +1162,7 @@ class _PathBuilder:
         # Kept for ``pivot_where_fillets_miss``, which turns some fillets into pivots.
         self._assembly = (groups, turns, headings)
         for (first, last), turn in zip(groups, turns):
-            if turn is None or turn is _CHOSEN_PIVOT or turn is _SWEEPING_PIVOT:
+            if _pivots(turn):
                 self.pivots += last - first + 1
                 self._pivoted[first:last + 1] = turn is None
             self.chosen_pivots += turn is _CHOSEN_PIVOT
@@ -1171,7 +1174,7 @@ class _PathBuilder:
         corners = self.corners
         poses = [[*corners[0], headings[0]]]
         for (first, last), turn in zip(groups, turns):
-            if not (turn is None or turn is _CHOSEN_PIVOT or turn is _SWEEPING_PIVOT):
+            if not _pivots(turn):
                 poses.extend(turn)
                 continue
             # Pivot on every corner of the group, sailing the legs between them straight.
@@ -1181,13 +1184,14 @@ class _PathBuilder:
         poses.append([*corners[-1], headings[-1]])
         return np.array(poses)
 
-    def pivot_where_fillets_miss(self):
+    def pivot_where_fillets_miss(self, poses):
         """
         Pivot instead of each fillet whose corner a pivot sweeps ``sweeping_pivot_m2`` more of.
 
-        Called after ``build``, on the path it made: the shore pass builds its path until its
-        legs keep to the cells, and these pivots, which sail each leg to its corner, change
-        none of that.  Returns the poses with those pivots, or None when none is made.
+        Called after ``build``, with the ``poses`` it returned: the shore pass builds its path
+        until its legs keep to the cells, and these pivots, which sail each leg to its corner,
+        change none of that.  Returns the poses with those pivots (``poses`` when none is
+        made).
 
         Pivoting on a corner, the tool's outer half sweeps the sector of half the tool width
         between the two headings; a fillet cuts across it, and where the corner ends a lane at
@@ -1198,21 +1202,21 @@ class _PathBuilder:
         the boat should sweep.
         """
         if self.sweeping_pivot_m2 is None or not self.fillets:
-            return None
+            return poses
         groups, turns, headings = self._assembly
         # Fillets still: not the corners an earlier call pivoted.
         filleted = [index for index, (first, last) in enumerate(groups)
                     if first == last and self._filleted[first]
                     and isinstance(turns[index], np.ndarray) and len(turns[index]) > 1]
         if not filleted:
-            return None
+            return poses
         at = np.array([groups[index][0] for index in filleted])
         unswept = outer_sectors_unswept(
             self.corners[at], headings[at - 1], wrap_angle(headings[at] - headings[at - 1]),
-            self._poses(groups, turns, headings), self.cell_m)
+            poses, self.cell_m)
         chosen = np.array(filleted)[unswept >= self.sweeping_pivot_m2]
         if not len(chosen):
-            return None
+            return poses
         for index in chosen:
             turns[index] = _SWEEPING_PIVOT
         self.fillets -= len(chosen)
