@@ -31,13 +31,14 @@ from typing import NamedTuple
 from lake_coverage.boat_model import estimated_time_s
 from lake_coverage.coverage_grid import build_coverage_grid
 from lake_coverage.errors import PlanningInputError
-from lake_coverage.geometry import cell_centre, cell_centres, points_to_cells, travel_headings
+from lake_coverage.geometry import (cell_centre, cell_centres, map_to_grid, points_to_cells,
+                                    travel_headings)
 from lake_coverage.lanes import aligned_map, aligned_start
 from lake_coverage.planners import get_planner
 from lake_coverage.preparation import prepare_problem, reachable_from
 from lake_coverage.route import route_length_cells
 from lake_coverage.sailed_plan import plan_and_sail
-from lake_coverage.sailing import sail_route, smooth_route
+from lake_coverage.sailing import LandClearance, sail_route, smooth_route
 from lake_coverage.search import shortest_path, step_is_allowed, steps_for, WaterGraph
 from lake_coverage.sensing import known_map, LakeSensing, Sensor
 import numpy as np
@@ -539,15 +540,53 @@ def _boat_cell(navigable, grid_map, boat_xy):
     return int(xs[nearest]), int(ys[nearest])
 
 
+def path_ahead(points, boat_xy, tool_width_m):
+    """
+    Return the part of the polyline ``points`` (N, 2) from where the boat is on.
+
+    The boat is on the piece nearest it, or on an earlier piece that is within half a tool
+    width of as near: between two lanes a tool width apart it is taken to be on the earlier,
+    so that more of the path is checked rather than less.  The part begins at the boat's foot
+    on that piece.  All in one frame, metres.
+    """
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    if len(points) < 2:
+        return points
+    boat = np.asarray(boat_xy, dtype=np.float64)
+    starts, pieces = points[:-1], np.diff(points, axis=0)
+    squared = (pieces * pieces).sum(axis=1)
+    along = np.divide(((boat - starts) * pieces).sum(axis=1), squared,
+                      out=np.zeros(len(pieces)), where=squared > 0)
+    feet = starts + np.clip(along, 0.0, 1.0)[:, None] * pieces
+    distances = np.hypot(*(feet - boat).T)
+    on = int(np.flatnonzero(distances <= distances.min() + 0.5 * tool_width_m)[0])
+    return np.vstack([feet[on:on + 1], points[on + 1:]])
+
+
+def path_ahead_nears_land(points, boat_xy, lanes_map, boat):
+    """
+    Tell whether the path ahead of the boat comes closer to ``lanes_map``'s land than allowed.
+
+    :param points: (N, 2) the path being sailed, map-frame metres.
+    :param boat_xy: the boat's map-frame position, metres (``path_ahead``).
+    :param lanes_map: the lake as known, on the lanes' grid the path was planned on.
+    :param boat: the BoatGeometry (in metres) whose clearance the path keeps.
+    """
+    ahead = map_to_grid(path_ahead(points, boat_xy, boat.tool_width_m), lanes_map.origin)
+    land = LandClearance(lanes_map.water, lanes_map.resolution, lanes_map.shore)
+    return not land.clear(ahead, boat.clearance_m)
+
+
 def remainder_for_observation(lake_map, observed, lane_angle_deg, lane_shift, boat, route_cells,
                               visit_counts, boat_xy, planner_name, connectivity, always=False,
-                              lanes_along_x=False):
+                              lanes_along_x=False, path_points=None):
     """
     Plan the unswept water again when what the boat saw changes what is left to sail.
 
-    Land on the route is sailed round (``remainder_route`` of the route's unswept cells, from
-    the boat's cell); new water, a restart (``always``) or visit counts not yet heard get the
-    unswept water planned anew (``plan_remainder``).
+    Land on the route, or within the clearance of the path ahead of the boat
+    (``path_ahead_nears_land``), is sailed round (``remainder_route`` of the route's unswept
+    cells, from the boat's cell); new water, a restart (``always``) or visit counts not yet
+    heard get the unswept water planned anew (``plan_remainder``).
 
     :param lake_map: the map the route was planned on; ``observed`` lies on its grid.
     :param lane_angle_deg, lane_shift: the lanes' grid of that plan (``lanes.align_lanes``).
@@ -558,6 +597,9 @@ def remainder_for_observation(lake_map, observed, lane_angle_deg, lane_shift, bo
     :param boat_xy: the boat's map-frame position, metres; the remainder starts at the
         navigable coverage cell nearest it (``START_SEARCH_CELLS``).
     :param always: plan even when the observation changes nothing left to sail.
+    :param path_points: (N, 2) map-frame metres: the path being sailed, when it is a path that
+        keeps the clearance along its whole length (``path_mode`` sailed); None for a path
+        through cell centres, whose clearance holds at the centres only.
     :raises PlanningInputError: when no cell near the boat is navigable as the lake is known.
     """
     known_lanes_map = aligned_map(known_map(lake_map, observed), lane_angle_deg, lane_shift)
@@ -571,21 +613,26 @@ def remainder_for_observation(lake_map, observed, lane_angle_deg, lane_shift, bo
     route_cells = np.asarray(route_cells, dtype=np.int64).reshape(-1, 2)
     unswept = counts[route_cells[:, 1], route_cells[:, 0]] == 0
     blocked = bool((unswept & ~navigable[route_cells[:, 1], route_cells[:, 0]]).any())
+    # Land seen beside the route, not on its cells, can still be too near the path's curves:
+    # a boat sailing on would stop before it, and no later observation would show it anew.
+    near_path = not blocked and path_points is not None and path_ahead_nears_land(
+        path_points, boat_xy, known_lanes_map, grid.boat)
     on_route = np.zeros(navigable.shape, dtype=bool)
     on_route[route_cells[:, 1], route_cells[:, 0]] = True
     freed = bool((navigable & reachable & (counts == 0) & ~on_route).any())
-    if not (blocked or freed or always):
+    if not (blocked or near_path or freed or always):
         return Remainder(None, 'nothing left to sail is changed', unreachable, start, grid,
                          known_lanes_map, counts > 0)
-    if blocked and not freed and not always and counts is visit_counts:
+    land = 'land on the route' if blocked else 'land near the path' if near_path else None
+    if land and not freed and not always and counts is visit_counts:
         # As the sail loop does: the route's unswept cells in their order from the boat, round
         # what was found, or a fresh plan when that is shorter.
         cells, how = remainder_route(np.concatenate([[start], route_cells[unswept]]),
                                      navigable, counts, planner_name, connectivity,
                                      reachable=reachable, lanes_along_x=lanes_along_x)
-        return Remainder(cells, f'land on the route: {how}', unreachable, start, grid,
-                         known_lanes_map, counts > 0)
+        return Remainder(cells, f'{land}: {how}', unreachable, start, grid, known_lanes_map,
+                         counts > 0)
     cells = plan_remainder(navigable, navigable & (counts == 0), start, planner_name,
                            connectivity, lanes_along_x=lanes_along_x)
-    reason = 'land on the route' if blocked else 'new water' if freed else 'what is left'
+    reason = land or ('new water' if freed else 'what is left')
     return Remainder(cells, reason, unreachable, start, grid, known_lanes_map, counts > 0)

@@ -16,7 +16,7 @@ from lake_coverage.maps import FREE, LakeMap, load_map, OCCUPIED, save_map
 from lake_coverage.obstacles import add_obstacles, KINDS
 from lake_coverage.preparation import reachable_from
 from lake_coverage.replanning import (
-    plan_remainder, remainder_for_observation, remainder_route, repair_route,
+    path_ahead, plan_remainder, remainder_for_observation, remainder_route, repair_route,
     sail_with_replanning)
 from lake_coverage.route import route_length_cells
 from lake_coverage.search import shortest_path, step_is_allowed
@@ -221,17 +221,21 @@ def test_a_corridor_sealed_by_an_obstacle_is_reported_and_the_rest_covered():
     assert report['replans'] >= 1 and report['obstacle_cells_found'] == 1
 
 
-def test_an_observation_of_land_on_the_route_is_sailed_round_from_the_boat():
-    # Two basins and a corridor; the route sweeps the near basin row by row, then the far one.
+def two_basins():
+    """Return two basins and a corridor, and a route of the near basin row by row, then the far."""
     occupancy = np.full((9, 21), OCCUPIED, dtype=np.int8)
     occupancy[1:8, 1:9] = FREE
     occupancy[4, 9:12] = FREE
     occupancy[1:8, 12:20] = FREE
-    lake = LakeMap(occupancy, 1.0, (0.0, 0.0, 0.0))
     route = [(x if y % 2 else 9 - x, y) for y in range(1, 8) for x in range(1, 9)]
     route += [(x, 4) for x in range(9, 12)]
     route += [(x if y % 2 else 31 - x, y) for y in range(1, 8) for x in range(12, 20)]
-    route = np.array(route)
+    return LakeMap(occupancy, 1.0, (0.0, 0.0, 0.0)), np.array(route)
+
+
+def test_an_observation_of_land_on_the_route_is_sailed_round_from_the_boat():
+    lake, route = two_basins()
+    occupancy = lake.occupancy
     counts = np.zeros(occupancy.shape, dtype=np.int64)
     counts[1:3, 1:9] = 1  # the boat swept two rows and is at (1, 2)
     observed = np.full(occupancy.shape, -1, dtype=np.int8)
@@ -283,6 +287,54 @@ def test_an_observation_of_land_on_the_route_is_sailed_round_from_the_boat():
     observed[1, 1] = OCCUPIED  # swept already
     assert remainder_for_observation(lake, observed, 0.0, 0, None, route, counts, (1.5, 2.5),
                                      'cell_boustrophedon', 8).cells is None
+
+
+def test_the_path_ahead_begins_at_the_boats_foot_on_the_earlier_of_two_near_lanes():
+    lanes = [(0.0, 0.0), (10.0, 0.0), (10.0, 1.0), (0.0, 1.0)]
+    assert path_ahead(lanes, (4.0, 0.2), 1.0).tolist() == [
+        [4.0, 0.0], [10.0, 0.0], [10.0, 1.0], [0.0, 1.0]]
+    # Nearer the second lane, but within half a tool width of as near the first: the first.
+    assert path_ahead(lanes, (4.0, 0.6), 1.0)[0].tolist() == [4.0, 0.0]
+    assert path_ahead(lanes, (4.0, 0.9), 1.0).tolist() == [[4.0, 1.0], [0.0, 1.0]]
+    # Off the end of the first lane, as near its end as the second lane's start: the first.
+    assert path_ahead(lanes, (12.0, -3.0), 1.0).tolist() == [[10.0, 0.0], [10.0, 0.0],
+                                                             [10.0, 1.0], [0.0, 1.0]]
+    assert path_ahead([(2.0, 3.0)], (0.0, 0.0), 1.0).tolist() == [[2.0, 3.0]]
+
+
+def test_land_seen_beside_the_route_but_near_the_path_ahead_gets_the_rest_sailed_round_it():
+    # The two basins of the test above; the boat swept rows 1 and 2 and is at (1.5, 2.5).  Its
+    # path then runs on a diagonal to (4.5, 5.5), through the corner (2, 3) of cell (2, 2).
+    lake, route = two_basins()
+    occupancy = lake.occupancy
+    counts = np.zeros(occupancy.shape, dtype=np.int64)
+    counts[1:3, 1:9] = 1
+    path = np.array([[1.5, 1.5], [8.5, 1.5], [8.5, 2.5], [1.5, 2.5], [4.5, 5.5], [8.5, 5.5]])
+    observed = np.full(occupancy.shape, -1, dtype=np.int8)
+    observed[2, 2] = OCCUPIED  # swept already, and no unswept cell loses its clearance of 0.5
+
+    def remainder(path_points):
+        return remainder_for_observation(lake, observed, 0.0, 0, None, route, counts,
+                                         (1.5, 2.5), 'cell_boustrophedon', 8,
+                                         path_points=path_points)
+    # A path through cell centres is not checked; this one is, and it meets the land.
+    assert remainder(None).cells is None
+    rest = remainder(path)
+    assert rest.reason == 'land near the path: detour' and rest.start == (1, 2)
+    unswept = [tuple(c) for c in route.tolist() if counts[c[1], c[0]] == 0]
+    cells = [tuple(c) for c in rest.cells.tolist()]
+    following = iter(cells)  # every unswept cell, in the route's order (transits between)
+    assert cells[0] == (1, 2) and all(any(c == cell for c in following) for cell in unswept)
+    sailed = rest.sailed(BoatModel(turn_radius_m=0.0))
+    assert sailed.too_close_m == 0.0 and sailed.lowest_clearance_m >= 0.5 - 1e-9
+    # Land beside the part of the path already sailed changes nothing ahead.
+    observed[2, 2] = -1
+    observed[2, 5] = OCCUPIED
+    assert remainder(path).cells is None
+    # Nor does land exactly the clearance from where the path ahead begins, (1.5, 2.5).
+    observed[2, 5] = -1
+    observed[1, 1] = OCCUPIED
+    assert remainder(path).cells is None
 
 
 def test_the_rest_is_mended_unless_a_fresh_plan_of_the_unswept_water_is_shorter():

@@ -21,7 +21,8 @@ with the CRS, the datum, the figures and the mission's waypoint count in its pro
 
 While the boat sails, the planner listens to what it has seen (``/coverage/observed_map``), its
 visit counts and its pose (``/boat/pose``).  When an observation puts land on the part of the
-path not yet sailed, or shows water the map did not have, it plans the water not yet swept
+path not yet sailed (on its cells, or with path_mode sailed within the clearance of the path
+ahead of the boat), or shows water the map did not have, it plans the water not yet swept
 again from the boat's cell (``replanning.remainder_for_observation``) and publishes that path;
 ``/coverage_grid`` stays as it was, so that the boat's visit counts carry on.  Water the boat
 can no longer reach is published on ``/coverage/unreachable_water`` (nav_msgs/GridCells) and
@@ -382,7 +383,7 @@ class Planner(LakeCoverageNode):
         self.grid_publisher.publish(grid)
         self.sailing = Sailing(request.lake_map, angle, plan.shift_cells,
                                request.boat, route.cells, route.grid.lake_map, request,
-                               plan.along_lanes)
+                               plan.along_lanes, _sailed_points(request.path_mode, sailed))
         if not self._resume():
             self.path_publisher.publish(path)
         self.unreachable_publisher.publish(visited_grid_cells(
@@ -522,7 +523,7 @@ class Planner(LakeCoverageNode):
                 sailing.lake_map, request.observed, sailing.lane_angle_deg, sailing.lane_shift,
                 sailing.boat, sailing.cells, request.visit_counts, request.boat_xy,
                 plan.planner, plan.connectivity or get_planner(plan.planner).default_connectivity,
-                always, sailing.lanes_along_x)
+                always, sailing.lanes_along_x, sailing.path_points)
         except LakeCoverageError as error:
             self.get_logger().error(f'cannot replan the rest: {error}; keeping the path')
             return False
@@ -542,12 +543,14 @@ class Planner(LakeCoverageNode):
                     f'the rest sails right round {smoothed.shore_loops} shores (shore_pass): '
                     'those the boat has not met yet')
             path = poses_to_path(smoothed.poses, plan.frame_id, stamp)
+            path_points = _sailed_points(mode, smoothed)
         else:
+            path_points = None
             path = route_to_path(remainder.cells, grid_map, plan.frame_id, stamp, mode)
         if self._pending is not None and isinstance(self._pending, PlanRequest):
             return False
         self.path_publisher.publish(path)
-        self.sailing = sailing._replace(cells=remainder.cells)
+        self.sailing = sailing._replace(cells=remainder.cells, path_points=path_points)
         unreachable_y, unreachable_x = np.nonzero(remainder.unreachable)
         self.unreachable_publisher.publish(visited_grid_cells(
             np.column_stack([unreachable_x, unreachable_y]), grid_map, plan.frame_id, stamp))
@@ -607,6 +610,14 @@ class Sailing(NamedTuple):
     request: PlanRequest
     #: The plan was made along the lanes' grid (``SailedPlan.along_lanes``): so is a replan.
     lanes_along_x: bool = False
+    #: (N, 2) map-frame metres of the path published, when it keeps the clearance along its
+    #: whole length (path_mode sailed); each observation checks the part ahead of the boat.
+    path_points: object = None
+
+
+def _sailed_points(path_mode, sailed):
+    """Return the (N, 2) points of ``sailed``'s poses if they are the path published, else None."""
+    return np.asarray(sailed.poses)[:, :2].copy() if path_mode == 'sailed' else None
 
 
 def main(args=None):
