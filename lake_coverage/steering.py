@@ -33,6 +33,7 @@ from lake_coverage.geometry import cell_centres, map_to_grid, points_to_cells, w
 from lake_coverage.preparation import reachable_from
 from lake_coverage.simulation import VisitCounts
 import numpy as np
+import shapely
 
 #: How far the boat moves in one integration step, in tool widths at most.
 STEP_TOOL_WIDTHS = 0.1
@@ -81,14 +82,32 @@ class SteeringBoat(VisitCounts):
         self.keep_track = keep_track
         self.track = []
         self._clear_for_m = 0.0
+        self.leg_m = None
 
-    def start_path(self, poses):
-        """Begin following ``poses`` (N x 3: x, y, yaw, map frame) from its first pose."""
+    def start_path(self, poses, join_within_m=0.0):
+        """
+        Begin following ``poses`` (N x 3: x, y, yaw, map frame).
+
+        A boat that has followed a path already, and is no further than ``join_within_m``
+        from the first pose by a straight leg that keeps its hull off land
+        (``leg_clearance_m``), sails there from where it is: it turns on the spot to the leg,
+        sails it, and turns to the first pose's heading (a planner starts the rest of a path
+        at a cell near the boat, not at it).  Otherwise it starts on the first pose.
+
+        :raises ValueError: when the path is empty or has poses that are not finite.
+        """
         poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
         if len(poses) == 0:
             raise ValueError('the path has no poses')
         if not np.isfinite(poses).all():
             raise ValueError('the path has poses that are not finite numbers')
+        joined = self._leg_to(poses[0], join_within_m) if len(self._points) else None
+        self._given = poses[:, :2].copy()
+        #: The length of the leg it joins this path by, metres, or None: it starts on it.
+        self.leg_m = None
+        if joined is not None:
+            self.leg_m = math.hypot(*(joined[-1, :2] - joined[0, :2]))
+            poses = np.vstack([joined, poses])
         self._points, self._yaws = poses[:, :2].copy(), poses[:, 2].copy()
         self._lengths = np.hypot(*np.diff(self._points, axis=0).T) if len(poses) > 1 else \
             np.zeros(0)
@@ -105,6 +124,54 @@ class SteeringBoat(VisitCounts):
                               if 0 <= column < width and 0 <= row < height
                               else np.zeros_like(self.reachable))
         self._sweep(self.x, self.y, self.yaw)
+
+    def _leg_to(self, pose, join_within_m):
+        """
+        Return the poses (K x 3) from the boat to ``pose``'s position, or None to start there.
+
+        Zero-length pieces are pivots: to the leg's heading, and at its end to ``pose``'s.
+        """
+        here = (self.x, self.y, self.yaw)
+        gap = math.hypot(pose[0] - self.x, pose[1] - self.y)
+        if gap > join_within_m:
+            return None
+        if gap < 1e-9:
+            return np.array([here])
+        if self.leg_clearance_m(here[:2], pose[:2]) < self.half_hull_m - 1e-9:
+            return None
+        heading = math.atan2(pose[1] - self.y, pose[0] - self.x)
+        return np.array([here, (self.x, self.y, heading), (pose[0], pose[1], heading)])
+
+    def leg_clearance_m(self, start, end):
+        """
+        Return the distance from the segment ``start`` to ``end`` to land or the map's edge.
+
+        Exact, to the squares of the land cells (map-frame metres in and out).  Land further
+        than the hull's half width is not measured: the distance is then at least that.
+        """
+        land = self.land_map
+        resolution = land.resolution
+        ends = map_to_grid([start, end], land.origin)
+        height, width = land.occupancy.shape
+        # The map's edge: a convex box, so nearest the segment at one of its ends.
+        edge = np.minimum(np.minimum(ends[:, 0], ends[:, 1]),
+                          np.minimum(width * resolution - ends[:, 0],
+                                     height * resolution - ends[:, 1])).min()
+        if edge <= 0:
+            return 0.0
+        reach = int(math.ceil(self.half_hull_m / resolution)) + 1
+        low = np.floor(ends.min(axis=0) / resolution).astype(int) - reach
+        high = np.floor(ends.max(axis=0) / resolution).astype(int) + reach + 1
+        rows = slice(max(low[1], 0), min(high[1], height))
+        columns = slice(max(low[0], 0), min(high[0], width))
+        ys, xs = np.nonzero(~land.water[rows, columns])
+        far = (reach - 1) * resolution
+        if len(xs) == 0:
+            return float(min(edge, far))
+        xs, ys = (xs + columns.start) * resolution, (ys + rows.start) * resolution
+        squares = shapely.box(xs, ys, xs + resolution, ys + resolution)
+        nearest = shapely.distance(shapely.LineString(ends), squares).min()
+        return float(min(edge, nearest, far))
 
     def turns_too_tight(self, poses):
         """
@@ -137,7 +204,7 @@ class SteeringBoat(VisitCounts):
     def is_current_path(self, points):
         """Tell whether ``points`` (N x 2 metres) are those of the path being followed."""
         points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-        return len(self._points) > 0 and np.array_equal(points, self._points)
+        return len(self._points) > 0 and np.array_equal(points, self._given)
 
     def summary(self):
         """Return one line: coverage, repetition, distance, time, cross-track error, stop."""

@@ -50,6 +50,49 @@ def test_a_pivot_stops_the_boat_and_turns_it_on_the_spot():
     assert on_legs.all()
 
 
+def test_a_new_path_near_the_boat_is_joined_by_a_leg_from_where_it_is():
+    boat = boat_on(open_lake(20, 8))
+    boat.start_path([[2.5, 2.5, 0.0], [10.5, 2.5, 0.0]])
+    assert boat.advance(1000.0)
+    before = boat.time_s
+    rest = [[10.5, 4.5, math.pi], [2.5, 4.5, math.pi]]
+    boat.start_path(rest, join_within_m=3.0)
+    assert boat.is_current_path(np.array(rest)[:, :2]) and boat.leg_m == pytest.approx(2.0)
+    assert boat.advance(1000.0) and boat.stopped is None
+    assert (boat.x, boat.y) == pytest.approx((2.5, 4.5), abs=1e-3)
+    # It turned on the spot to the leg (90 degrees), sailed its 2 m, turned again and sailed
+    # the lane: its track never jumps, and every point of it is on the leg or the lane.
+    track = np.array(boat.track)
+    assert track[0].tolist() == pytest.approx([10.5, 2.5, 0.0], abs=1e-3)
+    assert np.hypot(*np.diff(track[:, :2], axis=0).T).max() < 0.2
+    assert (np.isclose(track[:, 0], 10.5) | np.isclose(track[:, 1], 4.5)).all()
+    # Two quarter turns at 30 degrees a second: at least 6 s more than the leg and the lane.
+    assert boat.time_s - before > 6.0 + 10.0 / 1.5
+
+
+def test_a_new_path_behind_land_or_too_far_starts_on_its_first_pose():
+    lake = open_lake(20, 8)
+    lake.occupancy[3, 5:15] = 100  # a wall between the lanes
+    for gap, join_within_m in ((2.0, 3.0), (4.0, 3.0)):
+        boat = boat_on(lake)
+        boat.start_path([[2.5, 1.5, 0.0], [10.5, 1.5, 0.0]])
+        assert boat.advance(1000.0)
+        boat.start_path([[10.5, 1.5 + gap, math.pi], [2.5, 1.5 + gap, math.pi]], join_within_m)
+        assert boat.track[0] == (10.5, 1.5 + gap, math.pi) and boat.leg_m is None
+
+
+def test_a_legs_clearance_is_the_exact_distance_to_the_land_squares_and_the_edge():
+    lake = open_lake(20, 8)
+    lake.occupancy[0, 10] = 100  # the square [10, 11] x [0, 1]
+    boat = boat_on(lake, hull=6.0)
+    assert boat.leg_clearance_m((2.5, 3.5), (17.5, 3.5)) == pytest.approx(2.5)  # over it
+    assert boat.leg_clearance_m((4.0, 5.0), (8.0, 3.0)) == pytest.approx(math.hypot(2.0, 2.0))
+    # Land and edge further than half the hull (3 m) are measured as that far.
+    assert boat.leg_clearance_m((5.0, 4.0), (8.0, 4.0)) == pytest.approx(3.0)
+    assert boat.leg_clearance_m((2.0, 7.5), (3.0, 7.5)) == pytest.approx(0.5)  # the edge
+    assert boat.leg_clearance_m((2.0, 8.5), (3.0, 7.5)) == 0.0
+
+
 def test_a_cross_current_is_crabbed_against_and_the_line_held():
     boat = boat_on(open_lake(40, 9), current=(0.0, 0.3))
     boat.start_path([[2.5, 4.5, 0.0], [37.5, 4.5, 0.0]])

@@ -315,16 +315,18 @@ class Boat(LakeCoverageNode):
                                     'show; keeping the current path')
             return
         try:
+            # The planner starts the rest of a path at the navigable cell nearest the boat:
+            # sail there from where the boat is rather than jump.
+            join_within_m = (START_SEARCH_CELLS + 1) * math.sqrt(2.0) * \
+                self.simulation.lake_map.resolution
             if isinstance(self.simulation, SteeringBoat):
                 # The steered boat follows the headings and pivots of the poses.
                 poses = path_to_poses(message)
-                self.simulation.start_path(poses)
+                self.simulation.start_path(poses, join_within_m)
                 self._warn_of_tight_turns(poses)
             else:
-                # The planner starts the rest of a path at the navigable cell nearest the boat:
-                # sail there from where the boat is rather than jump.
-                self.simulation.start_path(points, join_within_m=(
-                    START_SEARCH_CELLS + 1) * math.sqrt(2.0) * self.simulation.lake_map.resolution,
+                self.simulation.start_path(
+                    points, join_within_m=join_within_m,
                     land_map=self.sensing.truth if self._has_truth else None)
         except ValueError as error:
             self.get_logger().error(f'ignored path: {error}; keeping the current path')
@@ -337,7 +339,10 @@ class Boat(LakeCoverageNode):
         self._counts_dirty = True
         self._started_wall = time.monotonic()
         self._last_tick = self._started_wall
-        self.get_logger().info(f'sailing a new path of {len(message.poses)} poses')
+        leg_m = getattr(self.simulation, 'leg_m', None)
+        joined = '' if leg_m is None else \
+            f', joined by a straight leg of {leg_m:.1f} m from where the boat is'
+        self.get_logger().info(f'sailing a new path of {len(message.poses)} poses{joined}')
 
     def _warn_of_tight_turns(self, poses):
         """Say so when the path turns tighter than this boat holds in its current."""
