@@ -487,11 +487,17 @@ def _smooth(route, lake_map, model, shore_pass=False, visited=None):
                                clearance_m, navigable, tool_width, not model.can_pivot,
                                pivot_at, model if model.can_pivot else None, sweeping_pivot_m2)
         return builder, builder.build()
+
+    def finished(builder, poses):
+        poses = builder.pivot_where_fillets_miss(poses)
+        # A replanned rest starts on the boat's own cell, swept already.
+        return _on_to_end_cells_edges(poses, land, clearance_m, navigable, tool_width,
+                                      from_start=visited is None)
+
     cells, corners_cleared = cleared(route.cells)
     if not shore_pass:
         builder, poses = path((waypoints_of(cells) + 0.5) * tool_width)
-        return (land, cells, corners_cleared, builder, builder.pivot_where_fillets_miss(poses),
-                0)
+        return land, cells, corners_cleared, builder, finished(builder, poses), 0
 
     def legs_ok(starts, ends):
         return ~land.segments_within(starts, ends, clearance_m) & on_navigable_cells(
@@ -509,7 +515,48 @@ def _smooth(route, lake_map, model, shore_pass=False, visited=None):
             kept[kept_at[leg]:kept_at[leg + 1]] = True
         if np.count_nonzero(kept) == len(kept_at):
             return (land, cells, corners_cleared + cleared_on_pass, builder,
-                    builder.pivot_where_fillets_miss(poses), loops)
+                    finished(builder, poses), loops)
+
+
+def _on_to_end_cells_edges(poses, land, clearance_m, navigable, tool_width, from_start=True):
+    """
+    Return ``poses`` (N, 3, grid metres) sailed on past their last pose, and back from their first.
+
+    The tool sweeps only the water it passes over, so a path that ends on its last cell's
+    centre leaves the half of that cell ahead unswept, and one that begins on its first
+    cell's centre the half behind.  Each end goes on along its heading toward the cell's
+    edge: by up to half a tool width less a micrometre, so that the pose stays in its cell, and
+    no further than the straight piece keeps ``clearance_m`` from land and to navigable cells.
+    ``from_start`` False leaves the first pose where it is.
+    """
+    ends = [(-1, 1.0)] + ([(0, -1.0)] if from_start else [])
+    for index, sign in ends:
+        x, y, yaw = poses[index]
+        step = sign * np.array([math.cos(yaw), math.sin(yaw)])
+
+        def fits(length):
+            piece = np.array([[x, y], [x, y] + length * step])
+            return land.clear(piece, clearance_m) and \
+                bool(on_navigable_cells([piece], navigable, tool_width)[0])
+        length = tool_width / 2.0 - 1e-6
+        if not fits(length):
+            low, high = 0.0, length
+            for _ in range(24):  # to about 1e-7 of the tool width
+                middle = (low + high) / 2.0
+                low, high = (middle, high) if fits(middle) else (low, middle)
+            length = low
+        if length <= _SLACK_M:
+            continue
+        pose = np.array([[x + length * step[0], y + length * step[1], yaw]])
+        neighbour = None if len(poses) < 2 else poses[-2] if index == -1 else poses[1]
+        if neighbour is not None and neighbour[2] == yaw and \
+                math.hypot(neighbour[0] - x, neighbour[1] - y) > _SLACK_M:
+            # The end of a straight run: a straight run is two poses still.
+            poses = poses.copy()
+            poses[index] = pose[0]
+        else:
+            poses = np.vstack([poses, pose] if index == -1 else [pose, poses])
+    return poses
 
 
 def _legs_off_cells(corners, poses, navigable, cell_m):

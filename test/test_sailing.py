@@ -103,6 +103,33 @@ def test_a_boat_that_cannot_pivot_begins_a_tight_u_turn_before_the_lane_end():
         np.maximum(lengths / 1.5, turns / math.radians(30.0)).sum())
 
 
+def test_the_path_goes_on_to_its_end_cells_edges_where_the_clearance_leaves_room():
+    # One lane of six cells in the middle of open water: each end goes on half a tool width
+    # (less a micrometre), so the tool sweeps the whole of both end cells.
+    water = lake(['........',
+                  '........',
+                  '........'])
+    lane = [(x, 1) for x in range(1, 7)]
+    sailed = sail_route(route_of(water, lane), water, BoatModel())
+    assert sailed.poses[:, :2] == pytest.approx(np.array([[1.0, 1.5], [7.0, 1.5]]), abs=2e-6)
+    assert sailed.poses[0, 0] > 1.0 and sailed.poses[-1, 0] < 7.0  # in the end cells
+    assert sailed.swept_m2 == pytest.approx(6.0, abs=1e-5)
+    assert sailed.estimated_time_s == pytest.approx(6.0 / 1.5, abs=1e-5)
+    assert (sailed.boat_coverage, sailed.boat_repetition_rate) == (6 / 24, 0.0)
+    # A replanned rest starts on the boat's cell, swept already: only its end goes on.
+    rest = sail_route(route_of(water, lane), water, BoatModel(),
+                      visited=np.zeros((3, 8), dtype=bool))
+    assert rest.poses[0, :2].tolist() == [1.5, 1.5] and rest.poses[-1, 0] > 6.99
+    assert rest.swept_m2 == pytest.approx(5.5, abs=1e-5)
+    # Beside land the lane ends exactly the clearance from it, with no room to go on.
+    shore = lake(['........',
+                  '#......#',
+                  '........'])
+    sailed = sail_route(route_of(shore, lane), shore, BoatModel())
+    assert sailed.poses[:, :2].tolist() == [[1.5, 1.5], [6.5, 1.5]]
+    assert sailed.swept_m2 == pytest.approx(5.0)
+
+
 def test_a_boat_that_can_pivot_pivots_where_a_half_circle_leaves_the_lane_ends_corners():
     route = route_of(TWO_LANES, U_TURN)
     curving = sail_route(route, TWO_LANES, BoatModel(can_pivot=False))
@@ -419,9 +446,16 @@ def test_sailed_paths_turn_within_the_radius_and_measure_their_clearance_exactly
     if sailed.too_close_m == 0.0:
         assert sailed.swept_m2 <= sailed.tool_reach_m2 + 1e-6
     assert sailed.sweepable_m2 == pytest.approx(route.sweep.sweepable_m2)
-    # It starts and ends where the route does.
-    centres = (route.cells[[0, -1]] + 0.5) * route.grid.boat.tool_width_m
-    assert sailed.poses[[0, -1], :2] == pytest.approx(centres)
+    # It starts and ends in the route's first and last cells: on their centres, or on along
+    # its heading toward their edges, by less than half the tool width.
+    tool_width = route.grid.boat.tool_width_m
+    centres = (route.cells[[0, -1]] + 0.5) * tool_width
+    ends = sailed.poses[[0, -1]]
+    offsets = ends[:, :2] - centres
+    along = offsets[:, 0] * np.cos(ends[:, 2]) + offsets[:, 1] * np.sin(ends[:, 2])
+    assert np.abs(offsets[:, 0] * np.sin(ends[:, 2]) - offsets[:, 1] * np.cos(ends[:, 2])) \
+        == pytest.approx([0.0, 0.0], abs=1e-9)
+    assert along[0] <= 1e-9 and along[1] >= -1e-9 and np.all(np.abs(along) < tool_width / 2)
     # A boat that can pivot is never slower than the same route pivoting at every corner: a
     # fillet never takes longer than the pivot it replaces, and a Dubins turn is kept only
     # where it is quicker (issue 11: no lake slower than today's route).
