@@ -10,14 +10,15 @@ import sys
 from conftest import example_count
 from hypothesis import given, HealthCheck, settings, strategies as st
 from lake_coverage.boat_model import BoatModel
-from lake_coverage.coverage_grid import build_coverage_grid
+from lake_coverage.coverage_grid import BoatGeometry, build_coverage_grid
 from lake_coverage.errors import PlanningInputError
+from lake_coverage.lanes import aligned_map
 from lake_coverage.maps import FREE, LakeMap, load_map, OCCUPIED, save_map
 from lake_coverage.obstacles import add_obstacles, KINDS
 from lake_coverage.preparation import reachable_from
 from lake_coverage.replanning import (
-    path_ahead, plan_remainder, remainder_for_observation, remainder_route, repair_route,
-    sail_with_replanning)
+    path_ahead, path_ahead_nears_land, plan_remainder, remainder_for_observation,
+    remainder_route, repair_route, sail_with_replanning)
 from lake_coverage.route import route_length_cells
 from lake_coverage.search import shortest_path, step_is_allowed
 from lake_coverage.sensing import LakeSensing, Observations, Sensor
@@ -335,6 +336,22 @@ def test_land_seen_beside_the_route_but_near_the_path_ahead_gets_the_rest_sailed
     observed[2, 5] = -1
     observed[1, 1] = OCCUPIED
     assert remainder(path).cells is None
+
+
+def test_the_path_ahead_is_checked_on_the_lanes_grid_turned_in_the_map():
+    # A map of 10 x 6 cells of 1 m with one land cell, [6, 7] x [2, 3] in the map frame; the
+    # lanes' grid turned a quarter turn, as lanes along y are planned.
+    occupancy = np.zeros((6, 10), dtype=np.int8)
+    occupancy[2, 6] = OCCUPIED
+    turned = aligned_map(LakeMap(occupancy, 1.0, (0.0, 0.0, 0.0)), 90.0)
+    assert turned.origin[2] == pytest.approx(math.pi / 2)
+    boat = BoatGeometry(1.0, 1.0, 0.5).resolved(1.0)  # keeps 1 m from land
+    # Map-frame paths along y, 1.5 m from the map's edges: at x = 5.5, 0.5 m from the land
+    # square; at x = 4.5, 1.5 m.
+    assert path_ahead_nears_land([(5.5, 1.5), (5.5, 4.5)], (5.5, 1.5), turned, boat)
+    assert not path_ahead_nears_land([(4.5, 1.5), (4.5, 4.5)], (4.5, 1.5), turned, boat)
+    # Past the land already: the part ahead of the boat keeps its distance.
+    assert not path_ahead_nears_land([(5.5, 1.5), (5.5, 4.5)], (5.5, 4.4), turned, boat)
 
 
 def test_the_rest_is_mended_unless_a_fresh_plan_of_the_unswept_water_is_shorter():
