@@ -82,6 +82,7 @@ class SteeringBoat(VisitCounts):
         self.keep_track = keep_track
         self.track = []
         self._clear_for_m = 0.0
+        self._given = np.zeros((0, 2))
         self.leg_m = None
 
     def start_path(self, poses, join_within_m=0.0):
@@ -103,7 +104,8 @@ class SteeringBoat(VisitCounts):
             raise ValueError('the path has poses that are not finite numbers')
         joined = self._leg_to(poses[0], join_within_m) if len(self._points) else None
         self._given = poses[:, :2].copy()
-        #: The length of the leg it joins this path by, metres, or None: it starts on it.
+        #: The length of the leg it joins this path by, metres (0: it only turns on the spot
+        #: to the first heading), or None: it starts on the first pose.
         self.leg_m = None
         if joined is not None:
             self.leg_m = math.hypot(*(joined[-1, :2] - joined[0, :2]))

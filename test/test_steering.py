@@ -68,6 +68,11 @@ def test_a_new_path_near_the_boat_is_joined_by_a_leg_from_where_it_is():
     assert (np.isclose(track[:, 0], 10.5) | np.isclose(track[:, 1], 4.5)).all()
     # Two quarter turns at 30 degrees a second: at least 6 s more than the leg and the lane.
     assert boat.time_s - before > 6.0 + 10.0 / 1.5
+    # A path that starts where the boat is: it only turns on the spot to its heading.
+    boat.start_path([[2.5, 4.5, 0.0], [6.5, 4.5, 0.0]], join_within_m=3.0)
+    assert boat.leg_m == 0.0 and boat.track[0] == pytest.approx((2.5, 4.5, math.pi), abs=1e-3)
+    assert boat.advance(1000.0) and boat.stopped is None
+    assert (boat.x, boat.y) == pytest.approx((6.5, 4.5), abs=1e-3)
 
 
 def test_a_new_path_behind_land_or_too_far_starts_on_its_first_pose():

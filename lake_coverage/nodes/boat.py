@@ -340,8 +340,8 @@ class Boat(LakeCoverageNode):
         self._started_wall = time.monotonic()
         self._last_tick = self._started_wall
         leg_m = getattr(self.simulation, 'leg_m', None)
-        joined = '' if leg_m is None else \
-            f', joined by a straight leg of {leg_m:.1f} m from where the boat is'
+        joined = f', joined by a straight leg of {leg_m:.1f} m from where the boat is' \
+            if leg_m else ''
         self.get_logger().info(f'sailing a new path of {len(message.poses)} poses{joined}')
 
     def _warn_of_tight_turns(self, poses):
