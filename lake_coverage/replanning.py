@@ -613,13 +613,14 @@ def remainder_for_observation(lake_map, observed, lane_angle_deg, lane_shift, bo
     route_cells = np.asarray(route_cells, dtype=np.int64).reshape(-1, 2)
     unswept = counts[route_cells[:, 1], route_cells[:, 0]] == 0
     blocked = bool((unswept & ~navigable[route_cells[:, 1], route_cells[:, 0]]).any())
-    # Land seen beside the route, not on its cells, can still be too near the path's curves:
-    # a boat sailing on would stop before it, and no later observation would show it anew.
-    near_path = not blocked and path_points is not None and path_ahead_nears_land(
-        path_points, boat_xy, known_lanes_map, grid.boat)
     on_route = np.zeros(navigable.shape, dtype=bool)
     on_route[route_cells[:, 1], route_cells[:, 0]] = True
     freed = bool((navigable & reachable & (counts == 0) & ~on_route).any())
+    # Land seen beside the route, not on its cells, can still be too near the path's curves:
+    # a boat sailing on would stop before it, and no later observation would show it anew.
+    # Checked only when nothing else replans.
+    near_path = not (blocked or freed or always) and path_points is not None and \
+        path_ahead_nears_land(path_points, boat_xy, known_lanes_map, grid.boat)
     if not (blocked or near_path or freed or always):
         return Remainder(None, 'nothing left to sail is changed', unreachable, start, grid,
                          known_lanes_map, counts > 0)
