@@ -15,6 +15,8 @@ from lake_coverage.nodes.common import LATCHED_QOS
 from lake_coverage.obstacles import add_obstacles
 from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import default_start, reachable_from
+from lake_coverage.replanning import remainder_for_observation
+from lake_coverage.sailed_plan import plan_and_sail
 from lake_coverage.sailing import LandClearance
 from lake_coverage.synthetic import generate_lake
 from nav_msgs.msg import GridCells, OccupancyGrid, Odometry, Path
@@ -195,16 +197,35 @@ def test_obstacles_that_seal_the_boat_in_are_reported_and_the_rest_is_covered(gr
         assert 'Traceback' not in process.log()
 
 
+def planner_of(graph, lake, tmp_path, path_mode, timeout):
+    """Start map_server on ``lake`` and a planner with lanes along x; return it and its paths."""
+    save_map(lake, tmp_path / 'lake.yaml')
+    graph.start('map_server', '-p', f'yaml_filename:={tmp_path / "lake.yaml"}')
+    planner = graph.start('planner', '-p', 'lane_angle_deg:=0.0', '-p',
+                          f'path_mode:={path_mode}')
+    paths = []
+    graph.node.create_subscription(Path, '/coverage_path', paths.append, LATCHED_QOS)
+    assert graph.spin_until(lambda: paths, timeout), planner.log()[-3000:]
+    return planner, paths
+
+
+def report_as_the_boat(graph, lake, counts, boat_xy):
+    """Publish the visit counts (latched) and the pose (a few times) a boat would; the stamp."""
+    stamp = graph.node.get_clock().now().to_msg()
+    graph.node.create_publisher(OccupancyGrid, '/coverage/visit_counts', LATCHED_QOS).publish(
+        visit_count_grid(counts, lake, 'map', stamp))
+    pose_publisher = graph.node.create_publisher(PoseStamped, '/boat/pose', 10)
+    for _ in range(10):  # the pose is not latched: say it a few times
+        pose_publisher.publish(pose_stamped(*boat_xy, 0.0, 'map', stamp))
+        graph.spin_until(lambda: False, 0.1)
+    return stamp
+
+
 def test_an_observation_that_arrives_while_a_plan_runs_is_merged_before_it_is_published(
         graph, tmp_path):
     # A lake large enough that a plan of it takes seconds; the test node is the boat.
     lake = generate_lake(500, 500, 11)
-    save_map(lake, tmp_path / 'lake.yaml')
-    graph.start('map_server', '-p', f'yaml_filename:={tmp_path / "lake.yaml"}')
-    planner = graph.start('planner', '-p', 'lane_angle_deg:=0.0', '-p', 'path_mode:=cells')
-    paths = []
-    graph.node.create_subscription(Path, '/coverage_path', paths.append, LATCHED_QOS)
-    assert graph.spin_until(lambda: paths, 180), planner.log()[-3000:]
+    planner, paths = planner_of(graph, lake, tmp_path, 'cells', 180)
     route = np.floor([[p.pose.position.x, p.pose.position.y] for p in paths[0].poses]) \
         .astype(int)
     # The boat has swept the first 500 cells of the route; 50 cells ahead lies a moored boat.
@@ -214,16 +235,9 @@ def test_an_observation_that_arrives_while_a_plan_runs_is_merged_before_it_is_pu
     observed = np.full(lake.occupancy.shape, -1, dtype=np.int8)
     obstacle = route[550:553]
     observed[obstacle[:, 1], obstacle[:, 0]] = 100
-    stamp = graph.node.get_clock().now().to_msg()
-    graph.node.create_publisher(OccupancyGrid, '/coverage/visit_counts', LATCHED_QOS).publish(
-        visit_count_grid(counts, lake, 'map', stamp))
-    pose_publisher = graph.node.create_publisher(PoseStamped, '/boat/pose', 10)
-    pose = pose_stamped(boat_cell[0] + 0.5, boat_cell[1] + 0.5, 0.0, 'map', stamp)
+    stamp = report_as_the_boat(graph, lake, counts, (boat_cell[0] + 0.5, boat_cell[1] + 0.5))
     observed_publisher = graph.node.create_publisher(OccupancyGrid, '/coverage/observed_map',
                                                      LATCHED_QOS)
-    for _ in range(10):  # the pose is not latched: say it a few times
-        pose_publisher.publish(pose)
-        graph.spin_until(lambda: False, 0.1)
     # A new parameter makes the planner plan the whole map again; the boat reports the
     # obstacle while that plan runs.
     graph.set_parameters('planner', [Parameter('speed_mps', value=1.6)])
@@ -248,6 +262,49 @@ def test_an_observation_that_arrives_while_a_plan_runs_is_merged_before_it_is_pu
     swept = np.zeros_like(unswept)
     swept[rest[:, 1], rest[:, 0]] = True
     assert not (unswept & ~swept).any()
+    assert planner.alive() and 'Traceback' not in planner.log()
+    assert planner.stop(signal.SIGINT) == 0
+
+
+def test_land_seen_beside_the_route_but_near_the_sailed_path_ahead_gets_the_rest_replanned(
+        graph, tmp_path):
+    # The test node is the boat: it has swept the route's first cells, and reports land on one
+    # of them beside the path ahead, nearer it than the clearance.  No cell left to sweep is
+    # lost to that land; the sailed path's curve passes it.
+    lake = generate_lake(40, 30, 7)
+    planner, paths = planner_of(graph, lake, tmp_path, 'sailed', 60)
+    points = np.array([[p.pose.position.x, p.pose.position.y] for p in paths[0].poses])
+    # The planner's route, planned here the same way: its cells are not published.
+    plan = plan_and_sail(lake, 0.0, 'cell_boustrophedon', lambda grid_map: None)
+    assert np.allclose(plan.sailed.poses[:, :2], points)
+    cells = plan.route.cells
+    swept = len(cells) // 2
+    counts = np.zeros(lake.occupancy.shape, dtype=np.int64)
+    counts[cells[:swept, 1], cells[:swept, 0]] = 1
+    boat_xy = tuple(cell_centres(cells[swept - 1:swept], lake)[0])
+    observed = np.full(lake.occupancy.shape, -1, dtype=np.int8)
+    found = None
+    for x, y in cells[:swept - 2].tolist():
+        observed[y, x] = 100
+        if remainder_for_observation(
+                lake, observed, 0.0, 0, None, cells, counts, boat_xy, 'cell_boustrophedon', 8,
+                path_points=points).reason.startswith('land near the path'):
+            found = (x, y)
+            break
+        observed[y, x] = -1
+    assert found is not None  # the lake was chosen for such a cell
+    stamp = report_as_the_boat(graph, lake, counts, boat_xy)
+    graph.node.create_publisher(OccupancyGrid, '/coverage/observed_map', LATCHED_QOS).publish(
+        lake_map_to_occupancy_grid(LakeMap(observed, lake.resolution, lake.origin), 'map',
+                                   stamp))
+    planner.wait_for_log(r'replanned the rest \(land near the path: ', timeout=60)
+    assert graph.spin_until(lambda: len(paths) > 1, 30)
+    # The rest keeps the clearance from the land as now known, along its whole path.
+    rest = np.array([[p.pose.position.x, p.pose.position.y] for p in paths[-1].poses])
+    known = lake.water.copy()
+    known[found[1], found[0]] = False
+    assert LandClearance(known, lake.resolution).clear(rest, 0.5)
+    assert not LandClearance(known, lake.resolution).clear(points, 0.5)
     assert planner.alive() and 'Traceback' not in planner.log()
     assert planner.stop(signal.SIGINT) == 0
 
