@@ -340,7 +340,7 @@ def test_the_kinematic_boat_keeps_its_hull_off_the_truths_land_and_finishes(grap
     assert re.search(r'the rest sails right round \d+ shores \(shore_pass\): those the boat '
                      'has not met yet', planner.log()), planner.log()[-3000:]
     assert len(done) >= 2 and 'stopped: the next step would bring its hull' in done[0]
-    # The rests start at a cell near the boat: it sails there, and never jumps.
+    # The rests start at a cell near the boat: it sails there by a straight leg, as it says.
     assert re.search(r'sailing a new path of \d+ poses, joined by a straight leg of [\d.]+ m '
                      'from where the boat is', boat.log()), boat.log()[-3000:]
     coverage = float(re.search(r'coverage ([\d.]+)%', done[-1]).group(1))
