@@ -25,6 +25,23 @@ def cell_centre(x, y, lake_map):
             origin_y + sin_yaw * grid_x + cos_yaw * grid_y)
 
 
+def feet_on_segments(point, starts, ends):
+    """
+    Return the nearest point of each segment to ``point``, and its distance: (K, 2), (K,).
+
+    The segments run from ``starts`` to ``ends`` (K, 2); a segment of no length has its start
+    for the nearest point.  Any one frame, metres.
+    """
+    point = np.asarray(point, dtype=np.float64)
+    starts = np.asarray(starts, dtype=np.float64).reshape(-1, 2)
+    pieces = np.asarray(ends, dtype=np.float64).reshape(-1, 2) - starts
+    squared = (pieces * pieces).sum(axis=1)
+    along = np.divide(((point - starts) * pieces).sum(axis=1), squared,
+                      out=np.zeros(len(pieces)), where=squared > 0)
+    feet = starts + np.clip(along, 0.0, 1.0)[:, None] * pieces
+    return feet, np.hypot(*(feet - point).T)
+
+
 def map_point_to_grid(x, y, origin):
     """Return the grid metres (x, y) of one map-frame point: ``map_to_grid`` of one."""
     origin_x, origin_y, yaw = origin

@@ -31,8 +31,8 @@ from typing import NamedTuple
 from lake_coverage.boat_model import estimated_time_s
 from lake_coverage.coverage_grid import build_coverage_grid
 from lake_coverage.errors import PlanningInputError
-from lake_coverage.geometry import (cell_centre, cell_centres, map_to_grid, points_to_cells,
-                                    travel_headings)
+from lake_coverage.geometry import (cell_centre, cell_centres, feet_on_segments, map_to_grid,
+                                    points_to_cells, travel_headings)
 from lake_coverage.lanes import aligned_map, aligned_start
 from lake_coverage.planners import get_planner
 from lake_coverage.preparation import prepare_problem, reachable_from
@@ -552,13 +552,7 @@ def path_ahead(points, boat_xy, tool_width_m):
     points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     if len(points) < 2:
         return points
-    boat = np.asarray(boat_xy, dtype=np.float64)
-    starts, pieces = points[:-1], np.diff(points, axis=0)
-    squared = (pieces * pieces).sum(axis=1)
-    along = np.divide(((boat - starts) * pieces).sum(axis=1), squared,
-                      out=np.zeros(len(pieces)), where=squared > 0)
-    feet = starts + np.clip(along, 0.0, 1.0)[:, None] * pieces
-    distances = np.hypot(*(feet - boat).T)
+    feet, distances = feet_on_segments(boat_xy, points[:-1], points[1:])
     on = int(np.flatnonzero(distances <= distances.min() + 0.5 * tool_width_m)[0])
     return np.vstack([feet[on:on + 1], points[on + 1:]])
 

@@ -53,7 +53,7 @@ from lake_coverage.arrays import ragged_ranges
 from lake_coverage.boat_model import piece_lengths_and_turns, piece_times, pivot_pieces
 from lake_coverage.boat_model import STRAIGHT_TURN_RAD, time_floor_s, turn_radii_m
 from lake_coverage.errors import LakeCoverageError
-from lake_coverage.geometry import wrap_angle
+from lake_coverage.geometry import feet_on_segments, wrap_angle
 from lake_coverage.lanes import map_water, water_polygon
 from lake_coverage.preparation import reachable_from
 from lake_coverage.route import measure_route, merge_consecutive_duplicates, waypoints_of
@@ -571,14 +571,9 @@ def _legs_off_cells(corners, poses, navigable, cell_m):
         return []
     failed = pieces[~on_navigable_cells(list(pieces), navigable, cell_m)]
     legs = set()
-    starts, ends = corners[:-1], corners[1:]
-    along = ends - starts
-    spans = np.maximum((along ** 2).sum(axis=1), _SLACK_M)
     for piece in failed:
-        middle = piece.mean(axis=0)
         # The leg the piece lies on: the nearest to its middle.
-        fraction = np.clip(((middle - starts) * along).sum(axis=1) / spans, 0.0, 1.0)
-        distances = np.hypot(*(starts + fraction[:, None] * along - middle).T)
+        _, distances = feet_on_segments(piece.mean(axis=0), corners[:-1], corners[1:])
         legs.add(int(np.argmin(distances)))
     return sorted(legs)
 
@@ -1213,7 +1208,6 @@ class _PathBuilder:
                 self.pivots += last - first + 1
                 self._pivoted[first:last + 1] = turn is None
             self.chosen_pivots += turn is _CHOSEN_PIVOT
-            self.sweeping_pivots += turn is _SWEEPING_PIVOT
         return self._poses(groups, turns, headings)
 
     def _poses(self, groups, turns, headings):
