@@ -58,6 +58,9 @@ boat:
     # Minimum turning radius (m; .nan: half the tool width) and highest turn rate (deg/s).
     turn_radius_m: .nan
     yaw_rate_dps: 30.0
+    # false: the kinematic boat cannot turn on the spot: it joins a new path on a Dubins curve,
+    # and warns where the path's own pivots make it turn on the spot all the same.
+    can_pivot: true
     # Hull width kept off land, metres; 0.0: the coverage grid's cell.
     hull_width_m: 0.0
     # Steady water current over the ground, m/s, along the map's x and y axes.

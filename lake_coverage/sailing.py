@@ -1416,6 +1416,18 @@ class _MovedDubinsCurves:
         return np.split(poses, np.cumsum(counts)[:-1])
 
 
+def dubins_poses(radius, begin, end, spacing):
+    """
+    Return poses (K x 3) along the shortest Dubins curve of ``radius`` from ``begin`` to ``end``.
+
+    :param begin: (x, y, yaw) and ``end`` the same, metres and radians; the curve's first and
+        last poses are exactly these.
+    :param spacing: the most the poses are apart along the curve, metres.
+    """
+    return _dubins(ompl_base.DubinsStateSpace(float(radius)), begin[:2], begin[2], end[:2],
+                   end[2], spacing)
+
+
 def _dubins(space, begin, heading_in, end, heading_out, spacing, on_cells=None):
     """
     Return poses along the shortest path of OMPL's Dubins ``space`` (its turning radius).

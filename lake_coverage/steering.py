@@ -43,6 +43,11 @@ HEADING_GAIN = 2.0
 STOPPING_S = 2.0
 #: On a pose (a pivot, the path's end) within this many metres of it.
 ARRIVED_M = 1e-3
+#: A boat with no clear way to a new path's first pose tries points along the path up to
+#: this many turning radii (or tool widths, if more) beyond the join distance ...
+JOIN_ALONG_RADII = 4.0
+#: ... this many of them at most.
+JOIN_TRIES = 16
 
 
 class SteeringBoat(VisitCounts):
@@ -84,16 +89,25 @@ class SteeringBoat(VisitCounts):
         self._clear_for_m = 0.0
         self._given = np.zeros((0, 2))
         self.leg_m = None
+        self.jump_m = 0.0
+        self._pivot_counted = None
+        #: Where (x, y, map frame) the boat turned on the spot at a pivot of its paths though
+        #: its model cannot pivot (``can_pivot`` false): the path has no other manoeuvre there.
+        self.pivots_it_cannot_make = []
 
     def start_path(self, poses, join_within_m=0.0):
         """
         Begin following ``poses`` (N x 3: x, y, yaw, map frame).
 
         A boat that has followed a path already, and is no further than ``join_within_m``
-        from the first pose by a straight leg that keeps its hull off land
-        (``leg_clearance_m``), sails there from where it is: it turns on the spot to the leg,
-        sails it, and turns to the first pose's heading (a planner starts the rest of a path
-        at a cell near the boat, not at it).  Otherwise it starts on the first pose.
+        from the first pose, sails there from where it is (a planner starts the rest of a path
+        at a cell near the boat, not at it), by a way that keeps its hull off land
+        (``polyline_clearance_m``).  A boat that can pivot turns on the spot to a straight leg,
+        sails it, and turns to the first pose's heading.  One that cannot (``can_pivot``
+        false) sails the shortest Dubins curve of the radius it holds in its current.  Where
+        no such way reaches the first pose, it tries points a little further along the path
+        (``_join``), and leaves out the path before the one it joins at.  Where none is clear
+        either, it is put on the first pose, and ``jump_m`` says how far.
 
         :raises ValueError: when the path is empty or has poses that are not finite.
         """
@@ -102,21 +116,31 @@ class SteeringBoat(VisitCounts):
             raise ValueError('the path has no poses')
         if not np.isfinite(poses).all():
             raise ValueError('the path has poses that are not finite numbers')
-        joined = self._leg_to(poses[0], join_within_m) if len(self._points) else None
+        sailed_before = len(self._points) > 0
+        was = (self.x, self.y)
+        joined = self._join(poses, join_within_m) if sailed_before else None
         self._given = poses[:, :2].copy()
-        #: The length of the leg it joins this path by, metres (0: it only turns on the spot
+        #: The length of the way it joins this path by, metres (0: it only turns on the spot
         #: to the first heading), or None: it starts on the first pose.
         self.leg_m = None
+        #: How far along the path the way meets it, metres (0: on its first pose).
+        self.joined_along_m = 0.0
         if joined is not None:
-            self.leg_m = math.hypot(*(joined[-1, :2] - joined[0, :2]))
-            poses = np.vstack([joined, poses])
+            way, after, self.joined_along_m = joined
+            self.leg_m = float(np.hypot(*np.diff(way[:, :2], axis=0).T).sum())
+            poses = np.vstack([way, after])
         self._points, self._yaws = poses[:, :2].copy(), poses[:, 2].copy()
         self._lengths = np.hypot(*np.diff(self._points, axis=0).T) if len(poses) > 1 else \
             np.zeros(0)
         self.x, self.y, self.yaw = (float(value) for value in poses[0])
+        #: How far the boat was put to start this path, metres: a boat that had sailed and
+        #: found no clear way to join it (0 when it joined, or for its first path).
+        self.jump_m = math.hypot(self.x - was[0], self.y - was[1]) \
+            if sailed_before and joined is None else 0.0
         self.speed = 0.0
         self._piece = 0
         self._clear_for_m = 0.0
+        self._pivot_counted = None
         self.stopped = None
         self.finished = len(poses) == 1
         self.track = [(self.x, self.y, self.yaw)]
@@ -127,43 +151,115 @@ class SteeringBoat(VisitCounts):
                               else np.zeros_like(self.reachable))
         self._sweep(self.x, self.y, self.yaw)
 
-    def _leg_to(self, pose, join_within_m):
+    def _join(self, poses, join_within_m):
         """
-        Return the poses (K x 3) from the boat to ``pose``'s position, or None to start there.
+        Return (way, the path after it, metres along the path), or None to start on its first pose.
 
-        Zero-length pieces are pivots: to the leg's heading, and at its end to ``pose``'s.
+        ``way`` (K x 3) runs from the boat onto the path and ends on it.  The first pose must be
+        within ``join_within_m``.  The way goes to it where one is clear (``_way_to``), else to
+        the first of a few points further along the path that one reaches
+        (``_join_points``): the boat then leaves out the path before that point.
         """
+        if math.hypot(poses[0, 0] - self.x, poses[0, 1] - self.y) > join_within_m:
+            return None
+        for pose, after, along in self._join_points(poses, join_within_m):
+            way = self._way_to(pose)
+            if way is not None:
+                return way, poses[after:], along
+        return None
+
+    def _join_points(self, poses, join_within_m):
+        """
+        Yield (pose, index of the next pose, metres along) of the points the boat may join at.
+
+        The first pose, then points on the path's pieces every ``reach / JOIN_TRIES`` (at least
+        a quarter of the tool width) up to ``reach`` along it: ``join_within_m`` and
+        ``JOIN_ALONG_RADII`` turning radii (or tool widths, if more).  Each has its piece's
+        heading.
+        """
+        yield poses[0], 1, 0.0
+        reach = join_within_m + JOIN_ALONG_RADII * max(self.model.turn_radius_m,
+                                                       self.tool_width_m)
+        spacing = max(reach / JOIN_TRIES, 0.25 * self.tool_width_m)
+        lengths = np.hypot(*np.diff(poses[:, :2], axis=0).T)
+        begun = 0.0
+        for index, length in enumerate(lengths):
+            if begun >= reach:
+                return
+            if length < 1e-9:
+                continue
+            start, end = poses[index, :2], poses[index + 1, :2]
+            heading = math.atan2(end[1] - start[1], end[0] - start[0])
+            # Points on this piece at multiples of the spacing along the path.
+            first = math.floor(begun / spacing) + 1
+            for along in np.arange(first, math.floor((begun + length) / spacing) + 1) * spacing:
+                if along > reach:
+                    return
+                x, y = start + (end - start) * ((along - begun) / length)
+                yield np.array([x, y, heading]), index + 1, float(along)
+            begun += length
+
+    def _way_to(self, pose):
+        """
+        Return the poses (K x 3) from the boat to ``pose``, ending on it, or None if none is clear.
+
+        For a boat that can pivot, a straight leg: zero-length pieces are pivots, to the leg's
+        heading and at its end to ``pose``'s.  For one that cannot, a Dubins curve
+        (``_curve_to``).
+        """
+        if not self.model.can_pivot:
+            return self._curve_to(pose)
         here = (self.x, self.y, self.yaw)
-        gap = math.hypot(pose[0] - self.x, pose[1] - self.y)
-        if gap > join_within_m:
-            return None
-        if gap < 1e-9:
-            return np.array([here])
-        if self.leg_clearance_m(here[:2], pose[:2]) < self.half_hull_m - 1e-9:
-            return None
+        if math.hypot(pose[0] - self.x, pose[1] - self.y) < 1e-9:
+            return np.array([here, (self.x, self.y, pose[2])])
         heading = math.atan2(pose[1] - self.y, pose[0] - self.x)
-        return np.array([here, (self.x, self.y, heading), (pose[0], pose[1], heading)])
+        leg = np.array([here, (self.x, self.y, heading), (pose[0], pose[1], heading), pose])
+        if self.polyline_clearance_m(leg[:, :2]) < self.half_hull_m - 1e-9:
+            return None
+        return leg
 
-    def leg_clearance_m(self, start, end):
+    def _curve_to(self, pose):
         """
-        Return the distance from the segment ``start`` to ``end`` to land or the map's edge.
+        Return the shortest Dubins curve (K x 3) from the boat to ``pose``, or None if not clear.
 
-        Exact, to the squares of the land cells (map-frame metres in and out).  Land further
-        than the hull's half width is not measured: the distance is then at least that.
+        Its radius is the tightest the boat holds in its current
+        (``boat_model.path_turn_radius_in_m``), and its poses are at most a quarter of the tool
+        width apart, as the sailed path's are.
+        """
+        from lake_coverage.sailing import dubins_poses
+        here = (self.x, self.y, self.yaw)
+        if math.hypot(pose[0] - self.x, pose[1] - self.y) < 1e-9 and \
+                abs(wrap_angle(pose[2] - self.yaw)) < 1e-9:
+            return np.array([here])
+        radius = path_turn_radius_in_m(self.model, math.hypot(*self.current))
+        if not math.isfinite(radius):
+            return None
+        curve = dubins_poses(radius, here, pose, 0.25 * self.tool_width_m)
+        if self.polyline_clearance_m(curve[:, :2]) < self.half_hull_m - 1e-9:
+            return None
+        return curve
+
+    def polyline_clearance_m(self, points):
+        """
+        Return the distance from the polyline through ``points`` to land or the map's edge.
+
+        Exact, to the squares of the land cells (map-frame metres in and out; K x 2, K >= 1).
+        Land further than the hull's half width is not measured: the distance is then at
+        least that.
         """
         land = self.land_map
         resolution = land.resolution
-        ends = map_to_grid([start, end], land.origin)
+        local = map_to_grid(np.asarray(points, dtype=np.float64).reshape(-1, 2), land.origin)
         height, width = land.occupancy.shape
-        # The map's edge: a convex box, so nearest the segment at one of its ends.
-        edge = np.minimum(np.minimum(ends[:, 0], ends[:, 1]),
-                          np.minimum(width * resolution - ends[:, 0],
-                                     height * resolution - ends[:, 1])).min()
+        # The map's edge: a convex box, so nearest the polyline at one of its points.
+        edge = np.minimum(np.minimum(local[:, 0], local[:, 1]),
+                          np.minimum(width * resolution - local[:, 0],
+                                     height * resolution - local[:, 1])).min()
         if edge <= 0:
             return 0.0
         reach = int(math.ceil(self.half_hull_m / resolution)) + 1
-        low = np.floor(ends.min(axis=0) / resolution).astype(int) - reach
-        high = np.floor(ends.max(axis=0) / resolution).astype(int) + reach + 1
+        low = np.floor(local.min(axis=0) / resolution).astype(int) - reach
+        high = np.floor(local.max(axis=0) / resolution).astype(int) + reach + 1
         rows = slice(max(low[1], 0), min(high[1], height))
         columns = slice(max(low[0], 0), min(high[0], width))
         ys, xs = np.nonzero(~land.water[rows, columns])
@@ -172,8 +268,14 @@ class SteeringBoat(VisitCounts):
             return float(min(edge, far))
         xs, ys = (xs + columns.start) * resolution, (ys + rows.start) * resolution
         squares = shapely.box(xs, ys, xs + resolution, ys + resolution)
-        nearest = shapely.distance(shapely.LineString(ends), squares).min()
+        line = shapely.LineString(local) if len(local) > 1 else shapely.Point(local[0])
+        nearest = shapely.distance(line, squares).min()
         return float(min(edge, nearest, far))
+
+    @property
+    def leg_curved(self):
+        """Tell whether the boat joined its path on a curve (it cannot pivot), not a leg."""
+        return not self.model.can_pivot and bool(self.leg_m)
 
     def turns_too_tight(self, poses):
         """
@@ -211,6 +313,11 @@ class SteeringBoat(VisitCounts):
     def summary(self):
         """Return one line: coverage, repetition, distance, time, cross-track error, stop."""
         state = f'; stopped: {self.stopped}' if self.stopped else ''
+        unable = len(self.pivots_it_cannot_make)
+        if unable:
+            state = (f'; turned on the spot at {unable} pivot{"s" * (unable != 1)} of its '
+                     'paths, which a boat that cannot pivot (can_pivot false) must turn some '
+                     'other way') + state
         return (f'coverage {self.progress():.1%} of the reachable cells of '
                 f'{self.grid.resolution:g} m (from the tool footprint), repetition rate '
                 f'{self.repetition_rate():.1%}, sailed {self.distance_m:.1f} m in '
@@ -241,6 +348,11 @@ class SteeringBoat(VisitCounts):
             return
         pivot = self._pivot_here()
         if pivot is not None:
+            if not self.model.can_pivot and self._pivot_counted != self._piece:
+                # The path's pivots where no curve fits: turned on the spot all the same, and
+                # counted, since the boat it stands for must turn there some other way.
+                self._pivot_counted = self._piece
+                self.pivots_it_cannot_make.append((self.x, self.y))
             self._turn_on_the_spot(pivot, dt)
             return
         course, ground_speed = self._guidance(dt)
@@ -523,6 +635,8 @@ class SteeringReport:
     :ivar swept_coverage: the share of the sweepable water its tool swept along its track.
     :ivar coverage, repetition_rate: of the coverage cells, visits counted from the tool's
         footprint.
+    :ivar pivots_it_cannot_make: the path's pivots it turned on the spot at though its model
+        cannot pivot (``SteeringBoat.pivots_it_cannot_make``); 0 for a boat that can.
     """
 
     current: tuple
@@ -535,6 +649,7 @@ class SteeringReport:
     swept_coverage: float
     coverage: float
     repetition_rate: float
+    pivots_it_cannot_make: int = 0
 
     def as_dict(self):
         """Return the figures as a plain dictionary, for JSON."""
@@ -564,7 +679,6 @@ def steer(route, lake_map, sailed, current=(0.0, 0.0)):
     :param current: (cx, cy), m/s over the ground.
     :raises PlanningInputError: for a current that is not two finite numbers.
     """
-    from lake_coverage.sailing import LandClearance, swept_area, sweepable_water
     current = checked_current(current)
     boat = route.grid.boat
     steering = SteeringBoat(route.grid.lake_map, lake_map, sailed.model, boat.tool_width_m,
@@ -575,15 +689,8 @@ def steer(route, lake_map, sailed, current=(0.0, 0.0)):
     steering.advance(10.0 * sailed.estimated_time_s + 60.0)
     if not steering.finished:
         steering.stopped = 'it did not reach the end in ten times the estimated time'
-    track = np.array(steering.track)
-    # The swept area in the coverage grid's frame, the clearance in the map's.
-    grid_origin = route.grid.lake_map.origin
-    on_grid = np.column_stack([map_to_grid(track[:, :2], grid_origin),
-                               track[:, 2] - grid_origin[2]])
-    water = sweepable_water(route.grid.navigable, route.start, boat.tool_width_m)
-    swept, _ = swept_area(on_grid, boat.tool_width_m, water)
-    land = LandClearance(lake_map.water, lake_map.resolution, lake_map.shore)
-    local = map_to_grid(track[:, :2], lake_map.origin)
+    swept, sweepable, lowest = track_figures(np.array(steering.track), route.grid, route.start,
+                                             lake_map)
     return SteeringReport(
         current=tuple(float(value) for value in current),
         finished=steering.stopped is None,
@@ -591,7 +698,28 @@ def steer(route, lake_map, sailed, current=(0.0, 0.0)):
         time_s=steering.time_s,
         max_cross_track_m=steering.max_cross_track_m,
         rms_cross_track_m=steering.rms_cross_track_m,
-        lowest_clearance_m=float(land.distances(local).min()),
-        swept_coverage=swept / water.area if water.area else 0.0,
+        lowest_clearance_m=lowest,
+        swept_coverage=swept / sweepable if sweepable else 0.0,
         coverage=steering.progress(),
-        repetition_rate=steering.repetition_rate())
+        repetition_rate=steering.repetition_rate(),
+        pivots_it_cannot_make=len(steering.pivots_it_cannot_make))
+
+
+def track_figures(track, grid, start, lake_map):
+    """
+    Return (swept m2, sweepable m2, lowest clearance m) of a boat's track (N x 3, map frame).
+
+    :param grid: the CoverageGrid whose navigable cells reachable from ``start`` (a coverage
+        cell) are the sweepable water; the swept area is measured in its frame.
+    :param lake_map: the LakeMap whose land the clearance is measured to: exact distances to
+        its land squares, the map's edge and its shore.
+    """
+    from lake_coverage.sailing import LandClearance, swept_area, sweepable_water
+    grid_origin = grid.lake_map.origin
+    on_grid = np.column_stack([map_to_grid(track[:, :2], grid_origin),
+                               track[:, 2] - grid_origin[2]])
+    water = sweepable_water(grid.navigable, start, grid.boat.tool_width_m)
+    swept, _ = swept_area(on_grid, grid.boat.tool_width_m, water)
+    land = LandClearance(lake_map.water, lake_map.resolution, lake_map.shore)
+    lowest = float(land.distances(map_to_grid(track[:, :2], lake_map.origin)).min())
+    return swept, float(water.area), lowest

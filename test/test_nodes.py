@@ -248,6 +248,31 @@ def test_the_kinematic_boat_sails_a_lake_in_a_current_off_land_and_reports_its_e
                        'planned without the current')
 
 
+def test_a_kinematic_boat_that_cannot_pivot_says_where_the_path_made_it_turn_on_the_spot(graph):
+    graph.start('map_server', '-p', f'yaml_filename:={DEMO_LAKE_YAML}')
+    planner = graph.start('planner', '-p', 'tool_width_m:=6.0', '-p', 'hull_width_m:=4.0',
+                          '-p', 'safety_margin_m:=2.0', '-p', 'turn_radius_m:=6.0',
+                          '-p', 'path_mode:=sailed', '-p', 'can_pivot:=false')
+    boat = graph.start('boat', '-p', 'steer:=true', '-p', 'hull_width_m:=4.0',
+                       '-p', 'turn_radius_m:=6.0', '-p', 'can_pivot:=false',
+                       '-p', 'time_scale:=5000.0')
+    count, x, y = planner.wait_for_log(
+        r'the sailed path pivots at (\d+) corners where no curve fits.*the first at '
+        r'\(([-\d.]+), ([-\d.]+)\) m', timeout=120)
+    done = boat.wait_for_log(r'path done: .*', timeout=240)
+    assert 'stopped' not in done
+    # The boat turned on the spot at every one of the planner's pivots, and warned at each,
+    # the first where the planner said.
+    assert int(count) > 0
+    assert f'turned on the spot at {count} pivots of its paths' in done
+    warnings = re.findall(r'\[WARN\].*turned on the spot at \(([-\d.]+), ([-\d.]+)\), a pivot',
+                          boat.log())
+    assert len(warnings) == int(count) and warnings[0] == (x, y)
+    record_reliability('boat: kinematic, cannot pivot', 1,
+                       "turns on the spot at the path's pivots where no curve fits, and warns "
+                       'at each')
+
+
 def publish_map(graph, lake_map, frame_id='map'):
     publisher = graph.node.create_publisher(OccupancyGrid, '/map', LATCHED_QOS)
     publisher.publish(lake_map_to_occupancy_grid(lake_map, frame_id,

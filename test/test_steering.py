@@ -58,6 +58,7 @@ def test_a_new_path_near_the_boat_is_joined_by_a_leg_from_where_it_is():
     rest = [[10.5, 4.5, math.pi], [2.5, 4.5, math.pi]]
     boat.start_path(rest, join_within_m=3.0)
     assert boat.is_current_path(np.array(rest)[:, :2]) and boat.leg_m == pytest.approx(2.0)
+    assert boat.jump_m == 0.0
     assert boat.advance(1000.0) and boat.stopped is None
     assert (boat.x, boat.y) == pytest.approx((2.5, 4.5), abs=1e-3)
     # It turned on the spot to the leg (90 degrees), sailed its 2 m, turned again and sailed
@@ -82,20 +83,113 @@ def test_a_new_path_behind_land_or_too_far_starts_on_its_first_pose():
         boat = boat_on(lake)
         boat.start_path([[2.5, 1.5, 0.0], [10.5, 1.5, 0.0]])
         assert boat.advance(1000.0)
+        assert boat.jump_m == 0.0  # its first path: nothing to join
         boat.start_path([[10.5, 1.5 + gap, math.pi], [2.5, 1.5 + gap, math.pi]], join_within_m)
         assert boat.track[0] == (10.5, 1.5 + gap, math.pi) and boat.leg_m is None
+        # It was put there, and says how far.
+        assert boat.jump_m == pytest.approx(gap, abs=1e-3)
 
 
-def test_a_legs_clearance_is_the_exact_distance_to_the_land_squares_and_the_edge():
+def test_a_polylines_clearance_is_the_exact_distance_to_the_land_squares_and_the_edge():
     lake = open_lake(20, 8)
     lake.occupancy[0, 10] = 100  # the square [10, 11] x [0, 1]
     boat = boat_on(lake, hull=6.0)
-    assert boat.leg_clearance_m((2.5, 3.5), (17.5, 3.5)) == pytest.approx(2.5)  # over it
-    assert boat.leg_clearance_m((4.0, 5.0), (8.0, 3.0)) == pytest.approx(math.hypot(2.0, 2.0))
+    assert boat.polyline_clearance_m([(2.5, 3.5), (17.5, 3.5)]) == pytest.approx(2.5)  # over it
+    assert boat.polyline_clearance_m([(4.0, 5.0), (8.0, 3.0)]) == \
+        pytest.approx(math.hypot(2.0, 2.0))
     # Land and edge further than half the hull (3 m) are measured as that far.
-    assert boat.leg_clearance_m((5.0, 4.0), (8.0, 4.0)) == pytest.approx(3.0)
-    assert boat.leg_clearance_m((2.0, 7.5), (3.0, 7.5)) == pytest.approx(0.5)  # the edge
-    assert boat.leg_clearance_m((2.0, 8.5), (3.0, 7.5)) == 0.0
+    assert boat.polyline_clearance_m([(5.0, 4.0), (8.0, 4.0)]) == pytest.approx(3.0)
+    assert boat.polyline_clearance_m([(2.0, 7.5), (3.0, 7.5)]) == pytest.approx(0.5)  # the edge
+    assert boat.polyline_clearance_m([(2.0, 8.5), (3.0, 7.5)]) == 0.0
+    # Every piece counts: the second comes within 1.5 m of the square, the first 2.5 m.
+    assert boat.polyline_clearance_m([(8.0, 3.5), (12.0, 3.5), (12.0, 2.0)]) == \
+        pytest.approx(math.hypot(1.0, 1.0))
+    assert boat.polyline_clearance_m([(10.5, 2.5)]) == pytest.approx(1.5)  # one point
+
+
+def test_a_boat_that_cannot_pivot_joins_a_new_path_on_a_dubins_curve():
+    model = BoatModel(1.5, 1.0, 30.0, can_pivot=False)
+    boat = boat_on(open_lake(20, 8), model=model)
+    boat.start_path([[2.5, 2.5, 0.0], [10.5, 2.5, 0.0]])
+    assert boat.advance(1000.0)
+    before = boat.time_s
+    # The rest begins 2 m to the left, heading back: a half circle of the 1 m radius, in
+    # ceil(pi / 0.25) = 13 chords (poses a quarter of the tool apart at most).
+    boat.start_path([[10.5, 4.5, math.pi], [2.5, 4.5, math.pi]], join_within_m=3.0)
+    assert boat.leg_curved and boat.leg_m == pytest.approx(26 * math.sin(math.pi / 26))
+    assert boat.advance(1000.0) and boat.stopped is None
+    assert (boat.x, boat.y) == pytest.approx((2.5, 4.5), abs=1e-3)
+    track = np.array(boat.track)
+    steps = np.hypot(*np.diff(track[:, :2], axis=0).T)
+    turns = np.abs(np.angle(np.exp(1j * np.diff(track[:, 2]))))
+    # It never turned on the spot, never tighter than its radius, and its track never jumps.
+    assert steps.max() < 0.2 and (steps[turns > 1e-9] > 1e-6).all()
+    assert (turns <= steps / 1.0 + 1e-9).all()
+    # It stayed near the half circle about (10.5, 3.5) (at its radius it runs a little wide),
+    # or on the lane after it.
+    distances = np.hypot(track[:, 0] - 10.5, track[:, 1] - 3.5)
+    on_curve = (track[:, 0] >= 10.5 - 1e-6) & (np.abs(distances - 1.0) < 0.1)
+    assert (on_curve | np.isclose(track[:, 1], 4.5, atol=0.1)).all()
+    assert boat.max_cross_track_m < 0.1
+    # The half circle is 3.14 m at most the yaw rate times the radius (0.52 m/s): 6 s or more.
+    assert boat.time_s - before > math.pi / (math.radians(30.0) * 1.0) + 8.0 / 1.5
+    assert boat.pivots_it_cannot_make == []
+
+
+def test_a_boat_that_cannot_pivot_does_not_join_a_path_its_curve_would_take_onto_land():
+    lake = open_lake(20, 8)
+    lake.occupancy[2:5, 11:] = 100  # land where the half circle would swing out
+    for can_pivot in (False, True):
+        boat = boat_on(lake, model=BoatModel(1.5, 1.0, 30.0, can_pivot=can_pivot), hull=0.5)
+        boat.start_path([[2.5, 2.5, 0.0], [10.5, 2.5, 0.0]])
+        assert boat.advance(1000.0)
+        boat.start_path([[10.5, 4.5, math.pi], [2.5, 4.5, math.pi]], join_within_m=3.0)
+        if can_pivot:
+            # The straight leg up x = 10.5 keeps 0.5 m from that land: a boat that pivots joins.
+            assert boat.leg_m == pytest.approx(2.0) and not boat.leg_curved
+        else:
+            assert boat.leg_m is None and boat.track[0] == (10.5, 4.5, math.pi)
+
+
+def test_a_boat_that_cannot_pivot_joins_further_along_a_path_whose_first_pose_it_cannot_reach():
+    # A channel 2 m wide (y from 2 to 4); the hull's half, 0.25 m, leaves the centre 1.5 m.
+    lake = open_lake(20, 6)
+    lake.occupancy[[0, 1, 4, 5], :] = 100
+    boat = boat_on(lake, model=BoatModel(1.5, 1.0, 30.0, can_pivot=False), hull=0.5)
+    boat.start_path([[17.5, 2.5, math.pi], [10.5, 2.5, math.pi]])
+    assert boat.advance(1000.0)
+    # The rest starts half a metre to the side, the same way: no Dubins curve of radius 1 m
+    # reaches that pose in 2 m of water, but an S-bend reaches the lane 1.32 m on or more.
+    boat.start_path([[10.5, 3.0, math.pi], [2.5, 3.0, math.pi]], join_within_m=3.0)
+    assert boat.leg_curved and boat.jump_m == 0.0
+    assert 2.0 * math.sqrt(1.0 - 0.75 ** 2) <= boat.joined_along_m <= 3.0 + 4.0
+    assert boat.advance(1000.0) and boat.stopped is None
+    assert (boat.x, boat.y) == pytest.approx((2.5, 3.0), abs=1e-3)
+    track = np.array(boat.track)
+    assert np.hypot(*np.diff(track[:, :2], axis=0).T).max() < 0.2
+    assert boat.polyline_clearance_m(track[:, :2]) >= 0.25
+    # Where it cannot reach the path at all (land 0.8 m ahead of a boat that must come
+    # about), it is put on the first pose, and says how far.
+    lake.occupancy[:, 12:] = 100
+    boat = boat_on(lake, model=BoatModel(1.5, 1.0, 30.0, can_pivot=False), hull=0.5)
+    boat.start_path([[2.5, 2.5, 0.0], [10.5, 2.5, 0.0]])
+    assert boat.advance(1000.0)
+    boat.start_path([[10.5, 3.0, math.pi], [2.5, 3.0, math.pi]], join_within_m=3.0)
+    assert boat.leg_m is None and boat.jump_m == pytest.approx(0.5, abs=1e-3)
+
+
+def test_a_boat_that_cannot_pivot_says_where_the_path_made_it_turn_on_the_spot():
+    path = [[1.5, 1.5, 0.0], [6.5, 1.5, 0.0], [6.5, 1.5, math.pi / 2], [6.5, 4.5, math.pi / 2]]
+    boat = boat_on(open_lake(10, 6), model=BoatModel(1.5, 1.0, 30.0, can_pivot=False))
+    boat.start_path(path)
+    assert boat.advance(1000.0) and boat.stopped is None
+    assert boat.pivots_it_cannot_make == [pytest.approx((6.5, 1.5), abs=1e-3)]
+    assert 'turned on the spot at 1 pivot of its paths' in boat.summary()
+    # A boat that can pivot turns there as the path says, and nothing is said.
+    able = boat_on(open_lake(10, 6), model=BoatModel(1.5, 1.0, 30.0))
+    able.start_path(path)
+    assert able.advance(1000.0) and able.pivots_it_cannot_make == []
+    assert 'turned on the spot' not in able.summary()
 
 
 def test_a_cross_current_is_crabbed_against_and_the_line_held():

@@ -81,6 +81,9 @@ class Boat(LakeCoverageNode):
         self.declare_parameter('yaw_rate_dps', 30.0, describe(
             'kinematic boat: highest turn rate, degrees per second',
             floating_point_range=[FloatingPointRange(from_value=0.1, to_value=3600.0)]))
+        self.declare_parameter('can_pivot', True, describe(
+            'kinematic boat: whether it can turn on the spot; false: it joins a new path on a '
+            "Dubins curve, and says so where the path's pivots make it turn on the spot"))
         self.declare_parameter('hull_width_m', 0.0, describe(
             "kinematic boat: hull width, metres, kept off land; 0: the grid's cell",
             floating_point_range=[FloatingPointRange(from_value=0.0, to_value=1.0e6)]))
@@ -188,8 +191,10 @@ class Boat(LakeCoverageNode):
         if not self.steer:
             return BoatSimulation(lake_map, self._sweepable(lake_map))
         land = self.sensing.truth if self.sensing is not None else self.grids['map'][0]
-        model = boat_model(*(self.get_parameter(name).value for name in (
-            'speed_mps', 'turn_radius_m', 'yaw_rate_dps'))).resolved(lake_map.resolution)
+        speed, radius, yaw_rate, can_pivot = (self.get_parameter(name).value for name in (
+            'speed_mps', 'turn_radius_m', 'yaw_rate_dps', 'can_pivot'))
+        model = boat_model(speed, radius, yaw_rate, can_pivot=can_pivot).resolved(
+            lake_map.resolution)
         hull = self.get_parameter('hull_width_m').value or lake_map.resolution
         return SteeringBoat(lake_map, land, model, lake_map.resolution, hull,
                             (self.get_parameter('current_x_mps').value,
@@ -340,9 +345,21 @@ class Boat(LakeCoverageNode):
         self._started_wall = time.monotonic()
         self._last_tick = self._started_wall
         leg_m = getattr(self.simulation, 'leg_m', None)
-        joined = f', joined by a straight leg of {leg_m:.1f} m from where the boat is' \
-            if leg_m else ''
+        way = 'a Dubins curve' if getattr(self.simulation, 'leg_curved', False) else \
+            'a straight leg'
+        along_m = getattr(self.simulation, 'joined_along_m', 0.0)
+        joined = f', joined by {way} of {leg_m:.1f} m from where the boat is' if leg_m else ''
+        if joined and along_m > 0:
+            joined += f', {along_m:.1f} m along it (no clear way reaches its first pose)'
         self.get_logger().info(f'sailing a new path of {len(message.poses)} poses{joined}')
+        jump_m = getattr(self.simulation, 'jump_m', 0.0)
+        if jump_m > 0:
+            self.get_logger().warning(
+                f'put the boat on the first pose of the new path, {jump_m:.2f} m from where it '
+                'was: no way there keeps its hull off land'
+                + (' (a Dubins curve, can_pivot false)' if not self.simulation.model.can_pivot
+                   else ' (a straight leg)') + ', or the path starts farther away than a '
+                'rest does')
 
     def _warn_of_tight_turns(self, poses):
         """Say so when the path turns tighter than this boat holds in its current."""
@@ -371,7 +388,13 @@ class Boat(LakeCoverageNode):
         if not simulation.finished:
             seconds = elapsed * self.get_parameter('time_scale').value
             if isinstance(simulation, SteeringBoat):
+                unable_before = len(simulation.pivots_it_cannot_make)
                 simulation.advance(seconds)
+                for x, y in simulation.pivots_it_cannot_make[unable_before:]:
+                    self.get_logger().warning(
+                        f'turned on the spot at ({x:.1f}, {y:.1f}), a pivot of the path where '
+                        'no curve fits: a boat that cannot pivot (can_pivot false) must turn '
+                        'there some other way (reversing, say)')
             else:
                 speed = self.get_parameter('speed_mps').value
                 simulation.advance(self._unblocked_seconds(simulation, seconds, speed, now),
