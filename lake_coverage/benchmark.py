@@ -20,8 +20,9 @@ import time
 
 from lake_coverage.boat_model import BoatModel
 from lake_coverage.bounds import forced_revisits
-from lake_coverage.coverage_grid import build_coverage_grid, require_sweepable
+from lake_coverage.coverage_grid import BoatGeometry, build_coverage_grid, require_sweepable
 from lake_coverage.errors import PlanningInputError
+from lake_coverage.geometry import cell_centres, points_to_cells
 from lake_coverage.lanes import align_lanes
 from lake_coverage.maps import load_map
 from lake_coverage.obstacles import add_obstacles
@@ -31,6 +32,7 @@ from lake_coverage.preparation import default_start, prepare_problem
 from lake_coverage.replanning import sail_with_replanning
 from lake_coverage.sailed_plan import plan_and_sail
 from lake_coverage.sailing import sail_route
+from lake_coverage.steered_sail import steer_with_replanning
 from lake_coverage.synthetic import generate_rough_lake
 
 
@@ -608,31 +610,51 @@ def sail_among_obstacles(lakes, seeds=3, planner=None, boat=None, model=None, pr
     """
     planner = planner or DEFAULT_PLANNER
     sails = []
+    for name, lake_map, start, sensor_m, seed, truth, obstacles in _obstacle_truths(
+            lakes, seeds, lambda lake_map: default_start(lake_map.water), progress):
+        began = time.perf_counter()
+        try:
+            result = sail_with_replanning(lake_map, truth, sensor_m, planner, start=start,
+                                          boat=boat, model=model, lane_angle_deg=0.0)
+        except PlanningInputError as error:
+            if progress is not None:
+                progress(f'{name} seed {seed}: left out: {error}')
+            continue
+        wall_s = time.perf_counter() - began
+        omniscient = plan_coverage(truth, planner, start, boat=boat)
+        sail = ObstacleSail(name, int(lake_map.water.sum()), seed, len(obstacles),
+                            result.report(), [r.latency_s for r in result.replans],
+                            omniscient.metrics.path_length_m, wall_s)
+        sails.append(sail)
+        if progress is not None:
+            progress(f'{name} seed {seed}: {sail.report["coverage"]:.2%} covered, '
+                     f'{sail.report["replans"]} replans, {wall_s:.1f} s')
+    return sails
+
+
+def _obstacle_truths(lakes, seeds, start_of, progress, clear_radius_of=lambda lake_map: None):
+    """
+    Yield (name, lake map, start, sensor range, seed, truth, obstacles) of every sail to make.
+
+    Seed ``s`` puts ``OBSTACLE_COUNTS[s % 3]`` obstacles of ``OBSTACLE_SIZE_M`` into the
+    truth, a disc of ``clear_radius_of(lake_map)`` metres (None: the obstacles' size) round
+    ``start_of(lake_map)`` (a map cell) kept clear; a lake whose start cannot be found
+    (``PlanningInputError``) is left out, and ``progress`` says so.
+    """
     for name, build in lakes:
         lake_map = build()
-        start = default_start(lake_map.water)
+        try:
+            start = start_of(lake_map)
+        except PlanningInputError as error:
+            if progress is not None:
+                progress(f'{name}: left out: {error}')
+            continue
         sensor_m = max(SENSOR_RANGE_M, SENSOR_RANGE_CELLS * lake_map.resolution)
         for seed in range(seeds):
             count = OBSTACLE_COUNTS[seed % len(OBSTACLE_COUNTS)]
-            truth, obstacles = add_obstacles(lake_map, count, OBSTACLE_SIZE_M, seed, start)
-            began = time.perf_counter()
-            try:
-                result = sail_with_replanning(lake_map, truth, sensor_m, planner, start=start,
-                                              boat=boat, model=model, lane_angle_deg=0.0)
-            except PlanningInputError as error:
-                if progress is not None:
-                    progress(f'{name} seed {seed}: left out: {error}')
-                continue
-            wall_s = time.perf_counter() - began
-            omniscient = plan_coverage(truth, planner, start, boat=boat)
-            sail = ObstacleSail(name, int(lake_map.water.sum()), seed, len(obstacles),
-                                result.report(), [r.latency_s for r in result.replans],
-                                omniscient.metrics.path_length_m, wall_s)
-            sails.append(sail)
-            if progress is not None:
-                progress(f'{name} seed {seed}: {sail.report["coverage"]:.2%} covered, '
-                         f'{sail.report["replans"]} replans, {wall_s:.1f} s')
-    return sails
+            truth, obstacles = add_obstacles(lake_map, count, OBSTACLE_SIZE_M, seed, start,
+                                             clear_radius_of(lake_map))
+            yield name, lake_map, start, sensor_m, seed, truth, obstacles
 
 
 def obstacle_sail_table(sails):
@@ -681,3 +703,111 @@ def obstacle_sail_targets(sails, million=1_000_000):
             f'{max(max(sail.latencies_s) for sail in small):.3f} s',
             slowest.median_latency_s <= 1.0))
     return checks
+
+
+@dataclass
+class SteeredObstacleSail:
+    """
+    One lake sailed among unseen obstacles by the kinematic boat (``bench --obstacles --steer``).
+
+    :ivar report: ``SteeredSailResult.report()``.
+    :ivar wall_s: the sail's wall time: the first plan and path, sensing, replans and steering.
+    """
+
+    lake: str
+    cells: int
+    seed: int
+    obstacles: int
+    report: dict
+    wall_s: float
+
+
+def steer_among_obstacles(lakes, seeds=3, planner=None, boat=None, model=None, shore_pass=False,
+                          progress=None):
+    """
+    Sail every lake ``seeds`` times among unseen obstacles with the kinematic boat.
+
+    The truths and the sensor are those of ``sail_among_obstacles``; the sail is
+    ``steered_sail.steer_with_replanning``, lanes along x.  The start is the map cell under the
+    centre of the default start on the boat's coverage grid (the map's default start cell may
+    be within a wider boat's clearance), and the disc kept clear of obstacles round it is
+    wider by the boat's clearance and a tool width, so that obstacles do not wall a wide boat
+    in where it starts.  A sail the boat cannot make is left out, and ``progress`` says so.
+
+    :returns: a list of SteeredObstacleSail.
+    """
+    planner = planner or DEFAULT_PLANNER
+
+    def start_of(lake_map):
+        route = plan_coverage(lake_map, planner, boat=boat)
+        (column, row), = points_to_cells(cell_centres([route.start], route.grid.lake_map),
+                                         lake_map).tolist()
+        return column, row
+
+    def clear_radius_of(lake_map):
+        # Room to set off: the obstacles' size, and the clearance and a tool cell beyond it.
+        resolved = (boat or BoatGeometry()).resolved(lake_map.resolution)
+        return OBSTACLE_SIZE_M + resolved.clearance_m + resolved.tool_width_m
+
+    sails = []
+    for name, lake_map, start, sensor_m, seed, truth, obstacles in _obstacle_truths(
+            lakes, seeds, start_of, progress, clear_radius_of):
+        began = time.perf_counter()
+        try:
+            result = steer_with_replanning(lake_map, truth, sensor_m, planner, start=start,
+                                           boat=boat, model=model, lane_angle_deg=0.0,
+                                           shore_pass=shore_pass)
+        except PlanningInputError as error:
+            if progress is not None:
+                progress(f'{name} seed {seed}: left out: {error}')
+            continue
+        sail = SteeredObstacleSail(name, int(lake_map.water.sum()), seed, len(obstacles),
+                                   result.report(), time.perf_counter() - began)
+        sails.append(sail)
+        if progress is not None:
+            progress(f'{name} seed {seed}: {sail.report["swept_coverage"]:.2%} swept, '
+                     f'{sail.report["replans"]} replans, {sail.wall_s:.1f} s')
+    return sails
+
+
+def steered_obstacle_table(sails):
+    """Return one row per steered sail among obstacles."""
+    rows = []
+    for sail in sails:
+        report = sail.report
+        latency = report['median_replan_latency_s']
+        rows.append([
+            sail.lake, f'{sail.cells:,}', sail.seed, sail.obstacles, report['ended'],
+            f'{report["swept_coverage"]:.2%}', f'{report["coverage"]:.2%}',
+            f'{report["time_s"]:,.0f}', f'{report["estimated_time_s"]:,.0f}',
+            f'{report["max_cross_track_m"]:.3f}', f'{report["lowest_clearance_m"]:.3f}',
+            f'{report["half_hull_m"]:g}', report['replans'],
+            '-' if latency is None else f'{latency:.4f}', len(report['stops']),
+            len(report['jumps_m']), report['pivots_it_cannot_make'], f'{sail.wall_s:.1f}'])
+    return _table(['lake', 'water cells', 'seed', 'obstacles', 'ended', 'swept', 'cells covered',
+                   'boat time (s)', "first path's estimate (s)", 'max cross-track (m)',
+                   'lowest clearance (m)', 'half hull (m)', 'replans', 'median latency (s)',
+                   'stops', 'rests put on', 'pivots it cannot make', 'wall (s)'], rows)
+
+
+def steered_obstacle_targets(sails):
+    """Check a steered boat's safety and its cells' coverage (issues 11 and 13) on these sails."""
+    if not sails:
+        return []
+    closest = min(sails, key=lambda sail: sail.report['lowest_clearance_m']
+                  - sail.report['half_hull_m'])
+    margin = closest.report['lowest_clearance_m'] - closest.report['half_hull_m']
+    lowest = min(sails, key=lambda sail: sail.report['coverage'])
+    unfinished = [sail for sail in sails if sail.report['ended'] != 'the path is done']
+    return [
+        Target("the hull keeps off the truth's land along every track",
+               f'{margin:+.3f} m beyond half the hull at the least ({closest.lake} seed '
+               f'{closest.seed})', margin >= -1e-9),
+        Target("coverage at least 99 % of the truth's reachable cells, on every sail",
+               f'lowest {lowest.report["coverage"]:.2%} ({lowest.lake} seed {lowest.seed})',
+               lowest.report['coverage'] >= 0.99),
+        Target('every sail ends with its path done',
+               f'{len(sails) - len(unfinished)} of {len(sails)}'
+               + (f'; {unfinished[0].lake} seed {unfinished[0].seed}: '
+                  f'{unfinished[0].report["ended"]}' if unfinished else ''),
+               not unfinished)]

@@ -145,11 +145,8 @@ def format_steering(steered, sailed, safety_margin_m=None):
 
     :param safety_margin_m: the boat's margin (metres): with 0, a stop short of land says why.
     """
-    state = 'reached the end' if steered.finished else f'stopped: {steered.stopped}'
-    if not steered.finished and safety_margin_m == 0 and 'of land' in (steered.stopped or ''):
-        state += ('; with no safety margin the path runs exactly half the hull from land, so '
-                  'any tracking error there is contact: give the boat a margin '
-                  '(--safety-margin)')
+    state = 'reached the end' if steered.finished else \
+        f'stopped: {steered.stopped}' + _no_margin_hint(steered.stopped, safety_margin_m)
     cx, cy = steered.current
     rows = [
         ('steered boat', f'current ({cx:g}, {cy:g}) m/s; {state}'),
@@ -162,7 +159,21 @@ def format_steering(steered, sailed, safety_margin_m=None):
         ('track sweeps', f'{steered.swept_coverage:.2%} of the sweepable water; cells: coverage '
                          f'{steered.coverage:.1%}, repetition {steered.repetition_rate:.1%}'),
     ]
+    if steered.pivots_it_cannot_make:
+        rows.append(('warning', f'the boat turned on the spot at '
+                                f'{steered.pivots_it_cannot_make} pivots of the path, which a '
+                                'boat that cannot pivot (--no-pivot) must turn some other way '
+                                '(reversing, say)'))
     return '\n'.join(f'{label:<18} {value}' for label, value in rows)
+
+
+def _no_margin_hint(stopped, safety_margin_m):
+    """Return why a boat with no safety margin stopped before land, or '' for another stop."""
+    if safety_margin_m == 0 and 'of land' in (stopped or ''):
+        return ('; with no safety margin the path runs exactly half the hull from land, so '
+                'any tracking error there is contact: give the boat a margin '
+                '(--safety-margin)')
+    return ''
 
 
 def command_plan(arguments):
@@ -236,6 +247,79 @@ def _report_recording(recorder, path):
     print(f'recorded {sum(counts.values())} messages on {len(counts)} topics to {path}')
 
 
+def steered_sail(arguments, lake_map, truth, boat, model, sensor_range, current):
+    """``sail --steer``: the sail loop with sailed paths and the kinematic boat."""
+    from lake_coverage.steered_sail import steer_with_replanning
+    result = steer_with_replanning(
+        lake_map, truth, sensor_range, arguments.planner,
+        tuple(arguments.start) if arguments.start else None, arguments.connectivity, boat,
+        model, parse_lane_angle(arguments.lane_angle), arguments.sensor_fov,
+        current, arguments.shore_pass)
+    report = result.report()
+    jumps = report['jumps_m']
+    rows = [
+        ('ended', report['ended'] + _no_margin_hint(
+            report['ended'], boat.resolved(lake_map.resolution).safety_margin_m)),
+        ('swept', f"{report['swept_coverage']:.2%} of the truth's reachable sweepable water by "
+                  f"the tool along the track; cells: coverage {report['coverage']:.2%}, "
+                  f"repetition {report['repetition_rate']:.2%}"),
+        ('sailed', f"{report['length_m']:,.1f} m in {report['time_s']:,.1f} s of boat time "
+                   f"(the first path's estimate: {report['estimated_time_s']:,.1f} s)"),
+        ('cross-track', f"max {report['max_cross_track_m']:.3f} m, RMS "
+                        f"{report['rms_cross_track_m']:.3f} m"),
+        ('clearance', f"{report['lowest_clearance_m']:.3f} m from the truth's land at the least "
+                      f"(the hull needs {report['half_hull_m']:g} m)"),
+        ('found', f"{report['obstacle_cells_found']} obstacle cells, "
+                  f"{report['water_cells_found']} water cells where the map had land"),
+        ('replans', f"{report['replans']}, median latency "
+                    + (f"{report['median_replan_latency_s']:.3f} s"
+                       if report['median_replan_latency_s'] is not None else '-')
+                    + ' (the boat waits for each)'),
+        ('stops', f"{len(report['stops'])} before land"
+                  + (f'; put on {len(jumps)} rests it could not join, up to {max(jumps):.1f} m '
+                     'away' if jumps else '')),
+    ]
+    if report['pivots_it_cannot_make']:
+        unable = report['pivots_it_cannot_make']
+        rows.append(('warning', f'the boat turned on the spot at {unable} pivots of its paths, '
+                                'which a boat that cannot pivot (--no-pivot) must turn some '
+                                'other way (reversing, say)'))
+    _report_sail(arguments, lake_map, result, rows, report, sensor_range,
+                 {'steer': True, 'current': list(current)},
+                 f'steered with a {sensor_range:g} m sensor: swept '
+                 f"{report['swept_coverage']:.1%}, {report['replans']} replans\n"
+                 f"{report['length_m']:,.0f} m, {report['obstacle_cells_found']} obstacle "
+                 'cells found')
+    return 0
+
+
+def _report_sail(arguments, lake_map, result, rows, report, sensor_range, extra, title):
+    """
+    Print a sail's rows; write its ``--json`` document and its ``--png`` picture, where asked.
+
+    :param extra: the document's keys beside those every sail has (its figures ``report``,
+        the track, the replans and the final visit counts).
+    """
+    print('\n'.join(f'{label:<14} {value}' for label, value in rows))
+    if arguments.json:
+        counts = result.visit_counts
+        document = {'map': str(arguments.map), 'truth': str(arguments.truth), **extra,
+                    'sensor_range_m': sensor_range, 'sensor_fov_deg': arguments.sensor_fov,
+                    'metrics': report, 'planning': result.planning,
+                    'track': {'frame': 'map', 'points': result.track.round(4).tolist()},
+                    'replans': [replan.as_dict() for replan in result.replans],
+                    'visit_counts': {'width': int(counts.shape[1]),
+                                     'height': int(counts.shape[0]),
+                                     'origin': list(result.grid.lake_map.origin),
+                                     'cell_m': result.grid.lake_map.resolution,
+                                     'data': counts.ravel().tolist()}}
+        _write(arguments.json, json.dumps(document) + '\n')
+    if arguments.png:
+        from lake_coverage.render import draw_sail
+        _ensure_folder(arguments.png)
+        draw_sail(lake_map, result, arguments.png, title)
+
+
 def command_obstacles(arguments):
     """Write a truth map: the map with seeded obstacles the boat will have to find."""
     from lake_coverage.maps import save_map
@@ -268,14 +352,27 @@ def command_sail(arguments):
     if arguments.bag:
         from lake_coverage.recording import refuse_existing
         refuse_existing(arguments.bag)
-    if not arguments.can_pivot:
-        raise LakeCoverageError("--no-pivot does nothing with sail: it sails the route's "
-                                'cells, not a sailed path')
+    if not arguments.steer:
+        for option, given in (('--no-pivot', not arguments.can_pivot),
+                              ('--shore-pass', arguments.shore_pass),
+                              ('--current', tuple(arguments.current) != (0.0, 0.0))):
+            if given:
+                raise LakeCoverageError(f'{option} does nothing with sail: it sails the '
+                                        "route's cells, not a sailed path (add --steer)")
+    elif arguments.bag:
+        raise LakeCoverageError('sail --steer cannot write --bag: record a steered run with '
+                                "the boat node's record_path instead")
     boat = BoatGeometry(arguments.tool_width, arguments.hull_width, arguments.safety_margin)
-    model = BoatModel(arguments.speed, arguments.turn_radius, arguments.yaw_rate)
+    from lake_coverage.steering import checked_current
+    # As plan: the paths' turns are planned for the current they are to be sailed in.
+    current = checked_current(arguments.current)
+    model = BoatModel(arguments.speed, arguments.turn_radius, arguments.yaw_rate,
+                      math.hypot(*current), arguments.can_pivot)
     model.resolved(boat.resolved(lake_map.resolution).tool_width_m)
     sensor_range = arguments.sensor_range if arguments.sensor_range is not None else \
         10 * lake_map.resolution
+    if arguments.steer:
+        return steered_sail(arguments, lake_map, truth, boat, model, sensor_range, current)
     result = sail_with_replanning(
         lake_map, truth, sensor_range, arguments.planner,
         tuple(arguments.start) if arguments.start else None, arguments.connectivity, boat,
@@ -295,27 +392,11 @@ def command_sail(arguments):
         ('unreachable', f"{report['unreachable_cells']} cells, {report['unreachable_m2']:,.1f} "
                         'm2 sealed off by what was found'),
     ]
-    print('\n'.join(f'{label:<14} {value}' for label, value in rows))
-    if arguments.json:
-        document = {'map': str(arguments.map), 'truth': str(arguments.truth),
-                    'sensor_range_m': sensor_range, 'sensor_fov_deg': arguments.sensor_fov,
-                    'metrics': report, 'planning': result.planning,
-                    'track': {'frame': 'map', 'points': result.track.round(4).tolist()},
-                    'replans': [replan.as_dict() for replan in result.replans],
-                    'visit_counts': {'width': int(result.visit_counts.shape[1]),
-                                     'height': int(result.visit_counts.shape[0]),
-                                     'origin': list(result.grid.lake_map.origin),
-                                     'cell_m': result.grid.lake_map.resolution,
-                                     'data': result.visit_counts.ravel().tolist()}}
-        _write(arguments.json, json.dumps(document) + '\n')
-    if arguments.png:
-        from lake_coverage.render import draw_sail
-        _ensure_folder(arguments.png)
-        draw_sail(lake_map, result, arguments.png,
-                  f"sailed with a {sensor_range:g} m sensor: coverage {report['coverage']:.1%}, "
-                  f"repetition {report['repetition_rate']:.1%}, {report['replans']} replans\n"
-                  f"{report['length_m']:,.0f} m, {report['obstacle_cells_found']} obstacle cells "
-                  'found')
+    _report_sail(arguments, lake_map, result, rows, report, sensor_range, {},
+                 f"sailed with a {sensor_range:g} m sensor: coverage {report['coverage']:.1%}, "
+                 f"repetition {report['repetition_rate']:.1%}, {report['replans']} replans\n"
+                 f"{report['length_m']:,.0f} m, {report['obstacle_cells_found']} obstacle cells "
+                 'found')
     if arguments.bag:
         from lake_coverage.run_bags import record_sail
         _report_recording(record_sail(arguments.bag, lake_map, result, arguments.speed),
@@ -477,6 +558,8 @@ def command_bench(arguments):
                                     ('--repeat', '--baseline-repeat', '--paper-map',
                                      '--current-speed'))
               if given[option]]
+    if arguments.steer and not arguments.obstacles:
+        unused = ['--steer'] + unused
     if unused:
         raise LakeCoverageError(f'{unused[0]} does nothing '
                                 + ('without --obstacles' if not arguments.obstacles else
@@ -512,9 +595,9 @@ def command_bench(arguments):
                                     f'do; --lane-angle {arguments.lane_angle} is not that')
         for option, given in (('--shore-pass', arguments.shore_pass),
                               ('--no-pivot', not arguments.can_pivot)):
-            if given:
+            if given and not arguments.steer:
                 raise LakeCoverageError(f'{option} does nothing with --obstacles: it sails the '
-                                        "route's cells, not a sailed path")
+                                        "route's cells, not a sailed path (add --steer)")
         lakes = _bench_lakes(benchmark.suite(arguments.quick), arguments.lakes)
         return _bench_obstacles(arguments, benchmark, lakes, planners[0] if arguments.planners
                                 else DEFAULT_PLANNER, boat if sized else None, model)
@@ -599,20 +682,41 @@ def _bench_lakes(lakes, names):
 
 
 def _bench_obstacles(arguments, benchmark, lakes, planner, boat, model):
-    """Sail the lakes among unseen obstacles (``bench --obstacles``) and print the tables."""
-    sails = benchmark.sail_among_obstacles(
-        lakes, arguments.seeds, planner, boat, model,
-        progress=lambda line: print(line, file=sys.stderr, flush=True))
+    """
+    Sail the lakes among unseen obstacles (``bench --obstacles``) and print the tables.
+
+    With ``--steer`` the kinematic boat sails the sailed paths (``steer_among_obstacles``).
+    """
+    def progress(line):
+        print(line, file=sys.stderr, flush=True)
+
+    if arguments.steer:
+        sails = benchmark.steer_among_obstacles(lakes, arguments.seeds, planner, boat, model,
+                                                arguments.shore_pass, progress=progress)
+        how = ('.  The kinematic boat steers the sailed paths (lake_coverage.steered_sail, as '
+               'sail --steer): the figures are of its track.')
+        if (boat or BoatGeometry()).safety_margin_m == 0:
+            how += ('  The boat has no safety margin: its paths run exactly half the hull from '
+                    'land, so any tracking error there is contact, and it stops there (give '
+                    'it --safety-margin).')
+        checks, table = (benchmark.steered_obstacle_targets(sails),
+                         benchmark.steered_obstacle_table(sails))
+    else:
+        sails = benchmark.sail_among_obstacles(lakes, arguments.seeds, planner, boat, model,
+                                               progress=progress)
+        how = ('; "omniscient" is the route planned on the truth from the same start.  '
+               'Latency: from the observation to the new route.')
+        checks, table = (benchmark.obstacle_sail_targets(sails),
+                         benchmark.obstacle_sail_table(sails))
     counts = ', '.join(str(count) for count in benchmark.OBSTACLE_COUNTS)
     text = '\n\n'.join([
         f'Machine: {benchmark.machine()}.  {planner} sails each lake {arguments.seeds} '
         f'times, seed s with ({counts})[s % 3] obstacles of {benchmark.OBSTACLE_SIZE_M:g} m '
         'that its map does not show, with a sensor of '
         f'{benchmark.SENSOR_RANGE_M:g} m or {benchmark.SENSOR_RANGE_CELLS} cells, whichever '
-        'is longer, and lanes along x; "omniscient" is the route planned on the truth from the '
-        'same start.  Latency: from the observation to the new route.',
-        '## Targets\n\n' + benchmark.targets_table(benchmark.obstacle_sail_targets(sails)),
-        '## Every sail\n\n' + benchmark.obstacle_sail_table(sails)]) + '\n'
+        'is longer, and lanes along x' + how,
+        '## Targets\n\n' + benchmark.targets_table(checks),
+        '## Every sail\n\n' + table]) + '\n'
     print(text, end='')
     if arguments.markdown:
         _write(arguments.markdown, text)
@@ -771,6 +875,15 @@ def build_parser():
     add_route_arguments(sail)
     add_boat_arguments(sail)
     add_boat_model_arguments(sail)
+    add_shore_pass_argument(sail)
+    sail.add_argument('--steer', action='store_true',
+                      help="sail the route's sailed path with the kinematic boat "
+                           '(lake_coverage.steered_sail), as the planner and boat nodes do '
+                           "with path_mode sailed and steer true: its hull off the truth's "
+                           'land, each rest joined from where it is')
+    sail.add_argument('--current', nargs=2, type=float, default=(0.0, 0.0),
+                      metavar=('CX', 'CY'),
+                      help='with --steer: steady water current over the ground, m/s')
     sail.add_argument('--sensor-range', type=float, metavar='M',
                       help="how far the boat sees, metres (default: 10 of the map's cells)")
     sail.add_argument('--sensor-fov', type=float, default=360.0, metavar='DEG',
@@ -836,6 +949,9 @@ def build_parser():
     bench.add_argument('--obstacles', action='store_true',
                        help='sail the lakes among obstacles their maps do not show, replanning, '
                             'against omniscient plans, instead of comparing the planners')
+    bench.add_argument('--steer', action='store_true',
+                       help='with --obstacles: sail the sailed paths with the kinematic boat, '
+                            'as sail --steer (--shore-pass and --no-pivot then shape them)')
     bench.add_argument('--seeds', type=int, metavar='N',
                        help='with --obstacles: sails per lake, seed 0 to N-1 (default 3)')
     bench.add_argument('--repeat', type=int, metavar='N',

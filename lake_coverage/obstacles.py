@@ -42,7 +42,7 @@ def _cell_centres_m(lake_map, xs, ys):
     return (xs + 0.5) * resolution, (ys + 0.5) * resolution
 
 
-def add_obstacles(lake_map, count, size_m, seed, start=None):
+def add_obstacles(lake_map, count, size_m, seed, start=None, clear_radius_m=None):
     """
     Return (the truth LakeMap, [Obstacle, ...]): ``lake_map`` with ``count`` obstacles.
 
@@ -50,6 +50,8 @@ def add_obstacles(lake_map, count, size_m, seed, start=None):
     does not matter.  The same map, count, size and seed give the same truth.
 
     :param start: (x, y) map cell kept clear, or None.
+    :param clear_radius_m: the radius of the disc round ``start``'s centre kept clear, metres;
+        None: ``size_m`` (at least one cell).
     :raises PlanningInputError: for a negative count, a size that is not a positive number of
         metres, or a map without water.
     """
@@ -72,7 +74,8 @@ def add_obstacles(lake_map, count, size_m, seed, start=None):
         ys, xs = np.indices(water.shape)
         cx, cy = _cell_centres_m(lake_map, xs, ys)
         sx, sy = (start[0] + 0.5) * resolution, (start[1] + 0.5) * resolution
-        keep_clear = np.hypot(cx - sx, cy - sy) <= max(size_m, resolution)
+        radius = size_m if clear_radius_m is None else clear_radius_m
+        keep_clear = np.hypot(cx - sx, cy - sy) <= max(radius, resolution)
     candidates = {
         'moored boat': water & (to_land <= 3 * size_m) & (to_land > size_m / 3),
         'buoy': water & (to_land > size_m / 4),

@@ -8,6 +8,7 @@ from conftest import PAPER_LAKE_YAML
 from lake_coverage import benchmark
 from lake_coverage.boat_model import BoatModel
 from lake_coverage.coverage_grid import BoatGeometry
+from lake_coverage.geometry import cell_centres, points_to_cells
 from lake_coverage.lanes import choose_angle
 from lake_coverage.obstacles import add_obstacles
 from lake_coverage.planners import DEFAULT_PLANNER
@@ -17,6 +18,7 @@ from lake_coverage.replanning import sail_with_replanning
 from lake_coverage.route import RouteMetrics
 from lake_coverage.sailed_plan import plan_and_sail
 from lake_coverage.sailing import sail_route
+from lake_coverage.steered_sail import steer_with_replanning
 import numpy as np
 import pytest
 
@@ -185,6 +187,9 @@ def test_bench_plans_every_lake_on_the_lanes_grid_of_its_lane_angle():
     (['--obstacles', '--current-speed', '0.3'], '--current-speed does nothing with --obstacles'),
     (['--obstacles', '--shore-pass'], '--shore-pass does nothing with --obstacles'),
     (['--obstacles', '--no-pivot'], '--no-pivot does nothing with --obstacles'),
+    (['--steer'], '--steer does nothing without --obstacles'),
+    (['--obstacles', '--steer', '--current-speed', '0.3'],
+     '--current-speed does nothing with --obstacles'),
     (['--current-speed', '1.5'], 'current (current_mps) must be a number of m/s from 0 up to, '
      'not including, the speed (1.5 m/s)'),
 ])
@@ -310,3 +315,70 @@ def test_bench_obstacles_prints_the_sails_and_their_targets(tmp_path):
     assert '| median replan latency at most 1 s, on lakes up to 1,000,000 cells | at most ' \
         in targets
     assert completed.stderr.splitlines()[0].startswith('pond-50 seed 0: ')
+
+
+def steered(lake, clearance, half_hull, coverage=1.0, ended='the path is done', seed=0):
+    report = {'lowest_clearance_m': clearance, 'half_hull_m': half_hull, 'coverage': coverage,
+              'ended': ended}
+    return benchmark.SteeredObstacleSail(lake, 1000, seed, 10, report, 1.0)
+
+
+def test_steered_obstacle_targets_are_met_and_missed_by_the_figures_themselves():
+    checks = benchmark.steered_obstacle_targets([steered('a', 2.5, 1.0),
+                                                 steered('b', 1.25, 1.0, seed=2)])
+    assert [check.met for check in checks] == [True, True, True]
+    assert checks[0].measured == '+0.250 m beyond half the hull at the least (b seed 2)'
+    assert checks[2].measured == '2 of 2'
+    checks = benchmark.steered_obstacle_targets(
+        [steered('a', 0.9, 1.0, coverage=0.98, ended='it stopped twice at (1.0, 2.0): x')])
+    assert [check.met for check in checks] == [False, False, False]
+    assert checks[0].measured == '-0.100 m beyond half the hull at the least (a seed 0)'
+    assert checks[1].measured == 'lowest 98.00% (a seed 0)'
+    assert checks[2].measured == '0 of 1; a seed 0: it stopped twice at (1.0, 2.0): x'
+
+
+def test_bench_obstacles_steer_sails_what_sail_steer_sails(tmp_path):
+    boat, model = BoatGeometry(3.0, 2.0, 1.0), BoatModel(turn_radius_m=3.0)
+    lakes = [lake for lake in benchmark.suite() if lake[0] == 'bay-64']
+    first, = benchmark.steer_among_obstacles(lakes, seeds=1, boat=boat, model=model)
+    lake_map = lakes[0][1]()
+    route = plan_coverage(lake_map, boat=boat)
+    start, = points_to_cells(cell_centres([route.start], route.grid.lake_map), lake_map)
+    # The disc kept clear: the obstacles' 6 m, the boat's 2 m clearance and its 3 m tool.
+    truth, obstacles = add_obstacles(lake_map, benchmark.OBSTACLE_COUNTS[0], 6.0, 0,
+                                     tuple(start), clear_radius_m=11.0)
+    again = steer_with_replanning(lake_map, truth, 20.0, start=tuple(start), boat=boat,
+                                  model=model, lane_angle_deg=0.0)
+    # The same sail but for the wall time its replans took.
+    figures = {key: value for key, value in again.report().items()
+               if key != 'median_replan_latency_s'}
+    assert first.obstacles == len(obstacles)
+    assert {key: first.report[key] for key in figures} == figures
+    markdown = tmp_path / 'steered.md'
+    completed = subprocess.run(
+        [str(COMMAND), 'bench', '--obstacles', '--steer', '--lakes', 'bay-64', '--seeds', '1',
+         '--tool-width', '3', '--hull-width', '2', '--safety-margin', '1', '--turn-radius', '3',
+         '--markdown', str(markdown)], capture_output=True, text=True, timeout=600)
+    assert completed.returncode == 0, completed.stderr
+    assert markdown.read_text() == completed.stdout
+    targets, sails = completed.stdout.split('## Every sail')
+    report = first.report
+    assert f"| the hull keeps off the truth's land along every track | " \
+        f"{report['lowest_clearance_m'] - 1.0:+.3f} m beyond half the hull at the least " \
+        '(bay-64 seed 0) | yes |' in targets
+    row, = [line for line in sails.splitlines() if line.startswith('| bay-64 ')]
+    assert row.startswith(f'| bay-64 | {first.cells:,} | 0 | {len(obstacles)} | '
+                          f"{report['ended']} | {report['swept_coverage']:.2%} | ")
+
+
+def test_bench_obstacles_steer_says_why_a_boat_with_no_margin_stops():
+    completed = subprocess.run(
+        [str(COMMAND), 'bench', '--obstacles', '--steer', '--lakes', 'pond-50', '--seeds', '1'],
+        capture_output=True, text=True, timeout=600)
+    assert completed.returncode == 0, completed.stderr
+    # The default boat: hull one cell, no margin. Its path runs exactly half the hull from
+    # the shore, and the boat's guard stops it at the first tracking error there.
+    assert 'The boat has no safety margin: its paths run exactly half the hull from land' \
+        in completed.stdout
+    assert '| every sail ends with its path done | 0 of 1; pond-50 seed 0: it stopped ' \
+        in completed.stdout

@@ -49,6 +49,10 @@ def test_obstacles_are_seeded_in_the_water_and_keep_the_start_clear():
     assert (truth.occupancy[cells[:, 1], cells[:, 0]] == OCCUPIED).all()
     assert np.hypot(cells[:, 0] - 20, cells[:, 1] - 53).min() > 4.0 - 1.0
     assert add_obstacles(lake, 0, 4.0, 7)[0].occupancy.tolist() == lake.occupancy.tolist()
+    # A wider disc kept clear: no obstacle cell's centre within 12 m of the start's.
+    _, wide = add_obstacles(lake, 12, 4.0, 7, start=(20, 53), clear_radius_m=12.0)
+    cells = np.concatenate([o.cells for o in wide])
+    assert np.hypot(cells[:, 0] - 20, cells[:, 1] - 53).min() > 12.0
 
 
 @pytest.mark.parametrize('count, size, message', [
@@ -493,7 +497,7 @@ def test_obstacles_and_sail_on_the_command_line(tmp_path):
                              text=True, timeout=120)
     assert refused.returncode == 2
     assert refused.stderr == 'lake-coverage: error: --no-pivot does nothing with sail: it ' \
-        "sails the route's cells, not a sailed path\n"
+        "sails the route's cells, not a sailed path (add --steer)\n"
 
 
 def test_a_route_is_mended_round_cells_no_longer_navigable_keeping_the_rest_in_order():
