@@ -87,6 +87,13 @@ def test_a_planner_killed_while_the_boat_waits_is_waited_for_and_resumes_from_th
     boat.wait_for_log(r'the path runs into land the map does not show', timeout=120)
     boat.wait_for_log(r'no new path came within blocked_timeout_s; still stopped', timeout=30)
     assert 'path done' not in boat.log()
+    # Stopped, the boat senses nothing new, yet says what it saw again: the latched
+    # observation, then at least one more within 5 s (every ASK_AGAIN_WHILE_BLOCKED_S).
+    observations = []
+    graph.node.create_subscription(OccupancyGrid, '/coverage/observed_map', observations.append,
+                                   LATCHED_QOS)
+    graph.spin_until(lambda: False, 5.0)
+    assert len(observations) >= 2, boat.log()[-2000:]
     restarted = graph.start('planner')
     restarted.wait_for_log(r'the boat has sailed and sensed already: planning what is left',
                            timeout=120)
@@ -221,13 +228,28 @@ def report_as_the_boat(graph, lake, counts, boat_xy):
     return stamp
 
 
+def path_cells(path):
+    """Return the map cells (x, y) of a cells-mode path's poses, int [n, 2]."""
+    return np.floor([[p.pose.position.x, p.pose.position.y] for p in path.poses]).astype(int)
+
+
+def observation_publisher(graph, lake):
+    """Return say(occupancy, stamp), which publishes an observation of ``lake`` as a boat."""
+    publisher = graph.node.create_publisher(OccupancyGrid, '/coverage/observed_map',
+                                            LATCHED_QOS)
+
+    def say(occupancy, stamp):
+        publisher.publish(lake_map_to_occupancy_grid(
+            LakeMap(occupancy, lake.resolution, lake.origin), 'map', stamp))
+    return say
+
+
 def test_an_observation_that_arrives_while_a_plan_runs_is_merged_before_it_is_published(
         graph, tmp_path):
     # A lake large enough that a plan of it takes seconds; the test node is the boat.
     lake = generate_lake(500, 500, 11)
     planner, paths = planner_of(graph, lake, tmp_path, 'cells', 180)
-    route = np.floor([[p.pose.position.x, p.pose.position.y] for p in paths[0].poses]) \
-        .astype(int)
+    route = path_cells(paths[0])
     # The boat has swept the first 500 cells of the route; 50 cells ahead lies a moored boat.
     counts = np.zeros(lake.occupancy.shape, dtype=np.int64)
     counts[route[:500, 1], route[:500, 0]] = 1
@@ -236,14 +258,12 @@ def test_an_observation_that_arrives_while_a_plan_runs_is_merged_before_it_is_pu
     obstacle = route[550:553]
     observed[obstacle[:, 1], obstacle[:, 0]] = 100
     stamp = report_as_the_boat(graph, lake, counts, (boat_cell[0] + 0.5, boat_cell[1] + 0.5))
-    observed_publisher = graph.node.create_publisher(OccupancyGrid, '/coverage/observed_map',
-                                                     LATCHED_QOS)
+    say = observation_publisher(graph, lake)
     # A new parameter makes the planner plan the whole map again; the boat reports the
     # obstacle while that plan runs.
     graph.set_parameters('planner', [Parameter('speed_mps', value=1.6)])
     planner.wait_for_log(r'planning cell_boustrophedon on a 500 x 500 map', count=2, timeout=60)
-    observed_publisher.publish(lake_map_to_occupancy_grid(
-        LakeMap(observed, lake.resolution, lake.origin), 'map', stamp))
+    say(observed, stamp)
     before = len(paths)
     planner.wait_for_log(r'replanned the rest \(.*', timeout=180)
     assert graph.spin_until(lambda: len(paths) > before, 30)
@@ -251,8 +271,7 @@ def test_an_observation_that_arrives_while_a_plan_runs_is_merged_before_it_is_pu
     # The whole map's new route was never published: the first path after the observation
     # is the rest, from the boat and round the obstacle, and it covers all that is unswept.
     assert 'the boat has sailed and sensed already: planning what is left' in planner.log()
-    rest = np.floor([[p.pose.position.x, p.pose.position.y] for p in paths[before].poses]) \
-        .astype(int)
+    rest = path_cells(paths[before])
     assert tuple(rest[0]) == tuple(boat_cell)
     blocked = {tuple(c) for c in obstacle.tolist()}
     assert not blocked & {tuple(c) for c in rest.tolist()}
@@ -262,6 +281,61 @@ def test_an_observation_that_arrives_while_a_plan_runs_is_merged_before_it_is_pu
     swept = np.zeros_like(unswept)
     swept[rest[:, 1], rest[:, 0]] = True
     assert not (unswept & ~swept).any()
+    assert planner.alive() and 'Traceback' not in planner.log()
+    assert planner.stop(signal.SIGINT) == 0
+
+
+def test_an_observation_heard_before_the_boats_first_pose_is_replanned_when_the_pose_comes(
+        graph, tmp_path):
+    # Topics are not ordered across each other: a boat's first observation of a path can
+    # reach the planner before its first pose.  The test node is that boat: it reports land
+    # on the route ahead, then its visit counts and its pose.
+    lake = generate_lake(40, 30, 7)
+    planner, paths = planner_of(graph, lake, tmp_path, 'cells', 60)
+    route = path_cells(paths[0])
+    observed = np.full(lake.occupancy.shape, -1, dtype=np.int8)
+    observed[route[20, 1], route[20, 0]] = 100
+    observation_publisher(graph, lake)(observed, graph.node.get_clock().now().to_msg())
+    # Without a pose there is nothing to replan from: the planner waits for one.
+    graph.spin_until(lambda: False, 2.0)
+    assert 'replanned the rest' not in planner.log() and len(paths) == 1
+    counts = np.zeros(lake.occupancy.shape, dtype=np.int64)
+    counts[route[:5, 1], route[:5, 0]] = 1
+    report_as_the_boat(graph, lake, counts, tuple(route[4] + 0.5))
+    planner.wait_for_log(r'replanned the rest \(land on the route: ', timeout=60)
+    assert graph.spin_until(lambda: len(paths) > 1, 30)
+    rest = path_cells(paths[-1])
+    assert tuple(rest[0]) == tuple(route[4])
+    assert (route[20] != rest).any(axis=1).all()
+    assert planner.alive() and 'Traceback' not in planner.log()
+    assert planner.stop(signal.SIGINT) == 0
+
+
+def test_the_same_observation_again_is_not_replanned_again(graph, tmp_path):
+    # A boat stopped before land says what it saw again every few seconds.  Here it reports
+    # itself walled in, which no rest can start from: the error is said once, not at each
+    # saying, and a different observation is answered again.
+    lake = generate_lake(40, 30, 7)
+    planner, paths = planner_of(graph, lake, tmp_path, 'cells', 60)
+    route = path_cells(paths[0])
+    counts = np.zeros(lake.occupancy.shape, dtype=np.int64)
+    counts[route[:5, 1], route[:5, 0]] = 1
+    stamp = report_as_the_boat(graph, lake, counts, tuple(route[4] + 0.5))
+    ys, xs = np.indices(lake.occupancy.shape)
+    observed = np.where(np.hypot(xs - route[4, 0], ys - route[4, 1]) <= 4, 100, -1) \
+        .astype(np.int8)
+    say = observation_publisher(graph, lake)
+    say(observed, stamp)
+    planner.wait_for_log(r'cannot replan the rest: ', timeout=60)
+    for _ in range(3):
+        say(observed, stamp)
+        graph.spin_until(lambda: False, 1.0)
+    assert planner.log().count('cannot replan the rest: ') == 1, planner.log()[-2000:]
+    far = route[np.argmax(np.hypot(*(route - route[4]).T))]
+    observed[far[1], far[0]] = 100
+    say(observed, stamp)
+    planner.wait_for_log(r'cannot replan the rest: ', count=2, timeout=60)
+    assert len(paths) == 1
     assert planner.alive() and 'Traceback' not in planner.log()
     assert planner.stop(signal.SIGINT) == 0
 
@@ -294,9 +368,7 @@ def test_land_seen_beside_the_route_but_near_the_sailed_path_ahead_gets_the_rest
         observed[y, x] = -1
     assert found is not None  # the lake was chosen for such a cell
     stamp = report_as_the_boat(graph, lake, counts, boat_xy)
-    graph.node.create_publisher(OccupancyGrid, '/coverage/observed_map', LATCHED_QOS).publish(
-        lake_map_to_occupancy_grid(LakeMap(observed, lake.resolution, lake.origin), 'map',
-                                   stamp))
+    observation_publisher(graph, lake)(observed, stamp)
     planner.wait_for_log(r'replanned the rest \(land near the path: ', timeout=60)
     assert graph.spin_until(lambda: len(paths) > 1, 30)
     # The rest keeps the clearance from the land as now known, along its whole path.

@@ -49,6 +49,10 @@ from rcl_interfaces.msg import FloatingPointRange, SetParametersResult
 from sensor_msgs.msg import NavSatFix
 from std_msgs.msg import Float32, String
 
+#: While stopped before land, the boat publishes its observation again this often, wall
+#: seconds: stopped, it senses nothing new, and a planner that missed it would never replan.
+ASK_AGAIN_WHILE_BLOCKED_S = 2.0
+
 
 def same_grid(first, second):
     """Tell whether two LakeMaps have the same water cells, size, resolution and origin."""
@@ -135,6 +139,7 @@ class Boat(LakeCoverageNode):
         self._held_path = None
         self._land_along = math.inf
         self._blocked_since = None
+        self._asked_at = None
         self._timeout_reported = False
         self._observed_dirty = False
         self.recording = None
@@ -339,6 +344,7 @@ class Boat(LakeCoverageNode):
         self.path_message = message
         self.reported = False
         self._blocked_since = None
+        self._asked_at = None
         self._timeout_reported = False
         self._land_along = None
         self._counts_dirty = True
@@ -413,7 +419,8 @@ class Boat(LakeCoverageNode):
         Return how much of ``seconds`` the sliding boat may sail before the truth's land.
 
         It stops half a cell short of the first land the path enters, says so once, and says
-        again once ``blocked_timeout_s`` has passed with no new path.
+        again once ``blocked_timeout_s`` has passed with no new path.  While stopped it
+        publishes its observation again every ``ASK_AGAIN_WHILE_BLOCKED_S``.
         """
         if self._land_along is None:
             # Where the path first runs into the truth's land: once per path and truth.
@@ -424,6 +431,11 @@ class Boat(LakeCoverageNode):
         room = self._land_along - 0.5 * self.sensing.lake_map.resolution - simulation.along_m
         if seconds * speed <= room:
             return seconds
+        if self._asked_at is None or now - self._asked_at >= ASK_AGAIN_WHILE_BLOCKED_S:
+            # A boat stopped here senses nothing new: say what it saw again, in case the
+            # planner missed it (a planner restarting, or one that had no pose of it yet).
+            self._asked_at = now
+            self._observed_dirty = True
         if self._blocked_since is None:
             self._blocked_since = now
             x, y, _ = simulation.pose()

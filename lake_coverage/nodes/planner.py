@@ -178,6 +178,10 @@ class Planner(LakeCoverageNode):
         self.sailing = None
         self._waited_for_boat = False
         self.observed = None
+        # An observation heard while no pose of the boat had come yet, to replan on its pose.
+        self._observed_before_pose = False
+        # The last observation replanned for without a new path, not to replan again.
+        self._unanswered = None
         self.visit_counts = None
         self.boat_xy = None
         self.unreachable_publisher = self.create_publisher(
@@ -269,6 +273,11 @@ class Planner(LakeCoverageNode):
         position = message.pose.position
         if math.isfinite(position.x) and math.isfinite(position.y):
             self.boat_xy = (float(position.x), float(position.y))
+            if self._observed_before_pose:
+                # Topics are not ordered across each other: the boat's first observation of
+                # a path can come before its first pose.  Replan it now that the pose is here.
+                self._observed_before_pose = False
+                self._ask_for_the_rest(*self.observed)
 
     def _on_observed(self, message):
         received = time.perf_counter()
@@ -278,11 +287,17 @@ class Planner(LakeCoverageNode):
             self.get_logger().error(f'ignored /coverage/observed_map: {error}')
             return
         self.observed = (observed, received)
-        sailing = self.sailing
-        if sailing is None or self.boat_xy is None:
+        if self.sailing is None:
             return
+        if self.boat_xy is None:
+            self._observed_before_pose = True
+            return
+        self._ask_for_the_rest(observed, received)
+
+    def _ask_for_the_rest(self, observed, received):
+        """Hand the worker an observation to replan the rest for, unless a whole plan waits."""
         try:
-            check_same_grid(sailing.lake_map, observed, '/coverage/observed_map')
+            check_same_grid(self.sailing.lake_map, observed, '/coverage/observed_map')
         except LakeCoverageError as error:
             self.get_logger().error(f'ignored /coverage/observed_map: {error}')
             return
@@ -518,6 +533,14 @@ class Planner(LakeCoverageNode):
         """
         sailing = self.sailing
         plan = sailing.request
+        # A boat stopped before land says what it saw again every few seconds: the same
+        # question on the same path gets the same answer, so it is answered once.
+        question = (request.observed.tobytes(), request.boat_xy, None
+                    if request.visit_counts is None else request.visit_counts.tobytes())
+        if not always and self._unanswered is not None and \
+                self._unanswered[0] is sailing and self._unanswered[1] == question:
+            return False
+        self._unanswered = (sailing, question)
         try:
             remainder = remainder_for_observation(
                 sailing.lake_map, request.observed, sailing.lane_angle_deg, sailing.lane_shift,
@@ -529,6 +552,7 @@ class Planner(LakeCoverageNode):
             return False
         if remainder.cells is None:
             return False
+        self._unanswered = None
         grid_map = sailing.grid_map
         stamp = self.get_clock().now().to_msg()
         mode = plan.path_mode
