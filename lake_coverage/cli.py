@@ -159,6 +159,10 @@ def format_steering(steered, sailed, safety_margin_m=None):
         ('track sweeps', f'{steered.swept_coverage:.2%} of the sweepable water; cells: coverage '
                          f'{steered.coverage:.1%}, repetition {steered.repetition_rate:.1%}'),
     ]
+    if steered.recovery_turns:
+        rows.append(('recovery turns', f'{steered.recovery_turns}: turned on the spot off the '
+                                       "path's pivots, where no step toward or along the path "
+                                       'kept its hull off land'))
     if steered.pivots_it_cannot_make:
         rows.append(('warning', f'the boat turned on the spot at '
                                 f'{steered.pivots_it_cannot_make} pivots of the path, which a '
@@ -169,7 +173,8 @@ def format_steering(steered, sailed, safety_margin_m=None):
 
 def _no_margin_hint(stopped, safety_margin_m):
     """Return why a boat with no safety margin stopped before land, or '' for another stop."""
-    if safety_margin_m == 0 and 'of land' in (stopped or ''):
+    if safety_margin_m == 0 and ('of land' in (stopped or '')
+                                 or 'guard against land' in (stopped or '')):
         return ('; with no safety margin the path runs exactly half the hull from land, so '
                 'any tracking error there is contact: give the boat a margin '
                 '(--safety-margin)')
@@ -277,7 +282,9 @@ def steered_sail(arguments, lake_map, truth, boat, model, sensor_range, current)
                     + ' (the boat waits for each)'),
         ('stops', f"{len(report['stops'])} before land"
                   + (f'; put on {len(jumps)} rests it could not join, up to {max(jumps):.1f} m '
-                     'away' if jumps else '')),
+                     'away' if jumps else '')
+                  + (f"; {report['recovery_turns']} recovery turns on the spot"
+                     if report['recovery_turns'] else '')),
     ]
     if report['pivots_it_cannot_make']:
         unable = report['pivots_it_cannot_make']
@@ -697,8 +704,9 @@ def _bench_obstacles(arguments, benchmark, lakes, planner, boat, model):
                'sail --steer): the figures are of its track.')
         if (boat or BoatGeometry()).safety_margin_m == 0:
             how += ('  The boat has no safety margin: its paths run exactly half the hull from '
-                    'land, so any tracking error there is contact, and it stops there (give '
-                    'it --safety-margin).')
+                    'land, so any tracking error there is contact; where pursuit would cut '
+                    'inside it, the boat sails the path itself or turns on the spot to it, '
+                    'and stops where neither keeps its hull off (give it --safety-margin).')
         checks, table = (benchmark.steered_obstacle_targets(sails),
                          benchmark.steered_obstacle_table(sails))
     else:

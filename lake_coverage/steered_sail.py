@@ -68,6 +68,8 @@ class SteeredSailResult:
     :ivar obstacle_cells_found, water_cells_found: map cells seen to differ from the map.
     :ivar pivots_it_cannot_make: the paths' pivots the boat turned on the spot at though its
         model cannot pivot.
+    :ivar recovery_turns: its turns on the spot off the paths' pivots, where no step toward or
+        along the path kept its hull off land.
     :ivar visit_counts: int [y, x] on ``grid`` (the first plan's coverage grid), from the
         tool's footprint; ``sensing`` what the boat saw, ``truth_map`` the real lake (for
         ``render.draw_sail``, as of a ``replanning.SailResult``).
@@ -97,6 +99,7 @@ class SteeredSailResult:
     sensing: object
     truth_map: object
     pivots_it_cannot_make: int = 0
+    recovery_turns: int = 0
     planning: dict = field(default_factory=dict)
 
     @property
@@ -129,6 +132,7 @@ class SteeredSailResult:
             'obstacle_cells_found': self.obstacle_cells_found,
             'water_cells_found': self.water_cells_found,
             'pivots_it_cannot_make': self.pivots_it_cannot_make,
+            'recovery_turns': self.recovery_turns,
         }
 
 
@@ -253,4 +257,5 @@ def _measured(steering, track, truth, truth_grid, start_cell, sensing, replans, 
         water_cells_found=int(water_found.sum()),
         visit_counts=counts.copy(), grid=first.route.grid, sensing=sensing, truth_map=truth,
         pivots_it_cannot_make=len(steering.pivots_it_cannot_make),
+        recovery_turns=steering.recovery_turns,
         planning={'lane_angle_deg': first.angle_deg, 'first_route_cells': len(first.route.cells)})

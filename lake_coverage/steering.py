@@ -15,9 +15,13 @@ there it turns on the spot, holding its position against the current, as the tim
 a pivot.
 
 It never lets its hull touch land: before each step it checks that its centre keeps half the
-hull width from every land square.  A step that would not is retried slower and steered back
-onto the path; if that fails too, or the current is stronger than the boat, the boat stops and
-holds its position, and ``stopped`` says why.
+hull width from every land square, all along the step.  Pursuit cuts inside the path's corners,
+and a boat with no safety margin sails its path exactly half the hull from land, so a pursuit
+step that would not keep clear is replaced by, in turn: a step along the path itself, a slower
+step back toward it, and (a boat that can pivot) a turn on the spot toward the path's heading
+or back to it (``recovery_turns``).  If none keeps clear, or the current is stronger than the
+boat, or it makes no headway along the path for ``stall_s``, the boat stops and holds its
+position, and ``stopped`` says why.  It brakes to a stop at a constant deceleration.
 
 Visits are counted from the tool's footprint: the tool is a segment of the tool width across the
 heading, centred on the boat, and a cell is visited each time the tool starts to sweep over its
@@ -39,10 +43,19 @@ import shapely
 STEP_TOOL_WIDTHS = 0.1
 #: How fast the heading closes on the guidance heading, per second (a proportional gain).
 HEADING_GAIN = 2.0
-#: Before a stop the speed is at most the distance left over this many seconds.
+#: The boat brakes to a stop (a pivot, the path's end) at a constant deceleration that takes
+#: it from cruise speed to rest in this many seconds.
 STOPPING_S = 2.0
 #: On a pose (a pivot, the path's end) within this many metres of it.
 ARRIVED_M = 1e-3
+#: A boat this close to the path's line, metres, is on it: a step along the path itself
+#: starts from its foot (floating point keeps pursuit a few nanometres off the line).
+ON_THE_PATH_M = 1e-6
+#: A boat that makes good less than this many tool widths along its path ...
+STALL_TOOL_WIDTHS = 0.1
+#: ... in this many seconds of boat time (at least; see ``SteeringBoat.stall_s``) stops: the
+#: guard against land holds it back (say, a current that sets it onto the shore).
+STALL_S = 60.0
 #: A boat with no clear way to a new path's first pose tries points along the path up to
 #: this many turning radii (or tool widths, if more) beyond the join distance ...
 JOIN_ALONG_RADII = 4.0
@@ -94,6 +107,15 @@ class SteeringBoat(VisitCounts):
         #: Where (x, y, map frame) the boat turned on the spot at a pivot of its paths though
         #: its model cannot pivot (``can_pivot`` false): the path has no other manoeuvre there.
         self.pivots_it_cannot_make = []
+        #: How many times it turned on the spot off the path's pivots, because no step toward
+        #: or along the path kept its hull off land (a boat that can pivot).
+        self.recovery_turns = 0
+        #: The heading a recovery turn turns to, until it gets there; None when not turning.
+        self._recovering = None
+        #: Headway: the furthest the boat's foot has been along the path (metres from its
+        #: start), and the boat time it got there.
+        self._headway = (0.0, 0.0)
+        self._piece_starts = np.zeros(1)
 
     def start_path(self, poses, join_within_m=0.0):
         """
@@ -139,6 +161,9 @@ class SteeringBoat(VisitCounts):
             if sailed_before and joined is None else 0.0
         self.speed = 0.0
         self._piece = 0
+        self._piece_starts = np.concatenate([[0.0], np.cumsum(self._lengths)])
+        self._headway = (0.0, self.time_s)
+        self._recovering = None
         self._clear_for_m = 0.0
         self._pivot_counted = None
         self.stopped = None
@@ -314,6 +339,9 @@ class SteeringBoat(VisitCounts):
         """Return one line: coverage, repetition, distance, time, cross-track error, stop."""
         state = f'; stopped: {self.stopped}' if self.stopped else ''
         unable = len(self.pivots_it_cannot_make)
+        if self.recovery_turns:
+            state = (f'; turned on the spot {self.recovery_turns} times off the pivots of its '
+                     'paths, where no step kept its hull off land') + state
         if unable:
             state = (f'; turned on the spot at {unable} pivot{"s" * (unable != 1)} of its '
                      'paths, which a boat that cannot pivot (can_pivot false) must turn some '
@@ -335,17 +363,21 @@ class SteeringBoat(VisitCounts):
             self.model.speed_mps + math.hypot(*self.current))
         remaining = float(seconds)
         while remaining > 1e-12 and not self.finished:
-            dt = min(step_s, remaining)
-            self._step(dt)
-            remaining -= dt
+            remaining -= self._step(min(step_s, remaining))
         return self.finished
 
     # One step.
 
     def _step(self, dt):
+        """Make one step of at most ``dt`` seconds; return the seconds it took."""
         self._pass_pieces()
         if self.finished:
-            return
+            return dt
+        if self._stalled():
+            self._stop(f'it made good less than {STALL_TOOL_WIDTHS:g} tool widths along the '
+                       f'path in {self.stall_s:g} s: the guard against land held it back at '
+                       f'({self.x:.1f}, {self.y:.1f})')
+            return dt
         pivot = self._pivot_here()
         if pivot is not None:
             if not self.model.can_pivot and self._pivot_counted != self._piece:
@@ -354,38 +386,177 @@ class SteeringBoat(VisitCounts):
                 self._pivot_counted = self._piece
                 self.pivots_it_cannot_make.append((self.x, self.y))
             self._turn_on_the_spot(pivot, dt)
-            return
+            return dt
         course, ground_speed = self._guidance(dt)
+        ground_speed = self._ground_speed_along(course, ground_speed)
+        if ground_speed is None:
+            self._stop('the current is stronger than the boat: it cannot hold its course')
+            return dt
+        wx = ground_speed * math.cos(course) - self.current[0]
+        wy = ground_speed * math.sin(course) - self.current[1]
+        speed = math.hypot(wx, wy)
+        target = math.atan2(wy, wx) if speed > 1e-9 else self.yaw
+        x, y, yaw = self._moved(target, speed, dt)
+        if self._keeps_clear(x, y):
+            self._recovering = None
+            self.speed = speed
+            self._go(x, y, yaw, dt)
+            return dt
+        # Pursuit cuts inside the path's corners, and a boat with no safety margin sails its
+        # path exactly half the hull from land: there the path itself is the way.
+        used = self._step_along_the_path(ground_speed, dt)
+        if used is not None:
+            self._recovering = None
+            return used
+        foot = self._foot()
+        back = math.atan2(foot[1] - self.y, foot[0] - self.x) \
+            if math.hypot(foot[0] - self.x, foot[1] - self.y) > 1e-6 else target
+        # Never past the foot: beyond it lies the side of the path nearer land.
+        to_foot = math.hypot(foot[0] - self.x, foot[1] - self.y) / dt
+        # On the foot already, a step back to it would stand still.
+        for fraction in (0.5, 0.2) if to_foot * dt > ON_THE_PATH_M and speed > 1e-9 else ():
+            if speed * fraction >= to_foot and abs(wrap_angle(back - self.yaw)) > 1e-6:
+                # The last bit back to the path would be sideways: turn to it first.
+                break
+            x, y, yaw = self._moved(back, min(speed * fraction, to_foot), dt)
+            if self._keeps_clear(x, y):
+                self._recovering = None
+                self.speed = min(speed * fraction, to_foot)
+                self._go(x, y, yaw, dt)
+                return dt
+        # Still not clear: a boat that can pivot turns on the spot toward the path, and sails
+        # on along it or back to it the next step.
+        if self.model.can_pivot:
+            if self._recovering is not None and \
+                    abs(wrap_angle(self._recovering - self.yaw)) > 1e-9:
+                # A turn once begun goes on to its heading, or the two would take turns.
+                self._turn_on_the_spot(self._recovering, dt)
+                return dt
+            along = self._heading_along_the_path(ground_speed) \
+                if abs(self._cross_track()) <= ARRIVED_M else None
+            for towards in (along, back):
+                if towards is not None and abs(wrap_angle(towards - self.yaw)) > 1e-9:
+                    if self._recovering is None:
+                        self.recovery_turns += 1
+                    self._recovering = towards
+                    self._turn_on_the_spot(towards, dt)
+                    return dt
+        self._stop(f'the next step would bring its hull within {self.half_hull_m:g} m of land '
+                   f'at ({self.x:.1f}, {self.y:.1f})')
+        return dt
+
+    @property
+    def stall_s(self):
+        """
+        Return the boat time without headway after which the boat stops, seconds.
+
+        ``STALL_S``, or two full turns on the spot, or ten times the headway's distance at
+        cruise speed, whichever is longest: a boat slow to turn or to sail is not stalled.
+        """
+        return max(STALL_S, 4.0 * math.pi / self.model.yaw_rate_rps,
+                   10.0 * STALL_TOOL_WIDTHS * self.tool_width_m / self.model.speed_mps)
+
+    def _stalled(self):
+        """Note the boat's headway along the path; tell whether it has made none for long."""
+        made = self._piece_starts[self._piece] + self._along()
+        furthest, since = self._headway
+        if made >= furthest + STALL_TOOL_WIDTHS * self.tool_width_m:
+            self._headway = (made, self.time_s)
+            return False
+        return self.time_s - since > self.stall_s
+
+    def _ground_speed_along(self, course, ground_speed):
+        """
+        Return the ground speed the boat makes along ``course``, at most ``ground_speed``.
+
+        None when the current is stronger than the boat along it.
+        """
         # The water velocity that gives that ground velocity against the current.
         cx, cy = self.current
         along = math.cos(course) * cx + math.sin(course) * cy
         room = self.model.speed_mps ** 2 - (cx * cx + cy * cy) + along * along
         if room < 0:
-            return self._stop('the current is stronger than the boat: it cannot hold its course')
+            return None
         # The fastest ground speed along the course the boat can make.
         ground_speed = min(ground_speed, along + math.sqrt(room))
-        if ground_speed < 0:
-            return self._stop('the current is stronger than the boat: it cannot hold its course')
-        wx = ground_speed * math.cos(course) - cx
-        wy = ground_speed * math.sin(course) - cy
-        speed = math.hypot(wx, wy)
-        target = math.atan2(wy, wx) if speed > 1e-9 else self.yaw
-        x, y, yaw = self._moved(target, speed, dt)
-        if not self._keeps_clear(x, y):
-            for fraction in (0.5, 0.2):
-                foot = self._foot()
-                back = math.atan2(foot[1] - self.y, foot[0] - self.x) \
-                    if math.hypot(foot[0] - self.x, foot[1] - self.y) > 1e-6 else target
-                x, y, yaw = self._moved(back, speed * fraction, dt)
-                if self._keeps_clear(x, y):
-                    speed *= fraction
-                    break
-            else:
-                return self._stop(f'the next step would bring its hull within '
-                                  f'{self.half_hull_m:g} m of land at ({self.x:.1f}, '
-                                  f'{self.y:.1f})')
-        self.speed = speed
-        self._go(x, y, yaw, dt)
+        return None if ground_speed < 0 else ground_speed
+
+    def _piece_direction(self, index):
+        """Return the unit direction (ux, uy) of piece ``index`` of the path."""
+        start, end = self._points[index], self._points[index + 1]
+        length = self._lengths[index]
+        return (end[0] - start[0]) / length, (end[1] - start[1]) / length
+
+    def _heading_along_the_path(self, ground_speed):
+        """Return the heading that sails the current piece over the ground, or None."""
+        index = self._piece
+        if index >= len(self._lengths) or self._lengths[index] < 1e-9:
+            return None
+        ux, uy = self._piece_direction(index)
+        speed = self._ground_speed_along(math.atan2(uy, ux), max(ground_speed, 1e-3))
+        if not speed:
+            return None
+        return math.atan2(speed * uy - self.current[1], speed * ux - self.current[0])
+
+    def _step_along_the_path(self, ground_speed, dt):
+        """
+        Sail the path itself for at most ``dt``, no further than its current piece's end.
+
+        The step is straight, from where the boat is to the point that far along the piece
+        from its foot, and the boat's heading may turn by one step's turn at most to make it.
+        A boat on the path (within ``ARRIVED_M``) may also turn as much as the path does where
+        the piece starts: following the path exactly, it turns where the path does, and the
+        planner keeps those turns within its radius.  Returns the seconds sailed, or None when
+        no such step is clear.
+        """
+        index = self._piece
+        if index >= len(self._lengths) or self._lengths[index] < 1e-9:
+            return None
+        ux, uy = self._piece_direction(index)
+        along = self._along()
+        speed = self._ground_speed_along(math.atan2(uy, ux), ground_speed)
+        if not speed or speed < 1e-9:
+            return None
+        start = self._points[index]
+        off = abs(self._cross_track())
+        if off <= ON_THE_PATH_M:
+            # Pursuit closes on the path only asymptotically, and a path without margin runs
+            # exactly half the hull from land: from a hair off it the step along it would
+            # graze the clearance by as much.  The boat starts the step on the path instead.
+            self.x, self.y = start[0] + ux * along, start[1] + uy * along
+            self._clear_for_m -= off
+        reach = speed * dt
+        if off > ON_THE_PATH_M:
+            # Off the line the step meets it at an angle, and is no longer than the boat sails
+            # in ``dt``.
+            if off >= reach:
+                return None
+            reach = math.sqrt(reach * reach - off * off)
+        ahead = min(along + reach, self._lengths[index])
+        x, y = start[0] + ux * ahead, start[1] + uy * ahead
+        step = math.hypot(x - self.x, y - self.y)
+        if step <= 1e-9:
+            return None
+        # Over the ground along the step at ``speed``: the water velocity against the current.
+        wx = speed * (x - self.x) / step - self.current[0]
+        wy = speed * (y - self.y) / step - self.current[1]
+        if math.hypot(wx, wy) > self.model.speed_mps * (1.0 + 1e-9):
+            return None
+        heading = math.atan2(wy, wx)
+        limit = self.model.yaw_rate_rps * dt
+        if self.model.turn_radius_m > 0:
+            limit = min(limit, math.hypot(wx, wy) * dt / self.model.turn_radius_m)
+        if index > 0 and self._lengths[index - 1] >= 1e-9 and \
+                abs(self._cross_track()) <= ARRIVED_M:
+            before = self._piece_direction(index - 1)
+            limit = max(limit, abs(wrap_angle(math.atan2(uy, ux)
+                                              - math.atan2(before[1], before[0]))))
+        if abs(wrap_angle(heading - self.yaw)) > limit + 1e-9 or not self._keeps_clear(x, y):
+            return None
+        self.speed = math.hypot(wx, wy)
+        used = step / speed
+        self._go(x, y, heading, used)
+        return used
 
     def _moved(self, target_yaw, speed, dt):
         """Return the pose after ``dt`` turning toward ``target_yaw`` at ``speed``."""
@@ -463,8 +634,10 @@ class SteeringBoat(VisitCounts):
         # Slow to a stop on a pivot or the path's end, and land on it, never past it.
         distance = self._distance_to_stop()
         if distance is not None:
-            speed = min(max(distance / STOPPING_S, 0.05 * self.model.speed_mps), distance / dt,
-                        speed)
+            # A constant deceleration, cruise to rest in STOPPING_S: the speed from which it
+            # stops in the distance left.
+            braking = self.model.speed_mps / STOPPING_S
+            speed = min(math.sqrt(2.0 * braking * distance), distance / dt, speed)
         return math.atan2(target[1] - self.y, target[0] - self.x), speed
 
     def _lookahead_point(self):
@@ -539,14 +712,27 @@ class SteeringBoat(VisitCounts):
     # Land.
 
     def _keeps_clear(self, x, y):
-        """Tell whether the hull centred at (x, y) keeps clear of every land square."""
+        """
+        Tell whether the hull keeps clear of land all along the straight step to (x, y).
+
+        A step the boat then makes must follow: the margin kept is the one at (x, y).
+        """
         moved = math.hypot(x - self.x, y - self.y)
         if moved < self._clear_for_m:
-            # The distance to land shrinks by at most the distance moved.
+            # The distance to land shrinks by at most the distance moved, along the step too.
             self._clear_for_m -= moved
             return True
-        self._clear_for_m = self.land_distance(x, y) - self.half_hull_m
-        return self._clear_for_m >= -1e-9
+        margin = self.land_distance(x, y) - self.half_hull_m
+        if margin < -1e-9:
+            return False
+        # Each point of the step is within half of it of one end: with that much margin at
+        # both ends the whole step is clear; else it is measured exactly (past a corner of
+        # land the middle of a step comes nearer than its ends).
+        if min(margin, self._clear_for_m) < 0.5 * moved and \
+                self.polyline_clearance_m([(self.x, self.y), (x, y)]) < self.half_hull_m - 1e-9:
+            return False
+        self._clear_for_m = margin
+        return True
 
     def land_distance(self, x, y):
         """Return the distance from (x, y) to the nearest land square or the map's edge."""
@@ -637,6 +823,8 @@ class SteeringReport:
         footprint.
     :ivar pivots_it_cannot_make: the path's pivots it turned on the spot at though its model
         cannot pivot (``SteeringBoat.pivots_it_cannot_make``); 0 for a boat that can.
+    :ivar recovery_turns: how often it turned on the spot off the path's pivots, where no step
+        toward or along the path kept its hull off land (``SteeringBoat.recovery_turns``).
     """
 
     current: tuple
@@ -650,6 +838,7 @@ class SteeringReport:
     coverage: float
     repetition_rate: float
     pivots_it_cannot_make: int = 0
+    recovery_turns: int = 0
 
     def as_dict(self):
         """Return the figures as a plain dictionary, for JSON."""
@@ -702,7 +891,8 @@ def steer(route, lake_map, sailed, current=(0.0, 0.0)):
         swept_coverage=swept / sweepable if sweepable else 0.0,
         coverage=steering.progress(),
         repetition_rate=steering.repetition_rate(),
-        pivots_it_cannot_make=len(steering.pivots_it_cannot_make))
+        pivots_it_cannot_make=len(steering.pivots_it_cannot_make),
+        recovery_turns=steering.recovery_turns)
 
 
 def track_figures(track, grid, start, lake_map):

@@ -371,14 +371,15 @@ def test_bench_obstacles_steer_sails_what_sail_steer_sails(tmp_path):
                           f"{report['ended']} | {report['swept_coverage']:.2%} | ")
 
 
-def test_bench_obstacles_steer_says_why_a_boat_with_no_margin_stops():
+def test_bench_obstacles_steer_sails_a_boat_with_no_margin_to_the_end_and_says_how():
     completed = subprocess.run(
         [str(COMMAND), 'bench', '--obstacles', '--steer', '--lakes', 'pond-50', '--seeds', '1'],
         capture_output=True, text=True, timeout=600)
     assert completed.returncode == 0, completed.stderr
     # The default boat: hull one cell, no margin. Its path runs exactly half the hull from
-    # the shore, and the boat's guard stops it at the first tracking error there.
+    # the shore; where pursuit would cut inside it, the boat sails the path itself.
     assert 'The boat has no safety margin: its paths run exactly half the hull from land' \
         in completed.stdout
-    assert '| every sail ends with its path done | 0 of 1; pond-50 seed 0: it stopped ' \
-        in completed.stdout
+    assert '| every sail ends with its path done | 1 of 1 | yes |' in completed.stdout
+    assert "| the hull keeps off the truth's land along every track | +0.000 m beyond half " \
+        'the hull at the least (pond-50 seed 0) | yes |' in completed.stdout

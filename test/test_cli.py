@@ -237,13 +237,22 @@ def test_plan_steer_sails_the_path_with_the_kinematic_boat(tmp_path):
     assert f'max {steering["max_cross_track_m"]:.3f} m' in result.stdout
 
 
-def test_plan_steer_with_no_margin_stops_short_of_land_and_says_why():
-    # The default boat's path runs exactly half the hull from land: any tracking error there
-    # would touch it.
+def test_plan_steer_with_no_margin_sails_still_water_and_stops_short_of_land_in_a_current():
+    # The default boat's path runs exactly half the hull from land.  In still water, where
+    # pursuit would cut inside it, the boat sails the path itself or turns on the spot to it.
     result = run('plan', PAPER_LAKE_YAML, '--steer')
     assert result.returncode == 0, result.stderr
+    assert 'steered boat       current (0, 0) m/s; reached the end\n' in result.stdout
+    assert re.search(r'^recovery turns     [1-9]\d*: turned on the spot off the path\'s pivots, '
+                     'where no step toward or along the path kept its hull off land$',
+                     result.stdout, re.MULTILINE), result.stdout
+    assert re.search(r'^track clearance    0\.500 m from land at the least$', result.stdout,
+                     re.MULTILINE), result.stdout
+    # A current sets it off the path toward land: any tracking error there would touch it.
+    result = run('plan', PAPER_LAKE_YAML, '--steer', '--current', '0', '0.3')
+    assert result.returncode == 0, result.stderr
     line = next(line for line in result.stdout.splitlines() if line.startswith('steered boat'))
-    assert re.fullmatch(r'steered boat       current \(0, 0\) m/s; stopped: the next step would '
+    assert re.fullmatch(r'steered boat       current \(0, 0.3\) m/s; stopped: the next step would '
                         r'bring its hull within 0.5 m of land at \([0-9.]+, [0-9.]+\); with no '
                         r'safety margin the path runs exactly half the hull from land, so any '
                         r'tracking error there is contact: give the boat a margin '

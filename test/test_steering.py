@@ -198,7 +198,9 @@ def test_a_cross_current_is_crabbed_against_and_the_line_held():
     assert boat.advance(1000.0) and boat.stopped is None
     # It starts on the path's heading and turns into the current: a few centimetres of drift.
     assert boat.max_cross_track_m < 0.1
-    assert abs(boat.cross_track_m) < 1e-3
+    # Braking to the last pose at a constant deceleration turns the crab angle faster than the
+    # yaw rate follows in the last metre: it ends 4.3 cm off the line.
+    assert abs(boat.cross_track_m) == pytest.approx(0.043, abs=1e-3)
     # At cruise speed the heading points into the current by asin(0.3 / 1.5).
     yaws = [yaw for _, _, yaw in boat.track]
     assert np.median(yaws) == pytest.approx(-math.asin(0.3 / 1.5), abs=1e-3)
@@ -209,6 +211,25 @@ def test_a_current_stronger_than_the_boat_stops_it_and_says_so():
     boat.start_path([[2.5, 2.5, 0.0], [17.5, 2.5, 0.0]])
     assert boat.advance(100.0)
     assert boat.stopped == 'the current is stronger than the boat: it cannot hold its course'
+
+
+def test_a_boat_that_makes_no_headway_stops_after_a_minute_and_says_so():
+    # A current against the lane exactly as fast as the boat: it holds its place, clear of
+    # land, and would for ever.
+    boat = boat_on(open_lake(20, 5), current=(-1.5, 0.0))
+    boat.start_path([[2.5, 2.5, 0.0], [17.5, 2.5, 0.0]])
+    assert boat.stall_s == 60.0
+    assert boat.advance(1000.0)
+    assert boat.stopped.startswith('it made good less than 0.1 tool widths along the path in '
+                                   '60 s: the guard against land held it back at (2.5, 2.5)')
+    assert 60.0 < boat.time_s < 60.1
+    # A boat slow to turn is not stalled by a half turn on the spot of 180 s: two full turns
+    # at 1 deg/s is 720 s.
+    slow = boat_on(open_lake(20, 5), model=BoatModel(1.5, 0.0, 1.0))
+    assert slow.stall_s == pytest.approx(720.0)
+    slow.start_path([[2.5, 2.5, 0.0], [10.5, 2.5, 0.0], [10.5, 2.5, math.pi],
+                     [3.5, 2.5, math.pi]])
+    assert slow.advance(10000.0) and slow.stopped is None
 
 
 def test_the_hull_never_touches_land_and_the_boat_stops_instead():
@@ -281,14 +302,37 @@ def test_steer_sails_a_lake_with_a_current_and_stays_off_land():
     assert report.time_s > sailed.time_floor_s
 
 
-def test_the_paper_lake_stops_a_boat_with_no_margin_before_its_hull_touches():
+def test_a_boat_with_no_margin_sails_the_paper_lake_to_the_end_by_its_path_itself():
     paper_lake = load_map(PAPER_LAKE_YAML)
     route = plan_coverage(paper_lake)
     sailed = sail_route(route, paper_lake, BoatModel())
     report = steer(route, paper_lake, sailed)
-    # Lanes exactly half the hull from land leave no room for any tracking error.
-    assert not report.finished and 'within 0.5 m of land' in report.stopped
+    # Lanes exactly half the hull from land leave no room for pursuit's tracking error: where
+    # its step would cut inside, the boat sails the path itself, or turns on the spot to it.
+    assert report.finished and report.stopped is None
     assert report.lowest_clearance_m >= 0.5 - 1e-9
+    assert report.coverage == 1.0
+    assert report.recovery_turns > 0
+    assert report.time_s >= sailed.estimated_time_s
+
+
+def test_a_step_past_a_land_corner_is_measured_along_its_whole_length():
+    # One land cell, the square [5, 6] x [5, 6]; the hull keeps 0.5 m.  A step across the
+    # corner's diagonal, 0.45 m from the corner at its middle: both ends are 0.718 m off.
+    lake = open_lake(12, 12)
+    lake.occupancy[5, 5] = 100
+    boat = boat_on(lake)
+    t, s = 0.45 / math.sqrt(2.0), 0.4
+    start, end = (5.0 - t - s, 5.0 - t + s), (5.0 - t + s, 5.0 - t - s)
+    assert boat.land_distance(*start) == pytest.approx(t + s)
+    assert boat.land_distance(*end) == pytest.approx(t + s)
+    assert boat.polyline_clearance_m([start, end]) == pytest.approx(0.45)
+    boat.x, boat.y = start
+    assert not boat._keeps_clear(*end)
+    # Moved a little further from the corner (0.55 m at the middle) the same step is clear.
+    t = 0.55 / math.sqrt(2.0)
+    boat.x, boat.y = 5.0 - t - s, 5.0 - t + s
+    assert boat._keeps_clear(5.0 - t + s, 5.0 - t - s)
 
 
 def test_a_bad_current_is_refused():
