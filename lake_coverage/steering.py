@@ -33,7 +33,8 @@ import math
 
 from lake_coverage.boat_model import path_turn_radius_in_m, turn_radii_m
 from lake_coverage.errors import PlanningInputError
-from lake_coverage.geometry import cell_centres, map_to_grid, points_to_cells, wrap_angle
+from lake_coverage.geometry import (
+    cell_centre, map_point_to_grid, map_to_grid, points_to_cells, wrap_angle)
 from lake_coverage.preparation import reachable_from
 from lake_coverage.simulation import VisitCounts
 import numpy as np
@@ -87,6 +88,8 @@ class SteeringBoat(VisitCounts):
         self.current = (float(current[0]), float(current[1]))
         self.lookahead_m = max(0.25 * self.tool_width_m, 0.25 * model.turn_radius_m)
         super().__init__(grid.occupancy.shape)
+        #: The grid's water as nested lists, read a few cells a step.
+        self._water = grid.water.tolist()
         self._points = np.zeros((0, 2))
         self._under_tool = set()
         self.x = self.y = self.yaw = 0.0
@@ -762,49 +765,49 @@ class SteeringBoat(VisitCounts):
 
     def _sweep(self, x, y, yaw):
         """Count a visit for each cell whose centre the tool starts sweeping this step."""
+        # On Python floats: a step's tool covers a handful of cells, where numpy's overhead
+        # for arrays that small was most of a sail's time.  The arithmetic is
+        # geometry.points_to_cells' and cell_centre's, in the same order.
         half = self.tool_width_m / 2.0
         # From where it is (not yet moved) to (x, y, yaw).
         x0, y0, yaw0 = self.x, self.y, self.yaw
-        corners = np.array([
-            [x0 - half * math.sin(yaw0), y0 + half * math.cos(yaw0)],
-            [x - half * math.sin(yaw), y + half * math.cos(yaw)],
-            [x + half * math.sin(yaw), y - half * math.cos(yaw)],
-            [x0 + half * math.sin(yaw0), y0 - half * math.cos(yaw0)]])
+        corners = ((x0 - half * math.sin(yaw0), y0 + half * math.cos(yaw0)),
+                   (x - half * math.sin(yaw), y + half * math.cos(yaw)),
+                   (x + half * math.sin(yaw), y - half * math.cos(yaw)),
+                   (x0 + half * math.sin(yaw0), y0 - half * math.cos(yaw0)))
         grid = self.grid
-        cells = points_to_cells(corners, grid)
-        low, high = cells.min(axis=0), cells.max(axis=0)
+        resolution, origin = grid.resolution, grid.origin
+        cells = [map_point_to_grid(corner_x, corner_y, origin) for corner_x, corner_y in corners]
+        columns = [math.floor(grid_x / resolution) for grid_x, _ in cells]
+        rows = [math.floor(grid_y / resolution) for _, grid_y in cells]
         height, width = self.visit_counts.shape
-        xs = np.arange(max(low[0], 0), min(high[0], width - 1) + 1)
-        ys = np.arange(max(low[1], 0), min(high[1], height - 1) + 1)
+        water = self._water
+        low_x = min(point[0] for point in corners) - 1e-12
+        high_x = max(point[0] for point in corners) + 1e-12
+        low_y = min(point[1] for point in corners) - 1e-12
+        high_y = max(point[1] for point in corners) + 1e-12
         under = set()
-        if len(xs) and len(ys):
-            grid_x, grid_y = np.meshgrid(xs, ys)
-            candidates = np.column_stack([grid_x.ravel(), grid_y.ravel()])
-            centres = cell_centres(candidates, grid)
-            inside = _in_quadrilateral(centres, corners)
-            water = grid.water[candidates[:, 1], candidates[:, 0]]
-            under = {tuple(cell) for cell in candidates[inside & water].tolist()}
+        for row in range(max(min(rows), 0), min(max(rows), height - 1) + 1):
+            for column in range(max(min(columns), 0), min(max(columns), width - 1) + 1):
+                centre = cell_centre(column, row, grid)
+                # The box test: a tool standing still sweeps its segment, not the whole line.
+                if water[row][column] and low_x <= centre[0] <= high_x and \
+                        low_y <= centre[1] <= high_y and \
+                        (_in_triangle(centre, corners[0], corners[1], corners[2])
+                         or _in_triangle(centre, corners[0], corners[2], corners[3])):
+                    under.add((column, row))
         entered = np.array(sorted(under - self._under_tool), dtype=np.int64).reshape(-1, 2)
         self._enter_all(entered[:, 0], entered[:, 1])
         self._under_tool = under
 
 
-def _in_quadrilateral(points, corners):
-    """Tell which points lie in the quadrilateral ``corners`` (either winding, or folded)."""
-    inside = np.zeros(len(points), dtype=bool)
-    for a, b, c in ((0, 1, 2), (0, 2, 3)):
-        inside |= _in_triangle(points, corners[a], corners[b], corners[c])
-    # A triangle of no area (the tool standing still) holds its segment, not the whole line.
-    low, high = corners.min(axis=0) - 1e-12, corners.max(axis=0) + 1e-12
-    return inside & np.all((points >= low) & (points <= high), axis=1)
-
-
-def _in_triangle(points, a, b, c):
+def _in_triangle(point, a, b, c):
+    """Tell whether ``point`` lies in the triangle ``a``, ``b``, ``c`` (either winding)."""
     def side(p, q):
-        return (q[0] - p[0]) * (points[:, 1] - p[1]) - (q[1] - p[1]) * (points[:, 0] - p[0])
+        return (q[0] - p[0]) * (point[1] - p[1]) - (q[1] - p[1]) * (point[0] - p[0])
     first, second, third = side(a, b), side(b, c), side(c, a)
-    return ((first >= 0) & (second >= 0) & (third >= 0)) | \
-        ((first <= 0) & (second <= 0) & (third <= 0))
+    return (first >= 0 and second >= 0 and third >= 0) or \
+        (first <= 0 and second <= 0 and third <= 0)
 
 
 @dataclass(frozen=True)
