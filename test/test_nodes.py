@@ -202,6 +202,29 @@ def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(g
                        'rejected with the reason, old value kept')
 
 
+def test_the_default_kinematic_boat_sails_its_path_exactly_half_the_hull_from_land(graph):
+    # The default boat has no margin: its path runs exactly half the hull from land, where
+    # pursuit cuts inside its corners.  The boat sails the path itself there, and turns on
+    # the spot to it where no step keeps clear, and says how often.
+    graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}')
+    graph.start('planner', '-p', 'path_mode:=sailed')
+    boat = graph.start('boat', '-p', 'steer:=true', '-p', 'time_scale:=50.0')
+    poses = []
+    graph.node.create_subscription(Odometry, '/boat/odom', poses.append, 100)
+    # Spun while the boat sails, so that its odometry is heard.
+    assert graph.spin_until(lambda: 'path done: ' in boat.log(), 120), boat.log()[-2000:]
+    done = re.search(r'path done: .*', boat.log()).group(0)
+    assert 'coverage 100.0%' in done and 'stopped' not in done, done
+    assert re.search(r'turned on the spot [1-9]\d* times off the pivots of its paths', done), done
+    lake_map = load_map(PAPER_LAKE_YAML)
+    land = LandClearance(lake_map.water, lake_map.resolution)
+    points = np.array([[m.pose.pose.position.x, m.pose.pose.position.y] for m in poses])
+    assert len(points) > 20
+    # Each pose heard keeps half the hull from land (not the chords between them: not every
+    # pose is heard).
+    assert land.point_distances(points).min() >= 0.5 - 1e-9
+
+
 def test_the_kinematic_boat_sails_a_lake_in_a_current_off_land_and_reports_its_error(graph):
     graph.start('map_server', '-p', f'yaml_filename:={DEMO_LAKE_YAML}')
     graph.start('planner', '-p', 'tool_width_m:=6.0', '-p', 'hull_width_m:=4.0',
