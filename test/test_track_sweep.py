@@ -73,3 +73,12 @@ def test_a_recording_of_two_maps_is_refused_unless_the_map_comes_from_a_file(tmp
     printed = capsys.readouterr().out
     assert f'lowest clearance of the track 0.500 m from the land of {tmp_path}/lake.yaml' \
         in printed
+
+
+def test_a_recording_that_did_not_finish_is_one_error_naming_it(tmp_path):
+    # A boat killed before it closed its recording leaves the MCAP file but no metadata.yaml.
+    (tmp_path / 'run').mkdir()
+    (tmp_path / 'run' / 'run.mcap').write_bytes(b'')
+    with pytest.raises(SystemExit, match=f'^{tmp_path}/run has no metadata.yaml: not a rosbag2 '
+                                         'recording, or one that did not finish$'):
+        track_sweep.main(str(tmp_path / 'run'))

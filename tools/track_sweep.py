@@ -28,7 +28,7 @@ from lake_coverage.errors import MapLoadError
 from lake_coverage.geometry import map_to_grid, points_to_cells
 from lake_coverage.maps import load_map
 from lake_coverage.messages import occupancy_grid_to_lake_map, quaternion_to_yaw
-from lake_coverage.recording import read_bag
+from lake_coverage.recording import read_bag, RecordingError
 from lake_coverage.sailing import LandClearance, sweepable_water, swept_area
 from nav_msgs.msg import OccupancyGrid, Odometry
 import numpy as np
@@ -86,7 +86,10 @@ def read_track(path, with_map=True):
 
 def main(path, map_path=None):
     """Print the figures of one recording, its clearance from ``map_path``'s land if given."""
-    poses, stamps, grid_message, map_message = read_track(path, with_map=map_path is None)
+    try:
+        poses, stamps, grid_message, map_message = read_track(path, with_map=map_path is None)
+    except RecordingError as error:
+        raise SystemExit(str(error))
     if map_path is not None:
         try:
             lake_map = load_map(map_path)
