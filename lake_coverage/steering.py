@@ -522,6 +522,12 @@ class SteeringBoat(VisitCounts):
             return None
         start = self._points[index]
         off = abs(self._cross_track())
+        was = self.x, self.y, self._clear_for_m
+
+        def refused():
+            # A step not made leaves the boat where it was.
+            self.x, self.y, self._clear_for_m = was
+
         if off <= ON_THE_PATH_M:
             # Pursuit closes on the path only asymptotically, and a path without margin runs
             # exactly half the hull from land: from a hair off it the step along it would
@@ -539,12 +545,12 @@ class SteeringBoat(VisitCounts):
         x, y = start[0] + ux * ahead, start[1] + uy * ahead
         step = math.hypot(x - self.x, y - self.y)
         if step <= 1e-9:
-            return None
+            return refused()
         # Over the ground along the step at ``speed``: the water velocity against the current.
         wx = speed * (x - self.x) / step - self.current[0]
         wy = speed * (y - self.y) / step - self.current[1]
         if math.hypot(wx, wy) > self.model.speed_mps * (1.0 + 1e-9):
-            return None
+            return refused()
         heading = math.atan2(wy, wx)
         limit = self.model.yaw_rate_rps * dt
         if self.model.turn_radius_m > 0:
@@ -555,7 +561,7 @@ class SteeringBoat(VisitCounts):
             limit = max(limit, abs(wrap_angle(math.atan2(uy, ux)
                                               - math.atan2(before[1], before[0]))))
         if abs(wrap_angle(heading - self.yaw)) > limit + 1e-9 or not self._keeps_clear(x, y):
-            return None
+            return refused()
         self.speed = math.hypot(wx, wy)
         used = step / speed
         self._go(x, y, heading, used)
