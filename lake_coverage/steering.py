@@ -388,6 +388,8 @@ class SteeringBoat(VisitCounts):
                 # counted, since the boat it stands for must turn there some other way.
                 self._pivot_counted = self._piece
                 self.pivots_it_cannot_make.append((self.x, self.y))
+            # The path's own turn: a recovery turn begun before it is not taken up after it.
+            self._recovering = None
             self._turn_on_the_spot(pivot, dt)
             return dt
         course, ground_speed = self._guidance(dt)
