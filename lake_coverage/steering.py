@@ -414,10 +414,10 @@ class SteeringBoat(VisitCounts):
             self._recovering = None
             return used
         foot = self._foot()
-        back = math.atan2(foot[1] - self.y, foot[0] - self.x) \
-            if math.hypot(foot[0] - self.x, foot[1] - self.y) > 1e-6 else target
+        foot_m = math.hypot(foot[0] - self.x, foot[1] - self.y)
+        back = math.atan2(foot[1] - self.y, foot[0] - self.x) if foot_m > 1e-6 else target
         # Never past the foot: beyond it lies the side of the path nearer land.
-        to_foot = math.hypot(foot[0] - self.x, foot[1] - self.y) / dt
+        to_foot = foot_m / dt
         # On the foot already, a step back to it would stand still.
         for fraction in (0.5, 0.2) if to_foot * dt > ON_THE_PATH_M and speed > 1e-9 else ():
             if speed * fraction >= to_foot and abs(wrap_angle(back - self.yaw)) > 1e-6:
@@ -530,18 +530,18 @@ class SteeringBoat(VisitCounts):
             # A step not made leaves the boat where it was.
             self.x, self.y, self._clear_for_m = was
 
+        reach = speed * dt
         if off <= ON_THE_PATH_M:
             # Pursuit closes on the path only asymptotically, and a path without margin runs
             # exactly half the hull from land: from a hair off it the step along it would
             # graze the clearance by as much.  The boat starts the step on the path instead.
             self.x, self.y = start[0] + ux * along, start[1] + uy * along
             self._clear_for_m -= off
-        reach = speed * dt
-        if off > ON_THE_PATH_M:
+        elif off >= reach:
+            return None
+        else:
             # Off the line the step meets it at an angle, and is no longer than the boat sails
             # in ``dt``.
-            if off >= reach:
-                return None
             reach = math.sqrt(reach * reach - off * off)
         ahead = min(along + reach, self._lengths[index])
         x, y = start[0] + ux * ahead, start[1] + uy * ahead
@@ -557,8 +557,7 @@ class SteeringBoat(VisitCounts):
         limit = self.model.yaw_rate_rps * dt
         if self.model.turn_radius_m > 0:
             limit = min(limit, math.hypot(wx, wy) * dt / self.model.turn_radius_m)
-        if index > 0 and self._lengths[index - 1] >= 1e-9 and \
-                abs(self._cross_track()) <= ARRIVED_M:
+        if index > 0 and self._lengths[index - 1] >= 1e-9 and off <= ARRIVED_M:
             before = self._piece_direction(index - 1)
             limit = max(limit, abs(wrap_angle(math.atan2(uy, ux)
                                               - math.atan2(before[1], before[0]))))
