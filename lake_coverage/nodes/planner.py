@@ -535,12 +535,14 @@ class Planner(LakeCoverageNode):
         plan = sailing.request
         # A boat stopped before land says what it saw again every few seconds: the same
         # question on the same path gets the same answer, so it is answered once.
-        question = (request.observed.tobytes(), request.boat_xy, None
-                    if request.visit_counts is None else request.visit_counts.tobytes())
+        # Compared in place, not copied: on a large lake the counts are hundreds of MB.  The
+        # arrays are the messages' own, never changed after they came.
         if not always and self._unanswered is not None and \
-                self._unanswered[0] is sailing and self._unanswered[1] == question:
+                self._unanswered[0] is sailing and self._unanswered[2] == request.boat_xy and \
+                np.array_equal(self._unanswered[1], request.observed) and \
+                np.array_equal(self._unanswered[3], request.visit_counts):
             return False
-        self._unanswered = (sailing, question)
+        self._unanswered = (sailing, request.observed, request.boat_xy, request.visit_counts)
         try:
             remainder = remainder_for_observation(
                 sailing.lake_map, request.observed, sailing.lane_angle_deg, sailing.lane_shift,
