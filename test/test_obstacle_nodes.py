@@ -285,11 +285,12 @@ def test_an_observation_that_arrives_while_a_plan_runs_is_merged_before_it_is_pu
     assert planner.stop(signal.SIGINT) == 0
 
 
-def test_an_observation_heard_before_the_boats_first_pose_is_replanned_when_the_pose_comes(
+def test_an_observation_heard_before_the_boats_pose_and_counts_is_replanned_when_they_come(
         graph, tmp_path):
     # Topics are not ordered across each other: a boat's first observation of a path can
-    # reach the planner before its first pose.  The test node is that boat: it reports land
-    # on the route ahead, then its visit counts and its pose.
+    # reach the planner before its first pose, and the pose before its visit counts (our boat
+    # publishes its pose first in each tick).  The test node is that boat: it reports land on
+    # the route ahead, then its pose, then its visit counts.
     lake = generate_lake(40, 30, 7)
     planner, paths = planner_of(graph, lake, tmp_path, 'cells', 60)
     route = path_cells(paths[0])
@@ -299,9 +300,20 @@ def test_an_observation_heard_before_the_boats_first_pose_is_replanned_when_the_
     # Without a pose there is nothing to replan from: the planner waits for one.
     graph.spin_until(lambda: False, 2.0)
     assert 'replanned the rest' not in planner.log() and len(paths) == 1
+    counts_publisher = graph.node.create_publisher(
+        OccupancyGrid, '/coverage/visit_counts', LATCHED_QOS)
+    assert graph.spin_until(lambda: counts_publisher.get_subscription_count() > 0, 10)
+    stamp = graph.node.get_clock().now().to_msg()
+    pose_publisher = graph.node.create_publisher(PoseStamped, '/boat/pose', 10)
+    for _ in range(20):  # the pose is not latched: say it a few times
+        pose_publisher.publish(pose_stamped(*(route[4] + 0.5), 0.0, 'map', stamp))
+        graph.spin_until(lambda: False, 0.1)
+    # A boat that publishes visit counts has swept some of the lake: without its counts the
+    # rest would sweep it all again, so the planner waits for them too.
+    assert 'replanned the rest' not in planner.log() and len(paths) == 1
     counts = np.zeros(lake.occupancy.shape, dtype=np.int64)
     counts[route[:5, 1], route[:5, 0]] = 1
-    report_as_the_boat(graph, lake, counts, tuple(route[4] + 0.5))
+    counts_publisher.publish(visit_count_grid(counts, lake, 'map', stamp))
     planner.wait_for_log(r'replanned the rest \(land on the route: ', timeout=60)
     assert graph.spin_until(lambda: len(paths) > 1, 30)
     rest = path_cells(paths[-1])

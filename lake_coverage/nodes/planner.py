@@ -178,8 +178,8 @@ class Planner(LakeCoverageNode):
         self.sailing = None
         self._waited_for_boat = False
         self.observed = None
-        # An observation heard while no pose of the boat had come yet, to replan on its pose.
-        self._observed_before_pose = False
+        # An observation heard before the boat's pose or visit counts, to replan when they come.
+        self._observation_waiting = False
         # The last observation replanned for without a new path, not to replan again.
         self._unanswered = None
         self.visit_counts = None
@@ -268,16 +268,29 @@ class Planner(LakeCoverageNode):
             self.get_logger().error(f'ignored /coverage/visit_counts: {error}')
             return
         self.visit_counts = np.maximum(counts.astype(np.int64), 0)
+        self._answer_an_early_observation()
 
     def _on_boat_pose(self, message):
         position = message.pose.position
         if math.isfinite(position.x) and math.isfinite(position.y):
             self.boat_xy = (float(position.x), float(position.y))
-            if self._observed_before_pose:
-                # Topics are not ordered across each other: the boat's first observation of
-                # a path can come before its first pose.  Replan it now that the pose is here.
-                self._observed_before_pose = False
-                self._ask_for_the_rest(*self.observed)
+            self._answer_an_early_observation()
+
+    def _answer_an_early_observation(self):
+        """
+        Replan for the newest observation once the boat's pose, and its visit counts, are in.
+
+        Topics are not ordered across each other: the boat's first observation of a path can
+        come before its first pose, and its pose before its visit counts (our boat publishes
+        the pose first in each tick).  The rest is planned from the pose, and, while a boat
+        publishes visit counts, from its counts too: without them every cell it swept would
+        be planned again.
+        """
+        if not self._observation_waiting or self.boat_xy is None or (
+                self.visit_counts is None and self.count_publishers('coverage/visit_counts')):
+            return
+        self._observation_waiting = False
+        self._ask_for_the_rest(*self.observed)
 
     def _on_observed(self, message):
         received = time.perf_counter()
@@ -289,10 +302,8 @@ class Planner(LakeCoverageNode):
         self.observed = (observed, received)
         if self.sailing is None:
             return
-        if self.boat_xy is None:
-            self._observed_before_pose = True
-            return
-        self._ask_for_the_rest(observed, received)
+        self._observation_waiting = True
+        self._answer_an_early_observation()
 
     def _ask_for_the_rest(self, observed, received):
         """Hand the worker an observation to replan the rest for, unless a whole plan waits."""
