@@ -419,14 +419,15 @@ class SteeringBoat(VisitCounts):
         # Never past the foot: beyond it lies the side of the path nearer land.
         to_foot = foot_m / dt
         # On the foot already, a step back to it would stand still.
-        for fraction in (0.5, 0.2) if to_foot * dt > ON_THE_PATH_M and speed > 1e-9 else ():
+        for fraction in (0.5, 0.2) if foot_m > ON_THE_PATH_M and speed > 1e-9 else ():
             if speed * fraction >= to_foot and abs(wrap_angle(back - self.yaw)) > 1e-6:
                 # The last bit back to the path would be sideways: turn to it first.
                 break
-            x, y, yaw = self._moved(back, min(speed * fraction, to_foot), dt)
+            back_speed = min(speed * fraction, to_foot)
+            x, y, yaw = self._moved(back, back_speed, dt)
             if self._keeps_clear(x, y):
                 self._recovering = None
-                self.speed = min(speed * fraction, to_foot)
+                self.speed = back_speed
                 self._go(x, y, yaw, dt)
                 return dt
         # Still not clear: a boat that can pivot turns on the spot toward the path, and sails
@@ -492,12 +493,19 @@ class SteeringBoat(VisitCounts):
         length = self._lengths[index]
         return (end[0] - start[0]) / length, (end[1] - start[1]) / length
 
-    def _heading_along_the_path(self, ground_speed):
-        """Return the heading that sails the current piece over the ground, or None."""
+    def _sailing_direction(self):
+        """Return the unit direction of the piece sailed now; None past the end, or on a pivot."""
         index = self._piece
         if index >= len(self._lengths) or self._lengths[index] < 1e-9:
             return None
-        ux, uy = self._piece_direction(index)
+        return self._piece_direction(index)
+
+    def _heading_along_the_path(self, ground_speed):
+        """Return the heading that sails the current piece over the ground, or None."""
+        direction = self._sailing_direction()
+        if direction is None:
+            return None
+        ux, uy = direction
         speed = self._ground_speed_along(math.atan2(uy, ux), max(ground_speed, 1e-3))
         if not speed:
             return None
@@ -514,10 +522,10 @@ class SteeringBoat(VisitCounts):
         planner keeps those turns within its radius.  Returns the seconds sailed, or None when
         no such step is clear.
         """
-        index = self._piece
-        if index >= len(self._lengths) or self._lengths[index] < 1e-9:
+        direction = self._sailing_direction()
+        if direction is None:
             return None
-        ux, uy = self._piece_direction(index)
+        index, (ux, uy) = self._piece, direction
         along = self._along()
         speed = self._ground_speed_along(math.atan2(uy, ux), ground_speed)
         if not speed or speed < 1e-9:
