@@ -68,7 +68,9 @@ def format_lanes(plan):
     line = (f'{"lane angle":<18} {angle:g} deg from the map x axis, '
             f'{plan.angle_reason("as asked (--lane-angle)")}{grid}')
     notes = [text for text in (plan.describe_choice(), plan.describe_route_lanes()) if text]
-    return line + ''.join(f'\n{"":<18} {text}' for text in notes)
+    lost = plan.describe_lost_water()
+    return line + ''.join(f'\n{"":<18} {text}' for text in notes) + (
+        f'\n{"warning":<18} {lost}' if lost else '')
 
 
 def _pivot_reasons(sailed):
@@ -218,6 +220,9 @@ def command_plan(arguments):
         document['resolution'] = lake_map.resolution
         document['lane_angle_deg'] = angle
         document['route_lane_angle_deg'] = plan.route_lane_angle_deg
+        # A fixed turned angle's water against lanes along x's (null otherwise).
+        document['lane_grid_sweepable_m2'] = plan.lane_grid_sweepable_m2
+        document['axis_sweepable_m2'] = plan.axis_sweepable_m2
         # Where the lanes' grid lies in the map frame: its cells are those of "cells".
         document['lane_grid_origin'] = list(lake_map.origin)
         document['sailing'] = sailed.report()

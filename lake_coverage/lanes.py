@@ -343,6 +343,26 @@ def choose_angle(lake_map, boat=None, model=None, candidates=CANDIDATE_ANGLES_DE
     return best, sampled + list(measured.values())
 
 
+def is_quarter_turn(angle_deg):
+    """Tell whether lanes at ``angle_deg`` run along the map's x or y axis (k x 90 degrees)."""
+    return _axis_quarter_turns(angle_deg) is not None
+
+
+def axis_sweepable_m2(lake_map, boat=None):
+    """
+    Return the water, square metres, that lanes along x can sweep: the yardstick of a turn.
+
+    That is the navigable cells of the map's own coverage grid (``build_coverage_grid``), every
+    piece of water counted, times a cell's area: the measure ``choose_angle`` compares a turned
+    angle's grid by (``AREA_KEPT``).  0 when no coverage grid can be built for the boat.
+    """
+    try:
+        grid = build_coverage_grid(lake_map, boat)
+    except PlanningInputError:
+        return 0.0
+    return float(grid.navigable.sum()) * grid.cell_area_m2
+
+
 def parse_lane_angle(text):
     """
     Return the lane angle of ``--lane-angle``: None for ``auto``, else degrees.

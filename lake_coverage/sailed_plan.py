@@ -28,7 +28,8 @@ import time
 
 from lake_coverage.boat_model import BoatModel, estimated_time_s
 from lake_coverage.errors import PlanningInputError
-from lake_coverage.lanes import align_lanes, aligned_map, route_lanes
+from lake_coverage.lanes import align_lanes, aligned_map, AREA_KEPT, axis_sweepable_m2, \
+    is_quarter_turn, route_lanes
 from lake_coverage.planning import plan_coverage
 from lake_coverage.sailing import sail_route, smooth_route
 
@@ -81,6 +82,9 @@ class SailedPlan:
     :ivar aligning_s: wall seconds of ``lanes.align_lanes``: the estimate (with ``auto``) and
         the map resampled on the lanes' grid.
     :ivar along_lanes: the route was planned along the grid's lanes (``Candidate.along_lanes``).
+    :ivar axis_sweepable_m2: for a fixed angle off the map's axes, the water lanes along x
+        could sweep (``lanes.axis_sweepable_m2``), to compare the turned grid's with; else
+        None.
     """
 
     lanes_map: object
@@ -91,6 +95,30 @@ class SailedPlan:
     candidates: list = field(default_factory=list)
     aligning_s: float = 0.0
     along_lanes: bool = False
+    axis_sweepable_m2: object = None
+
+    @property
+    def lane_grid_sweepable_m2(self):
+        """Return the water, m2, of the lanes' coverage grid's navigable cells, every piece."""
+        grid = self.route.grid
+        return float(grid.navigable.sum()) * grid.cell_area_m2
+
+    def describe_lost_water(self):
+        """
+        Return a warning when a fixed turned angle's grid loses water lanes along x keep, or ''.
+
+        ``auto`` keeps a turned angle only when its grid holds ``lanes.AREA_KEPT`` of an axis
+        angle's water.  A fixed angle is planned as asked, but a coverage figure counted on a
+        grid that lost most of the lake would mislead without this line.
+        """
+        axis, held = self.axis_sweepable_m2, self.lane_grid_sweepable_m2
+        if axis is None or held >= AREA_KEPT * axis:
+            return ''
+        return (f"at {self.angle_deg:g} deg the lanes' grid has {held:,.1f} m2 of sweepable "
+                f'water (whole tool cells that keep the clearance), {held / axis:.0%} of the '
+                f'{axis:,.1f} m2 that lanes along x have (--lane-angle 0); coverage is counted '
+                'on that grid only, and --lane-angle auto turns the lanes only where their grid '
+                f'keeps {AREA_KEPT:.0%}')
 
     @property
     def angle_time_s(self):
@@ -210,6 +238,9 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
 
     began = time.perf_counter()
     lanes_map, angle, chosen = align_lanes(lake_map, lane_angle_deg, boat, model, should_stop)
+    # A fixed angle off the axes is measured against lanes along x, for the warning.
+    axis_m2 = axis_sweepable_m2(lake_map, boat) if lane_angle_deg is not None and \
+        not is_quarter_turn(angle) else None
     aligning_s = time.perf_counter() - began
 
     def alone(route, began):
@@ -217,10 +248,18 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
         sailed = sail_route(route, lanes_map, model, shore_pass) if measure else None
         return SailedPlan(lanes_map, angle, chosen, route, sailed, [Candidate(
             angle, sailed.estimated_time_s if measure else None, route.sweep.swept_m2,
-            seconds=time.perf_counter() - began)], aligning_s)
+            seconds=time.perf_counter() - began)], aligning_s, axis_sweepable_m2=axis_m2)
     if chosen is None:
         began = time.perf_counter()
-        return alone(planned(lanes_map), began)
+        try:
+            route = planned(lanes_map)
+        except PlanningInputError as error:
+            if not axis_m2:
+                raise
+            raise PlanningInputError(
+                f'{error}, on the grid turned to the lane angle of {angle:g} deg; lanes along x '
+                f'(--lane-angle 0) have {axis_m2:,.1f} m2 of sweepable water') from error
+        return alone(route, began)
     candidates, paths = [], {}
     refusal = None
     # The estimate's angle the planner's way; along its lanes too if that way runs across

@@ -1,5 +1,7 @@
 """Lanes at any angle (lake_coverage.lanes): the turned grid, the clearance kept, the angle."""
 
+import json
+
 from conftest import example_count, PAPER_LAKE_YAML, record_reliability
 from hypothesis import given, settings, strategies as st
 from lake_coverage import geo, lanes
@@ -9,6 +11,7 @@ from lake_coverage.errors import PlanningCancelled, PlanningInputError
 from lake_coverage.geometry import cell_centres, map_to_grid, points_to_cells
 from lake_coverage.maps import FREE, LakeMap, load_map, OCCUPIED
 from lake_coverage.planning import plan_coverage
+from lake_coverage.sailed_plan import plan_and_sail
 from lake_coverage.sailing import LandClearance, sail_route
 from lake_coverage.steering import steer
 import numpy as np
@@ -238,3 +241,43 @@ def test_the_kinematic_boat_steers_turned_lanes_off_the_maps_land():
     assert steered.max_cross_track_m <= 4.0 / 4.0
     assert steered.swept_coverage >= 0.98
     assert steered.coverage >= 0.99
+
+
+def test_a_fixed_turned_angle_that_loses_water_says_how_much_and_auto_never_does():
+    paper = load_map(PAPER_LAKE_YAML)
+    plan = plan_and_sail(paper, 40.0, 'cell_boustrophedon', lambda grid_map: None)
+    # The paper lake's 33 water cells keep 0.5 m from land; turned by 40 degrees, one does.
+    assert (plan.axis_sweepable_m2, plan.lane_grid_sweepable_m2) == (33.0, 1.0)
+    assert plan.route.metrics.coverage == 1.0
+    assert plan.describe_lost_water() == (
+        "at 40 deg the lanes' grid has 1.0 m2 of sweepable water (whole tool cells that keep "
+        'the clearance), 3% of the 33.0 m2 that lanes along x have (--lane-angle 0); coverage '
+        'is counted on that grid only, and --lane-angle auto turns the lanes only where their '
+        'grid keeps 97%')
+    for angle in (None, 0.0, 90.0, 180.0):
+        other = plan_and_sail(paper, angle, 'cell_boustrophedon', lambda grid_map: None)
+        assert other.axis_sweepable_m2 is None and other.describe_lost_water() == ''
+    # The long lake's grid at its own 40 degrees keeps 98 % of the water: no warning.
+    boat = BoatGeometry(4.0, 2.0, 0.5)
+    kept = plan_and_sail(long_lake(), 40.0, 'cell_boustrophedon', lambda grid_map: None,
+                         boat=boat)
+    assert (kept.axis_sweepable_m2, kept.lane_grid_sweepable_m2) == (20800.0, 20384.0)
+    assert kept.describe_lost_water() == ''
+    with pytest.raises(PlanningInputError) as refused:
+        plan_and_sail(paper, 45.0, 'cell_boustrophedon', lambda grid_map: None)
+    assert str(refused.value).endswith(
+        'on the grid turned to the lane angle of 45 deg; lanes along x (--lane-angle 0) have '
+        '33.0 m2 of sweepable water')
+
+
+def test_plan_warns_of_a_fixed_angle_that_loses_water_and_writes_both_areas(tmp_path):
+    result = run('plan', PAPER_LAKE_YAML, '--lane-angle', '40', '--json', tmp_path / 'r.json')
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.splitlines()[1].startswith(
+        "warning            at 40 deg the lanes' grid has 1.0 m2 of sweepable water")
+    document = json.loads((tmp_path / 'r.json').read_text())
+    assert (document['lane_grid_sweepable_m2'], document['axis_sweepable_m2']) == (1.0, 33.0)
+    result = run('plan', PAPER_LAKE_YAML, '--json', tmp_path / 'auto.json')
+    assert result.returncode == 0 and 'warning' not in result.stdout
+    document = json.loads((tmp_path / 'auto.json').read_text())
+    assert (document['lane_grid_sweepable_m2'], document['axis_sweepable_m2']) == (33.0, None)
