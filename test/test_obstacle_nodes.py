@@ -2,6 +2,7 @@
 
 import re
 import signal
+import time
 
 from conftest import PAPER_LAKE_YAML, REPOSITORY
 from geometry_msgs.msg import PoseStamped
@@ -12,6 +13,7 @@ from lake_coverage.messages import (
     lake_map_to_occupancy_grid, occupancy_grid_to_lake_map, pose_stamped, route_to_path,
     visit_count_grid)
 from lake_coverage.nodes.common import LATCHED_QOS
+from lake_coverage.nodes.planner import COUNTS_WAIT_S
 from lake_coverage.obstacles import add_obstacles
 from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import default_start, reachable_from
@@ -285,6 +287,16 @@ def test_an_observation_that_arrives_while_a_plan_runs_is_merged_before_it_is_pu
     assert planner.stop(signal.SIGINT) == 0
 
 
+def check_the_rest_from_the_boat_round_the_land(graph, planner, paths, route):
+    """Check that the rest starts on route cell 4, the boat's, and leaves out cell 20, land."""
+    assert graph.spin_until(lambda: len(paths) > 1, 30)
+    rest = path_cells(paths[-1])
+    assert tuple(rest[0]) == tuple(route[4])
+    assert (route[20] != rest).any(axis=1).all()
+    assert planner.alive() and 'Traceback' not in planner.log()
+    assert planner.stop(signal.SIGINT) == 0
+
+
 def test_an_observation_heard_before_the_boats_pose_and_counts_is_replanned_when_they_come(
         graph, tmp_path):
     # Topics are not ordered across each other: a boat's first observation of a path can
@@ -315,12 +327,34 @@ def test_an_observation_heard_before_the_boats_pose_and_counts_is_replanned_when
     counts[route[:5, 1], route[:5, 0]] = 1
     counts_publisher.publish(visit_count_grid(counts, lake, 'map', stamp))
     planner.wait_for_log(r'replanned the rest \(land on the route: ', timeout=60)
-    assert graph.spin_until(lambda: len(paths) > 1, 30)
-    rest = path_cells(paths[-1])
-    assert tuple(rest[0]) == tuple(route[4])
-    assert (route[20] != rest).any(axis=1).all()
-    assert planner.alive() and 'Traceback' not in planner.log()
-    assert planner.stop(signal.SIGINT) == 0
+    check_the_rest_from_the_boat_round_the_land(graph, planner, paths, route)
+
+
+def test_an_observation_from_a_boat_that_never_sends_its_counts_is_replanned_without_them(
+        graph, tmp_path):
+    # The test node is a boat that publishes visit counts but sends none.  The planner waits
+    # COUNTS_WAIT_S after its pose for them, then replans the rest from the pose, and says so.
+    lake = generate_lake(40, 30, 7)
+    planner, paths = planner_of(graph, lake, tmp_path, 'cells', 60)
+    route = path_cells(paths[0])
+    counts_publisher = graph.node.create_publisher(
+        OccupancyGrid, '/coverage/visit_counts', LATCHED_QOS)
+    assert graph.spin_until(lambda: counts_publisher.get_subscription_count() > 0, 10)
+    observed = np.full(lake.occupancy.shape, -1, dtype=np.int8)
+    observed[route[20, 1], route[20, 0]] = 100
+    stamp = graph.node.get_clock().now().to_msg()
+    observation_publisher(graph, lake)(observed, stamp)
+    pose_publisher = graph.node.create_publisher(PoseStamped, '/boat/pose', 10)
+    began = time.monotonic()
+    while 'replanned the rest' not in planner.log() and time.monotonic() - began < 60:
+        pose_publisher.publish(pose_stamped(*(route[4] + 0.5), 0.0, 'map', stamp))
+        graph.spin_until(lambda: False, 0.2)
+    # The wait began with the first pose the planner heard, after ``began``.
+    assert time.monotonic() - began >= COUNTS_WAIT_S
+    assert ("no /coverage/visit_counts came in 5 s after the boat's pose, though a node "
+            'publishes them: replanning the rest') in planner.log()
+    planner.wait_for_log(r'replanned the rest \(land on the route\) from cell ', timeout=30)
+    check_the_rest_from_the_boat_round_the_land(graph, planner, paths, route)
 
 
 def test_the_same_observation_again_is_not_replanned_again(graph, tmp_path):

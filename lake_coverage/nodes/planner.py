@@ -64,6 +64,9 @@ from std_msgs.msg import String
 BOAT_STATE_WAIT_S = 3.0
 #: How long it waits, within that, to discover a boat at all: a busy machine takes a moment.
 BOAT_DISCOVERY_WAIT_S = 1.5
+#: How long an early observation waits, once the boat's pose is in, for the visit counts of a
+#: boat that publishes them; ours sends them in the tick after its pose.
+COUNTS_WAIT_S = 5.0
 PLAN_PARAMETERS = ('planner', 'connectivity', 'start_x', 'start_y', 'path_mode', 'tool_width_m',
                    'hull_width_m', 'safety_margin_m', 'speed_mps', 'turn_radius_m',
                    'yaw_rate_dps', 'current_mps', 'lane_angle_deg', 'shore_pass', 'can_pivot')
@@ -180,6 +183,8 @@ class Planner(LakeCoverageNode):
         self.observed = None
         # An observation heard before the boat's pose or visit counts, to replan when they come.
         self._observation_waiting = False
+        # When that observation began to wait for visit counts (time.monotonic()), or None.
+        self._counts_wait_began = None
         # The last observation replanned for without a new path, not to replan again.
         self._unanswered = None
         self.visit_counts = None
@@ -284,12 +289,23 @@ class Planner(LakeCoverageNode):
         come before its first pose, and its pose before its visit counts (our boat publishes
         the pose first in each tick).  The rest is planned from the pose, and, while a boat
         publishes visit counts, from its counts too: without them every cell it swept would
-        be planned again.
+        be planned again.  A boat whose counts do not come within ``COUNTS_WAIT_S`` of its pose
+        (checked as its poses come) is answered without them, with a warning.
         """
-        if not self._observation_waiting or self.boat_xy is None or (
-                self.visit_counts is None and self.count_publishers('coverage/visit_counts')):
+        if not self._observation_waiting or self.boat_xy is None:
             return
+        if self.visit_counts is None and self.count_publishers('coverage/visit_counts'):
+            now = time.monotonic()
+            if self._counts_wait_began is None:
+                self._counts_wait_began = now
+            if now - self._counts_wait_began < COUNTS_WAIT_S:
+                return
+            self.get_logger().warning(
+                f"no /coverage/visit_counts came in {COUNTS_WAIT_S:g} s after the boat's pose, "
+                'though a node publishes them: replanning the rest for /coverage/observed_map '
+                'without them, so the water the boat swept is planned again')
         self._observation_waiting = False
+        self._counts_wait_began = None
         self._ask_for_the_rest(*self.observed)
 
     def _on_observed(self, message):
