@@ -18,9 +18,11 @@ planner:
     # Start in the map frame, metres; .nan: the top-left cell of the largest body of water.
     start_x: .nan
     start_y: .nan
-    # waypoints: the points where the heading changes; cells: one pose per route cell; sailed:
-    # the curve of the boat model below (turns within turn_radius_m, poses with headings).
-    path_mode: waypoints
+    # sailed: the curve of the boat model below (turns within turn_radius_m, poses with
+    # headings, the clearance kept along the whole path); waypoints: the route points where the
+    # heading changes; cells: one pose per route cell (those two keep the clearance at cell
+    # centres only: the seed paper's route).
+    path_mode: sailed
     # The boat, metres.  tool_width_m is the lane spacing and the coverage grid's cell; land is
     # inflated by hull_width_m / 2 + safety_margin_m.  0.0 for a width: the map's resolution.
     tool_width_m: 0.0

@@ -17,6 +17,7 @@ from lake_coverage.nodes.common import LATCHED_QOS
 from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
 from lake_coverage.route import cells_between_waypoints
+from lake_coverage.sailed_plan import plan_and_sail
 from nav_msgs.msg import OccupancyGrid, Path
 import numpy as np
 import pytest
@@ -35,8 +36,14 @@ def received_path(graph, condition=lambda message: True):
 
 
 def received_route(graph, lake_map):
-    """Return every cell of the latched path, its waypoints joined by straight lines."""
+    """Return every cell of the latched path, its poses joined by straight 8-connected lines."""
     return cells_between_waypoints(points_to_cells(received_path(graph), lake_map))
+
+
+def sailed_points(lake_map):
+    """Return x, y (map metres) of the path the planner publishes by default: the sailed one."""
+    plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, lambda grid_map: None)
+    return plan.sailed.poses[:, :2]
 
 
 def test_newest_map_wins_over_a_huge_plan_and_parameters_stay_answered(graph, paper_lake):
@@ -137,7 +144,7 @@ def test_restarted_planner_and_map_server_leave_the_boat_sailing(graph, paper_la
     assert boat.log().count('sailing a new path') == 1
     # A late subscriber gets the latched map and path again.
     assert len(graph.receive(OccupancyGrid, '/map', LATCHED_QOS).data) == 40
-    assert len(received_route(graph, paper_lake)) == len(plan_coverage(paper_lake).cells)
+    assert np.allclose(received_path(graph), sailed_points(paper_lake))
     record_reliability('restart: planner killed (SIGKILL) while the boat sails', 1,
                        'boat keeps path and visit counts, latched map and path served again')
 
@@ -159,7 +166,7 @@ BAD_PARAMETERS = [
     ('planner', 'planner', Parameter.Type.STRING, 'no_such_planner', DEFAULT_PLANNER),
     ('planner', 'start_x', Parameter.Type.STRING, 'left', None),
     ('planner', 'start_y', Parameter.Type.DOUBLE, math.inf, None),
-    ('planner', 'path_mode', Parameter.Type.STRING, 'every_other_cell', 'waypoints'),
+    ('planner', 'path_mode', Parameter.Type.STRING, 'every_other_cell', 'sailed'),
     ('boat', 'speed_mps', Parameter.Type.DOUBLE, -1.0, 1.5),
     ('boat', 'rate_hz', Parameter.Type.STRING, 'fast', 10.0),
     ('boat', 'time_scale', Parameter.Type.DOUBLE, 0.0, 1.0),
@@ -182,4 +189,4 @@ def test_bad_parameter_values_are_rejected_and_the_old_value_stays(graph, paper_
         assert processes[node_name].alive()
         record_reliability('parameters: out of range, wrong type, read-only, unknown planner',
                            1, 'rejected with the reason, logged, old value kept')
-    assert len(received_route(graph, paper_lake)) == len(plan_coverage(paper_lake).cells)
+    assert np.allclose(received_path(graph), sailed_points(paper_lake))

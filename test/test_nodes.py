@@ -16,7 +16,7 @@ from lake_coverage.messages import (
 from lake_coverage.nodes.common import LATCHED_QOS
 from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
-from lake_coverage.route import cells_between_waypoints, measure_route, waypoints_of
+from lake_coverage.route import waypoints_of
 from lake_coverage.sailed_plan import plan_and_sail
 from lake_coverage.sailing import LandClearance, sail_route
 from nav_msgs.msg import OccupancyGrid, Odometry, Path
@@ -53,23 +53,28 @@ def test_three_nodes_cover_the_lake_and_stop_cleanly(graph):
     path = graph.receive(Path, '/coverage_path', LATCHED_QOS)
     assert path.header.frame_id == 'map'
     # The planner's default lane angle is auto: the route plan_and_sail keeps (along x here).
-    plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, lambda grid_map: None, measure=False)
+    plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, lambda grid_map: None)
     assert plan.angle_deg == 0.0 and plan.along_lanes
-    expected = plan.route
     # The planner swept across the estimate's lanes on its own, so they were compared.
     planner.wait_for_log(re.escape("compared the planner's own route with one along the "
                                    "estimate's lanes (0 deg ") + '.*' + re.escape(
         "; kept 0 deg along the estimate's lanes"), timeout=10)
-    points = path_to_points(path)
-    # The default path_mode publishes waypoints; straight lines between them are the route.
-    assert np.allclose(points, cell_centres(waypoints_of(expected.cells), lake_map))
-    cells = cells_between_waypoints(points_to_cells(points, lake_map))
-    assert np.array_equal(cells, expected.cells)
+    # The default path_mode publishes the sailed path, with its headings: it keeps the
+    # clearance along the whole polyline, which the route's waypoints do not.
+    sailed = plan.sailed
+    assert np.allclose(path_to_points(path), sailed.poses[:, :2])
+    yaws = [2.0 * math.atan2(pose.pose.orientation.z, pose.pose.orientation.w)
+            for pose in path.poses]
+    assert np.allclose(np.cos(yaws), np.cos(sailed.poses[:, 2]), atol=1e-6)
+    assert np.allclose(np.sin(yaws), np.sin(sailed.poses[:, 2]), atol=1e-6)
+    assert sailed.too_close_m == 0.0
 
     graph.receive(Float32, '/coverage/progress', 10, lambda m: m.data == 1.0, timeout=120)
+    # The boat counts the polyline's cells as the sailing stage does (2.3 % here, where the
+    # route's cells alone revisit 1.5 %: the detours round land corners).
     rate = graph.receive(Float32, '/coverage/repetition_rate', 10)
-    recomputed = measure_route(cells, lake_map.water, 2.0)
-    assert rate.data == pytest.approx(recomputed.repetition_rate, abs=1e-6)
+    assert rate.data == pytest.approx(sailed.boat_repetition_rate, abs=1e-6)
+    assert sailed.boat_repetition_rate > plan.route.metrics.repetition_rate
     boat.wait_for_log(r'path done: coverage 100\.0%')
 
     # SIGUSR1 prints where each thread is, for a node that hangs, and the node goes on.
@@ -89,8 +94,9 @@ def test_three_nodes_cover_the_lake_and_stop_cleanly(graph):
 
 def test_a_boat_with_a_size_is_planned_and_sailed_on_the_tool_width_grid(graph):
     graph.start('map_server', '-p', f'yaml_filename:={DEMO_LAKE_YAML}')
+    # The route's waypoints: the boat's counts are then the route's own.
     planner = graph.start('planner', '-p', 'tool_width_m:=6.0', '-p', 'hull_width_m:=3.0',
-                          '-p', 'safety_margin_m:=1.5')
+                          '-p', 'safety_margin_m:=1.5', '-p', 'path_mode:=waypoints')
     boat = graph.start('boat', '-p', 'time_scale:=20000.0', '-p', 'speed_mps:=5.0')
     planner.wait_for_log(r'planned .* of a 107 x 74 coverage grid of 6 m cells \(tool 6 m, '
                          r'hull 3 m, margin 1\.5 m\).* unsweepable water \d', timeout=120)

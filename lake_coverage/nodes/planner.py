@@ -7,8 +7,10 @@ which sets those parameters.  The route runs over the coverage grid of the boat'
 (``tool_width_m``, ``hull_width_m``, ``safety_margin_m``), which is published on
 ``/coverage_grid`` before each path.  Every route is also sailed by the boat model
 (``speed_mps``, ``turn_radius_m``, ``yaw_rate_dps``, and ``current_mps``, the current its turns
-must allow for; ``lake_coverage.sailing``) and its time and clearance logged;
-``path_mode: sailed`` publishes that curve, ``shore_pass: true`` sails it right round every
+must allow for; ``lake_coverage.sailing``) and its time and clearance logged.
+``path_mode: sailed`` (the default) publishes that curve, which keeps the clearance along its
+whole length; ``waypoints`` and ``cells`` publish the route's cell centres, the seed paper's
+route, which keep it only at the centres.  ``shore_pass: true`` sails it right round every
 shore too (``lake_coverage.shore_pass``), and ``can_pivot: false`` turns it on curves cut short
 of a corner where the boat would otherwise pivot.  Bad input is logged and the last good path stays
 published.
@@ -119,10 +121,11 @@ class Planner(LakeCoverageNode):
             'start x in the map frame, metres; NaN: the top-left cell of the largest water body'))
         self.declare_parameter('start_y', math.nan, describe(
             'start y in the map frame, metres; NaN: the top-left cell of the largest water body'))
-        self.declare_parameter('path_mode', 'waypoints', describe(
-            'waypoints: only the points where the heading changes (straight 8-connected lines '
-            'between them give back every cell); cells: one pose per route cell; sailed: the '
-            'curve the boat model sails, turns within turn_radius_m',
+        self.declare_parameter('path_mode', 'sailed', describe(
+            'sailed: the curve the boat model sails, turns within turn_radius_m, the clearance '
+            'kept along the whole path; waypoints: only the route points where the heading '
+            'changes (straight 8-connected lines between them give back every cell; the '
+            'clearance is kept at cell centres only); cells: one pose per route cell',
             additional_constraints='one of: ' + ', '.join(PATH_MODES)))
         widths = [FloatingPointRange(from_value=0.0, to_value=1.0e6)]
         self.declare_parameter('tool_width_m', 0.0, describe(
