@@ -238,14 +238,15 @@ def command_plan(arguments):
     if arguments.export:
         export_route(arguments, lake_map, route, sailed, model, reference, map_frame_map)
     if arguments.bag:
-        record_run(arguments.bag, map_frame_map, route, model.speed_mps)
+        record_run(arguments.bag, map_frame_map, route, model.speed_mps, sailed.poses)
     return 0
 
 
-def record_run(path, map_frame_map, route, speed_mps):
-    """Write the run of ``route`` as a rosbag2 recording; a failure is an error."""
+def record_run(path, map_frame_map, route, speed_mps, poses):
+    """Write the run of ``route``, along ``poses``, as a rosbag2 recording; failing is an error."""
     from lake_coverage.run_bags import record_planned_run
-    _report_recording(record_planned_run(path, map_frame_map, route, speed_mps), path)
+    _report_recording(record_planned_run(path, map_frame_map, route, speed_mps, poses=poses),
+                      path)
 
 
 def _report_recording(recorder, path):

@@ -51,15 +51,19 @@ def _message_writer(recorder):
     return write
 
 
-def record_planned_run(path, map_frame_map, route, speed_mps, frame_id='map', on_failure=None):
+def record_planned_run(path, map_frame_map, route, speed_mps, frame_id='map', on_failure=None,
+                       poses=None):
     """
     Write the run of a planned route to a new rosbag2 directory ``path``; return its counts.
 
-    The route is published as the planner node does by default (waypoints), and sailed by the
-    sliding boat of ``lake_coverage.simulation`` at ``speed_mps`` from now on: its pose,
-    progress and repetition rate every ``1 / POSE_RATE_HZ`` boat seconds (at most
-    ``MAX_POSES`` poses), its visit counts ``VISIT_COUNT_SNAPSHOTS`` times and at the end.
+    The path is published as the planner node does, and sailed by the sliding boat of
+    ``lake_coverage.simulation`` at ``speed_mps`` from now on: its pose, progress and
+    repetition rate every ``1 / POSE_RATE_HZ`` boat seconds (at most ``MAX_POSES`` poses), its
+    visit counts ``VISIT_COUNT_SNAPSHOTS`` times and at the end.
 
+    :param poses: float array (N, 3), map-frame x, y (metres) and yaw (radians): the sailed
+        path, as the planner publishes it by default (``path_mode: sailed``); None publishes
+        the route's waypoints (``path_mode: waypoints``).
     :raises RecordingError: when ``path`` exists.
     """
     recorder = BagRecorder(path, on_failure)
@@ -70,7 +74,8 @@ def record_planned_run(path, map_frame_map, route, speed_mps, frame_id='map', on
     stamp = _stamp(start_ns)
     write('/map', lake_map_to_occupancy_grid(map_frame_map, frame_id, stamp), start_ns)
     write('/coverage_grid', lake_map_to_occupancy_grid(grid_map, frame_id, stamp), start_ns)
-    path_message = route_to_path(route.cells, grid_map, frame_id, stamp, 'waypoints')
+    path_message = route_to_path(route.cells, grid_map, frame_id, stamp, 'waypoints') \
+        if poses is None else poses_to_path(np.asarray(poses), frame_id, stamp)
     write('/coverage_path', path_message, start_ns)
     boat = BoatSimulation(grid_map)
     points = path_to_points(path_message)

@@ -6,12 +6,11 @@ import subprocess
 import sys
 import textwrap
 
-from builtin_interfaces.msg import Time
 from conftest import PAPER_LAKE_YAML
 from lake_coverage.maps import load_map
-from lake_coverage.messages import path_to_points, route_to_path
-from lake_coverage.planning import plan_coverage
+from lake_coverage.messages import path_to_poses
 from lake_coverage.recording import BagRecorder, message_definition, read_bag, RecordingError
+from lake_coverage.sailed_plan import plan_and_sail
 from lake_coverage.simulation import BoatSimulation
 from mcap_ros2.reader import read_ros2_messages
 import numpy as np
@@ -166,12 +165,14 @@ def test_plan_bag_records_the_run_and_replay_redraws_it(tmp_path):
         {'/map': 1, '/coverage_grid': 1, '/coverage_path': 1}
     assert topics.count('/boat/pose') == topics.count('/coverage/progress') > 10
 
-    # The last visit counts are those of a boat that sails the published path to its end.
+    # The path is the sailed one, as the planner publishes it by default, with its headings.
     lake_map = load_map(PAPER_LAKE_YAML)
-    route = plan_coverage(lake_map, 'zigzag')
-    boat = BoatSimulation(route.grid.lake_map)
-    boat.start_path(path_to_points(route_to_path(route.cells, route.grid.lake_map, 'map',
-                                                 Time(), 'waypoints')))
+    plan = plan_and_sail(lake_map, None, 'zigzag', lambda grid_map: None)
+    path, = [m.ros_msg for m in messages if m.channel.topic == '/coverage_path']
+    assert np.allclose(path_to_poses(path), plan.sailed.poses)
+    # The last visit counts are those of a boat that sails the published path to its end.
+    boat = BoatSimulation(plan.route.grid.lake_map)
+    boat.start_path(plan.sailed.poses[:, :2])
     boat.advance(float('inf'), 1.0)
     last_counts = [m.ros_msg for m in messages if m.channel.topic == '/coverage/visit_counts'][-1]
     counts = np.array(last_counts.data, dtype=np.int64).reshape(lake_map.height, lake_map.width)
