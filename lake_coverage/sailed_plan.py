@@ -103,22 +103,24 @@ class SailedPlan:
         grid = self.route.grid
         return float(grid.navigable.sum()) * grid.cell_area_m2
 
-    def describe_lost_water(self):
+    def describe_lost_water(self, along_x='--lane-angle 0', auto='--lane-angle auto'):
         """
         Return a warning when a fixed turned angle's grid loses water lanes along x keep, or ''.
 
         ``auto`` keeps a turned angle only when its grid holds ``lanes.AREA_KEPT`` of an axis
         angle's water.  A fixed angle is planned as asked, but a coverage figure counted on a
         grid that lost most of the lake would mislead without this line.
+
+        :param along_x: how the caller's user asks for lanes along x; ``auto``, for auto.
         """
         axis, held = self.axis_sweepable_m2, self.lane_grid_sweepable_m2
         if axis is None or held >= AREA_KEPT * axis:
             return ''
         return (f"at {self.angle_deg:g} deg the lanes' grid has {held:,.1f} m2 of sweepable "
                 f'water (whole tool cells that keep the clearance), {held / axis:.0%} of the '
-                f'{axis:,.1f} m2 that lanes along x have (--lane-angle 0); coverage is counted '
-                'on that grid only, and --lane-angle auto turns the lanes only where their grid '
-                f'keeps {AREA_KEPT:.0%}')
+                f'{axis:,.1f} m2 that lanes along x have ({along_x}); coverage is counted on '
+                f'that grid only, and {auto} turns the lanes only where their grid keeps '
+                f'{AREA_KEPT:.0%}')
 
     @property
     def angle_time_s(self):
@@ -258,7 +260,7 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
                 raise
             raise PlanningInputError(
                 f'{error}, on the grid turned to the lane angle of {angle:g} deg; lanes along x '
-                f'(--lane-angle 0) have {axis_m2:,.1f} m2 of sweepable water') from error
+                f'(a lane angle of 0) have {axis_m2:,.1f} m2 of sweepable water') from error
         return alone(route, began)
     candidates, paths = [], {}
     refusal = None

@@ -254,6 +254,10 @@ def test_a_fixed_turned_angle_that_loses_water_says_how_much_and_auto_never_does
         'the clearance), 3% of the 33.0 m2 that lanes along x have (--lane-angle 0); coverage '
         'is counted on that grid only, and --lane-angle auto turns the lanes only where their '
         'grid keeps 97%')
+    assert plan.describe_lost_water('lane_angle_deg 0', 'lane_angle_deg NaN (auto)').endswith(
+        'the 33.0 m2 that lanes along x have (lane_angle_deg 0); coverage is counted on that '
+        'grid only, and lane_angle_deg NaN (auto) turns the lanes only where their grid keeps '
+        '97%')
     for angle in (None, 0.0, 90.0, 180.0):
         other = plan_and_sail(paper, angle, 'cell_boustrophedon', lambda grid_map: None)
         assert other.axis_sweepable_m2 is None and other.describe_lost_water() == ''
@@ -266,7 +270,7 @@ def test_a_fixed_turned_angle_that_loses_water_says_how_much_and_auto_never_does
     with pytest.raises(PlanningInputError) as refused:
         plan_and_sail(paper, 45.0, 'cell_boustrophedon', lambda grid_map: None)
     assert str(refused.value).endswith(
-        'on the grid turned to the lane angle of 45 deg; lanes along x (--lane-angle 0) have '
+        'on the grid turned to the lane angle of 45 deg; lanes along x (a lane angle of 0) have '
         '33.0 m2 of sweepable water')
 
 

@@ -474,10 +474,9 @@ class Planner(LakeCoverageNode):
         reason = plan.angle_reason('as set in lane_angle_deg')
         self.get_logger().info(f'lane angle {angle:g} deg ({reason})'
                                + ''.join(f'; {text}' for text in notes))
-        lost = plan.describe_lost_water()
+        lost = plan.describe_lost_water('lane_angle_deg 0', 'lane_angle_deg NaN (auto)')
         if lost:
-            self.get_logger().warning(lost.replace('--lane-angle 0', 'lane_angle_deg 0')
-                                      .replace('--lane-angle auto', 'lane_angle_deg NaN (auto)'))
+            self.get_logger().warning(lost)
         self.get_logger().info(
             f'sailed path: estimated time {sailed.estimated_time_s:.1f} s, '
             f'{sailed.time_over_floor:.3f} x its floor of {sailed.time_floor_s:.1f} s; length '
