@@ -457,7 +457,13 @@ def test_the_kinematic_boat_keeps_its_hull_off_the_truths_land_and_finishes(grap
     # Each rest says how many shores it sails right round: those the boat has not met yet.
     assert re.search(r'the rest sails right round \d+ shores \(shore_pass\): those the boat '
                      'has not met yet', planner.log()), planner.log()[-3000:]
-    assert len(done) >= 2 and 'stopped: the next step would bring its hull' in done[0]
+    # The first path ends in a stop short of land: a step that would bring the hull too near,
+    # or, where the guard against land keeps the boat from making way, a stall.  Which comes
+    # first follows the wall clock's ticks (the node's boat is not deterministic).
+    assert len(done) >= 2 and re.search(
+        r'stopped: (the next step would bring its hull within 2 m of land|it made good less '
+        r'than [\d.]+ tool widths along the path in [\d.]+ s: the guard against land held it '
+        r'back)', done[0]), done[0]
     # The rests start at a cell near the boat: it sails there by a straight leg, as it says.
     assert re.search(r'sailing a new path of \d+ poses, joined by a straight leg of [\d.]+ m '
                      'from where the boat is', boat.log()), boat.log()[-3000:]
