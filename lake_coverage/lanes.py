@@ -353,14 +353,13 @@ def axis_sweepable_m2(lake_map, boat=None):
     Return the water, square metres, that lanes along x can sweep: the yardstick of a turn.
 
     That is the navigable cells of the map's own coverage grid (``build_coverage_grid``), every
-    piece of water counted, times a cell's area: the measure ``choose_angle`` compares a turned
-    angle's grid by (``AREA_KEPT``).  0 when no coverage grid can be built for the boat.
+    piece of water counted (``SweepAreas.navigable_m2``): the measure ``choose_angle`` compares a
+    turned angle's grid by (``AREA_KEPT``).  0 when no coverage grid can be built for the boat.
     """
     try:
-        grid = build_coverage_grid(lake_map, boat)
+        return build_coverage_grid(lake_map, boat).areas.navigable_m2
     except PlanningInputError:
         return 0.0
-    return float(grid.navigable.sum()) * grid.cell_area_m2
 
 
 def parse_lane_angle(text):

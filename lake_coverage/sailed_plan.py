@@ -100,8 +100,7 @@ class SailedPlan:
     @property
     def lane_grid_sweepable_m2(self):
         """Return the water, m2, of the lanes' coverage grid's navigable cells, every piece."""
-        grid = self.route.grid
-        return float(grid.navigable.sum()) * grid.cell_area_m2
+        return self.route.grid.areas.navigable_m2
 
     def describe_lost_water(self, along_x='--lane-angle 0', auto='--lane-angle auto'):
         """
