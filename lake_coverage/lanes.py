@@ -276,6 +276,13 @@ def choose_angle(lake_map, boat=None, model=None, candidates=CANDIDATE_ANGLES_DE
     """
     boat = (boat or BoatGeometry()).resolved(lake_map.resolution)
     model = (model or BoatModel()).resolved(boat.tool_width_m)
+    if boat.tool_width_m > min(lake_map.width, lake_map.height) * lake_map.resolution:
+        # A tool cell, a square the tool's width, fits in the map at no angle, so no grid has
+        # water to measure.  The grids turned by an angle would not even be made: each is
+        # tried shifted by up to three quarters of a tool cell, and so grows by that.
+        nothing = _estimate(0.0, np.zeros((1, 1), dtype=bool), boat.tool_width_m, 0.0,
+                            model.speed_mps, False)
+        return nothing, [nothing]
     safe = inflate_obstacles(lake_map.water, boat.clearance_m / lake_map.resolution)
     turn_time = max(math.pi * model.path_turn_radius_m / model.speed_mps,
                     math.pi / model.yaw_rate_rps)

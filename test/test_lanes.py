@@ -40,6 +40,15 @@ def test_angle_zero_is_the_map_itself():
     assert lanes.aligned_map(lake_map, 360.0) is lake_map
 
 
+def test_no_angle_is_measured_for_a_tool_wider_than_the_map():
+    # A tool cell fits in the 8 x 5 m paper lake at no angle: the estimate says 0 lanes at 0
+    # degrees, and no turned grid (each grows by up to three quarters of a tool cell) is made.
+    chosen, estimates = lanes.choose_angle(load_map(PAPER_LAKE_YAML),
+                                           BoatGeometry(tool_width_m=5.5))
+    assert estimates == [chosen]
+    assert (chosen.angle_deg, chosen.lanes, chosen.area_m2) == (0.0, 0, 0.0)
+
+
 @pytest.mark.parametrize('angle', [90.0, 180.0, 270.0, -90.0])
 def test_quarter_turns_map_cells_onto_cells(angle):
     lake_map = LakeMap(np.where(np.random.default_rng(3).random((7, 11)) < 0.7, FREE,
