@@ -73,6 +73,8 @@ _SWEEP_TILE = 128
 _REACH_QUAD_SEGMENTS = 16
 #: A Dubins path of more poses than this is first made at about this many, to reject it early.
 _FEW_DUBINS_POSES = 6
+#: How much further apart than a curve's length over its pieces two of its poses may be, metres.
+_CURVE_SLACK_M = 1e-6
 
 
 @dataclass(frozen=True)
@@ -956,7 +958,11 @@ class _PathBuilder:
         self.cut = cut
         # The Dubins curves' shapes, each made once: for the cut turns of both rounds of turns
         # (``build``), and for timing the turns against pivots and counting those pivots.
-        self._curves = _MovedDubinsCurves(radius, spacing) if radius > 0 else None
+        #: No Dubins curve longer than this stays on the coverage grid (``longest_dubins_m``).
+        rows, columns = np.shape(navigable)
+        self.longest_m = longest_dubins_m(columns * cell_m, rows * cell_m)
+        self._curves = _MovedDubinsCurves(radius, spacing, self.longest_m) if radius > 0 \
+            else None
         self.fillets = self.dubins_turns = self.cut_turns = self.pivots = 0
         #: Of the pivots, those ``pivot_at`` asked for, and those on a corner whose water
         #: only a pivot sweeps (``sweeping_pivot_m2``).
@@ -1017,7 +1023,7 @@ class _PathBuilder:
             rest = self._quicker_than_pivots(groups, rest, geometry)
         curves = [_dubins(space, corners[groups[i][0]], headings[groups[i][0] - 1],
                           corners[groups[i][1]], headings[groups[i][1]], self.spacing,
-                          lambda points: self._on_navigable_cells([points])[0])
+                          lambda points: self._on_navigable_cells([points])[0], self.longest_m)
                   for i in rest]
         made = [(index, curve) for index, curve in zip(rest, curves) if curve is not None]
         for (index, curve), ok in zip(made, self._sailable([curve for _, curve in made])):
@@ -1055,8 +1061,12 @@ class _PathBuilder:
         for index, first, last, key, at, limit_s in zip(rest, firsts, lasts, map(tuple, rounded),
                                                         relative, pivots_s):
             if key not in self._dubins_times:
-                self._dubins_times[key] = float(piece_times(self._curves.shape(key, at),
-                                                            model).sum())
+                shape = self._curves.shape(key, at)
+                # A curve too long to stay on the map is no turn the boat could sail.
+                self._dubins_times[key] = math.inf if shape is None else float(
+                    piece_times(shape, model).sum())
+            if self._dubins_times[key] == math.inf:
+                continue
             if self._dubins_times[key] > limit_s + _SLACK_M:
                 self._slower_groups.append((first, last, headings[first - 1], headings[last]))
             else:
@@ -1131,7 +1141,9 @@ class _PathBuilder:
             # the land first, and the group's others only if it fails: most pass, and the
             # exact clearance is what costs.
             on_cells = {}
-            for at, ok in enumerate(self._on_navigable_cells([curve[:, :2] for curve in made])):
+            # A curve too long to stay on the map was not made (None).
+            kept = [at for at, curve in enumerate(made) if curve is not None]
+            for at, ok in zip(kept, self._on_navigable_cells([made[at][:, :2] for at in kept])):
                 if ok:
                     on_cells.setdefault(owners[at], []).append(at)
             firsts = [candidates[0] for candidates in on_cells.values()]
@@ -1278,6 +1290,8 @@ def on_navigable_cells(polylines, navigable, cell_m):
     :param navigable: bool [y, x] over coverage cells of ``cell_m`` metres.
     """
     height, width = navigable.shape
+    if not polylines:
+        return np.zeros(0, dtype=bool)
     lengths = np.array([len(line) for line in polylines])
     owner = np.repeat(np.arange(len(polylines)), lengths)
     cells = np.floor(np.concatenate(polylines) / cell_m).astype(np.int64)
@@ -1363,9 +1377,11 @@ class _MovedDubinsCurves:
     heading along x, and rotated and moved with numpy, all of a batch at once.
     """
 
-    def __init__(self, radius, spacing):
+    def __init__(self, radius, spacing, longest_m=math.inf):
         self.space = ompl_base.DubinsStateSpace(radius)
         self.spacing = spacing
+        #: Curves longer than this are not made: their shape is None (``_dubins``).
+        self.longest_m = longest_m
         self.made = {}
 
     @staticmethod
@@ -1382,10 +1398,14 @@ class _MovedDubinsCurves:
         return relative, np.round(relative, 9)
 
     def shape(self, key, relative):
-        """Return the curve from the origin to ``relative``, made the first time ``key`` is."""
+        """
+        Return the curve from the origin to ``relative``, made the first time ``key`` is.
+
+        None for a curve longer than ``longest_m``.
+        """
         if key not in self.made:
             self.made[key] = _dubins(self.space, (0.0, 0.0), 0.0, relative[:2], relative[2],
-                                     self.spacing)
+                                     self.spacing, longest_m=self.longest_m)
         return self.made[key]
 
     def between(self, begins, headings_in, ends, headings_out):
@@ -1393,13 +1413,23 @@ class _MovedDubinsCurves:
         Return the curves from each of ``begins``, heading in, to ``ends``, heading out.
 
         :param begins: (N, 2) and ``ends`` (N, 2), metres; the headings (N,), radians.
-        :returns: a list of N arrays (K, 3) of x, y, yaw, the ends exactly as given.
+        :returns: a list of N arrays (K, 3) of x, y, yaw, the ends exactly as given; None for
+            a curve longer than ``longest_m``.
         """
-        cos, sin = np.cos(headings_in), np.sin(headings_in)
         relative, rounded = self.relative(begins, headings_in, ends, headings_out)
         keys, first, inverse = np.unique(rounded, axis=0, return_index=True,
                                          return_inverse=True)
         shapes = [self.shape(key, relative[at]) for key, at in zip(map(tuple, keys), first)]
+        made = np.array([shape is not None for shape in shapes], dtype=bool)[inverse.ravel()]
+        if not made.all():
+            curves = [None] * len(made)
+            kept = np.flatnonzero(made)
+            if len(kept):
+                for at, curve in zip(kept, self.between(begins[kept], headings_in[kept],
+                                                        ends[kept], headings_out[kept])):
+                    curves[at] = curve
+            return curves
+        cos, sin = np.cos(headings_in), np.sin(headings_in)
         sizes = np.array([len(shape) for shape in shapes])
         starts = np.cumsum(sizes) - sizes
         counts = sizes[inverse.ravel()]
@@ -1416,19 +1446,37 @@ class _MovedDubinsCurves:
         return np.split(poses, np.cumsum(counts)[:-1])
 
 
-def dubins_poses(radius, begin, end, spacing):
+def longest_dubins_m(width_m, height_m):
+    """
+    Return the length, metres, beyond which no shortest Dubins curve lies within a rectangle.
+
+    That is 3 pi times its diagonal D.  A shortest Dubins curve is three arcs, or two arcs and
+    a straight piece, and each piece within the rectangle is at most pi D long.  A straight
+    piece is at most D.  An arc of radius R <= D / 2 is at most a whole circle, 2 pi R <= pi D.
+    A wider arc is less than a half circle (a half circle's ends are 2 R > D apart), so its
+    length R phi is at most pi / 2 times its chord, and the chord is at most D.  A longer curve
+    leaves the map, whose edge is land: so it is not made (``_dubins``), however wide the
+    turning radius a user asks for.
+    """
+    return 3.0 * math.pi * math.hypot(width_m, height_m)
+
+
+def dubins_poses(radius, begin, end, spacing, longest_m=math.inf):
     """
     Return poses (K x 3) along the shortest Dubins curve of ``radius`` from ``begin`` to ``end``.
 
     :param begin: (x, y, yaw) and ``end`` the same, metres and radians; the curve's first and
         last poses are exactly these.
     :param spacing: the most the poses are apart along the curve, metres.
+    :param longest_m: return None, making nothing, for a curve longer than this
+        (``longest_dubins_m`` of the map).
     """
     return _dubins(ompl_base.DubinsStateSpace(float(radius)), begin[:2], begin[2], end[:2],
-                   end[2], spacing)
+                   end[2], spacing, longest_m=longest_m)
 
 
-def _dubins(space, begin, heading_in, end, heading_out, spacing, on_cells=None):
+def _dubins(space, begin, heading_in, end, heading_out, spacing, on_cells=None,
+            longest_m=math.inf):
     """
     Return poses along the shortest path of OMPL's Dubins ``space`` (its turning radius).
 
@@ -1436,13 +1484,18 @@ def _dubins(space, begin, heading_in, end, heading_out, spacing, on_cells=None):
         path's poses must pass: a few of the poses are made first, and a path whose few fail
         is not made (None is returned).  OMPL makes each pose in a call from Python, which is
         what a path costs, and most paths that fail, fail on a few poses.
+    :param longest_m: a path longer than this is not made (None is returned): beyond
+        ``longest_dubins_m`` of the map it cannot stay on the map.
     """
     start, goal, state = space.allocState(), space.allocState(), space.allocState()
     start.setXY(float(begin[0]), float(begin[1]))
     start.setYaw(float(heading_in))
     goal.setXY(float(end[0]), float(end[1]))
     goal.setYaw(float(heading_out))
-    pieces = max(1, math.ceil(space.distance(start, goal) / spacing))
+    length = space.distance(start, goal)
+    if length > longest_m:
+        return None
+    pieces = max(1, math.ceil(length / spacing))
     fractions = np.linspace(0.0, 1.0, pieces + 1)
 
     def poses_at(chosen):
@@ -1460,4 +1513,9 @@ def _dubins(space, begin, heading_in, end, heading_out, spacing, on_cells=None):
     # The ends exactly on the legs, so that the straight pieces beside them stay straight.
     poses[0] = [float(begin[0]), float(begin[1]), float(heading_in)]
     poses[-1] = [float(end[0]), float(end[1]), float(heading_out)]
+    # Consecutive poses of a curve are at most its length over its pieces apart.  OMPL's
+    # curves of a radius far beyond the map's size come apart and break that: on the 8 x 5 m
+    # paper lake, one of 1e7 m ran 0.75 m north, then jumped 1.25 m back to its end.
+    if np.any(np.hypot(*np.diff(poses[:, :2], axis=0).T) > length / pieces + _CURVE_SLACK_M):
+        return None
     return poses

@@ -254,7 +254,7 @@ class SteeringBoat(VisitCounts):
         (``boat_model.path_turn_radius_in_m``), and its poses are at most a quarter of the tool
         width apart, as the sailed path's are.
         """
-        from lake_coverage.sailing import dubins_poses
+        from lake_coverage.sailing import dubins_poses, longest_dubins_m
         here = (self.x, self.y, self.yaw)
         if math.hypot(pose[0] - self.x, pose[1] - self.y) < 1e-9 and \
                 abs(wrap_angle(pose[2] - self.yaw)) < 1e-9:
@@ -262,8 +262,10 @@ class SteeringBoat(VisitCounts):
         radius = path_turn_radius_in_m(self.model, math.hypot(*self.current))
         if not math.isfinite(radius):
             return None
-        curve = dubins_poses(radius, here, pose, 0.25 * self.tool_width_m)
-        if self.polyline_clearance_m(curve[:, :2]) < self.half_hull_m - 1e-9:
+        land = self.land_map
+        curve = dubins_poses(radius, here, pose, 0.25 * self.tool_width_m, longest_dubins_m(
+            land.width * land.resolution, land.height * land.resolution))
+        if curve is None or self.polyline_clearance_m(curve[:, :2]) < self.half_hull_m - 1e-9:
             return None
         return curve
 

@@ -13,8 +13,8 @@ from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
 from lake_coverage.route import CoverageRoute, measure_route, measure_sweep
 from lake_coverage.sailing import (
-    _fillets, LandClearance, outer_sectors_unswept, sail_route, smooth_route, sweepable_water,
-    tool_reach)
+    _dubins, _fillets, dubins_poses, LandClearance, longest_dubins_m, on_navigable_cells,
+    outer_sectors_unswept, sail_route, smooth_route, sweepable_water, tool_reach)
 import numpy as np
 import pytest
 import shapely
@@ -522,3 +522,67 @@ def test_fillets_of_many_corners_are_their_circumscribed_polygons_each():
     for poses, (x, y) in ((quarter, (8.0, 2.0)), (right, (-tangent, 3.0))):
         assert (np.hypot(*np.diff(poses[:, :2], axis=0).T) <= 1.0 + 1e-9).all()
         assert (np.hypot(poses[:, 0] - x, poses[:, 1] - y) >= 2.0 - 1e-9).all()
+
+
+def test_no_dubins_curve_longer_than_three_pi_diagonals_stays_on_a_map():
+    # The bound of longest_dubins_m for the 8 x 5 m paper lake.
+    assert longest_dubins_m(8.0, 5.0) == 3.0 * math.pi * math.sqrt(89.0)
+    # A half circle of radius 1 m is pi m long: made up to that length, not beyond.
+    half_circle = dubins_poses(1.0, (0.0, 0.0, 0.0), (0.0, 2.0, math.pi), 0.25, longest_m=3.2)
+    assert len(half_circle) == math.ceil(math.pi / 0.25) + 1
+    np.testing.assert_allclose(np.hypot(half_circle[:, 0], half_circle[:, 1] - 1.0), 1.0)
+    assert dubins_poses(1.0, (0.0, 0.0, 0.0), (0.0, 2.0, math.pi), 0.25, longest_m=3.1) is None
+
+
+class _ComingApart:
+    """A Dubins space whose curve is 1 m long but whose poses jump, as OMPL's did at 1e7 m."""
+
+    class State:
+        x = y = yaw = 0.0
+
+        def setXY(self, x, y):  # noqa: N802 (OMPL's names)
+            self.x, self.y = x, y
+
+        def setYaw(self, yaw):  # noqa: N802
+            self.yaw = yaw
+
+        def getX(self):  # noqa: N802
+            return self.x
+
+        def getY(self):  # noqa: N802
+            return self.y
+
+        def getYaw(self):  # noqa: N802
+            return self.yaw
+
+    def allocState(self):  # noqa: N802
+        return self.State()
+
+    def distance(self, start, goal):
+        return 1.0
+
+    def interpolate(self, start, goal, fraction, state):
+        # Half a metre out along y at most, while the end is a metre away along x.
+        state.setXY(0.0, min(fraction, 0.5))
+        state.setYaw(math.pi / 2)
+
+
+def test_a_dubins_curve_whose_poses_jump_is_not_made():
+    assert _dubins(_ComingApart(), (0.0, 0.0), 0.0, (1.0, 0.0), 0.0, 0.25) is None
+
+
+def test_a_turning_radius_far_beyond_the_map_pivots_every_corner_as_radius_zero_does():
+    # OMPL's curves of 1e7 m and more on the paper lake came apart: poses jumped 1.25 m back
+    # to a corner, heading north while moving south-east.  Longer ones would take gigabytes.
+    paper = load_map(PAPER_LAKE_YAML)
+    route = plan_coverage(paper)
+    pivoting = sail_route(route, paper, BoatModel(turn_radius_m=0.0))
+    for radius in (1e7, 1e9, 1e12):
+        far = sail_route(route, paper, BoatModel(turn_radius_m=radius))
+        assert (far.fillets, far.dubins_turns, far.pivots) == (0, 0, pivoting.pivots)
+        np.testing.assert_array_equal(far.poses, pivoting.poses)
+        assert far.estimated_time_s == pivoting.estimated_time_s
+
+
+def test_no_polylines_are_none_on_the_navigable_cells():
+    assert on_navigable_cells([], np.ones((2, 2), dtype=bool), 1.0).shape == (0,)

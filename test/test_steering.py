@@ -340,3 +340,14 @@ def test_a_bad_current_is_refused():
     route = plan_coverage(paper_lake)
     with pytest.raises(PlanningInputError, match='the current must be two finite numbers'):
         steer(route, paper_lake, sail_route(route, paper_lake, BoatModel()), (math.nan, 0.0))
+
+
+def test_a_boat_whose_radius_is_far_beyond_the_lake_is_put_on_a_new_path_it_cannot_curve_to():
+    # No Dubins curve of 1e9 m stays on a 20 x 8 m lake: none is made (OMPL's come apart, and
+    # a true one would be gigabytes of poses), so the boat is put on the path's first pose.
+    boat = boat_on(open_lake(20, 8), model=BoatModel(1.5, 1e9, 30.0, can_pivot=False))
+    boat.start_path([[2.5, 2.5, 0.0], [10.5, 2.5, 0.0]])
+    assert boat.advance(1000.0) and boat.stopped is None
+    boat.start_path([[10.5, 4.5, math.pi], [2.5, 4.5, math.pi]], join_within_m=3.0)
+    assert boat.leg_m is None and boat.jump_m == pytest.approx(2.0, abs=1e-3)
+    assert boat.track[0] == (10.5, 4.5, math.pi)
