@@ -3,7 +3,9 @@
 import argparse
 import json
 import math
+import os
 from pathlib import Path
+import signal
 import sys
 
 from lake_coverage.boat_model import BoatModel, DEFAULT_SPEED_MPS, DEFAULT_YAW_RATE_DPS
@@ -16,6 +18,8 @@ from lake_coverage.sailed_plan import plan_and_sail
 
 PROGRAM = 'lake-coverage'
 EXIT_BAD_INPUT = 2
+#: What a shell reports for a command that SIGPIPE ended: 128 + the signal's number.
+EXIT_BROKEN_PIPE = 128 + signal.SIGPIPE
 
 
 def format_metrics(route):
@@ -997,6 +1001,11 @@ def main(argv=None):
     except LakeCoverageError as error:
         print(f'{PROGRAM}: error: {error}', file=sys.stderr)
         return EXIT_BAD_INPUT
+    except BrokenPipeError:
+        # The reader stopped reading (``| head``): end quietly, as other commands do.  The
+        # interpreter flushes stdout on exit, so that flush goes to /dev/null instead.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_BROKEN_PIPE
 
 
 if __name__ == '__main__':

@@ -3,6 +3,8 @@
 import json
 from pathlib import Path
 import re
+import resource
+import signal
 import subprocess
 import sys
 
@@ -107,6 +109,41 @@ def test_bad_input_is_one_line_and_exit_2(arguments, message):
     assert len(lines) == 1
     assert lines[0].startswith(f'lake-coverage: error: {message}')
     assert 'Traceback' not in result.stderr
+
+
+def _in_two_gigabytes():
+    # Address space, not resident memory: a run that tried to allocate tens of gigabytes
+    # fails at once instead of pressing the machine.
+    resource.setrlimit(resource.RLIMIT_AS, (2 * 2 ** 30, 2 * 2 ** 30))
+
+
+def test_a_tool_or_a_turning_radius_far_beyond_the_map_is_planned_in_bounded_memory():
+    # Both took gigabytes: the turned grids of a 1e9 m tool grew by three quarters of its cell
+    # (the process was killed), and OMPL's Dubins curves of a 1e9 m radius were sampled.
+    tool = subprocess.run([str(COMMAND), 'plan', str(PAPER_LAKE_YAML), '--tool-width', '1e9'],
+                          capture_output=True, text=True, timeout=120,
+                          preexec_fn=_in_two_gigabytes)
+    assert tool.returncode == 2, tool.stderr
+    assert tool.stderr == ('lake-coverage: error: no water is sweepable: no 1e+09 m tool cell '
+                           'fits on water that keeps 0.5 m (half the hull width plus the safety '
+                           'margin) from land and the map edge\n')
+    radius = subprocess.run([str(COMMAND), 'plan', str(PAPER_LAKE_YAML), '--turn-radius', '1e9'],
+                            capture_output=True, text=True, timeout=120,
+                            preexec_fn=_in_two_gigabytes)
+    assert radius.returncode == 0, radius.stderr
+    assert 'sailed turning     2,430 deg: 0 fillets, 0 Dubins turns, 24 pivots\n' in \
+        radius.stdout
+
+
+def test_a_reader_that_stops_reading_ends_the_command_quietly():
+    # As `lake-coverage plan MAP | head -1` does once head has its line.  The reader is gone
+    # before the table's first line (planning takes a second), so that line is the one that
+    # finds the pipe closed, every time.
+    process = subprocess.Popen([str(COMMAND), 'plan', str(PAPER_LAKE_YAML)],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    process.stdout.close()
+    assert process.wait(timeout=120) == 128 + signal.SIGPIPE
+    assert process.stderr.read() == ''
 
 
 def test_plan_sails_the_route_and_writes_the_path_as_json(tmp_path):
