@@ -355,7 +355,10 @@ def command_obstacles(arguments):
         kinds[obstacle.kind] = kinds.get(obstacle.kind, 0) + 1
     cells = sum(len(obstacle.cells) for obstacle in obstacles)
     made = ', '.join(f'{count} x {kind}' for kind, count in kinds.items())
-    print(f'{len(obstacles)} obstacles ({made}): {cells} cells, '
+    made = f' ({made})' if made else ''
+    short = '' if len(obstacles) == arguments.count else \
+        f' of the {arguments.count} asked for: no water was left for more'
+    print(f'{len(obstacles)} obstacles{short}{made}: {cells} cells, '
           f'{cells * lake_map.resolution ** 2:,.1f} m2 of the water')
     print(f'wrote {arguments.output}')
     return 0

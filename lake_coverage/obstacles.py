@@ -11,6 +11,8 @@ What the map does not show: seeded obstacles for a lake's truth map, for tests a
 Kinds take turns: boat, buoy, reeds, boat, ...  A cell is an obstacle when its centre is in
 one.  No obstacle covers a keep-clear disc round ``start`` (``size_m`` in radius), so the boat
 can set off; nothing stops obstacles from sealing off water, which the replanning must report.
+Each obstacle takes at least one cell no other took; when no water is left for one, no more
+are placed.
 """
 
 from dataclasses import dataclass
@@ -45,6 +47,8 @@ def _cell_centres_m(lake_map, xs, ys):
 def add_obstacles(lake_map, count, size_m, seed, start=None, clear_radius_m=None):
     """
     Return (the truth LakeMap, [Obstacle, ...]): ``lake_map`` with ``count`` obstacles.
+
+    Fewer when the water runs out: every obstacle's cells are cells no earlier one took.
 
     Positions are in the map's grid metres (origin at its lower-left corner); the map's yaw
     does not matter.  The same map, count, size and seed give the same truth.
@@ -96,7 +100,19 @@ def add_obstacles(lake_map, count, size_m, seed, start=None, clear_radius_m=None
         inside = _shape(kind, centre, size_m, resolution, rng, water.shape)
         cells = inside & water & ~keep_clear & (occupancy == FREE)
         if not cells.any():
-            # Too small to hold a cell centre: the obstacle's own cell.
+            # Too small to hold a cell centre, or on cells earlier obstacles took: one cell
+            # of its own, the picked one if it is still water, else another of the pool (or of
+            # the water, when the pool has none left).
+            if occupancy[ys[pick], xs[pick]] != FREE:
+                free = (occupancy == FREE) & ~keep_clear
+                ys, xs = np.nonzero(pool & free)
+                if not len(xs):
+                    ys, xs = np.nonzero(water & free)
+                if not len(xs):
+                    # Every cell outside the keep-clear disc is land already.
+                    break
+                pick = int(rng.integers(len(xs)))
+                centre = _cell_centres_m(lake_map, xs[pick], ys[pick])
             cells = np.zeros_like(water)
             cells[ys[pick], xs[pick]] = True
         occupancy[cells] = OCCUPIED

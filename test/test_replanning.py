@@ -9,6 +9,7 @@ import sys
 
 from conftest import example_count
 from hypothesis import given, HealthCheck, settings, strategies as st
+from lake_coverage.benchmark import suite
 from lake_coverage.boat_model import BoatModel
 from lake_coverage.coverage_grid import BoatGeometry, build_coverage_grid
 from lake_coverage.errors import PlanningInputError
@@ -53,6 +54,24 @@ def test_obstacles_are_seeded_in_the_water_and_keep_the_start_clear():
     _, wide = add_obstacles(lake, 12, 4.0, 7, start=(20, 53), clear_radius_m=12.0)
     cells = np.concatenate([o.cells for o in wide])
     assert np.hypot(cells[:, 0] - 20, cells[:, 1] - 53).min() > 12.0
+
+
+def test_every_obstacle_takes_cells_of_its_own_until_the_water_runs_out():
+    # On pond-50, 40 obstacles of 6 m: seed 0 put a one-cell obstacle on a cell an earlier one
+    # had taken, and counted that cell twice.
+    pond = dict(suite())['pond-50']()
+    truth, obstacles = add_obstacles(pond, 40, 6.0, 0)
+    cells = np.concatenate([o.cells for o in obstacles])
+    assert len(obstacles) == 40 and all(len(o.cells) for o in obstacles)
+    assert len({tuple(c) for c in cells.tolist()}) == len(cells) == \
+        int((truth.occupancy != pond.occupancy).sum())
+    # A 4 x 3 pond with the three cells within 1 m of its corner cell's centre kept clear
+    # holds 9 one-cell obstacles, and no more.
+    truth, obstacles = add_obstacles(open_water(4, 3), 100, 0.5, 0, start=(0, 0),
+                                     clear_radius_m=0.5)
+    assert len(obstacles) == 9
+    assert truth.water.tolist() == [[True, True, False, False], [True, False, False, False],
+                                    [False] * 4]
 
 
 @pytest.mark.parametrize('count, size, message', [
@@ -455,6 +474,15 @@ def test_obstacles_and_sail_on_the_command_line(tmp_path):
                             str(tmp_path / 'truth.yaml'), '--count', '8', '--size', '3'],
                            capture_output=True, text=True, timeout=120)
     assert again.returncode == 2 and 'exists; choose a new name' in again.stderr
+    # More than the water holds: as many as it does, and the line says so.
+    save_map(open_water(3, 2), tmp_path / 'puddle.yaml')
+    full = subprocess.run([str(COMMAND), 'obstacles', str(tmp_path / 'puddle.yaml'), '-o',
+                           str(tmp_path / 'full.yaml'), '--count', '50', '--size', '0.5'],
+                          capture_output=True, text=True, timeout=120)
+    assert full.returncode == 0, full.stderr
+    assert full.stdout.startswith('6 obstacles of the 50 asked for: no water was left for more '
+                                  '(2 x moored boat, 2 x buoy, 2 x reed patch): 6 cells, 6.0 m2 '
+                                  'of the water\n')
     sailed = subprocess.run([str(COMMAND), 'sail', str(tmp_path / 'lake.yaml'), '--truth',
                              str(tmp_path / 'truth.yaml'), '--lane-angle', '0', '--json',
                              str(tmp_path / 'sail.json'), '--png', str(tmp_path / 'sail.png'),
