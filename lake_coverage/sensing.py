@@ -21,6 +21,22 @@ from lake_coverage.geometry import cell_centres, map_point_to_grid, points_to_ce
 from lake_coverage.maps import FREE, LakeMap, UNKNOWN
 import numpy as np
 
+#: The most points the lines of sight of a ``Sensor`` may take: about 2 pi r^3 for a reach
+#: of r cells, worked out once and again at each look from off a cell's centre.  A reach of
+#: 100 cells takes 6.2 million, 0.5 GB and 8 s to make; this allows up to about 117 cells.
+MAX_LINE_POINTS = 10_000_000
+
+
+class SensorRangeError(PlanningInputError):
+    """A sensor range that reaches too many cells of its map for its lines of sight."""
+
+
+def longest_sensor_range_m(resolution):
+    """Return the longest sensor range, metres, on a map of ``resolution`` m cells."""
+    # In thousandths of a cell, down: a Sensor of this range is always made.
+    cells = math.floor(1000.0 * (MAX_LINE_POINTS / (2.0 * math.pi)) ** (1.0 / 3.0)) / 1000.0
+    return cells * resolution
+
 
 def check_same_grid(lake_map, other, name='the truth map'):
     """
@@ -54,8 +70,13 @@ class Sensor:
         """
         Make the sensor of a truth map.
 
+        A range beyond the map's diagonal sees every cell of the map, and its lines of sight
+        are worked out to the diagonal only.
+
         :raises PlanningInputError: for a range that is not a positive number of metres, or a
             field of view outside (0, 360] degrees.
+        :raises SensorRangeError: for a range that reaches more cells of the map than
+            ``MAX_LINE_POINTS`` allows (``longest_sensor_range_m``).
         """
         if not (isinstance(range_m, (int, float)) and math.isfinite(range_m) and range_m > 0):
             raise PlanningInputError(f'sensor range must be a positive number of metres, got '
@@ -69,16 +90,29 @@ class Sensor:
         self.range_m = float(range_m)
         self.fov_rad = math.radians(fov_deg)
         resolution = truth.resolution
-        reach = int(math.ceil(self.range_m / resolution)) + 1
+        # No two cell centres of the map are further apart than its diagonal.
+        diagonal_m = math.hypot(*truth.occupancy.shape) * resolution
+        reach_m = min(self.range_m, diagonal_m)
+        if 2.0 * math.pi * (reach_m / resolution) ** 3 > MAX_LINE_POINTS:
+            longest_m = longest_sensor_range_m(resolution)
+            raise SensorRangeError(
+                f'sensor range {range_m:g} m reaches {reach_m / resolution:,.0f} cells of '
+                f'{resolution:g} m' + (' (the diagonal of the map)' if reach_m < self.range_m
+                                       else '') +
+                f': its lines of sight would take about '
+                f'{2.0 * math.pi * (reach_m / resolution) ** 3:,.0f} points, over the '
+                f'{MAX_LINE_POINTS:,} allowed; on this map the range may be up to '
+                f'{longest_m:,.1f} m: give a shorter range, or a map of coarser cells')
+        reach = int(math.ceil(reach_m / resolution)) + 1
         offsets = np.arange(-reach, reach + 1)
         self._dx, self._dy = (a.ravel() for a in np.meshgrid(offsets, offsets))
         # Points along each line, half a cell apart: enough to meet every cell it crosses
         # but a corner's sliver.
-        self._steps = max(2, int(math.ceil(2.0 * self.range_m / resolution)))
+        self._steps = max(2, int(math.ceil(2.0 * reach_m / resolution)))
         # From a cell's centre, where the sail loop always looks from, the lines are the same
         # everywhere: the cells in range, and the cells each line's points fall in, relative
         # to the boat's cell, are worked out once.
-        near = np.hypot(self._dx, self._dy) * resolution <= self.range_m
+        near = np.hypot(self._dx, self._dy) * resolution <= reach_m
         self._near_dx, self._near_dy = self._dx[near], self._dy[near]
         self._near_bearing = np.arctan2(self._near_dy, self._near_dx)
         fractions = np.arange(1, self._steps) / self._steps

@@ -118,6 +118,18 @@ def test_a_truth_on_another_grid_is_named_and_the_boat_senses_the_map_itself(gra
     assert boat.stop(signal.SIGINT) == 0
 
 
+def test_a_sensor_range_too_long_for_the_map_is_logged_and_cut_to_the_longest(graph):
+    # 1e9 m on the demo lake's 2 m cells once took the boat's sensor gigabytes to make.
+    graph.start('map_server', '-p', f'yaml_filename:={REPOSITORY / "config/maps/demo_lake.yaml"}')
+    boat = graph.start('boat', '-p', 'sensor_range_m:=1e9')
+    error = boat.wait_for_log(r'ERROR.*sensor_range_m: .*', timeout=120)
+    assert 'sensor range 1e+09 m reaches 388 cells of 2 m (the diagonal of the map): ' in error
+    assert error.endswith('; sensing within 233.5 m on this /map')
+    assert boat.alive()
+    assert boat.stop(signal.SIGINT) == 0
+    assert 'Traceback' not in boat.log()
+
+
 def test_a_blind_sensor_and_a_missing_truth_are_one_error_and_exit_1(graph, tmp_path):
     blind = graph.start('boat', '-p', 'sensor_range_m:=0.0')
     missing = graph.start('boat', '-p', f'truth_map_yaml:={tmp_path / "none.yaml"}')

@@ -22,7 +22,8 @@ from lake_coverage.replanning import (
     remainder_route, repair_route, sail_with_replanning)
 from lake_coverage.route import route_length_cells
 from lake_coverage.search import shortest_path, step_is_allowed
-from lake_coverage.sensing import LakeSensing, Observations, Sensor
+from lake_coverage.sensing import (
+    LakeSensing, longest_sensor_range_m, Observations, Sensor, SensorRangeError)
 from lake_coverage.synthetic import generate_lake
 from mcap_ros2.reader import read_ros2_messages
 import numpy as np
@@ -101,6 +102,33 @@ def test_the_sensor_sees_in_range_in_its_field_of_view_and_not_behind_land():
         Sensor(truth, 0.0)
     with pytest.raises(PlanningInputError, match='field of view must be more than 0'):
         Sensor(truth, 5.0, 0.0)
+
+
+def test_a_sensor_range_beyond_the_map_sees_what_its_diagonal_does_and_a_huge_one_is_refused():
+    # The 11 x 11 m lake with its wall: its diagonal is 15.56 m.  A range of 1e9 m was once
+    # worked out for a billion cells each way, and took 7.45 GiB for its first array.
+    occupancy = np.full((11, 11), FREE, dtype=np.int8)
+    occupancy[3:8, 5] = OCCUPIED
+    truth = LakeMap(occupancy, 1.0, (0.0, 0.0, 0.0))
+    for x, y, yaw in ((2.5, 5.5, 0.0), (0.5, 0.5, 1.0), (8.3, 2.9, 3.0)):
+        far = Sensor(truth, 1e9).visible(x, y, yaw)
+        assert far.tolist() == Sensor(truth, math.hypot(11.0, 11.0)).visible(x, y, yaw).tolist()
+    # From the centre of cell (2, 5): the 55 cells west of the wall, its 5, and east of it
+    # only the 4 that no line through the wall reaches, and the 6 of x = 5 beyond its ends.
+    seen = {tuple(cell) for cell in Sensor(truth, 1e9).visible(2.5, 5.5, 0.0).tolist()}
+    assert sorted(cell for cell in seen if cell[0] > 5) == [(6, 0), (6, 9), (6, 10), (7, 10)]
+    assert len(seen) == 55 + 5 + 4 + 6
+    # 2 pi r^3 points for a reach of r cells: 116.754 cells pass, 118 do not.
+    assert longest_sensor_range_m(2.0) == 233.508
+    wide = LakeMap(np.full((300, 300), FREE, dtype=np.int8), 2.0, (0.0, 0.0, 0.0))
+    with pytest.raises(SensorRangeError) as refused:
+        Sensor(wide, 1e9)
+    assert str(refused.value) == (
+        'sensor range 1e+09 m reaches 424 cells of 2 m (the diagonal of the map): its lines '
+        'of sight would take about 479,831,357 points, over the 10,000,000 allowed; on this '
+        'map the range may be up to 233.5 m: give a shorter range, or a map of coarser cells')
+    with pytest.raises(SensorRangeError, match='sensor range 236 m reaches 118 cells of 2 m:'):
+        Sensor(wide, 236.0)
 
 
 def test_observations_count_obstacles_and_water_found_against_the_map():

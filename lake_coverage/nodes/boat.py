@@ -40,7 +40,8 @@ from lake_coverage.nodes.common import (
 from lake_coverage.nodes.recording import NodeRecording
 from lake_coverage.recording import RecordingError
 from lake_coverage.replanning import START_SEARCH_CELLS
-from lake_coverage.sensing import LakeSensing
+from lake_coverage.sensing import check_same_grid, LakeSensing, longest_sensor_range_m, \
+    SensorRangeError
 from lake_coverage.simulation import BoatSimulation, first_land_along
 from lake_coverage.steering import SteeringBoat
 from nav_msgs.msg import GridCells, OccupancyGrid, Odometry, Path
@@ -100,7 +101,8 @@ class Boat(LakeCoverageNode):
             'boat senses it and never enters its land; empty: /map itself; read at start-up',
             read_only=True))
         self.declare_parameter('sensor_range_m', math.nan, describe(
-            "how far the sensor sees, metres; NaN: 10 of the map's cells; read at start-up",
+            "how far the sensor sees, metres; NaN: 10 of the map's cells; at most about 117 "
+            'of them (a longer range is logged and cut to that); read at start-up',
             read_only=True))
         self.declare_parameter('sensor_fov_deg', 360.0, describe(
             'sensor field of view about the heading, degrees; read at start-up', read_only=True,
@@ -256,14 +258,21 @@ class Boat(LakeCoverageNode):
         range_m = self.get_parameter('sensor_range_m').value
         if math.isnan(range_m):
             range_m = 10.0 * lake_map.resolution
+        fov_deg = self.get_parameter('sensor_fov_deg').value
         try:
-            self.sensing = LakeSensing(lake_map, truth, range_m,
-                                       self.get_parameter('sensor_fov_deg').value)
+            check_same_grid(lake_map, truth)
         except LakeCoverageError as error:
             self.get_logger().error(f'ignored truth_map_yaml for this /map: {error}; sensing '
                                     '/map itself')
-            self.sensing = LakeSensing(lake_map, lake_map, range_m,
-                                       self.get_parameter('sensor_fov_deg').value)
+            truth = lake_map
+        try:
+            self.sensing = LakeSensing(lake_map, truth, range_m, fov_deg)
+        except SensorRangeError as error:
+            # The range is fine on a coarser map: this /map's cells make it too long.
+            range_m = longest_sensor_range_m(lake_map.resolution)
+            self.get_logger().error(f'sensor_range_m: {error}; sensing within {range_m:,.1f} m '
+                                    'on this /map')
+            self.sensing = LakeSensing(lake_map, truth, range_m, fov_deg)
         self._observed_dirty = True
         # The path being sailed may have come first: check it against this truth now.
         self._land_along = None
