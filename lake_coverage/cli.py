@@ -1000,6 +1000,9 @@ def main(argv=None):
     """Run the command line; bad input ends with one line on stderr and exit status 2."""
     arguments = build_parser().parse_args(argv)
     try:
+        if getattr(arguments, 'max_map_cells', 1) < 1:
+            raise LakeCoverageError(f'--max-map-cells must be a whole number of at least 1, '
+                                    f'got {arguments.max_map_cells}')
         return arguments.handler(arguments)
     except LakeCoverageError as error:
         print(f'{PROGRAM}: error: {error}', file=sys.stderr)

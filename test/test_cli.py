@@ -99,6 +99,10 @@ def test_boat_widths_make_the_coverage_grid_and_the_sweep_report(tmp_path):
     (['plan', PAPER_LAKE_YAML, '--current', '0.9', '1.2'],
      'current (current_mps) must be a number of m/s from 0 up to, not including, the speed '
      '(1.5 m/s)'),
+    (['plan', PAPER_LAKE_YAML, '--max-map-cells', '-5'],
+     '--max-map-cells must be a whole number of at least 1, got -5'),
+    (['import', PAPER_LAKE_YAML, '--resolution', '1', '-o', 'x.yaml', '--max-map-cells', '0'],
+     '--max-map-cells must be a whole number of at least 1, got 0'),
     (['bench', '--quick', '--yaw-rate', 'nan'],
      'yaw rate (yaw_rate_dps) must be a positive number of deg/s, got nan'),
 ])
