@@ -561,6 +561,27 @@ class ImportResult:
         }
 
 
+def _grid_of(water, resolution, max_cells, source):
+    """
+    Return (origin x, origin y, width, height) of the grid that holds ``water`` (projected).
+
+    One cell of land lies all round, so that the lake never touches the map's edge.
+
+    :raises GeoInputError: for a grid larger than ``max_cells`` (None: any size).
+    """
+    minx, miny, maxx, maxy = water.bounds
+    origin_x = math.floor(minx / resolution) * resolution - resolution
+    origin_y = math.floor(miny / resolution) * resolution - resolution
+    width = int(math.ceil((maxx - origin_x) / resolution)) + 1
+    height = int(math.ceil((maxy - origin_y) / resolution)) + 1
+    if max_cells is not None and width * height > max_cells:
+        raise GeoInputError(
+            f'{source}: at {resolution:g} m the lake needs {width} x {height} = '
+            f'{width * height:,} cells, more than --max-map-cells {max_cells:,}; choose a '
+            'coarser --resolution or raise --max-map-cells')
+    return origin_x, origin_y, width, height
+
+
 def import_shoreline(shoreline, resolution, crs=None, max_cells=None):
     """
     Project a Shoreline to a metric CRS and rasterise it.
@@ -579,23 +600,18 @@ def import_shoreline(shoreline, resolution, crs=None, max_cells=None):
         centroid = _reproject(shoreline.water, shoreline.crs, WGS84, source).centroid
         crs = utm_crs(centroid.x, centroid.y)
     _projected_crs(crs, '--crs')
+    # The grid of the edges as given first: splitting them below (a vertex a cell) would take
+    # all the memory there is for a grid far over max_cells.  Their split keeps their
+    # vertices, so its grid is never the smaller.
+    _grid_of(_reproject(shoreline.water, shoreline.crs, crs, source), resolution, max_cells,
+             source)
     # The file's edges are straight in its own CRS: split them to a cell or less before
     # projecting, so that a long edge keeps its shape in the projected CRS too.
     step = resolution / 111_320.0 if _crs(shoreline.crs, source).is_geographic else resolution
     water = _reproject(shapely.segmentize(shoreline.water, step), shoreline.crs, crs, source)
     no_go = None if shoreline.no_go is None else _reproject(
         shapely.segmentize(shoreline.no_go, step), shoreline.crs, crs, source)
-    minx, miny, maxx, maxy = water.bounds
-    # One cell of land all round: the lake never touches the map's edge.
-    origin_x = math.floor(minx / resolution) * resolution - resolution
-    origin_y = math.floor(miny / resolution) * resolution - resolution
-    width = int(math.ceil((maxx - origin_x) / resolution)) + 1
-    height = int(math.ceil((maxy - origin_y) / resolution)) + 1
-    if max_cells is not None and width * height > max_cells:
-        raise GeoInputError(
-            f'{source}: at {resolution:g} m the lake needs {width} x {height} = '
-            f'{width * height:,} cells, more than --max-map-cells {max_cells:,}; choose a '
-            'coarser --resolution or raise --max-map-cells')
+    origin_x, origin_y, width, height = _grid_of(water, resolution, max_cells, source)
     origin = (origin_x, origin_y)
     inside = rasterise(water, origin, resolution, width, height)
     if no_go is not None:

@@ -238,6 +238,9 @@ def bad_inputs(folder):
            'more than --max-map-cells 1,000')
     yield ('bad resolution', folder / 'lake.geojson', ['--resolution', '-1'],
            '--resolution must be a positive number')
+    # Its edges split every micrometre took all the memory there was (GEOS bad_alloc).
+    yield ('micrometre cells', folder / 'lake.geojson', ['--resolution', '1e-6'],
+           'at 1e-06 m the lake needs ')
     yield 'missing file', folder / 'nowhere.geojson', [], 'no such file'
     yield ('geographic --crs', folder / 'lake.geojson', ['--crs', 'EPSG:4326'],
            'is not a projected CRS in metres')
@@ -260,7 +263,7 @@ def test_bad_shorelines_end_in_one_clear_message_and_leave_no_files(tmp_path):
         assert message in lines[0], (name, lines[0])
         assert str(Path(path).name) in lines[0] or name in ('bad resolution', 'geographic --crs')
         assert list(out.iterdir()) == [], name
-    record_reliability('import: bad shoreline files (13 kinds)', len(cases),
+    record_reliability('import: bad shoreline files (14 kinds)', len(cases),
                        'one error line naming the file, exit 2, no file written')
 
 
