@@ -1062,7 +1062,8 @@ class _PathBuilder:
                                                         relative, pivots_s):
             if key not in self._dubins_times:
                 shape = self._curves.shape(key, at)
-                # A curve too long to stay on the map is no turn the boat could sail.
+                # A curve not made (too long to stay on the map, or come apart) is no turn
+                # the boat could sail.
                 self._dubins_times[key] = math.inf if shape is None else float(
                     piece_times(shape, model).sum())
             if self._dubins_times[key] == math.inf:
@@ -1141,7 +1142,7 @@ class _PathBuilder:
             # the land first, and the group's others only if it fails: most pass, and the
             # exact clearance is what costs.
             on_cells = {}
-            # A curve too long to stay on the map was not made (None).
+            # A curve too long to stay on the map, or come apart, was not made (None).
             kept = [at for at, curve in enumerate(made) if curve is not None]
             for at, ok in zip(kept, self._on_navigable_cells([made[at][:, :2] for at in kept])):
                 if ok:
@@ -1401,7 +1402,7 @@ class _MovedDubinsCurves:
         """
         Return the curve from the origin to ``relative``, made the first time ``key`` is.
 
-        None for a curve longer than ``longest_m``.
+        None for a curve not made: longer than ``longest_m``, or come apart (``_dubins``).
         """
         if key not in self.made:
             self.made[key] = _dubins(self.space, (0.0, 0.0), 0.0, relative[:2], relative[2],
@@ -1414,7 +1415,7 @@ class _MovedDubinsCurves:
 
         :param begins: (N, 2) and ``ends`` (N, 2), metres; the headings (N,), radians.
         :returns: a list of N arrays (K, 3) of x, y, yaw, the ends exactly as given; None for
-            a curve longer than ``longest_m``.
+            a curve not made (``shape``).
         """
         relative, rounded = self.relative(begins, headings_in, ends, headings_out)
         keys, first, inverse = np.unique(rounded, axis=0, return_index=True,
@@ -1469,7 +1470,7 @@ def dubins_poses(radius, begin, end, spacing, longest_m=math.inf):
         last poses are exactly these.
     :param spacing: the most the poses are apart along the curve, metres.
     :param longest_m: return None, making nothing, for a curve longer than this
-        (``longest_dubins_m`` of the map).
+        (``longest_dubins_m`` of the map); None too for a curve that came apart (``_dubins``).
     """
     return _dubins(ompl_base.DubinsStateSpace(float(radius)), begin[:2], begin[2], end[:2],
                    end[2], spacing, longest_m=longest_m)
@@ -1485,7 +1486,8 @@ def _dubins(space, begin, heading_in, end, heading_out, spacing, on_cells=None,
         is not made (None is returned).  OMPL makes each pose in a call from Python, which is
         what a path costs, and most paths that fail, fail on a few poses.
     :param longest_m: a path longer than this is not made (None is returned): beyond
-        ``longest_dubins_m`` of the map it cannot stay on the map.
+        ``longest_dubins_m`` of the map it cannot stay on the map.  None is returned as well for
+        a path whose consecutive poses lie further apart than its length over its pieces.
     """
     start, goal, state = space.allocState(), space.allocState(), space.allocState()
     start.setXY(float(begin[0]), float(begin[1]))
