@@ -516,12 +516,26 @@ class Planner(LakeCoverageNode):
         """
         self._wait_for_a_sailing_boat()
         sailing, counts, observed = self.sailing, self.visit_counts, self.observed
-        if observed is None or counts is None or self.boat_xy is None or \
-                counts.shape != sailing.grid_map.occupancy.shape or not counts.any():
+        if counts is None or not counts.any():
+            return False  # No boat, or one that has not sailed yet.
+        if observed is None or self.boat_xy is None:
+            missing = ' and '.join(name for name, value in (
+                ('its pose', self.boat_xy), ('its observed map', observed)) if value is None)
+            self.get_logger().warning(
+                f'a boat has sailed (its visit counts came), but {missing} did not come within '
+                f'{BOAT_STATE_WAIT_S:g} s: planning the whole lake')
+            return False
+        if counts.shape != sailing.grid_map.occupancy.shape:
+            self.get_logger().info(
+                f"the boat's visit counts are on a {counts.shape[1]} x {counts.shape[0]} grid, "
+                f'this plan on a {sailing.grid_map.width} x {sailing.grid_map.height} one: '
+                'planning the whole lake')
             return False
         try:
             check_same_grid(sailing.lake_map, observed[0], '/coverage/observed_map')
-        except LakeCoverageError:
+        except LakeCoverageError as error:
+            self.get_logger().info(f'not resuming from the boat: {error}; planning the whole '
+                                   'lake')
             return False
         seen = observed[0].occupancy != UNKNOWN
         if not (observed[0].occupancy[seen] != sailing.lake_map.occupancy[seen]).any():
