@@ -173,6 +173,29 @@ BAD_PARAMETERS = [
 ]
 
 
+def test_a_parameter_given_at_start_out_of_range_or_of_the_wrong_type_is_one_error_and_exit_1(
+        graph):
+    # Each once ended in a traceback of rclpy's InvalidParameterValueException or
+    # InvalidParameterTypeException, raised where the node declares the parameter.
+    cases = (('planner', 'tool_width_m:=1e9',
+              'cannot start: Invalid parameter value (1000000000.0) for parameter. Reason: '
+              'Parameter tool_width_m out of range Min: 0.0, Max: 1000000.0, value: '
+              '1000000000.0: tool_width_m'),
+             ('boat', 'time_scale:=fast',
+              "cannot start: Trying to set parameter 'time_scale' to 'fast' of type 'STRING', "
+              "expecting type 'DOUBLE': time_scale"),
+             ('map_server', 'max_map_cells:=0',
+              'cannot start: Invalid parameter value (0) for parameter. Reason: Parameter '
+              'max_map_cells out of range. Min: 1, Max: 1099511627776, value: 0: max_map_cells'))
+    started = [(graph.start(node, '-p', override), line) for node, override, line in cases]
+    for process, line in started:
+        assert process.process.wait(30) == 1
+        assert '[ERROR]' in process.log() and line in process.log(), process.log()
+        assert 'Traceback' not in process.log()
+        record_reliability('parameters at start: out of range, wrong type', 1,
+                           'one error naming the parameter and its range, exit code 1')
+
+
 def test_bad_parameter_values_are_rejected_and_the_old_value_stays(graph, paper_lake):
     processes = {'map_server': graph.start('map_server', '-p',
                                            f'yaml_filename:={PAPER_LAKE_YAML}'),

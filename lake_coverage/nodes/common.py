@@ -11,6 +11,7 @@ from ament_index_python.packages import get_package_share_directory, PackageNotF
 from lake_coverage.boat_model import BoatModel
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 import rclpy
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -105,7 +106,8 @@ def run_node(node_class, args=None):
     Signals are handled in Python rather than by rclpy: under load rclpy's handler was seen
     not to wake a waiting executor (2 SIGTERMs in 15 lost), so the executor waits at most
     ``SIGNAL_POLL_SECONDS`` at a time and the handlers raise KeyboardInterrupt.  A node whose
-    constructor raises ``StartupError`` logs it and the process exits with 1.
+    constructor raises ``StartupError``, or is given a parameter of the wrong type or out of
+    its range, logs it and the process exits with 1.
 
     For a node that hangs: SIGUSR1 prints every thread's Python stack to stderr, and so does a
     shutdown that takes over ``SLOW_SHUTDOWN_SECONDS``.
@@ -124,6 +126,12 @@ def run_node(node_class, args=None):
             executor.spin_once(timeout_sec=SIGNAL_POLL_SECONDS)
     except StartupError as error:
         rclpy.logging.get_logger(node_class.NODE_NAME).error(str(error))
+        status = 1
+    except (InvalidParameterTypeException, InvalidParameterValueException) as error:
+        # A --ros-args -p override of the wrong type or out of its range: rclpy names the
+        # parameter, the value and what it expects.
+        rclpy.logging.get_logger(node_class.NODE_NAME).error(
+            f'cannot start: {error}')
         status = 1
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
