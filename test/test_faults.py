@@ -173,10 +173,10 @@ BAD_PARAMETERS = [
 ]
 
 
-def test_a_parameter_given_at_start_out_of_range_or_of_the_wrong_type_is_one_error_and_exit_1(
-        graph):
-    # Each once ended in a traceback of rclpy's InvalidParameterValueException or
-    # InvalidParameterTypeException, raised where the node declares the parameter.
+def test_a_bad_parameter_given_at_start_is_one_error_and_exit_1(graph):
+    # The first three once ended in a traceback of rclpy's InvalidParameterValueException or
+    # InvalidParameterTypeException, raised where the node declares the parameter; the next
+    # three started and refused only later changes; the last ended in rcl's RCLError.
     cases = (('planner', 'tool_width_m:=1e9',
               'cannot start: Invalid parameter value (1000000000.0) for parameter. Reason: '
               'Parameter tool_width_m out of range Min: 0.0, Max: 1000000.0, value: '
@@ -186,14 +186,26 @@ def test_a_parameter_given_at_start_out_of_range_or_of_the_wrong_type_is_one_err
               "expecting type 'DOUBLE': time_scale"),
              ('map_server', 'max_map_cells:=0',
               'cannot start: Invalid parameter value (0) for parameter. Reason: Parameter '
-              'max_map_cells out of range. Min: 1, Max: 1099511627776, value: 0: max_map_cells'))
+              'max_map_cells out of range. Min: 1, Max: 1099511627776, value: 0: max_map_cells'),
+             # The nodes' own checks, which rclpy applies only to later changes.
+             ('planner', 'planner:=nosuch',
+              "cannot start: unknown planner 'nosuch'; known planners: cell_boustrophedon, "
+              'zigzag, zigzag_turn'),
+             ('boat', 'turn_radius_m:=-1.0',
+              'cannot start: turn_radius_m must be 0 or more metres, or NaN (half the tool '
+              'width), got -1.0'),
+             ('map_server', "frame_id:=''", 'cannot start: frame_id must not be empty'),
+             # A rule rcl cannot parse.
+             ('map_server', 'frame_id:=',
+              "cannot start: failed to initialize rcl: Couldn't parse parameter override rule: "
+              "'-p frame_id:='"))
     started = [(graph.start(node, '-p', override), line) for node, override, line in cases]
     for process, line in started:
         assert process.process.wait(30) == 1
         assert '[ERROR]' in process.log() and line in process.log(), process.log()
         assert 'Traceback' not in process.log()
-        record_reliability('parameters at start: out of range, wrong type', 1,
-                           'one error naming the parameter and its range, exit code 1')
+        record_reliability('parameters at start: out of range, wrong type, refused, unparsed',
+                           1, 'one error naming the parameter and why, exit code 1')
 
 
 def test_bad_parameter_values_are_rejected_and_the_old_value_stays(graph, paper_lake):

@@ -97,8 +97,12 @@ def test_a_planner_killed_while_the_boat_waits_is_waited_for_and_resumes_from_th
     graph.spin_until(lambda: False, 5.0)
     assert len(observations) >= 2, boat.log()[-2000:]
     restarted = graph.start('planner')
-    restarted.wait_for_log(r'the boat has sailed and sensed already: planning what is left',
-                           timeout=120)
+    try:
+        restarted.wait_for_log(r'the boat has sailed and sensed already: planning what is left',
+                               timeout=120)
+    except AssertionError as error:
+        # What the boat counted on and sent decides whether the planner resumes from it.
+        raise AssertionError(f'{error}\nboat output:\n{boat.log()[-6000:]}') from None
     assert graph.spin_until(lambda: 'path done: coverage 100.0%' in boat.log(), 240), \
         boat.log()[-3000:] + restarted.log()[-3000:]
     assert 'visit counts start afresh' not in boat.log()

@@ -117,6 +117,7 @@ class Boat(LakeCoverageNode):
             'write a rosbag2 recording (MCAP) of the run into this new directory; empty: none; '
             'read at start-up', read_only=True))
         self.add_on_set_parameters_callback(self._check_parameters)
+        self.check_parameters_at_start(self._check_parameters)
         self.add_post_set_parameters_callback(self._parameters_set)
         self.steer = self.get_parameter('steer').value
         self.simulation = None

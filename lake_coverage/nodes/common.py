@@ -11,6 +11,7 @@ from ament_index_python.packages import get_package_share_directory, PackageNotF
 from lake_coverage.boat_model import BoatModel
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 import rclpy
+from rclpy._rclpy_pybind11 import RCLError
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
@@ -112,7 +113,12 @@ def run_node(node_class, args=None):
     For a node that hangs: SIGUSR1 prints every thread's Python stack to stderr, and so does a
     shutdown that takes over ``SLOW_SHUTDOWN_SECONDS``.
     """
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    except RCLError as error:
+        # The ROS arguments do not parse (``-p frame_id:=``, say); rcl's text names the rule.
+        rclpy.logging.get_logger(node_class.NODE_NAME).error(f'cannot start: {error}')
+        return 1
     signal.signal(signal.SIGINT, _interrupt)
     signal.signal(signal.SIGTERM, _interrupt)
     faulthandler.register(signal.SIGUSR1, all_threads=True)
@@ -146,6 +152,21 @@ def run_node(node_class, args=None):
 
 class LakeCoverageNode(Node):
     """A Node that logs every rejected parameter change with its reason."""
+
+    def check_parameters_at_start(self, check, names=None):
+        """
+        Raise StartupError when ``check`` refuses a value given at start (``-p NAME:=VALUE``).
+
+        rclpy checks types and ranges as it declares a parameter, but a node's own checks (the
+        callback given to ``add_on_set_parameters_callback``, here ``check``) see only the
+        changes made later.  So each value is put to ``check`` once the callback is in place.
+
+        :param names: the parameters to check; None for every declared one.
+        """
+        names = self.list_parameters([], 0).names if names is None else names
+        result = check([self.get_parameter(name) for name in names])
+        if not result.successful:
+            raise StartupError(f'cannot start: {result.reason}')
 
     def set_parameters_atomically(self, parameter_list):
         """Set parameters as rclpy does; log a rejection (type, range or our own check)."""

@@ -64,6 +64,8 @@ class MapServer(LakeCoverageNode):
         self.geo_publisher = self.create_publisher(String, 'map_geo_reference', LATCHED_QOS)
         self.create_service(GetMap, '~/map', self._serve_map)
         self.add_on_set_parameters_callback(self._check_parameters)
+        # yaml_filename was loaded above; its check would load it again.
+        self.check_parameters_at_start(self._check_parameters, ['frame_id'])
         self.add_post_set_parameters_callback(self._parameters_set)
         self._publish(yaml_filename)
 

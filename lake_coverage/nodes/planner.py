@@ -166,6 +166,7 @@ class Planner(LakeCoverageNode):
             'the sailed path cuts such lane ends short on a curve, and pivots only where no '
             'curve fits at all'))
         self.add_on_set_parameters_callback(self._check_parameters)
+        self.check_parameters_at_start(self._check_parameters)
         self.add_post_set_parameters_callback(self._parameters_set)
         self.lake_map = None
         self.geo = None
@@ -521,9 +522,9 @@ class Planner(LakeCoverageNode):
         if observed is None or self.boat_xy is None:
             missing = ' and '.join(name for name, value in (
                 ('its pose', self.boat_xy), ('its observed map', observed)) if value is None)
-            self.get_logger().warning(
-                f'a boat has sailed (its visit counts came), but {missing} did not come within '
-                f'{BOAT_STATE_WAIT_S:g} s: planning the whole lake')
+            self.get_logger().info(
+                f'a boat has sailed (its visit counts came), but {missing} has not come (the '
+                f'first plan waits {BOAT_STATE_WAIT_S:g} s for it): planning the whole lake')
             return False
         if counts.shape != sailing.grid_map.occupancy.shape:
             self.get_logger().info(
@@ -540,6 +541,8 @@ class Planner(LakeCoverageNode):
         seen = observed[0].occupancy != UNKNOWN
         if not (observed[0].occupancy[seen] != sailing.lake_map.occupancy[seen]).any():
             # The boat found nothing the map does not show: its path is the map's own route.
+            self.get_logger().info(f'the boat has sailed but found nothing /map does not show '
+                                   f'({int(seen.sum())} cells seen): its path is this plan')
             return False
         self.get_logger().info('the boat has sailed and sensed already: planning what is '
                                'left from where it is')
