@@ -108,7 +108,8 @@ def run_node(node_class, args=None):
     not to wake a waiting executor (2 SIGTERMs in 15 lost), so the executor waits at most
     ``SIGNAL_POLL_SECONDS`` at a time and the handlers raise KeyboardInterrupt.  A node whose
     constructor raises ``StartupError``, or is given a parameter of the wrong type or out of
-    its range, logs it and the process exits with 1.
+    its range, or ROS arguments rcl cannot parse, logs it in one line and the process exits
+    with 1.
 
     For a node that hangs: SIGUSR1 prints every thread's Python stack to stderr, and so does a
     shutdown that takes over ``SLOW_SHUTDOWN_SECONDS``.
@@ -136,8 +137,7 @@ def run_node(node_class, args=None):
     except (InvalidParameterTypeException, InvalidParameterValueException) as error:
         # A --ros-args -p override of the wrong type or out of its range: rclpy names the
         # parameter, the value and what it expects.
-        rclpy.logging.get_logger(node_class.NODE_NAME).error(
-            f'cannot start: {error}')
+        rclpy.logging.get_logger(node_class.NODE_NAME).error(f'cannot start: {error}')
         status = 1
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
