@@ -93,16 +93,16 @@ class Sensor:
         # No two cell centres of the map are further apart than its diagonal.
         diagonal_m = math.hypot(*truth.occupancy.shape) * resolution
         reach_m = min(self.range_m, diagonal_m)
-        if 2.0 * math.pi * (reach_m / resolution) ** 3 > MAX_LINE_POINTS:
-            longest_m = longest_sensor_range_m(resolution)
+        line_points = 2.0 * math.pi * (reach_m / resolution) ** 3
+        if line_points > MAX_LINE_POINTS:
             raise SensorRangeError(
                 f'sensor range {range_m:g} m reaches {reach_m / resolution:,.0f} cells of '
                 f'{resolution:g} m' + (' (the diagonal of the map)' if reach_m < self.range_m
                                        else '') +
-                f': its lines of sight would take about '
-                f'{2.0 * math.pi * (reach_m / resolution) ** 3:,.0f} points, over the '
+                f': its lines of sight would take about {line_points:,.0f} points, over the '
                 f'{MAX_LINE_POINTS:,} allowed; on this map the range may be up to '
-                f'{longest_m:,.1f} m: give a shorter range, or a map of coarser cells')
+                f'{longest_sensor_range_m(resolution):,.1f} m: give a shorter range, or a map '
+                'of coarser cells')
         reach = int(math.ceil(reach_m / resolution)) + 1
         offsets = np.arange(-reach, reach + 1)
         self._dx, self._dy = (a.ravel() for a in np.meshgrid(offsets, offsets))
