@@ -111,6 +111,23 @@ def test_a_planner_killed_while_the_boat_waits_is_waited_for_and_resumes_from_th
         assert 'Traceback' not in process.log()
 
 
+def test_a_boat_that_has_not_sailed_says_so_at_once_and_the_planner_does_not_wait(graph):
+    # A planner's first path waits for a running boat's latched counts; a boat that has not
+    # sailed sends zeros on each new grid, so a planner started beside it waits for nothing.
+    graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}')
+    boat = graph.start('boat')
+    lake = load_map(PAPER_LAKE_YAML)
+    counts = occupancy_grid_to_lake_map(graph.receive(
+        OccupancyGrid, '/coverage/visit_counts', LATCHED_QOS)).occupancy
+    assert np.array_equal(counts, np.where(lake.water, 0, -1)), boat.log()
+    planner = graph.start('planner')
+    boat.wait_for_log(r'path done: coverage 100\.0%', timeout=120)
+    assert 'but none came in' not in planner.log()
+    for process in (boat, planner):
+        assert process.stop(signal.SIGINT) == 0
+        assert 'Traceback' not in process.log()
+
+
 def test_a_truth_on_another_grid_is_named_and_the_boat_senses_the_map_itself(graph, tmp_path):
     lake_and_truth(tmp_path)
     graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}')

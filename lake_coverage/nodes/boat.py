@@ -248,8 +248,11 @@ class Boat(LakeCoverageNode):
                                     'path instead')
             self.simulation = BoatSimulation(lake_map)
         self.frame_id = frame_id
-        # Nothing to sail or publish on the new grid until a path starts on it.
+        # Nothing to sail on the new grid until a path starts on it; but say at once that
+        # nothing is counted on it yet: a planner waits for a running boat's counts before
+        # its first path, and zeros tell it this boat has not sailed.
         self._last_tick = None
+        self._publish_counts(self.simulation)
         if held is not None or self.path_message is not None:
             self._on_path(held if held is not None else self.path_message)
 
@@ -478,12 +481,17 @@ class Boat(LakeCoverageNode):
                 simulation.yaw_rate if moving else 0.0, self.frame_id, stamp))
             self.cross_track_publisher.publish(Float32(data=float(simulation.cross_track_m)))
         if self._counts_dirty:
-            self._counts_dirty = False
-            lake_map = simulation.lake_map
-            self.cells_publisher.publish(visited_grid_cells(
-                simulation.visited_cells(), lake_map, self.frame_id, stamp))
-            self.counts_publisher.publish(visit_count_grid(
-                simulation.visit_counts, lake_map, self.frame_id, stamp))
+            self._publish_counts(simulation)
+
+    def _publish_counts(self, simulation):
+        """Publish the cells visited and the visit counts, latched, on the counting grid."""
+        self._counts_dirty = False
+        stamp = self.get_clock().now().to_msg()
+        lake_map = simulation.lake_map
+        self.cells_publisher.publish(visited_grid_cells(
+            simulation.visited_cells(), lake_map, self.frame_id, stamp))
+        self.counts_publisher.publish(visit_count_grid(
+            simulation.visit_counts, lake_map, self.frame_id, stamp))
 
 
 def main(args=None):

@@ -63,7 +63,10 @@ from sensor_msgs.msg import NavSatFix
 from std_msgs.msg import String
 
 #: How long a restarted planner waits for a sailing boat's latched state before its first path.
-BOAT_STATE_WAIT_S = 3.0
+#: A late-joining reader that misses the first exchange gets a latched message at the writer's
+#: next heartbeat, every 3 s on Fast DDS; this spans three.  A boat that has not sailed sends
+#: its zero counts at once, so only a lost exchange on a busy machine makes it wait long.
+BOAT_STATE_WAIT_S = 10.0
 #: How long it waits, within that, to discover a boat at all: a busy machine takes a moment.
 BOAT_DISCOVERY_WAIT_S = 1.5
 #: How long an early observation waits, once the boat's pose is in, for the visit counts of a
@@ -558,21 +561,30 @@ class Planner(LakeCoverageNode):
         a restart; without them the planner would send a boat that has sailed half the lake
         back to the start.  Only the first plan waits: up to ``BOAT_DISCOVERY_WAIT_S`` for a
         boat to be discovered at all, then, while one is, up to ``BOAT_STATE_WAIT_S`` in all.
+        A boat that has not sailed answers at once: it publishes zero counts on each new grid.
         """
         if self._waited_for_boat:
             return
         self._waited_for_boat = True
         began = time.monotonic()
         while self.count_publishers('coverage/visit_counts') == 0:
-            if self._stopping or time.monotonic() - began > BOAT_DISCOVERY_WAIT_S:
-                return  # No boat: plan from the start.
+            if self._stopping:
+                return
+            if time.monotonic() - began > BOAT_DISCOVERY_WAIT_S:
+                self.get_logger().info(
+                    f'no boat publishes /coverage/visit_counts (waited '
+                    f'{BOAT_DISCOVERY_WAIT_S:g} s): planning from the start')
+                return
             time.sleep(0.05)
         deadline = began + BOAT_STATE_WAIT_S
         while time.monotonic() < deadline and not self._stopping and (
                 self.visit_counts is None or self.visit_counts.any() and (
                     self.boat_xy is None or self.observed is None)):
-            # A boat that has not sailed yet has no visit counts to send: no long wait then.
             time.sleep(0.05)
+        if self.visit_counts is None and not self._stopping:
+            self.get_logger().info(
+                f'a boat publishes /coverage/visit_counts but none came in '
+                f'{BOAT_STATE_WAIT_S:g} s: planning the whole lake')
 
     def _plan_remainder(self, request, always=False):
         """
