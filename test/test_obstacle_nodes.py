@@ -121,8 +121,10 @@ def test_a_boat_that_has_not_sailed_says_so_at_once_and_the_planner_does_not_wai
         OccupancyGrid, '/coverage/visit_counts', LATCHED_QOS)).occupancy
     assert np.array_equal(counts, np.where(lake.water, 0, -1)), boat.log()
     planner = graph.start('planner')
-    boat.wait_for_log(r'path done: coverage 100\.0%', timeout=120)
+    # Logged after the first path, so after the wait for the boat's counts.
+    planner.wait_for_log(r'sailed path: estimated time', timeout=120)
     assert 'but none came in' not in planner.log()
+    boat.wait_for_log(r'sailing a new path', timeout=60)
     for process in (boat, planner):
         assert process.stop(signal.SIGINT) == 0
         assert 'Traceback' not in process.log()
