@@ -486,7 +486,14 @@ def format_mission(mission):
         ('mission clearance', f"{mission.lowest_clearance_m:.3f} m from the map's land (needs "
                               f'{mission.clearance_m:g} m); {shore}'),
     ]
+    rows.append(('corner cuts', f'{mission.corner_clearance_m:.3f} m from land for an autopilot '
+                                f'that turns {mission.acceptance_radius_m:g} m before each '
+                                'waypoint (the acceptance radius)'))
     lines = [f'{label:<18} {value}' for label, value in rows]
+    if not mission.corners_keep_clearance:
+        lines.append(f'{"warning":<18} turning within the acceptance radius cuts corners '
+                     f'closer to land than the clearance of {mission.clearance_m:g} m; '
+                     f'--acceptance-radius {mission.keeping_radius_m:g} keeps it')
     if mission.shore_clearance_m is not None and \
             (mission.shore_clearance_m < mission.clearance_m or not mission.legs_in_water):
         lines.append(f'{"warning":<18} the legs come closer to the surveyed shoreline than the '

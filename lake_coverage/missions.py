@@ -39,6 +39,8 @@ MAV_FRAME_GLOBAL_RELATIVE_ALT = 3
 MAV_AUTOPILOT_ARDUPILOTMEGA = 3
 MAV_TYPE_SURFACE_BOAT = 11
 _DIGITS = 9
+#: How far a cut corner may come inside the clearance and still keep it: rounding, not room.
+CORNER_SLACK_M = 1e-6
 
 
 class ExportError(LakeCoverageError):
@@ -62,6 +64,12 @@ class Mission:
         zones (``LakeMap.shore``), or None when the map has none.
     :ivar legs_in_water: whether every leg lies inside the surveyed open water; None when the
         map has no shoreline.
+    :ivar corner_clearance_m: the smallest distance to land, the shoreline included, of the
+        corners an autopilot cuts inside the acceptance radius (``corner_cuts``), metres;
+        ``lowest_clearance_m`` where no corner is cut.
+    :ivar keeping_radius_m: the acceptance radius itself when its corners keep the clearance
+        (``corners_keep_clearance``), else a smaller one, in whole millimetres, whose corners
+        were checked to (found by halving; 0 sails the legs).
     """
 
     path_map: np.ndarray
@@ -74,6 +82,18 @@ class Mission:
     lowest_clearance_m: float
     shore_clearance_m: object
     legs_in_water: object
+    corner_clearance_m: float
+    keeping_radius_m: float
+
+    @property
+    def corners_keep_clearance(self):
+        """
+        Tell whether the cut corners keep what the legs must keep.
+
+        That is the clearance, or less where the path itself comes closer, to a micrometre.
+        """
+        return self.corner_clearance_m >= \
+            min(self.clearance_m, self.lowest_clearance_m) - CORNER_SLACK_M
 
     @property
     def mission_items(self):
@@ -87,7 +107,9 @@ class Mission:
                 'acceptance_radius_m': self.acceptance_radius_m,
                 'clearance_m': self.clearance_m, 'lowest_clearance_m': self.lowest_clearance_m,
                 'shore_clearance_m': self.shore_clearance_m,
-                'legs_in_water': self.legs_in_water}
+                'legs_in_water': self.legs_in_water,
+                'corner_clearance_m': self.corner_clearance_m,
+                'keeping_radius_m': self.keeping_radius_m}
 
 
 def distinct_points(poses):
@@ -204,8 +226,56 @@ def build_mission(sailed, lake_map, reference, max_deviation_m=None, acceptance_
         in_water = bool(shore_clearance > 0.0
                         and shapely.contains_xy(lake_map.shore, legs[:, 0], legs[:, 1]).all())
     radius = float(asked if acceptance_radius_m is None else acceptance_radius_m)
+
+    def corner_clearance(radius_m):
+        starts, ends = corner_cuts(legs, radius_m)
+        return min(lowest, float(land.segment_distances(starts, ends).min())) if len(starts) \
+            else lowest
+
+    def keeps(radius_m):
+        return corner_clearance(radius_m) >= min(sailed.clearance_m, lowest) - CORNER_SLACK_M
+    corner = corner_clearance(radius)
+    kept = radius
+    if not keeps(radius):
+        # Halve whole millimetres: 0 keeps it (the legs do) and the radius does not; the
+        # radius found is one that was checked, so it can be printed as it is.
+        kept_mm, too_wide_mm = 0, math.ceil(radius * 1000.0)
+        while too_wide_mm - kept_mm > 1:
+            middle_mm = (kept_mm + too_wide_mm) // 2
+            if keeps(middle_mm / 1000.0):
+                kept_mm = middle_mm
+            else:
+                too_wide_mm = middle_mm
+        kept = kept_mm / 1000.0
     return Mission(path, reference.to_lonlat(path), waypoints, reference.to_lonlat(waypoints),
-                   float(asked), radius, sailed.clearance_m, lowest, shore_clearance, in_water)
+                   float(asked), radius, sailed.clearance_m, lowest, shore_clearance, in_water,
+                   corner, kept)
+
+
+def corner_cuts(waypoints, radius_m):
+    """
+    Return (starts, ends), (K, 2) each: the corners a waypoint's acceptance radius lets be cut.
+
+    An autopilot that takes each waypoint as reached within ``radius_m`` of it, and heads on
+    along the next leg, sails a chord across each corner: from ``radius_m`` before the waypoint
+    on the leg in to ``radius_m`` after it on the leg out (at most each leg's half, so the cuts
+    of two corners do not cross).  The chord is that track's straight model; the legs
+    themselves are checked apart.  Only the waypoints between the first and the last have a
+    corner; legs of zero length are left out first.
+    """
+    points = np.asarray(waypoints, dtype=np.float64).reshape(-1, 2)
+    steps = np.diff(points, axis=0)
+    lengths = np.hypot(steps[:, 0], steps[:, 1])
+    keep = np.concatenate([[True], lengths > 0.0])
+    points = points[keep]
+    steps, lengths = steps[lengths > 0.0], lengths[lengths > 0.0]
+    if len(points) < 3 or radius_m <= 0.0:
+        return np.zeros((0, 2)), np.zeros((0, 2))
+    directions = steps / lengths[:, None]
+    back = np.minimum(radius_m, lengths[:-1] / 2.0)
+    on = np.minimum(radius_m, lengths[1:] / 2.0)
+    corners = points[1:-1]
+    return corners - directions[:-1] * back[:, None], corners + directions[1:] * on[:, None]
 
 
 def route_properties(name, route, sailed, model, reference, mission):

@@ -8,6 +8,7 @@ QGroundControl plan's documented fields for ``.plan``.
 
 import json
 from pathlib import Path
+import re
 
 from conftest import example_count, record_reliability, REPOSITORY
 import gpxpy
@@ -15,6 +16,7 @@ from hypothesis import given, settings, strategies as st
 from lake_coverage import geo, missions
 from lake_coverage.boat_model import BoatModel
 from lake_coverage.coverage_grid import BoatGeometry
+from lake_coverage.geometry import map_to_grid
 from lake_coverage.maps import load_map
 from lake_coverage.planning import plan_coverage
 from lake_coverage.sailing import sail_route
@@ -108,6 +110,14 @@ def test_waypoints_load_in_pymavlink_inside_the_water_and_clear_of_the_shore(exp
     path = planned_points(folder)
     np.testing.assert_allclose(points[0], path[0], atol=0.01)
     assert shapely.hausdorff_distance(legs, shapely.LineString(path)) <= 12.5 + 1e-6
+    # An autopilot that turns 12.5 m (param 2) before each waypoint keeps the clearance too.
+    starts, ends = missions.corner_cuts(points[1:], 12.5)
+    cuts = shapely.linestrings(np.stack([starts, ends], axis=1))
+    assert shapely.covered_by(cuts, water).all()
+    assert shapely.distance(cuts, water.boundary).min() >= clearance - 1e-6
+    corner = re.search(r'corner cuts +([\d.]+) m from land for an autopilot that turns 12.5 m '
+                       r'before each waypoint', printed)
+    assert corner and float(corner.group(1)) >= clearance - 1e-3 and 'warning' not in printed
 
 
 def test_exported_coordinates_are_within_a_centimetre_of_the_planned_points(exported):
@@ -336,3 +346,51 @@ def test_random_routes_exported_and_reimported_come_back_to_their_points(
     legs = shapely.LineString(waypoints) if len(waypoints) > 1 else shapely.Point(waypoints[0])
     assert shapely.covered_by(legs, lake_map.shore)
     assert shapely.distance(legs, lake_map.shore.boundary) >= sailed.clearance_m - 1e-6
+
+
+def test_corner_cuts_run_from_the_radius_before_each_waypoint_to_the_radius_after():
+    waypoints = [(0.0, 0.0), (10.0, 0.0), (10.0, 0.0), (10.0, 4.0), (0.0, 4.0)]
+    starts, ends = missions.corner_cuts(waypoints, 3.0)
+    # The repeated waypoint is one; the 4 m leg lets each of its corners take 2 m of it.
+    np.testing.assert_allclose(starts, [[7.0, 0.0], [10.0, 2.0]])
+    np.testing.assert_allclose(ends, [[10.0, 2.0], [7.0, 4.0]])
+    for radius, points in ((0.0, waypoints), (3.0, waypoints[:2])):
+        assert all(len(piece) == 0 for piece in missions.corner_cuts(points, radius))
+
+
+def test_a_radius_that_cuts_corners_onto_land_is_warned_of_with_one_that_keeps_off(tmp_path):
+    # The shipped lake in 25 m cells: the default boat keeps 12.5 m off land, and its
+    # transits round the shore's corners turn at waypoints a wide radius cuts onto the land.
+    assert run('import', SHIPPED_SHORELINE, '--resolution', RESOLUTION_M,
+               '-o', tmp_path / 'l.yaml').returncode == 0
+
+    def plan(radius):
+        planned = run('plan', tmp_path / 'l.yaml', '--export', tmp_path / 'r.waypoints',
+                      '--acceptance-radius', radius)
+        assert planned.returncode == 0, planned.stderr
+        return planned.stdout
+    wide = plan(100)
+    corner = re.search(r'corner cuts +([\d.]+) m from land for an autopilot that turns 100 m '
+                       r'before each waypoint', wide)
+    assert corner and float(corner.group(1)) < 12.5, wide
+    kept = re.search(r'warning +turning within the acceptance radius cuts corners closer to land '
+                     r'than the clearance of 12.5 m; --acceptance-radius ([\d.]+) keeps it',
+                     wide)
+    assert kept and 0.0 < float(kept.group(1)) < 100.0, wide
+    assert 'warning' not in plan(kept.group(1))
+    # The radius found keeps the clearance, and a millimetre more does not.
+    lake_map = load_map(tmp_path / 'l.yaml')
+    sailed = sail_route(plan_coverage(lake_map), lake_map, BoatModel())
+    reference = geo.load_geo_reference(tmp_path / 'l.yaml')
+    found = missions.build_mission(sailed, lake_map, reference, acceptance_radius_m=100.0)
+    assert not found.corners_keep_clearance and 0.0 < found.keeping_radius_m < 100.0
+    for radius, keeps in ((found.keeping_radius_m, True), (found.keeping_radius_m + 0.001, False)):
+        mission = missions.build_mission(sailed, lake_map, reference, acceptance_radius_m=radius)
+        assert mission.corners_keep_clearance == keeps
+    # Measured apart, by shapely, against the surveyed shoreline: the cuts stay in the water.
+    starts, ends = missions.corner_cuts(map_to_grid(found.waypoints_map, lake_map.origin),
+                                        found.keeping_radius_m)
+    cuts = shapely.linestrings(np.stack([starts, ends], axis=1))
+    assert len(cuts) > 100
+    assert shapely.covered_by(cuts, lake_map.shore).all()
+    assert shapely.distance(cuts, lake_map.shore.boundary).min() >= 12.5 - 1e-6

@@ -456,6 +456,12 @@ class Planner(LakeCoverageNode):
             self.get_logger().info(
                 f'published /datum ({latitude:.7f}, {longitude:.7f}) and /coverage_path_geo '
                 f'({mission.mission_items} mission items, {request.geo.reference.crs}); {shore}')
+            if not mission.corners_keep_clearance:
+                self.get_logger().warning(
+                    f'an autopilot that turns {mission.acceptance_radius_m:g} m before each '
+                    f"waypoint (the mission's acceptance radius) cuts corners to "
+                    f'{mission.corner_clearance_m:.3f} m from land, under the clearance of '
+                    f'{mission.clearance_m:g} m; {mission.keeping_radius_m:g} m keeps it')
         metrics, sweep, boat = route.metrics, route.sweep, route.grid.boat
         coverage_map = route.grid.lake_map
         self.get_logger().info(
