@@ -238,8 +238,10 @@ def build_mission(sailed, lake_map, reference, max_deviation_m=None, acceptance_
     kept = radius
     if not keeps(radius):
         # Halve whole millimetres: 0 keeps it (the legs do) and the radius does not; the
-        # radius found is one that was checked, so it can be printed as it is.
-        kept_mm, too_wide_mm = 0, math.ceil(radius * 1000.0)
+        # radius found is one that was checked, so it can be printed as it is.  No cut takes
+        # more than half a leg, so a radius beyond the longest leg cuts as that one does.
+        longest_m = float(np.hypot(*np.diff(legs, axis=0).T).max())
+        kept_mm, too_wide_mm = 0, math.ceil(min(radius, longest_m) * 1000.0)
         while too_wide_mm - kept_mm > 1:
             middle_mm = (kept_mm + too_wide_mm) // 2
             if keeps(middle_mm / 1000.0):

@@ -387,6 +387,11 @@ def test_a_radius_that_cuts_corners_onto_land_is_warned_of_with_one_that_keeps_o
     for radius, keeps in ((found.keeping_radius_m, True), (found.keeping_radius_m + 0.001, False)):
         mission = missions.build_mission(sailed, lake_map, reference, acceptance_radius_m=radius)
         assert mission.corners_keep_clearance == keeps
+    # A radius of 1e307 m (1e310 mm overflows) is searched within the longest leg.
+    widest = missions.build_mission(sailed, lake_map, reference, acceptance_radius_m=1e307)
+    assert not widest.corners_keep_clearance and missions.build_mission(
+        sailed, lake_map, reference,
+        acceptance_radius_m=widest.keeping_radius_m).corners_keep_clearance
     # Measured apart, by shapely, against the surveyed shoreline: the cuts stay in the water.
     starts, ends = missions.corner_cuts(map_to_grid(found.waypoints_map, lake_map.origin),
                                         found.keeping_radius_m)
