@@ -44,9 +44,19 @@ TURN_GAIN = 0.03
 AREA_KEPT = 0.97
 
 
+def _turn_deg(angle_deg):
+    """
+    Return the angle less whole turns, exactly (``math.fmod``): the same turn, in (-360, 360).
+
+    A float of 1e20 degrees is a whole number, so it passed for a whole number of quarter
+    turns, and its radians are rounded by more than a turn: reduced first, it is 280 degrees.
+    """
+    return math.fmod(angle_deg, 360.0)
+
+
 def _axis_quarter_turns(angle_deg):
     """Return k when the angle is k quarter turns (0, 90, 180, 270 degrees), else None."""
-    quarters = angle_deg / 90.0
+    quarters = _turn_deg(angle_deg) / 90.0
     return int(round(quarters)) % 4 if abs(quarters - round(quarters)) < 1e-9 else None
 
 
@@ -59,7 +69,7 @@ def _turned_axes(shape, resolution, angle_deg):
     of ``shape`` [height, width] cells.
     """
     height, width = shape
-    theta = math.radians(angle_deg)
+    theta = math.radians(_turn_deg(angle_deg))
     u = np.array([math.cos(theta), math.sin(theta)])
     v = np.array([-math.sin(theta), math.cos(theta)])
     corners = np.array([[0.0, 0.0], [width, 0.0], [width, height], [0.0, height]]) * resolution
@@ -84,7 +94,7 @@ def aligned_map(lake_map, angle_deg, shift_cells=0):
         return lake_map
     resolution = lake_map.resolution
     height, width = lake_map.occupancy.shape
-    theta = math.radians(angle_deg)
+    theta = math.radians(_turn_deg(angle_deg))
     u, v, along, across = _turned_axes(lake_map.occupancy.shape, resolution, angle_deg)
     if quarter_turns is not None:
         # Whole cells: the turned grid's corner is a corner of the map, its size the map's.

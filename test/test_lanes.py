@@ -77,6 +77,16 @@ def test_a_turned_grid_samples_the_map_and_keeps_its_water_as_shore():
     assert turned.shore.area == pytest.approx(lake_map.water.sum() * 1.0, rel=1e-9)
 
 
+@pytest.mark.parametrize('angle, same', [(1e20, 280.0), (1e300, 0.0), (-1e20, -280.0),
+                                         (400.0, 40.0)])
+def test_an_angle_of_many_turns_is_the_same_turn_less_the_whole_turns(angle, same):
+    # 1e20 is a whole number of degrees, once taken for whole quarter turns (lanes along x).
+    lake_map = long_lake()
+    turned, alike = lanes.aligned_map(lake_map, angle), lanes.aligned_map(lake_map, same)
+    np.testing.assert_array_equal(turned.occupancy, alike.occupancy)
+    assert turned.origin == alike.origin
+
+
 def test_water_polygon_is_the_union_of_the_water_squares():
     water = np.array([[1, 1, 0, 1], [0, 1, 1, 1], [0, 0, 0, 1]], dtype=bool)
     polygon = lanes.water_polygon(water, 2.0)
