@@ -213,10 +213,12 @@ def test_the_default_kinematic_boat_sails_its_path_exactly_half_the_hull_from_la
     # pursuit cuts inside its corners.  The boat sails the path itself there, and turns on
     # the spot to it where no step keeps clear, and says how often.
     graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}')
-    graph.start('planner', '-p', 'path_mode:=sailed')
-    boat = graph.start('boat', '-p', 'steer:=true', '-p', 'time_scale:=50.0')
+    boat = graph.start('boat', '-p', 'steer:=true', '-p', 'time_scale:=25.0')
     poses = []
-    graph.node.create_subscription(Odometry, '/boat/odom', poses.append, 100)
+    odometry = graph.node.create_subscription(Odometry, '/boat/odom', poses.append, 100)
+    # The sail takes a few seconds: the planner starts once the boat's odometry is heard.
+    assert graph.spin_until(lambda: odometry.get_publisher_count() > 0, 60)
+    graph.start('planner', '-p', 'path_mode:=sailed')
     # Spun while the boat sails, so that its odometry is heard.
     assert graph.spin_until(lambda: 'path done: ' in boat.log(), 120), boat.log()[-2000:]
     done = re.search(r'path done: .*', boat.log()).group(0)
