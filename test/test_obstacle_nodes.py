@@ -94,7 +94,7 @@ def test_a_planner_killed_while_the_boat_waits_is_waited_for_and_resumes_from_th
     observations = []
     graph.node.create_subscription(OccupancyGrid, '/coverage/observed_map', observations.append,
                                    LATCHED_QOS)
-    graph.spin_until(lambda: False, 5.0)
+    graph.spin_until(lambda: len(observations) >= 2, 5.0)
     assert len(observations) >= 2, boat.log()[-2000:]
     restarted = graph.start('planner')
     try:
