@@ -216,7 +216,7 @@ def test_the_default_kinematic_boat_sails_its_path_exactly_half_the_hull_from_la
     boat = graph.start('boat', '-p', 'steer:=true', '-p', 'time_scale:=25.0')
     poses = []
     odometry = graph.node.create_subscription(Odometry, '/boat/odom', poses.append, 100)
-    # The sail takes a few seconds: the planner starts once the boat's odometry is heard.
+    # The sail takes a few seconds: the planner starts once this subscription has matched.
     assert graph.spin_until(lambda: odometry.get_publisher_count() > 0, 60)
     graph.start('planner', '-p', 'path_mode:=sailed')
     # Spun while the boat sails, so that its odometry is heard.
