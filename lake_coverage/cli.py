@@ -485,10 +485,10 @@ def format_mission(mission):
                      'further where a leg would come closer to land than the path'),
         ('mission clearance', f"{mission.lowest_clearance_m:.3f} m from the map's land (needs "
                               f'{mission.clearance_m:g} m); {shore}'),
+        ('corner cuts', f'{mission.corner_clearance_m:.3f} m from land for an autopilot that '
+                        f'turns {mission.acceptance_radius_m:g} m before each waypoint (the '
+                        'acceptance radius)'),
     ]
-    rows.append(('corner cuts', f'{mission.corner_clearance_m:.3f} m from land for an autopilot '
-                                f'that turns {mission.acceptance_radius_m:g} m before each '
-                                'waypoint (the acceptance radius)'))
     lines = [f'{label:<18} {value}' for label, value in rows]
     if not mission.corners_keep_clearance:
         lines.append(f'{"warning":<18} turning within the acceptance radius cuts corners '

@@ -43,6 +43,11 @@ _DIGITS = 9
 CORNER_SLACK_M = 1e-6
 
 
+def _corners_keep(corner_clearance_m, clearance_m, lowest_clearance_m):
+    """Tell whether cut corners this far from land keep what legs this far off must keep."""
+    return corner_clearance_m >= min(clearance_m, lowest_clearance_m) - CORNER_SLACK_M
+
+
 class ExportError(LakeCoverageError):
     """A route cannot be exported as asked (no geo reference, a bad file, too many items)."""
 
@@ -92,8 +97,7 @@ class Mission:
 
         That is the clearance, or less where the path itself comes closer, to a micrometre.
         """
-        return self.corner_clearance_m >= \
-            min(self.clearance_m, self.lowest_clearance_m) - CORNER_SLACK_M
+        return _corners_keep(self.corner_clearance_m, self.clearance_m, self.lowest_clearance_m)
 
     @property
     def mission_items(self):
@@ -233,10 +237,10 @@ def build_mission(sailed, lake_map, reference, max_deviation_m=None, acceptance_
             else lowest
 
     def keeps(radius_m):
-        return corner_clearance(radius_m) >= min(sailed.clearance_m, lowest) - CORNER_SLACK_M
+        return _corners_keep(corner_clearance(radius_m), sailed.clearance_m, lowest)
     corner = corner_clearance(radius)
     kept = radius
-    if not keeps(radius):
+    if not _corners_keep(corner, sailed.clearance_m, lowest):
         # Halve whole millimetres: 0 keeps it (the legs do) and the radius does not; the
         # radius found is one that was checked, so it can be printed as it is.  No cut takes
         # more than half a leg, so a radius beyond the longest leg cuts as that one does.
