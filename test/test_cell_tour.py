@@ -1,12 +1,16 @@
 """The tour over boustrophedon cells: exact ways for an order, small tours, the lane trade."""
 
 import itertools
+from types import SimpleNamespace
 
+from conftest import example_count
+from hypothesis import given, settings, strategies as st
 from lake_coverage import benchmark
 from lake_coverage.decomposition import decompose, split_at
-from lake_coverage.planners import cell_boustrophedon
+from lake_coverage.planners import cell_boustrophedon, route_builder
 from lake_coverage.planners.cell_boustrophedon import CellBoustrophedonPlanner, LanePlan
-from lake_coverage.planners.cell_tour import CellSweeps, CellTour
+from lake_coverage.planners.cell_tour import _lane_change_cost, CellSweeps, CellTour
+from lake_coverage.planners.route_builder import RouteBuilder
 from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import prepare_problem
 import numpy as np
@@ -107,3 +111,147 @@ def test_expected_revisits_leave_the_lane_cost_out(lane_cost):
     assert charged.expected_revisits(order, modes) == plain.cost(order, modes)
     assert charged.cost(order, modes) == plain.cost(order, modes) + \
         lane_cost * plain.lane_passes[order, modes].sum()
+
+
+def random_tour(seed, count):
+    """Return a CellTour over ``count`` cells of random ways, on a 40 x 40 grid, and a tour."""
+    rng = np.random.default_rng(seed)
+    shape = (count, CellSweeps.VARIANTS)
+    sweeps = SimpleNamespace(
+        entry_x=rng.integers(0, 40, shape), entry_y=rng.integers(0, 40, shape),
+        exit_x=rng.integers(0, 40, shape), exit_y=rng.integers(0, 40, shape),
+        extra=rng.integers(0, 5, shape).astype(np.float64),
+        lane_passes=rng.integers(1, 9, shape))
+    tour = CellTour(sweeps, (0, 0))
+    order = np.concatenate([[0], rng.permutation(np.arange(1, count))]).astype(np.int64)
+    return tour, order, rng.integers(0, tour.mode_count, count)
+
+
+def chebyshev(a, b):
+    return max(abs(int(a[0]) - int(b[0])), abs(int(a[1]) - int(b[1])))
+
+
+def two_opt_one_by_one(tour, order, modes):
+    """2-opt by its definition: for each i in turn, the best reversal of order[i + 1 .. j]."""
+    order, modes = order.tolist(), modes.tolist()
+    count = len(order)
+    for index in range(count - 1):
+        def entry(position, mode):
+            return tour.entry_x[order[position], mode], tour.entry_y[order[position], mode]
+
+        def exit_(position, mode):
+            return tour.exit_x[order[position], mode], tour.exit_y[order[position], mode]
+
+        def back(position):
+            return tour.reversed_mode[order[position], modes[position]]
+
+        best_gain, best_end = -np.inf, None
+        for end in range(index + 1, count):
+            gain = chebyshev(exit_(index, modes[index]), entry(index + 1, modes[index + 1])) \
+                - chebyshev(exit_(index, modes[index]), entry(end, back(end)))
+            if end + 1 < count:
+                gain += chebyshev(exit_(end, modes[end]), entry(end + 1, modes[end + 1])) \
+                    - chebyshev(exit_(index + 1, back(index + 1)), entry(end + 1, modes[end + 1]))
+            if gain > best_gain:
+                best_gain, best_end = gain, end
+        if best_gain > 0.5:
+            stretch = slice(index + 1, best_end + 1)
+            modes[stretch] = [back(position) for position in range(index + 1, best_end + 1)][::-1]
+            order[stretch] = order[stretch][::-1]
+    return np.array(order), np.array(modes)
+
+
+def or_opt_one_by_one(tour, order, modes, length):
+    """Or-opt by its definition: each stretch in turn to its best place, either way round."""
+    order, modes = order.tolist(), modes.tolist()
+    index = 1
+    while index + length <= len(order):
+        count = len(order)
+        entries = [(tour.entry_x[c, m], tour.entry_y[c, m]) for c, m in zip(order, modes)]
+        exits = [(tour.exit_x[c, m], tour.exit_y[c, m]) for c, m in zip(order, modes)]
+        tail, after = index + length - 1, index + length
+        bridge = chebyshev(exits[index - 1], entries[after]) if after < count else 0
+        saving = chebyshev(exits[index - 1], entries[index]) - bridge + (
+            chebyshev(exits[tail], entries[after]) if after < count else 0)
+        head_back = tour.reversed_mode[order[index], modes[index]]
+        tail_back = tour.reversed_mode[order[tail], modes[tail]]
+        ways = [(entries[index], exits[tail]),
+                ((tour.entry_x[order[tail], tail_back], tour.entry_y[order[tail], tail_back]),
+                 (tour.exit_x[order[index], head_back], tour.exit_y[order[index], head_back]))]
+        best = None
+        for place in range(count):
+            if index <= place <= tail:
+                continue
+            # The cell that follows ``place`` once the stretch is taken out, if any.
+            following = after if place == index - 1 else place + 1
+            costs = []
+            for way_in, way_out in ways:
+                cost = chebyshev(exits[place], way_in)
+                if following < count:
+                    cost += chebyshev(way_out, entries[following]) - (
+                        bridge if place == index - 1 else chebyshev(exits[place],
+                                                                    entries[place + 1]))
+                costs.append(cost)
+            if best is None or min(costs) < best[0]:
+                best = (min(costs), place, costs[1] < costs[0])
+        if saving - best[0] > 0.5:
+            _, place, flipped = best
+            cells, cell_modes = order[index:after], modes[index:after]
+            if flipped:
+                cell_modes = [tour.reversed_mode[c, m] for c, m in zip(cells, cell_modes)][::-1]
+                cells = cells[::-1]
+            kept_order, kept_modes = order[:index] + order[after:], modes[:index] + modes[after:]
+            position = (place if place < index else place - length) + 1
+            order = kept_order[:position] + cells + kept_order[position:]
+            modes = kept_modes[:position] + cell_modes + kept_modes[position:]
+        index += 1
+    return np.array(order), np.array(modes)
+
+
+@settings(max_examples=example_count(60))
+@given(seed=st.integers(0, 2 ** 32 - 1), count=st.integers(2, 40),
+       length=st.sampled_from([1, 2, 3]), rows_at_once=st.sampled_from([1, 37, 1 << 14]))
+def test_two_opt_and_or_opt_make_the_moves_of_a_loop_over_the_tour(
+        seed, count, length, rows_at_once):
+    tour, order, modes = random_tour(seed, count)
+    tour._ROWS_AT_ONCE = rows_at_once
+    before = tour.cost(order, modes)
+    expected_order, expected_modes = two_opt_one_by_one(tour, order, modes)
+    reversed_order, reversed_modes = order.copy(), modes.copy()
+    improved = tour._two_opt(reversed_order, reversed_modes)
+    assert reversed_order.tolist() == expected_order.tolist()
+    assert reversed_modes.tolist() == expected_modes.tolist()
+    assert improved == (tour.cost(reversed_order, reversed_modes) < before)
+    expected_order, expected_modes = or_opt_one_by_one(tour, order, modes, length)
+    moved, moved_order, moved_modes = tour._or_opt(order, modes, length)
+    assert moved_order.tolist() == expected_order.tolist()
+    assert moved_modes.tolist() == expected_modes.tolist()
+    assert sorted(moved_order.tolist()) == list(range(count)) and moved_order[0] == 0
+    assert moved == (tour.cost(moved_order, moved_modes) < before)
+
+
+def test_lane_changes_count_the_cells_run_along_the_longer_lane():
+    # Rightwards from row 0 (columns 0 to 9), then left along row 1 from 7, right along row 2
+    # from 3: 7 is 2 columns short of 9 (1 cell run along), 3 is 1 from 2 (none).
+    lanes = [(0, 0, 9), (1, 2, 7), (2, 3, 12)]
+    assert _lane_change_cost(lanes, True, None) == 1
+    # Leftwards first: the changes are at the left ends, 0 to 2 (1 cell), 7 to 12 (4 cells).
+    assert _lane_change_cost(lanes, False, None) == 1 + 4
+    assert _lane_change_cost(lanes[:1], True, None) == 0
+
+
+@settings(max_examples=example_count(200))
+@given(seed=st.integers(0, 2 ** 32 - 1), cells=st.integers(1, 8),
+       connectivity=st.sampled_from([4, 8]))
+def test_a_few_steps_are_checked_as_numpy_checks_many(seed, cells, connectivity):
+    rng = np.random.default_rng(seed)
+    reachable = rng.random((6, 7)) < 0.7
+    builder = RouteBuilder(SimpleNamespace(connectivity=connectivity), reachable, (0, 0))
+    xs = np.cumsum(rng.integers(-1, 2, cells)) + rng.integers(-1, 8)
+    ys = np.cumsum(rng.integers(-1, 2, cells)) + rng.integers(-1, 7)
+    if rng.random() < 0.2:
+        xs[-1] += 2
+    few = builder._steps_allowed(xs, ys)
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(route_builder, '_FEW_STEPS', 0)
+        assert few == builder._steps_allowed(xs, ys)

@@ -149,7 +149,7 @@ def _turn_back(lanes, wanted):
     if not wanted or not lanes:
         return None, 0
     widths = [high - low for _, low, high in lanes]
-    shortest = int(np.argmin(widths))
+    shortest = min(range(len(widths)), key=widths.__getitem__)
     return shortest, widths[shortest]
 
 
@@ -160,21 +160,18 @@ def _lane_change_cost(lanes, rightwards, turn_back_at):
     Where two lanes end d > 1 columns apart on the side the boat changes lanes, it runs d - 1
     cells along the longer one (see ``RouteBuilder._lane_change``).
     """
-    if len(lanes) < 2:
-        return 0
-    if len(lanes) == 2 and turn_back_at is None:
-        (_, low, high), (_, next_low, next_high) = lanes
-        change = abs(next_high - high) if rightwards else abs(next_low - low)
-        return max(change - 1, 0)
-    lows = np.array([low for _, low, _ in lanes])
-    highs = np.array([high for _, _, high in lanes])
-    index = np.arange(len(lanes))
-    # The direction of each lane: alternating, with one more swap after the lane sailed back.
-    flips = index + (index > turn_back_at if turn_back_at is not None else 0)
-    right = (flips % 2 == 0) == rightwards
-    ends = np.where(right, highs, lows)
-    begins = np.where(right, lows, highs)
-    return int(np.maximum(np.abs(begins[1:] - ends[:-1]) - 1, 0).sum())
+    # A plain loop: a cell has tens of lanes, too few for numpy to pay for its calls, and
+    # this runs for each of the 24 ways of every cell.
+    cost = 0
+    previous_end = None
+    for index, (_, low, high) in enumerate(lanes):
+        # Lanes alternate, with one more swap after the lane sailed back.
+        flips = index + (turn_back_at is not None and index > turn_back_at)
+        begin, end = (low, high) if (flips % 2 == 0) == rightwards else (high, low)
+        if previous_end is not None:
+            cost += max(abs(begin - previous_end) - 1, 0)
+        previous_end = end
+    return cost
 
 
 class CellTour:
@@ -198,6 +195,10 @@ class CellTour:
     SMALL_TOUR_CELLS = 12
     #: Tours of at most this many cells get the exact best ways for their order.
     EXACT_MODES_CELLS = 20000
+    #: Elements of the arrays by which 2-opt and Or-opt weigh many moves at once: big enough
+    #: that a tour of a few hundred cells is weighed in a few numpy calls, small enough for a
+    #: tour of thousands to take little memory.
+    _ROWS_AT_ONCE = 1 << 14
 
     def __init__(self, sweeps, start, lane_cost=0.0):
         variants = CellSweeps.VARIANTS
@@ -366,124 +367,147 @@ class CellTour:
         """
         Move stretches of ``length`` cells elsewhere in the tour where that shortens it.
 
-        A stretch may also be put back the other way round.  Returns (improved, order, modes).
+        A stretch may also be put back the other way round.  The stretches are tried in tour
+        order, each moved to its best place if that saves more than half a cell, as one loop
+        over them would; the places of ``_ROWS_AT_ONCE`` stretches are weighed at once, as
+        long as the tour does not change.  Returns (improved, order, modes).
         """
         improved = False
         index = 1
-        gathered = False
         while index + length <= len(order):
             count = len(order)
-            if not gathered:
-                # The tour's entries, exits and steps, gathered again only after a move.
-                exit_x = self.exit_x[order, modes]
-                exit_y = self.exit_y[order, modes]
-                entry_x = self.entry_x[order, modes]
-                entry_y = self.entry_y[order, modes]
-                steps = self.distance(exit_x[:-1], exit_y[:-1], entry_x[1:], entry_y[1:])
-                # Cell p is followed by the entry at p + 1, over the step it replaces; the last
-                # cell by nothing.  The stretch's own ``before`` is set, and restored, below.
-                following_x = np.append(entry_x[1:], 0.0)
-                following_y = np.append(entry_y[1:], 0.0)
-                replaced = np.append(steps, 0.0)
-                joined = np.arange(count) < count - 1
-                gathered = True
-            stretch = slice(index, index + length)
-            head, tail = order[index], order[index + length - 1]
-            head_mode, tail_mode = modes[index], modes[index + length - 1]
-            before = index - 1
-            after = index + length
-            # What taking the stretch out saves.
-            removed = steps[before]
-            bridge = 0.0
-            if after < count:
-                removed = removed + steps[index + length - 1]
-                bridge = self.distance(exit_x[before], exit_y[before], entry_x[after],
-                                       entry_y[after])
-            saving = removed - bridge
-            # Where to put it: after cell p of the tour without it, so before the cell that
-            # then follows p: p + 1, or for p = before the cell after the stretch.
-            if after < count:
-                following_x[before], following_y[before] = entry_x[after], entry_y[after]
-                replaced[before] = bridge
-            else:
-                joined[before] = False
-            options = []
-            forwards = (self.entry_x[head, head_mode], self.entry_y[head, head_mode],
-                        self.exit_x[tail, tail_mode], self.exit_y[tail, tail_mode])
-            tail_back = self.reversed_mode[tail, tail_mode]
-            head_back = self.reversed_mode[head, head_mode]
-            backwards = (self.entry_x[tail, tail_back], self.entry_y[tail, tail_back],
-                         self.exit_x[head, head_back], self.exit_y[head, head_back])
-            for in_x, in_y, out_x, out_y in (forwards, backwards):
-                added = self.distance(exit_x, exit_y, in_x, in_y)
-                later = np.where(joined, self.distance(out_x, out_y, following_x, following_y)
-                                 - replaced, 0.0)
-                options.append(added + later)
-            following_x[before], following_y[before] = entry_x[index], entry_y[index]
-            replaced[before], joined[before] = steps[before], True
-            cost = np.minimum(options[0], options[1])
-            cost[stretch] = np.inf
-            best = int(np.argmin(cost))
-            if saving - cost[best] > 0.5:
-                flipped = options[1][best] < options[0][best]
+            # The tour's entries, exits and steps, gathered again after each move.
+            exit_x, exit_y = self.exit_x[order, modes], self.exit_y[order, modes]
+            entry_x, entry_y = self.entry_x[order, modes], self.entry_y[order, modes]
+            steps = self.distance(exit_x[:-1], exit_y[:-1], entry_x[1:], entry_y[1:])
+            # Cell p is followed by the entry at p + 1, over the step it replaces; the last
+            # cell by nothing.
+            following_x = np.append(entry_x[1:], 0.0)
+            following_y = np.append(entry_y[1:], 0.0)
+            replaced = np.append(steps, 0.0)
+            joined = np.arange(count) < count - 1
+            back = self.reversed_mode[order, modes]
+            while index + length <= count:
+                # Rows: the stretches that begin at ``starts``; columns: the cell p of the tour
+                # without the stretch that it would follow.
+                starts = np.arange(index, min(index + max(1, self._ROWS_AT_ONCE // count),
+                                              count - length + 1))
+                rows = np.arange(len(starts))
+                tails = starts + length - 1
+                before, after = starts - 1, starts + length
+                inside = after < count
+                after_in = np.minimum(after, count - 1)
+                # What taking each stretch out saves: its two steps, less the bridge over it.
+                bridge = np.where(inside, self.distance(exit_x[before], exit_y[before],
+                                                        entry_x[after_in], entry_y[after_in]),
+                                  0.0)
+                saving = steps[before] + np.where(inside, steps[np.minimum(tails, count - 2)],
+                                                  0.0) - bridge
+                # Put after p = before, the stretch is followed by the cell after it.
+                row_following_x = np.broadcast_to(following_x, (len(rows), count)).copy()
+                row_following_y = np.broadcast_to(following_y, (len(rows), count)).copy()
+                row_replaced = np.broadcast_to(replaced, (len(rows), count)).copy()
+                row_joined = np.broadcast_to(joined, (len(rows), count)).copy()
+                row_following_x[rows, before] = np.where(inside, entry_x[after_in], 0.0)
+                row_following_y[rows, before] = np.where(inside, entry_y[after_in], 0.0)
+                row_replaced[rows, before] = bridge
+                row_joined[rows, before] = inside
+                forwards = (entry_x[starts], entry_y[starts], exit_x[tails], exit_y[tails])
+                tail_cells, head_cells = order[tails], order[starts]
+                backwards = (self.entry_x[tail_cells, back[tails]],
+                             self.entry_y[tail_cells, back[tails]],
+                             self.exit_x[head_cells, back[starts]],
+                             self.exit_y[head_cells, back[starts]])
+                options = []
+                for in_x, in_y, out_x, out_y in (forwards, backwards):
+                    added = self.distance(exit_x[None, :], exit_y[None, :], in_x[:, None],
+                                          in_y[:, None])
+                    later = np.where(row_joined,
+                                     self.distance(out_x[:, None], out_y[:, None],
+                                                   row_following_x, row_following_y)
+                                     - row_replaced, 0.0)
+                    options.append(added + later)
+                cost = np.minimum(options[0], options[1])
+                columns = np.arange(count)
+                cost[(columns >= starts[:, None]) & (columns <= tails[:, None])] = np.inf
+                best = np.argmin(cost, axis=1)
+                moving = np.flatnonzero(saving - cost[rows, best] > 0.5)
+                if len(moving) == 0:
+                    index = int(starts[-1]) + 1
+                    continue
+                row = int(moving[0])
+                index, place = int(starts[row]), int(best[row])
+                after = index + length
+                flipped = options[1][row, place] < options[0][row, place]
+                stretch = slice(index, after)
                 cells, cell_modes = order[stretch].copy(), modes[stretch].copy()
                 if flipped:
                     cell_modes = self.reversed_mode[cells, cell_modes][::-1]
                     cells = cells[::-1]
                 kept_order = np.concatenate([order[:index], order[after:]])
                 kept_modes = np.concatenate([modes[:index], modes[after:]])
-                # ``best`` counts the stretch's cells when it lies beyond them.
-                position = (best if best < index else best - length) + 1
+                # ``place`` counts the stretch's cells when it lies beyond them.
+                position = (place if place < index else place - length) + 1
                 order = np.concatenate([kept_order[:position], cells, kept_order[position:]])
                 modes = np.concatenate([kept_modes[:position], cell_modes,
                                         kept_modes[position:]])
                 improved = True
-                gathered = False
-            index += 1
+                index += 1
+                break
         return improved, order, modes
 
     def _two_opt(self, order, modes):
-        """Apply improving reversals of order[i + 1 .. j]; return whether any was found."""
+        """
+        Apply improving reversals of order[i + 1 .. j]; return whether any was found.
+
+        For each i in tour order the best j is taken if it saves more than half a cell, as one
+        loop over i would; the reversals of ``_ROWS_AT_ONCE`` values of i are weighed at once,
+        as long as the tour does not change.
+        """
         improved = False
         count = len(order)
-        gathered = False
-        for index in range(count - 1):
-            if not gathered:
-                # Gathered again only after a reversal.
-                exit_x = self.exit_x[order, modes]
-                exit_y = self.exit_y[order, modes]
-                entry_x = self.entry_x[order, modes]
-                entry_y = self.entry_y[order, modes]
-                reversed_modes = self.reversed_mode[order, modes]
-                # Reversed, cell j is entered where it used to be left, and cell i + 1 left
-                # where it used to be entered.
-                new_entry_x = self.entry_x[order, reversed_modes]
-                new_entry_y = self.entry_y[order, reversed_modes]
-                new_exit_x = self.exit_x[order, reversed_modes]
-                new_exit_y = self.exit_y[order, reversed_modes]
-                gathered = True
-            ends = np.arange(index + 1, count)
-            old = self.distance(exit_x[index], exit_y[index], entry_x[index + 1],
-                                entry_y[index + 1])
-            new = self.distance(exit_x[index], exit_y[index], new_entry_x[ends],
-                                new_entry_y[ends])
-            following = ends + 1
-            inside = following < count
-            old_after = np.zeros(len(ends))
-            new_after = np.zeros(len(ends))
-            old_after[inside] = self.distance(exit_x[ends[inside]], exit_y[ends[inside]],
-                                              entry_x[following[inside]],
-                                              entry_y[following[inside]])
-            new_after[inside] = self.distance(new_exit_x[index + 1], new_exit_y[index + 1],
-                                              entry_x[following[inside]],
-                                              entry_y[following[inside]])
-            gain = old + old_after - new - new_after
-            best = int(np.argmax(gain))
-            if gain[best] > 0.5:
-                end = int(ends[best])
+        index = 0
+        columns = np.arange(count)
+        while index < count - 1:
+            # Gathered again after each reversal.
+            exit_x, exit_y = self.exit_x[order, modes], self.exit_y[order, modes]
+            entry_x, entry_y = self.entry_x[order, modes], self.entry_y[order, modes]
+            reversed_modes = self.reversed_mode[order, modes]
+            # Reversed, cell j is entered where it used to be left, and cell i + 1 left where
+            # it used to be entered.
+            new_entry_x = self.entry_x[order, reversed_modes]
+            new_entry_y = self.entry_y[order, reversed_modes]
+            new_exit_x = self.exit_x[order, reversed_modes]
+            new_exit_y = self.exit_y[order, reversed_modes]
+            # The step after each j, which a reversal up to j replaces; none after the last.
+            old_after = np.append(self.distance(exit_x[:-1], exit_y[:-1], entry_x[1:],
+                                                entry_y[1:]), 0.0)
+            following_x, following_y = np.append(entry_x[1:], 0), np.append(entry_y[1:], 0)
+            last = columns == count - 1
+            while index < count - 1:
+                # Rows: the values of i; columns: j, of which only those above i count.
+                starts = np.arange(index, min(index + max(1, self._ROWS_AT_ONCE // count),
+                                              count - 1))
+                old = self.distance(exit_x[starts], exit_y[starts], entry_x[starts + 1],
+                                    entry_y[starts + 1])
+                new = self.distance(exit_x[starts, None], exit_y[starts, None],
+                                    new_entry_x[None, :], new_entry_y[None, :])
+                new_after = np.where(last, 0.0, self.distance(
+                    new_exit_x[starts + 1, None], new_exit_y[starts + 1, None],
+                    following_x[None, :], following_y[None, :]))
+                gain = old[:, None] + old_after - new - new_after
+                gain[columns <= starts[:, None]] = -np.inf
+                best = np.argmax(gain, axis=1)
+                reversing = np.flatnonzero(gain[np.arange(len(starts)), best] > 0.5)
+                if len(reversing) == 0:
+                    index = int(starts[-1]) + 1
+                    continue
+                row = int(reversing[0])
+                index, end = int(starts[row]), int(best[row])
                 stretch = slice(index + 1, end + 1)
                 modes[stretch] = reversed_modes[stretch][::-1]
                 order[stretch] = order[stretch][::-1]
                 improved = True
-                gathered = False
+                index += 1
+                break
         return improved

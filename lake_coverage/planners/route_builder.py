@@ -14,6 +14,9 @@ from lake_coverage.search import shortest_path, step_is_allowed
 import numpy as np
 
 _EMPTY = np.zeros(0, dtype=np.int64)
+#: Steps checked one by one, not by numpy: most lane changes are one or two steps, and numpy's
+#: calls cost more than a few cells' checks.
+_FEW_STEPS = 8
 
 
 class RouteBuilder:
@@ -151,6 +154,8 @@ class RouteBuilder:
         """Tell whether the cells (xs, ys) are water and each step between them allowed."""
         reachable = self.reachable
         height, width = reachable.shape
+        if len(xs) <= _FEW_STEPS:
+            return self._few_steps_allowed(xs.tolist(), ys.tolist())
         if xs.min() < 0 or ys.min() < 0 or xs.max() >= width or ys.max() >= height:
             return False
         if not reachable[ys, xs].all():
@@ -166,6 +171,22 @@ class RouteBuilder:
         x0, y0 = xs[:-1][diagonal], ys[:-1][diagonal]
         x1, y1 = xs[1:][diagonal], ys[1:][diagonal]
         return bool(np.all(reachable[y0, x1] | reachable[y1, x0]))
+
+    def _few_steps_allowed(self, xs, ys):
+        """Tell, as ``_steps_allowed`` does, for lists of a few cells, cell by cell."""
+        reachable = self.reachable
+        height, width = reachable.shape
+        for x, y in zip(xs, ys):
+            if not (0 <= x < width and 0 <= y < height and reachable[y, x]):
+                return False
+        for x0, y0, x1, y1 in zip(xs, ys, xs[1:], ys[1:]):
+            dx, dy = x1 - x0, y1 - y0
+            if max(abs(dx), abs(dy)) > 1:
+                return False
+            if dx and dy and (self.connectivity == 4
+                              or not (reachable[y0, x1] or reachable[y1, x0])):
+                return False
+        return True
 
     def cells(self):
         """Return the route so far as an int array (N, 2) of (x, y) cells."""
