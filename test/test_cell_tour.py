@@ -10,11 +10,12 @@ from lake_coverage.decomposition import decompose, split_at
 from lake_coverage.planners import cell_boustrophedon, route_builder
 from lake_coverage.planners.cell_boustrophedon import CellBoustrophedonPlanner, LanePlan
 from lake_coverage.planners.cell_tour import _lane_change_cost, CellSweeps, CellTour
-from lake_coverage.planners.route_builder import RouteBuilder
+from lake_coverage.planners.route_builder import pass_ends, RouteBuilder
 from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import prepare_problem
 import numpy as np
 import pytest
+from scipy import ndimage
 
 
 def suite_lake(name):
@@ -238,6 +239,27 @@ def test_lane_changes_count_the_cells_run_along_the_longer_lane():
     # Leftwards first: the changes are at the left ends, 0 to 2 (1 cell), 7 to 12 (4 cells).
     assert _lane_change_cost(lanes, False, None) == 1 + 4
     assert _lane_change_cost(lanes[:1], True, None) == 0
+    # Sailed back along lane 1 (leftwards, then back to 7), the boat goes on leftwards from
+    # lane 1's beginning, 7, to lane 2's right end, 12: 4 cells.
+    assert _lane_change_cost(lanes, True, 1) == 1 + 4
+
+
+@settings(max_examples=example_count(40))
+@given(seed=st.integers(0, 2 ** 32 - 1))
+def test_a_way_through_a_cell_costs_what_its_route_sails_twice(seed):
+    # The ways out and back are left out: where a half lane is empty, the way may hop over
+    # a swept cell that their cost does not count (about 1 in 60 ways on such lakes).
+    water = ndimage.binary_opening(np.random.default_rng(seed).random((12, 16)) < 0.8)
+    decomposition = decompose(water)
+    sweeps = CellSweeps(decomposition, water)
+    problem = SimpleNamespace(connectivity=8, check_stop=lambda: None)
+    for cell, variant in itertools.product(range(len(decomposition.cells)), range(8)):
+        passes, internal = sweeps.passes(cell, variant)
+        (lanes, rightwards, turn_back_at), = passes
+        piece = RouteBuilder(problem, water, pass_ends(passes[0])[0])
+        piece.zigzag(lanes, rightwards, turn_back_at)
+        cells = piece.cells().tolist()
+        assert internal == len(cells) - len(set(map(tuple, cells))), (cell, variant, lanes)
 
 
 @settings(max_examples=example_count(200))

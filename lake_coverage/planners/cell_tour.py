@@ -170,7 +170,8 @@ def _lane_change_cost(lanes, rightwards, turn_back_at):
         begin, end = (low, high) if (flips % 2 == 0) == rightwards else (high, low)
         if previous_end is not None:
             cost += max(abs(begin - previous_end) - 1, 0)
-        previous_end = end
+        # The lane sailed back is left where it was begun.
+        previous_end = begin if index == turn_back_at else end
     return cost
 
 
