@@ -149,16 +149,40 @@ class WaterGraph:
         height, width = water.shape
         # 32-bit indices where they fit: scipy's graph routines take them without a copy.
         kind = np.int32 if height * width < 2 ** 31 else np.int64
-        sources, targets, costs = [], [], []
-        for dx, dy, (ys, xs), _there, allowed in allowed_moves(water, connectivity):
-            rows, columns = np.nonzero(allowed)
-            source = (rows.astype(kind) + ys.start) * width + (columns.astype(kind) + xs.start)
-            sources.append(source)
-            targets.append(source + (dy * width + dx))
-            costs.append(np.full(len(source), SQRT2 if dx and dy else 1.0))
-        self.matrix = csr_matrix(
-            (np.concatenate(costs), (np.concatenate(sources), np.concatenate(targets))),
-            shape=(height * width, height * width))
+        # The rows of the sparse matrix are built in place, not converted from coordinates:
+        # each cell's moves in the order of their targets' indices, which is the order the
+        # conversion sorted them into.
+        moves = sorted(allowed_moves(water, connectivity), key=lambda move: move[1] * width
+                       + move[0])
+        allowed = np.zeros((height, width, len(moves)), dtype=bool)
+        for direction, (_dx, _dy, (ys, xs), _there, move_allowed) in enumerate(moves):
+            allowed[ys, xs, direction] = move_allowed
+        cell_and_direction = np.flatnonzero(allowed).astype(kind)
+        cells, directions = np.divmod(cell_and_direction, kind(len(moves)))
+        offsets = np.array([dy * width + dx for dx, dy, *_ in moves], dtype=kind)
+        costs = np.array([SQRT2 if dx and dy else 1.0 for dx, dy, *_ in moves])
+        row_starts = np.zeros(height * width + 1, dtype=kind)
+        np.cumsum(allowed.sum(axis=2, dtype=kind).ravel(), out=row_starts[1:])
+        self.matrix = csr_matrix((costs[directions], cells + offsets[directions], row_starts),
+                                 shape=(height * width, height * width))
+
+    def path_within(self, start, goal, limit):
+        """
+        Return a shortest path from ``start`` to ``goal`` if it is at most ``limit`` long.
+
+        One Dijkstra search, which explores no further than ``limit``; None when the goal is
+        not reached within it.
+        """
+        width = self.shape[1]
+        start_index, goal_index = start[1] * width + start[0], goal[1] * width + goal[0]
+        distances, predecessors = dijkstra(self.matrix, indices=start_index,
+                                           return_predecessors=True, limit=limit)
+        if not np.isfinite(distances[goal_index]):
+            return None
+        path = [goal_index]
+        while path[-1] != start_index:
+            path.append(int(predecessors[path[-1]]))
+        return [(cell % width, cell // width) for cell in reversed(path)]
 
     def nearest_path(self, start, goals, check=None):
         """
@@ -201,14 +225,17 @@ def shortest_path(water, start, goal, connectivity=4, check=None):
     scipy's Dijkstra runs on the allowed moves inside a window around the two cells, widened
     by a margin that doubles until the path found is provably shortest: a path that left the
     window would cross one of its open sides (``_exit_length``), so a path found inside it no
-    longer than the shortest way out and on to the goal is shortest over the whole grid.  The
-    cost is therefore about the area the path's length spans, not the lake's.  None when
+    longer than the shortest way out and on to the goal is shortest over the whole grid.  Each
+    window's search stops at that length.  The cost is therefore about the area the path's length
+    spans, not the lake's.  A path from a water cell to itself is that cell; None when
     ``goal`` cannot be reached.  ``check``, when given, is called before each window's search
     and may raise to abandon it.
     """
     water = np.asarray(water, dtype=bool)
     height, width = water.shape
     (start_x, start_y), (goal_x, goal_y) = start, goal
+    if start == goal:
+        return [tuple(start)] if water[start_y, start_x] else None
     margin = 16
     while True:
         if check is not None:
@@ -218,16 +245,16 @@ def shortest_path(water, start, goal, connectivity=4, check=None):
         low_y = max(0, min(start_y, goal_y) - margin)
         high_y = min(height, max(start_y, goal_y) + margin + 1)
         whole_grid = low_x == 0 and low_y == 0 and high_x == width and high_y == height
-        window = water[low_y:high_y, low_x:high_x]
-        goals = np.zeros_like(window)
-        goals[goal_y - low_y, goal_x - low_x] = True
-        path = WaterGraph(window, connectivity).nearest_path(
-            (start_x - low_x, start_y - low_y), goals)
+        exit_length = math.inf if whole_grid else _exit_length(
+            start, goal, (low_x, high_x, low_y, high_y), (width, height))
+        # Only a path no longer than the way out of the window is accepted, so the search
+        # goes no further (a hair more, for the sums' rounding; the path is measured below).
+        path = WaterGraph(water[low_y:high_y, low_x:high_x], connectivity).path_within(
+            (start_x - low_x, start_y - low_y), (goal_x - low_x, goal_y - low_y),
+            exit_length * (1.0 + 1e-9))
         if path is not None:
             steps = np.diff(np.asarray(path), axis=0)
-            length = float(np.hypot(steps[:, 0], steps[:, 1]).sum())
-            if whole_grid or length <= _exit_length(
-                    start, goal, (low_x, high_x, low_y, high_y), (width, height)):
+            if whole_grid or float(np.hypot(steps[:, 0], steps[:, 1]).sum()) <= exit_length:
                 return [(x + low_x, y + low_y) for x, y in path]
         elif whole_grid:
             return None

@@ -175,3 +175,47 @@ def test_shortest_path_widens_its_window_for_a_long_way_round():
 def test_shortest_path_says_none_when_the_goal_is_cut_off():
     water = grid(['..#..'])
     assert shortest_path(water, (0, 0), (4, 0), 8) is None
+
+
+def test_a_path_from_a_cell_to_itself_is_the_cell():
+    water = grid(['.#'])
+    assert shortest_path(water, (0, 0), (0, 0), 8) == [(0, 0)]
+    assert shortest_path(water, (1, 0), (1, 0), 8) is None
+
+
+@pytest.mark.parametrize('connectivity', [4, 8])
+def test_the_water_graph_has_the_moves_allowed_moves_yields_in_order(connectivity):
+    # Built row by row in place, the matrix must equal one converted from the moves'
+    # coordinates, entry for entry and in the same order (the order breaks Dijkstra's ties).
+    from lake_coverage.search import allowed_moves
+    from scipy.sparse import csr_matrix
+    rng = np.random.default_rng(7)
+    for height, width in [(1, 1), (1, 9), (7, 1), (13, 17), (31, 8)]:
+        water = rng.random((height, width)) < 0.7
+        sources, targets, costs = [], [], []
+        for dx, dy, (ys, xs), _there, allowed in allowed_moves(water, connectivity):
+            rows, columns = np.nonzero(allowed)
+            source = (rows + ys.start) * width + columns + xs.start
+            sources.append(source)
+            targets.append(source + dy * width + dx)
+            costs.append(np.full(len(source), math.sqrt(2) if dx and dy else 1.0))
+        expected = csr_matrix((np.concatenate(costs), (np.concatenate(sources),
+                                                       np.concatenate(targets))),
+                              shape=(height * width, height * width))
+        matrix = WaterGraph(water, connectivity).matrix
+        assert matrix.indptr.tolist() == expected.indptr.tolist()
+        assert matrix.indices.tolist() == expected.indices.tolist()
+        assert matrix.data.tolist() == expected.data.tolist()
+
+
+def test_a_path_within_a_limit_is_found_only_if_it_is_no_longer():
+    water = grid(['.....',
+                  '.###.',
+                  '.....'])
+    graph = WaterGraph(water, 4)
+    # From the left end of the bottom row to the right end of the top row: 6 steps.
+    assert graph.path_within((0, 0), (4, 2), 5.5) is None
+    path = graph.path_within((0, 0), (4, 2), 6.0)
+    assert len(path) == 7 and path[0] == (0, 0) and path[-1] == (4, 2)
+    assert all(abs(x1 - x0) + abs(y1 - y0) == 1 and water[y1, x1]
+               for (x0, y0), (x1, y1) in zip(path, path[1:]))
