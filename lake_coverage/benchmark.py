@@ -31,7 +31,7 @@ from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import default_start, prepare_problem
 from lake_coverage.replanning import sail_with_replanning
 from lake_coverage.sailed_plan import plan_and_sail
-from lake_coverage.sailing import sail_route
+from lake_coverage.sailing import sail_route, smooth_route
 from lake_coverage.steered_sail import steer_with_replanning
 from lake_coverage.synthetic import generate_rough_lake
 
@@ -151,6 +151,9 @@ class Result:
     #: Seconds spent on the lanes' angle: the estimate (auto), the map resampled on the lanes'
     #: grid, and any second angle planned to compare (``SailedPlan.angle_time_s``).
     angle_time_s: float = 0.0
+    #: Peak resident memory, bytes, of planning the lake and smoothing its route in one forked
+    #: process (``peak_memory``); for the planners in ``run``'s ``sail``, else None.
+    smoothing_peak_bytes: int = None
 
     @property
     def time_s(self):
@@ -229,7 +232,9 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
             baseline = planner in BASELINES
             if baseline and width * height > BASELINE_MAX_CELLS:
                 continue
-            peak = peak_memory(lake_map, planner, connectivity, boat, along_lanes)
+            smoothing = (model or BoatModel(), shore_pass) if planner in sail else None
+            peaks = peak_memory(lake_map, planner, connectivity, boat, along_lanes, smoothing)
+            peak, smoothing_peak = peaks if smoothing else (peaks, None)
             routes = [plan_coverage(lake_map, planner, None, connectivity, boat=boat,
                                     lanes_along_x=along_lanes)
                       for _ in range(baseline_repeat if baseline else repeat)]
@@ -239,7 +244,8 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
                             times, peak, sweep=route.sweep,
                             preparation_s=[route.preparation_time_s for route in routes],
                             lane_angle_deg=angle,
-                            angle_time_s=angle_s if planner in sail else 0.0)
+                            angle_time_s=angle_s if planner in sail else 0.0,
+                            smoothing_peak_bytes=smoothing_peak)
             if planner in sail:
                 # Only the figures are kept: the poses and cells of every lake would swell this
                 # process, and with it the peak memory measured in the processes it forks.
@@ -258,33 +264,43 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
     return results
 
 
-def peak_memory(lake_map, planner, connectivity, boat=None, lanes_along_x=False):
+def peak_memory(lake_map, planner, connectivity, boat=None, lanes_along_x=False,
+                smoothing=None):
     """
     Return the peak resident memory, bytes, of a forked process that plans the lake once.
 
     The child starts with this process's memory (the interpreter, the libraries, the map), so
     the figure is an upper bound on what planning needs.
+
+    :param smoothing: None, or (``boat_model.BoatModel``, shore_pass) for the child to make
+        the route's sailed path as well (``sailing.smooth_route``); then the return is the pair
+        (peak of planning, peak of planning and smoothing).
     """
     context = multiprocessing.get_context('fork')
     receive, send = context.Pipe(duplex=False)
-    child = context.Process(target=_plan_and_report,
-                            args=(send, lake_map, planner, connectivity, boat, lanes_along_x))
+    child = context.Process(target=_plan_and_report, args=(
+        send, lake_map, planner, connectivity, boat, lanes_along_x, smoothing))
     child.start()
     send.close()
     try:
-        peak = receive.recv()
+        peaks = receive.recv()
     except EOFError:
         raise RuntimeError(f'planning {planner} in a child process failed '
                            f'(exit code {child.exitcode})') from None
     finally:
         child.join()
-    return peak
+    return peaks if smoothing is not None else peaks[0]
 
 
-def _plan_and_report(send, lake_map, planner, connectivity, boat, lanes_along_x):
-    plan_coverage(lake_map, planner, None, connectivity, boat=boat, lanes_along_x=lanes_along_x)
+def _plan_and_report(send, lake_map, planner, connectivity, boat, lanes_along_x, smoothing):
+    route = plan_coverage(lake_map, planner, None, connectivity, boat=boat,
+                          lanes_along_x=lanes_along_x)
     # ru_maxrss is in KiB on Linux.
-    send.send(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)
+    peaks = [resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024]
+    if smoothing is not None:
+        smooth_route(route, lake_map, *smoothing)
+        peaks.append(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)
+    send.send(peaks)
     send.close()
 
 
@@ -453,6 +469,13 @@ def sailing_targets(results, million=1_000_000):
             + f' + {slowest.angle_time_s:.2f} s on the lane angle'
             + f'; measuring the path took {slowest.sailed.measuring_time_s:.2f} s more)',
             per_million <= 3.0))
+        heaviest = max(big, key=lambda result: result.smoothing_peak_bytes)
+        checks.append(Target(
+            f'planning and smoothing at most 1.5 GB peak memory on lakes of {million:,} '
+            'reachable cells or more',
+            f'{heaviest.smoothing_peak_bytes / 1e9:.2f} GB ({heaviest.lake}, '
+            f'{heaviest.reachable:,} cells; planning alone {heaviest.peak_bytes / 1e9:.2f} GB)',
+            heaviest.smoothing_peak_bytes <= 1.5e9))
     return checks
 
 

@@ -1,5 +1,6 @@
 """The benchmark suite, its target checks, and ``lake-coverage bench --quick`` as CI runs it."""
 
+from dataclasses import replace
 from pathlib import Path
 import subprocess
 import sys
@@ -383,3 +384,22 @@ def test_bench_obstacles_steer_sails_a_boat_with_no_margin_to_the_end_and_says_h
     assert '| every sail ends with its path done | 1 of 1 | yes |' in completed.stdout
     assert "| the hull keeps off the truth's land along every track | +0.000 m beyond half " \
         'the hull at the least (pond-50 seed 0) | yes |' in completed.stdout
+
+
+def test_the_peak_memory_of_planning_and_smoothing_is_measured_and_checked():
+    lakes = [lake for lake in benchmark.suite() if lake[0] == 'pond-50']
+    sailed, = benchmark.run(lakes, [DEFAULT_PLANNER], repeat=1, sail=(DEFAULT_PLANNER,))
+    plain, = benchmark.run(lakes, [DEFAULT_PLANNER], repeat=1)
+    # The child that smooths has planned first, so its peak is at least planning's.
+    assert sailed.smoothing_peak_bytes >= sailed.peak_bytes > 0
+    assert plain.smoothing_peak_bytes is None
+    name = ('planning and smoothing at most 1.5 GB peak memory on lakes of 900 reachable '
+            'cells or more')
+    check = {target.name: target for target in
+             benchmark.sailing_targets([sailed], million=900)}[name]
+    assert check.met and check.measured.startswith(
+        f'{sailed.smoothing_peak_bytes / 1e9:.2f} GB (pond-50, {sailed.reachable:,} cells; '
+        f'planning alone {sailed.peak_bytes / 1e9:.2f} GB)')
+    heavy = replace(sailed, smoothing_peak_bytes=int(1.6e9))
+    assert not {target.name: target for target in
+                benchmark.sailing_targets([heavy], million=900)}[name].met
