@@ -31,7 +31,7 @@ from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import default_start, prepare_problem
 from lake_coverage.replanning import sail_with_replanning
 from lake_coverage.sailed_plan import plan_and_sail
-from lake_coverage.sailing import sail_route, smooth_route
+from lake_coverage.sailing import format_figure, sail_route, smooth_route
 from lake_coverage.steered_sail import steer_with_replanning
 from lake_coverage.synthetic import generate_rough_lake
 
@@ -389,9 +389,9 @@ def sailing_table(results):
         if sailed is None:
             continue
         rows.append([
-            result.lake, result.planner, f'{sailed.estimated_time_s:,.0f}',
-            f'{pivoting.estimated_time_s:,.0f}', f'{sailed.time_floor_s:,.0f}',
-            f'{sailed.time_over_floor:.3f}', f'{sailed.turning_time_s:,.0f}',
+            result.lake, result.planner, format_figure(sailed.estimated_time_s, 0),
+            format_figure(pivoting.estimated_time_s, 0), format_figure(sailed.time_floor_s, 0),
+            format_figure(sailed.time_over_floor, 3), f'{sailed.turning_time_s:,.0f}',
             f'{result.metrics.turning_angle_deg:,.0f}', f'{sailed.turning_deg:,.0f}',
             f'{sailed.fillets} / {sailed.dubins_turns} / {sailed.pivots}',
             f'{sailed.corners_cleared}', f'{sailed.repetition_rate:.2%}',
@@ -448,7 +448,7 @@ def sailing_targets(results, million=1_000_000):
         f'({sailed_turning / route_turning:.0%})', sailed_turning <= 0.6 * route_turning))
     ratio = statistics.mean(result.sailed.time_over_floor for result in sailed)
     checks.append(Target('estimated time at most 1.05 x its floor on average',
-                         f'{ratio:.3f}', ratio <= 1.05))
+                         format_figure(ratio, 3), ratio <= 1.05))
     slower = [result.lake for result in sailed
               if result.sailed.estimated_time_s > result.pivoting.estimated_time_s]
     checks.append(Target(

@@ -112,10 +112,10 @@ def format_sailing(sailed):
                           f'tighter than {model.path_turn_radius_m:.3g} m'
                           if model.current_mps > 0 else '')
                        + ('; it cannot pivot (--no-pivot)' if not model.can_pivot else '')),
-        ('estimated time', f'{sailed.estimated_time_s:,.1f} s, {sailed.time_over_floor:.3f} x '
-                           f'the floor of {sailed.time_floor_s:,.1f} s (sweepable area / '
-                           f'(tool width x speed)); {sailed.turning_time_s:,.1f} s of it '
-                           'turning slower than the speed allows'),
+        ('estimated time', '{} s, {} x the floor of {} s'.format(*sailed.time_figures())
+                           + ' (sweepable area / (tool width x speed)); '
+                           f'{sailed.turning_time_s:,.1f} s of it turning slower than the speed '
+                           'allows'),
         ('sailed length', f'{sailed.length_m:,.2f} m ({len(sailed.poses)} poses)'),
         ('sailed turning', f'{sailed.turning_deg:,.0f} deg: {sailed.fillets} fillets, '
                            f'{sailed.dubins_turns} Dubins turns'

@@ -178,6 +178,17 @@ class SailedPath:
         """Return the estimated time over its floor (1 is the best any route can do)."""
         return self.estimated_time_s / self.time_floor_s if self.time_floor_s else 0.0
 
+    def time_figures(self):
+        """
+        Return the estimated time, its ratio to the floor, and the floor, as printed.
+
+        Seconds with one decimal and the ratio with three (``format_figure``): a speed of
+        1e300 m/s gives a floor of about 1e-299 s, which those decimals would print as 0.0,
+        and a ratio of 301 digits.
+        """
+        return (format_figure(self.estimated_time_s, 1), format_figure(self.time_over_floor, 3),
+                format_figure(self.time_floor_s, 1))
+
     @property
     def unsailable_pivots(self):
         """
@@ -233,6 +244,19 @@ class SailedPath:
     def as_dict(self):
         """Return the JSON ``path`` section: the frame and the points [x, y, yaw]."""
         return {'frame': 'map', 'points': self.poses.tolist()}
+
+
+def format_figure(value, decimals):
+    """
+    Return ``value`` with ``decimals`` decimals and thousands separators, where that is legible.
+
+    A value of a billion or more, one too small to show in those decimals (but not 0), and
+    one not finite are given to 3 significant digits, with an exponent where one is needed.
+    """
+    magnitude = abs(value)
+    if not math.isfinite(value) or magnitude >= 1e9 or 0 < magnitude < 0.5 * 10.0 ** -decimals:
+        return f'{value:.3g}'
+    return f'{value:,.{decimals}f}'
 
 
 class LandClearance:

@@ -169,6 +169,20 @@ def test_plan_sails_the_route_and_writes_the_path_as_json(tmp_path):
     assert f'lowest clearance   {sailing["lowest_clearance_m"]:.3f} m' in result.stdout
 
 
+def test_a_boat_at_1e300_m_per_s_gets_a_time_line_that_can_be_read(tmp_path):
+    result = run('plan', PAPER_LAKE_YAML, '--speed', '1e300', '--json', tmp_path / 'r.json')
+    assert result.returncode == 0, result.stderr
+    sailing = json.loads((tmp_path / 'r.json').read_text())['sailing']
+    # The JSON keeps every digit; the table gives 3 where its decimals would give 0.0 or 301.
+    assert sailing['time_floor_s'] < 1e-290 and sailing['time_over_floor'] > 1e290
+    line = next(line for line in result.stdout.splitlines()
+                if line.startswith('estimated time'))
+    assert line.startswith(f'estimated time     {sailing["estimated_time_s"]:,.1f} s, '
+                           f'{sailing["time_over_floor"]:.3g} x the floor of '
+                           f'{sailing["time_floor_s"]:.3g} s (')
+    assert len(line) < 200
+
+
 def test_the_sailed_turning_line_says_why_the_boat_pivots_where_it_chose_to():
     from types import SimpleNamespace
     from lake_coverage.cli import _pivot_reasons

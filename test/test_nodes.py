@@ -144,8 +144,8 @@ def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(g
     sailed = sail_route(plan_coverage(lake_map, boat=BoatGeometry(6.0, 3.0, 1.5)), lake_map,
                         BoatModel(turn_radius_m=3.0))
     planner.wait_for_log(re.escape(
-        f'sailed path: estimated time {sailed.estimated_time_s:.1f} s, '
-        f'{sailed.time_over_floor:.3f} x its floor of {sailed.time_floor_s:.1f} s') + '.*'
+        f'sailed path: estimated time {sailed.estimated_time_s:,.1f} s, '
+        f'{sailed.time_over_floor:.3f} x its floor of {sailed.time_floor_s:,.1f} s') + '.*'
         + re.escape(f'{sailed.pivots} pivots, {sailed.quicker_pivots} of them where a Dubins '
                     f'turn fits but takes longer and {sailed.sweeping_pivots} where a fillet '
                     f'would leave the outer corner unswept); lowest clearance '
@@ -165,7 +165,7 @@ def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(g
     with_pass = sail_route(plan_coverage(lake_map, boat=BoatGeometry(6.0, 3.0, 1.5)), lake_map,
                            BoatModel(turn_radius_m=3.0), shore_pass=True)
     planner.wait_for_log(re.escape(
-        f'sailed path: estimated time {with_pass.estimated_time_s:.1f} s') + '.*'
+        f'sailed path: estimated time {with_pass.estimated_time_s:,.1f} s') + '.*'
         + re.escape(f'; {with_pass.shore_loops} shores sailed right round (shore_pass), '
                     f'pivoting on {with_pass.shore_corner_pivots} of their convex corners'),
         timeout=120)
@@ -181,7 +181,7 @@ def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(g
                      BoatModel(turn_radius_m=3.0, can_pivot=False))
     assert cut.cut_turns > 0
     planner.wait_for_log(re.escape(
-        f'sailed path: estimated time {cut.estimated_time_s:.1f} s') + '.*' + re.escape(
+        f'sailed path: estimated time {cut.estimated_time_s:,.1f} s') + '.*' + re.escape(
         f'{cut.dubins_turns} Dubins turns ({cut.cut_turns} cut short of a corner, can_pivot '
         f'false), {cut.pivots} pivots)'), timeout=120)
     # Where no curve fits it still pivots, and warns that this boat cannot sail those corners.

@@ -586,3 +586,14 @@ def test_a_turning_radius_far_beyond_the_map_pivots_every_corner_as_radius_zero_
 
 def test_no_polylines_are_none_on_the_navigable_cells():
     assert on_navigable_cells([], np.ones((2, 2), dtype=bool), 1.0).shape == (0,)
+
+
+@pytest.mark.parametrize('value, decimals, printed', [
+    (81.04, 1, '81.0'), (12345.67, 1, '12,345.7'), (0.0, 1, '0.0'), (0.04, 1, '0.04'),
+    (0.05, 1, '0.1'), (999_999_999.4, 0, '999,999,999'), (1e9, 0, '1e+09'),
+    (2.4545e300, 3, '2.45e+300'), (3.3e-299, 1, '3.3e-299'), (-2.0e-5, 3, '-2e-05'),
+    (math.inf, 1, 'inf'), (math.nan, 3, 'nan')])
+def test_figures_are_printed_in_their_decimals_unless_those_would_hide_them(value, decimals,
+                                                                            printed):
+    from lake_coverage.sailing import format_figure
+    assert format_figure(value, decimals) == printed

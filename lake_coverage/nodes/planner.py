@@ -488,10 +488,10 @@ class Planner(LakeCoverageNode):
         if lost:
             self.get_logger().warning(lost)
         self.get_logger().info(
-            f'sailed path: estimated time {sailed.estimated_time_s:.1f} s, '
-            f'{sailed.time_over_floor:.3f} x its floor of {sailed.time_floor_s:.1f} s; length '
-            f'{sailed.length_m:.1f} m, turning {sailed.turning_deg:.0f} deg ({sailed.fillets} '
-            f'fillets, {sailed.dubins_turns} Dubins turns'
+            'sailed path: estimated time {} s, {} x its floor of {} s; '.format(
+                *sailed.time_figures())
+            + f'length {sailed.length_m:.1f} m, turning {sailed.turning_deg:.0f} deg '
+            f'({sailed.fillets} fillets, {sailed.dubins_turns} Dubins turns'
             + (f' ({sailed.cut_turns} cut short of a corner, can_pivot false)'
                if not sailed.model.can_pivot else '')
             + f', {sailed.pivots} pivots'
