@@ -4,8 +4,11 @@ Start real node processes with ``ros2 run`` and talk to them from an rclpy conte
 Each RosGraph takes a ROS_DOMAIN_ID of its own and keeps discovery on localhost, so parallel test
 runs never hear each other: pytest-xdist workers share the domains 1 to 100 out in disjoint
 ranges, and the graphs of one worker take the ids of its range in turn, from a random one on.
+A graph holds a lock on its id (``claim_domain_id``) until it closes, so that two test sessions
+on one machine, whose workers have the same ranges, never use one domain at once.
 """
 
+import fcntl
 import itertools
 import os
 from pathlib import Path
@@ -30,13 +33,18 @@ DOMAIN_IDS = range(1, 101)
 RESEND_AFTER_S = 5.0
 
 
-def _domain_ids():
-    """Yield this process's ROS_DOMAIN_IDs, one per RosGraph, from its worker's own range."""
+def own_domain_ids():
+    """Return the range of ROS_DOMAIN_IDs of this pytest-xdist worker (all for no worker)."""
     workers = int(os.environ.get('PYTEST_XDIST_WORKER_COUNT', '1'))
     worker = int(os.environ.get('PYTEST_XDIST_WORKER', 'gw0').removeprefix('gw'))
     size = max(1, len(DOMAIN_IDS) // workers)
     first = worker * size % len(DOMAIN_IDS)
-    own = DOMAIN_IDS[first:first + size]
+    return DOMAIN_IDS[first:first + size]
+
+
+def _domain_ids():
+    """Yield this process's ROS_DOMAIN_IDs, one per RosGraph, from its worker's own range."""
+    own = own_domain_ids()
     offset = random.SystemRandom().randrange(len(own))
     for turn in itertools.count():
         yield own[(offset + turn) % len(own)]
@@ -48,6 +56,37 @@ _NEXT_DOMAIN_ID = _domain_ids()
 def next_domain_id():
     """Return the next ROS_DOMAIN_ID of this test process's own range."""
     return next(_NEXT_DOMAIN_ID)
+
+
+def domain_lock_path(domain_id):
+    """Return the file whose lock says a test graph on this machine uses ``domain_id``."""
+    return Path(tempfile.gettempdir()) / f'lake_coverage_ros_domain_{domain_id}.lock'
+
+
+def try_lock_domain_id(domain_id):
+    """Return the open lock file of ``domain_id`` if no other graph holds it, else None."""
+    lock = open(domain_lock_path(domain_id), 'w')
+    try:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        lock.close()
+        return None
+    return lock
+
+
+def claim_domain_id():
+    """
+    Return (domain id, its open lock file): the next id of this process's range not in use.
+
+    Closing the file releases the id; so does the process's end, however it ends.
+    """
+    for _ in own_domain_ids():
+        domain_id = next_domain_id()
+        lock = try_lock_domain_id(domain_id)
+        if lock is not None:
+            return domain_id, lock
+    raise RuntimeError(f'every ROS_DOMAIN_ID of this test process is in use by other test '
+                       f'graphs on this machine (locks {domain_lock_path("N")})')
 
 
 class NodeProcess:
@@ -94,7 +133,7 @@ class RosGraph:
     """A private ROS domain: node processes plus a test node to publish and listen."""
 
     def __init__(self):
-        self.domain_id = next_domain_id()
+        self.domain_id, self._domain_lock = claim_domain_id()
         self.environment = dict(os.environ, ROS_DOMAIN_ID=str(self.domain_id),
                                 ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
                                 RCUTILS_LOGGING_BUFFERED_STREAM='0', PYTHONUNBUFFERED='1')
@@ -181,4 +220,5 @@ class RosGraph:
         self.executor.shutdown()
         self.node.destroy_node()
         rclpy.try_shutdown(context=self.context)
+        self._domain_lock.close()
         return codes

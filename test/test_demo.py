@@ -14,7 +14,7 @@ from mcap_ros2.reader import read_ros2_messages
 import numpy as np
 from PIL import Image
 import pytest
-from ros_harness import next_domain_id
+from ros_harness import claim_domain_id
 
 pytestmark = pytest.mark.ros
 
@@ -30,11 +30,13 @@ def lake_map_of(grid):
 
 
 def test_the_demo_covers_the_lake_records_the_run_and_replays_its_picture(tmp_path):
+    domain_id, domain_lock = claim_domain_id()
     environment = dict(os.environ, OUT=str(tmp_path), FOXGLOVE_PORT='0',
-                       DEMO_ROS_DOMAIN_ID=str(next_domain_id()),
+                       DEMO_ROS_DOMAIN_ID=str(domain_id),
                        ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', PYTHONUNBUFFERED='1')
-    demo = subprocess.run([sys.executable, str(REPOSITORY / 'tools' / 'demo.py')],
-                          capture_output=True, text=True, timeout=300, env=environment)
+    with domain_lock:
+        demo = subprocess.run([sys.executable, str(REPOSITORY / 'tools' / 'demo.py')],
+                              capture_output=True, text=True, timeout=300, env=environment)
     assert demo.returncode == 0, demo.stdout + demo.stderr
     assert re.search(r'live view: open ws://127\.0\.0\.1:\d+ in Foxglove', demo.stdout)
     assert 'stopped: foxglove exit 0, map_server exit 0, planner exit 0, boat exit 0' in \
