@@ -6,6 +6,7 @@ process (alive), the log (one clear line) and the topic (the last good state kep
 """
 
 import math
+import re
 import signal
 import time
 
@@ -155,6 +156,13 @@ def test_restarted_planner_and_map_server_leave_the_boat_sailing(graph, paper_la
     assert planner.log().count(f'planned {DEFAULT_PLANNER}') == 2
     assert boat.log().count('sailing a new path') == 1 and boat.alive()
     record_reliability('restart: map_server restarted', 1, 'planner replans once, boat sails on')
+    # Stopped short of its path's end, the boat says how far it got.
+    last = graph.receive(Float32, '/coverage/progress', 10).data
+    assert last < 1.0 and boat.stop(signal.SIGINT) == 0
+    stopped = re.search(r'stopped before the end of its path: coverage (\d+\.\d)% of 33 '
+                        r'reachable water cells', boat.log())
+    assert stopped, boat.log()
+    assert float(stopped.group(1)) >= round(100 * last, 1)
 
 
 BAD_PARAMETERS = [

@@ -53,6 +53,9 @@ from std_msgs.msg import Float32, String
 #: While stopped before land, the boat publishes its observation again this often, wall
 #: seconds: stopped, it senses nothing new, and a planner that missed it would never replan.
 ASK_AGAIN_WHILE_BLOCKED_S = 2.0
+#: The boat logs its figures each time its coverage passes another this share of the reachable
+#: water: a user with no RViz or Foxglove sees it is under way, and how well.
+PROGRESS_LOG_STEP = 0.1
 
 
 def same_grid(first, second):
@@ -182,7 +185,11 @@ class Boat(LakeCoverageNode):
         self.get_logger().info('waiting for /map and /coverage_path')
 
     def destroy_node(self):
-        """Finish the recording, if any, then destroy the node."""
+        """Say how far the boat got, finish the recording, if any, then destroy the node."""
+        if self.simulation is not None and self.path_message is not None and \
+                not self.reported:
+            self.get_logger().info(f'stopped before the end of its path: '
+                                   f'{self.simulation.summary()}')
         if self.recording is not None:
             self.recording.close()
         super().destroy_node()
@@ -356,6 +363,7 @@ class Boat(LakeCoverageNode):
             return
         self.path_message = message
         self.reported = False
+        self._progress_logged = math.floor(self.simulation.progress() / PROGRESS_LOG_STEP)
         self._blocked_since = None
         self._asked_at = None
         self._timeout_reported = False
@@ -426,6 +434,11 @@ class Boat(LakeCoverageNode):
             self.reported = True
             self.get_logger().info(f'path done: {simulation.summary()} '
                                    f'({now - self._started_wall:.1f} s wall clock)')
+        elif not simulation.finished and not self.reported:
+            step = math.floor(simulation.progress() / PROGRESS_LOG_STEP)
+            if step > self._progress_logged:
+                self._progress_logged = step
+                self.get_logger().info(f'under way: {simulation.summary()}')
 
     def _unblocked_seconds(self, simulation, seconds, speed, now):
         """
