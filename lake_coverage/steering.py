@@ -399,8 +399,8 @@ class SteeringBoat(VisitCounts):
         if ground_speed is None:
             self._stop('the current is stronger than the boat: it cannot hold its course')
             return dt
-        wx = ground_speed * math.cos(course) - self.current[0]
-        wy = ground_speed * math.sin(course) - self.current[1]
+        wx, wy = self._water_velocity(ground_speed * math.cos(course),
+                                      ground_speed * math.sin(course))
         speed = math.hypot(wx, wy)
         target = math.atan2(wy, wx) if speed > 1e-9 else self.yaw
         x, y, yaw = self._moved(target, speed, dt)
@@ -489,6 +489,10 @@ class SteeringBoat(VisitCounts):
         ground_speed = min(ground_speed, along + math.sqrt(room))
         return None if ground_speed < 0 else ground_speed
 
+    def _water_velocity(self, ground_x, ground_y):
+        """Return the velocity through the water, m/s, that makes this one over the ground."""
+        return ground_x - self.current[0], ground_y - self.current[1]
+
     def _piece_direction(self, index):
         """Return the unit direction (ux, uy) of piece ``index`` of the path."""
         start, end = self._points[index], self._points[index + 1]
@@ -511,7 +515,8 @@ class SteeringBoat(VisitCounts):
         speed = self._ground_speed_along(math.atan2(uy, ux), max(ground_speed, 1e-3))
         if not speed:
             return None
-        return math.atan2(speed * uy - self.current[1], speed * ux - self.current[0])
+        wx, wy = self._water_velocity(speed * ux, speed * uy)
+        return math.atan2(wy, wx)
 
     def _step_along_the_path(self, ground_speed, dt):
         """
@@ -559,8 +564,7 @@ class SteeringBoat(VisitCounts):
         if step <= 1e-9:
             return refused()
         # Over the ground along the step at ``speed``: the water velocity against the current.
-        wx = speed * (x - self.x) / step - self.current[0]
-        wy = speed * (y - self.y) / step - self.current[1]
+        wx, wy = self._water_velocity(speed * (x - self.x) / step, speed * (y - self.y) / step)
         if math.hypot(wx, wy) > self.model.speed_mps * (1.0 + 1e-9):
             return refused()
         heading = math.atan2(wy, wx)
