@@ -234,8 +234,8 @@ def shortest_path(water, start, goal, connectivity=4, check=None):
     water = np.asarray(water, dtype=bool)
     height, width = water.shape
     (start_x, start_y), (goal_x, goal_y) = start, goal
-    if start == goal:
-        return [tuple(start)] if water[start_y, start_x] else None
+    if (start_x, start_y) == (goal_x, goal_y):
+        return [(start_x, start_y)] if water[start_y, start_x] else None
     margin = 16
     while True:
         if check is not None:

@@ -181,6 +181,7 @@ def test_a_path_from_a_cell_to_itself_is_the_cell():
     water = grid(['.#'])
     assert shortest_path(water, (0, 0), (0, 0), 8) == [(0, 0)]
     assert shortest_path(water, (1, 0), (1, 0), 8) is None
+    assert shortest_path(water, np.array([0, 0]), np.array([0, 0]), 8) == [(0, 0)]
 
 
 @pytest.mark.parametrize('connectivity', [4, 8])

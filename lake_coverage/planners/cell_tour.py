@@ -370,8 +370,9 @@ class CellTour:
 
         A stretch may also be put back the other way round.  The stretches are tried in tour
         order, each moved to its best place if that saves more than half a cell, as one loop
-        over them would; the places of ``_ROWS_AT_ONCE`` stretches are weighed at once, as
-        long as the tour does not change.  Returns (improved, order, modes).
+        over them would; while the tour does not change, the places of as many stretches as
+        fill ``_ROWS_AT_ONCE`` array elements are weighed at once.  Returns (improved, order,
+        modes).
         """
         improved = False
         index = 1
@@ -462,8 +463,8 @@ class CellTour:
         Apply improving reversals of order[i + 1 .. j]; return whether any was found.
 
         For each i in tour order the best j is taken if it saves more than half a cell, as one
-        loop over i would; the reversals of ``_ROWS_AT_ONCE`` values of i are weighed at once,
-        as long as the tour does not change.
+        loop over i would; while the tour does not change, the reversals of as many values of
+        i as fill ``_ROWS_AT_ONCE`` array elements are weighed at once.
         """
         improved = False
         count = len(order)
