@@ -69,6 +69,8 @@ import shapely
 _SLACK_M = 1e-9
 # The edge of the square tiles swept_area unites pieces in, in tool widths.
 _SWEEP_TILE = 128
+# The grid, metres, on which swept_area unites again a tile whose union GEOS got wrong.
+_SNAP_GRID_M = 1e-6
 # Pieces per quarter circle of the buffers of tool_reach.
 _REACH_QUAD_SEGMENTS = 16
 #: A Dubins path of more poses than this is first made at about this many, to reject it early.
@@ -851,15 +853,48 @@ def swept_area(poses, tool_width, water):
     tile_of, piece_of = tile_of[order], piece_of[order]
     starts = np.flatnonzero(np.r_[True, np.diff(tile_of) != 0])
     tiles = tiles[tile_of[starts]]
+    groups = np.split(piece_of, starts[1:])
     # GEOS runs without the GIL: the tiles' unions run on every core, in order.
     with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
         unions = np.array(list(pool.map(lambda group: shapely.union_all(pieces[group]),
-                                        np.split(piece_of, starts[1:]))), dtype=object)
+                                        groups)), dtype=object)
+    for index in _unions_missing_pieces(unions, tiles, pieces, tile_of, piece_of, starts):
+        unions[index] = _polygons(shapely.union_all(pieces[groups[index]],
+                                                    grid_size=_SNAP_GRID_M))
     unions = shapely.intersection(unions, tiles)
     water_in_tiles = shapely.intersection(water, tiles)
     swept = float(shapely.area(shapely.intersection(unions, water_in_tiles)).sum())
     twice = float(shapely.area(pieces).sum()) - float(shapely.area(unions).sum())
     return swept, max(0.0, twice)
+
+
+def _unions_missing_pieces(unions, tiles, pieces, tile_of, piece_of, starts):
+    """
+    Return the indices of the tiles' unions that leave out a point inside one of their pieces.
+
+    GEOS's floating-point overlay (3.14.1) can unite two rectangles that share a long slanted
+    edge into one of them (libgeos/geos#1344): lanes a tool width apart, sailed in a frame
+    turned to them, do.  Each piece's centroid, in the tile it lies in, must be in that tile's
+    union; a union that leaves one out is wrong, and is united again on a grid.
+    """
+    # A piece's centroid is inside it, the pieces being convex but for a few folded ones
+    # (``tool_pieces``), whose union is then checked again for nothing.
+    inner = shapely.centroid(pieces)
+    x, y = shapely.get_x(inner)[piece_of], shapely.get_y(inner)[piece_of]
+    group_of = np.repeat(np.arange(len(starts)), np.diff(np.r_[starts, len(piece_of)]))
+    low_x, low_y, high_x, high_y = shapely.bounds(tiles)[group_of].T
+    in_tile = (x >= low_x) & (x < high_x) & (y >= low_y) & (y < high_y)
+    shapely.prepare(unions)
+    held = shapely.contains_xy(unions[group_of[in_tile]], x[in_tile], y[in_tile])
+    return np.unique(group_of[in_tile][~held]).tolist()
+
+
+def _polygons(geometry):
+    """Return the polygons of ``geometry``: a union on a grid can leave lines and points."""
+    if geometry.geom_type in ('Polygon', 'MultiPolygon'):
+        return geometry
+    return shapely.MultiPolygon([part for part in shapely.get_parts(geometry)
+                                 if part.geom_type == 'Polygon'])
 
 
 def _to_map_frame(local, origin):

@@ -597,3 +597,26 @@ def test_figures_are_printed_in_their_decimals_unless_those_would_hide_them(valu
                                                                             printed):
     from lake_coverage.sailing import format_figure
     assert format_figure(value, decimals) == printed
+
+
+def test_two_lanes_that_share_a_slanted_edge_are_both_swept():
+    # Two lanes 4 m apart at 220 and 40 degrees, with the pivots and lane change between them,
+    # as the 40-degree lake of tools/figures.py sails them in the map frame.  The tool's two
+    # strips share a 388 m edge; GEOS 3.14.1's floating-point union of these pieces is
+    # 1,570.3 m2, one strip and a bit (libgeos/geos#1344).
+    poses = np.array([
+        [336.4377092547884, 299.12487339862514, -2.443460952792061],
+        [39.21246532462493, 49.723280840247924, -2.443460952792061],
+        [39.21246532462493, 49.723280840247924, -0.8726646259971647],
+        [41.7836157633711, 46.65910306777201, -0.8726646259971647],
+        [41.7836157633711, 46.65910306777201, 0.6981317007977319],
+        [339.00885969353453, 296.06069562614925, 0.6981317007977319]])
+    from lake_coverage.sailing import swept_area, tool_pieces
+    swept, twice = swept_area(poses, 4.0, shapely.box(0.0, 0.0, 400.0, 400.0))
+    strips = 4.0 * (math.dist(poses[0, :2], poses[1, :2]) + math.dist(poses[4, :2], poses[5, :2]))
+    assert strips == pytest.approx(3104.0)
+    assert swept >= strips
+    pieces = tool_pieces(poses, 4.0)
+    snapped = shapely.union_all(pieces, grid_size=1e-6).area
+    assert swept == pytest.approx(snapped, abs=1e-3)
+    assert twice == pytest.approx(float(shapely.area(pieces).sum()) - snapped, abs=1e-3)
