@@ -156,13 +156,22 @@ def test_restarted_planner_and_map_server_leave_the_boat_sailing(graph, paper_la
     assert planner.log().count(f'planned {DEFAULT_PLANNER}') == 2
     assert boat.log().count('sailing a new path') == 1 and boat.alive()
     record_reliability('restart: map_server restarted', 1, 'planner replans once, boat sails on')
-    # Stopped short of its path's end, the boat says how far it got.
-    last = graph.receive(Float32, '/coverage/progress', 10).data
-    assert last < 1.0 and boat.stop(signal.SIGINT) == 0
+
+
+def test_a_boat_stopped_short_of_its_paths_end_says_how_far_it_got(graph):
+    graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}')
+    graph.start('planner')
+    # At 5 cm/s the paper lake's path of about 36 m takes some 12 minutes.
+    boat = graph.start('boat', '-p', 'speed_mps:=0.05')
+    boat.wait_for_log(r'sailing a new path of \d+ poses', timeout=60)
+    last = graph.receive(Float32, '/coverage/progress', 10, lambda m: m.data > 0.0).data
+    assert last < 0.5 and boat.stop(signal.SIGINT) == 0
     stopped = re.search(r'stopped before the end of its path: coverage (\d+\.\d)% of 33 '
-                        r'reachable water cells', boat.log())
+                        r'reachable water cells of 1 m, repetition rate \d+\.\d%, sailed '
+                        r'\d+\.\d m in \d+\.\d s of boat time', boat.log())
     assert stopped, boat.log()
     assert float(stopped.group(1)) >= round(100 * last, 1)
+    assert 'path done' not in boat.log() and 'Traceback' not in boat.log()
 
 
 BAD_PARAMETERS = [
