@@ -158,13 +158,17 @@ def test_restarted_planner_and_map_server_leave_the_boat_sailing(graph, paper_la
     record_reliability('restart: map_server restarted', 1, 'planner replans once, boat sails on')
 
 
-def test_a_boat_stopped_short_of_its_paths_end_says_how_far_it_got(graph):
+def test_a_boat_says_how_far_it_got_on_the_way_and_when_stopped_short(graph):
     graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}')
     graph.start('planner')
-    # At 5 cm/s the paper lake's path of about 36 m takes some 12 minutes.
-    boat = graph.start('boat', '-p', 'speed_mps:=0.05')
+    # 0.05 m/s at 20 times real time: the paper lake's path of about 36 m takes some 36 s.
+    boat = graph.start('boat', '-p', 'speed_mps:=0.05', '-p', 'time_scale:=20.0')
     boat.wait_for_log(r'sailing a new path of \d+ poses', timeout=60)
-    last = graph.receive(Float32, '/coverage/progress', 10, lambda m: m.data > 0.0).data
+    # Each time its coverage passes another tenth of the water, it logs its figures.
+    boat.wait_for_log(r'under way: coverage (1\d|20)\.\d% of 33 reachable water cells of 1 m, '
+                      r'repetition rate \d+\.\d%, sailed \d+\.\d m in \d+\.\d s of boat time',
+                      timeout=60)
+    last = graph.receive(Float32, '/coverage/progress', 10).data
     assert last < 0.5 and boat.stop(signal.SIGINT) == 0
     stopped = re.search(r'stopped before the end of its path: coverage (\d+\.\d)% of 33 '
                         r'reachable water cells of 1 m, repetition rate \d+\.\d%, sailed '

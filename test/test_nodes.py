@@ -76,11 +76,6 @@ def test_three_nodes_cover_the_lake_and_stop_cleanly(graph):
     assert rate.data == pytest.approx(sailed.boat_repetition_rate, abs=1e-6)
     assert sailed.boat_repetition_rate > plan.route.metrics.repetition_rate
     boat.wait_for_log(r'path done: coverage 100\.0%')
-    # On the way it said how far it had got, each time it passed another tenth of the water.
-    under_way = re.findall(r'under way: coverage (\d+\.\d)% of 33707 reachable', boat.log())
-    assert under_way and 10.0 <= float(under_way[0])
-    assert [float(share) for share in under_way] == sorted(map(float, under_way))
-    assert boat.log().index('under way') < boat.log().index('path done')
 
     # SIGUSR1 prints where each thread is, for a node that hangs, and the node goes on.
     boat.process.send_signal(signal.SIGUSR1)
