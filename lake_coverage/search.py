@@ -179,6 +179,11 @@ class WaterGraph:
                                            return_predecessors=True, limit=limit)
         if not np.isfinite(distances[goal_index]):
             return None
+        return self._cells_back(predecessors, start_index, goal_index)
+
+    def _cells_back(self, predecessors, start_index, goal_index):
+        """Return the (x, y) cells from the start to the goal along Dijkstra's predecessors."""
+        width = self.shape[1]
         path = [goal_index]
         while path[-1] != start_index:
             path.append(int(predecessors[path[-1]]))
@@ -207,10 +212,7 @@ class WaterGraph:
             reached = np.flatnonzero(goal_flat & np.isfinite(distances))
             if len(reached):
                 goal = int(reached[np.argmin(distances[reached])])
-                path = [goal]
-                while path[-1] != start_index:
-                    path.append(int(predecessors[path[-1]]))
-                return [(cell % width, cell // width) for cell in reversed(path)]
+                return self._cells_back(predecessors, start_index, goal)
             explored = int(np.isfinite(distances).sum())
             if explored == explored_before:
                 return None  # The limit grew and nothing more was reached: no goal is reachable.

@@ -405,15 +405,6 @@ class CellTour:
                                   0.0)
                 saving = steps[before] + np.where(inside, steps[np.minimum(tails, count - 2)],
                                                   0.0) - bridge
-                # Put after p = before, the stretch is followed by the cell after it.
-                row_following_x = np.broadcast_to(following_x, (len(rows), count)).copy()
-                row_following_y = np.broadcast_to(following_y, (len(rows), count)).copy()
-                row_replaced = np.broadcast_to(replaced, (len(rows), count)).copy()
-                row_joined = np.broadcast_to(joined, (len(rows), count)).copy()
-                row_following_x[rows, before] = np.where(inside, entry_x[after_in], 0.0)
-                row_following_y[rows, before] = np.where(inside, entry_y[after_in], 0.0)
-                row_replaced[rows, before] = bridge
-                row_joined[rows, before] = inside
                 forwards = (entry_x[starts], entry_y[starts], exit_x[tails], exit_y[tails])
                 tail_cells, head_cells = order[tails], order[starts]
                 backwards = (self.entry_x[tail_cells, back[tails]],
@@ -424,10 +415,12 @@ class CellTour:
                 for in_x, in_y, out_x, out_y in (forwards, backwards):
                     added = self.distance(exit_x[None, :], exit_y[None, :], in_x[:, None],
                                           in_y[:, None])
-                    later = np.where(row_joined,
-                                     self.distance(out_x[:, None], out_y[:, None],
-                                                   row_following_x, row_following_y)
-                                     - row_replaced, 0.0)
+                    later = np.where(joined, self.distance(out_x[:, None], out_y[:, None],
+                                                           following_x, following_y)
+                                     - replaced, 0.0)
+                    # Put after p = before, the stretch is followed by the cell after it.
+                    later[rows, before] = np.where(inside, self.distance(
+                        out_x, out_y, entry_x[after_in], entry_y[after_in]) - bridge, 0.0)
                     options.append(added + later)
                 cost = np.minimum(options[0], options[1])
                 columns = np.arange(count)

@@ -173,18 +173,15 @@ class RouteBuilder:
         return bool(np.all(reachable[y0, x1] | reachable[y1, x0]))
 
     def _few_steps_allowed(self, xs, ys):
-        """Tell, as ``_steps_allowed`` does, for lists of a few cells, cell by cell."""
+        """Tell, as ``_steps_allowed`` does, for lists of a few cells, step by step."""
         reachable = self.reachable
         height, width = reachable.shape
-        for x, y in zip(xs, ys):
-            if not (0 <= x < width and 0 <= y < height and reachable[y, x]):
-                return False
-        for x0, y0, x1, y1 in zip(xs, ys, xs[1:], ys[1:]):
-            dx, dy = x1 - x0, y1 - y0
-            if max(abs(dx), abs(dy)) > 1:
-                return False
-            if dx and dy and (self.connectivity == 4
-                              or not (reachable[y0, x1] or reachable[y1, x0])):
+        if not (0 <= xs[0] < width and 0 <= ys[0] < height and reachable[ys[0], xs[0]]):
+            return False
+        for x, y, next_x, next_y in zip(xs, ys, xs[1:], ys[1:]):
+            dx, dy = next_x - x, next_y - y
+            if max(abs(dx), abs(dy)) > 1 or (dx and dy and self.connectivity == 4) or \
+                    not step_is_allowed(reachable, x, y, dx, dy):
                 return False
         return True
 
