@@ -233,8 +233,8 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
             if baseline and width * height > BASELINE_MAX_CELLS:
                 continue
             smoothing = (model or BoatModel(), shore_pass) if planner in sail else None
-            peaks = peak_memory(lake_map, planner, connectivity, boat, along_lanes, smoothing)
-            peak, smoothing_peak = peaks if smoothing else (peaks, None)
+            peak, smoothing_peak = peak_memory(lake_map, planner, connectivity, boat,
+                                               along_lanes, smoothing)
             routes = [plan_coverage(lake_map, planner, None, connectivity, boat=boat,
                                     lanes_along_x=along_lanes)
                       for _ in range(baseline_repeat if baseline else repeat)]
@@ -267,14 +267,14 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
 def peak_memory(lake_map, planner, connectivity, boat=None, lanes_along_x=False,
                 smoothing=None):
     """
-    Return the peak resident memory, bytes, of a forked process that plans the lake once.
+    Return (planning, smoothing): peak resident memory, bytes, of a process that plans once.
 
-    The child starts with this process's memory (the interpreter, the libraries, the map), so
-    the figure is an upper bound on what planning needs.
+    The child is forked, so it starts with this process's memory (the interpreter, the
+    libraries, the map): the figures are upper bounds on what planning needs.
 
     :param smoothing: None, or (``boat_model.BoatModel``, shore_pass) for the child to make
-        the route's sailed path as well (``sailing.smooth_route``); then the return is the pair
-        (peak of planning, peak of planning and smoothing).
+        the route's sailed path as well (``sailing.smooth_route``) and report its peak after
+        that; the second figure is None without it.
     """
     context = multiprocessing.get_context('fork')
     receive, send = context.Pipe(duplex=False)
@@ -289,18 +289,19 @@ def peak_memory(lake_map, planner, connectivity, boat=None, lanes_along_x=False,
                            f'(exit code {child.exitcode})') from None
     finally:
         child.join()
-    return peaks if smoothing is not None else peaks[0]
+    return peaks
 
 
 def _plan_and_report(send, lake_map, planner, connectivity, boat, lanes_along_x, smoothing):
     route = plan_coverage(lake_map, planner, None, connectivity, boat=boat,
                           lanes_along_x=lanes_along_x)
     # ru_maxrss is in KiB on Linux.
-    peaks = [resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024]
+    planning_peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    smoothing_peak = None
     if smoothing is not None:
         smooth_route(route, lake_map, *smoothing)
-        peaks.append(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)
-    send.send(peaks)
+        smoothing_peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    send.send((planning_peak, smoothing_peak))
     send.close()
 
 

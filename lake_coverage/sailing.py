@@ -858,7 +858,7 @@ def swept_area(poses, tool_width, water):
     with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
         unions = np.array(list(pool.map(lambda group: shapely.union_all(pieces[group]),
                                         groups)), dtype=object)
-    for index in _unions_missing_pieces(unions, tiles, pieces, tile_of, piece_of, starts):
+    for index in _unions_missing_pieces(unions, tiles, pieces, piece_of, starts):
         unions[index] = _polygons(shapely.union_all(pieces[groups[index]],
                                                     grid_size=_SNAP_GRID_M))
     unions = shapely.intersection(unions, tiles)
@@ -868,7 +868,7 @@ def swept_area(poses, tool_width, water):
     return swept, max(0.0, twice)
 
 
-def _unions_missing_pieces(unions, tiles, pieces, tile_of, piece_of, starts):
+def _unions_missing_pieces(unions, tiles, pieces, piece_of, starts):
     """
     Return the indices of the tiles' unions that leave out a point inside one of their pieces.
 

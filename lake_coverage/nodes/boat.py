@@ -186,8 +186,8 @@ class Boat(LakeCoverageNode):
 
     def destroy_node(self):
         """Say how far the boat got, finish the recording, if any, then destroy the node."""
-        if self.simulation is not None and self.path_message is not None and \
-                not self.reported:
+        if not self.reported:
+            # A path is being sailed: ``reported`` is False from its start to its end.
             self.get_logger().info(f'stopped before the end of its path: '
                                    f'{self.simulation.summary()}')
         if self.recording is not None:
