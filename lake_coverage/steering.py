@@ -18,10 +18,12 @@ It never lets its hull touch land: before each step it checks that its centre ke
 hull width from every land square, all along the step.  Pursuit cuts inside the path's corners,
 and a boat with no safety margin sails its path exactly half the hull from land, so a pursuit
 step that would not keep clear is replaced by, in turn: a step along the path itself, a slower
-step back toward it, and (a boat that can pivot) a turn on the spot toward the path's heading
-or back to it (``recovery_turns``).  If none keeps clear, or the current is stronger than the
-boat, or it makes no headway along the path for ``stall_s``, the boat stops and holds its
-position, and ``stopped`` says why.  It brakes to a stop at a constant deceleration.
+step back toward it (a course over the ground at 45 degrees to the path, crabbed into the
+current like any other), and (a boat that can pivot) a turn on the spot toward the path's
+heading or to the heading of that step back (``recovery_turns``).  If none keeps clear, or the
+current is stronger than the boat, or it makes no headway along the path for ``stall_s``, the
+boat stops and holds its position, and ``stopped`` says why.  It brakes to a stop at a
+constant deceleration.
 
 Visits are counted from the tool's footprint: the tool is a segment of the tool width across the
 heading, centred on the boat, and a cell is visited each time the tool starts to sweep over its
@@ -415,23 +417,32 @@ class SteeringBoat(VisitCounts):
         if used is not None:
             self._recovering = None
             return used
-        foot = self._foot()
-        foot_m = math.hypot(foot[0] - self.x, foot[1] - self.y)
-        back = math.atan2(foot[1] - self.y, foot[0] - self.x) if foot_m > 1e-6 else target
-        # Never past the foot: beyond it lies the side of the path nearer land.
-        to_foot = foot_m / dt
-        # On the foot already, a step back to it would stand still.
-        for fraction in (0.5, 0.2) if foot_m > ON_THE_PATH_M and speed > 1e-9 else ():
-            if speed * fraction >= to_foot and abs(wrap_angle(back - self.yaw)) > 1e-6:
-                # The last bit back to the path would be sideways: turn to it first.
+        # As far along the path as the boat is off it: a course 45 degrees to the path's.
+        merge = self._foot(abs(self._cross_track()))
+        merge_m = math.hypot(merge[0] - self.x, merge[1] - self.y)
+        toward = math.atan2(merge[1] - self.y, merge[0] - self.x)
+        # The step back is a course over the ground toward the path ahead of the foot, never
+        # past the path (beyond it lies the side nearer land), and the boat crabs into the
+        # current to make it: its heading through the water is the one to turn to where it
+        # must turn on the spot.
+        back = self._crab(toward, speed * 0.5) if merge_m > 1e-6 else None
+        back = target if back is None else back[0]
+        # On the path already, a step back to it would stand still.
+        for fraction in (0.5, 0.2) if merge_m > ON_THE_PATH_M and speed > 1e-9 else ():
+            crab = self._crab(toward, speed * fraction)
+            if crab is None:
+                continue
+            if abs(wrap_angle(crab[0] - self.yaw)) > math.pi / 2:
+                # Headed away from the way back: turn to it first.
                 break
-            back_speed = min(speed * fraction, to_foot)
-            x, y, yaw = self._moved(back, back_speed, dt)
+            heading, water_speed, ground = crab
+            step_s = min(dt, merge_m / ground) if ground > 1e-9 else dt
+            x, y, yaw = self._moved(heading, water_speed, step_s)
             if self._keeps_clear(x, y):
                 self._recovering = None
-                self.speed = back_speed
-                self._go(x, y, yaw, dt)
-                return dt
+                self.speed = water_speed
+                self._go(x, y, yaw, step_s)
+                return step_s
         # Still not clear: a boat that can pivot turns on the spot toward the path, and sails
         # on along it or back to it the next step.
         if self.model.can_pivot:
@@ -488,6 +499,21 @@ class SteeringBoat(VisitCounts):
         # The fastest ground speed along the course the boat can make.
         ground_speed = min(ground_speed, along + math.sqrt(room))
         return None if ground_speed < 0 else ground_speed
+
+    def _crab(self, course, ground_speed):
+        """
+        Return (heading, speed) through the water and the ground speed along ``course``.
+
+        The ground speed is ``ground_speed``, or less where the current allows no more; None
+        when the current is stronger than the boat along ``course``.  With no way to make
+        through the water the heading is the boat's own.
+        """
+        speed = self._ground_speed_along(course, ground_speed)
+        if speed is None:
+            return None
+        wx, wy = self._water_velocity(speed * math.cos(course), speed * math.sin(course))
+        water_speed = math.hypot(wx, wy)
+        return (math.atan2(wy, wx) if water_speed > 1e-9 else self.yaw), water_speed, speed
 
     def _water_velocity(self, ground_x, ground_y):
         """Return the velocity through the water, m/s, that makes this one over the ground."""
@@ -577,6 +603,10 @@ class SteeringBoat(VisitCounts):
                                               - math.atan2(before[1], before[0]))))
         if abs(wrap_angle(heading - self.yaw)) > limit + 1e-9 or not self._keeps_clear(x, y):
             return refused()
+        if self.keep_track and (self.x, self.y) != was[:2]:
+            # The hair it moved onto the path is of its track too: from where it was, a
+            # straight line to the step's end could cut a corner of the clearance.
+            self.track.append((self.x, self.y, self.yaw))
         self.speed = math.hypot(wx, wy)
         used = step / speed
         self._go(x, y, heading, used)
@@ -692,15 +722,23 @@ class SteeringBoat(VisitCounts):
         return speed
 
     def _distance_to_stop(self):
-        """Return the distance along the path to the next pivot or the end, if near."""
+        """
+        Return the distance to the next pivot or the end, if near.
+
+        Along the path, or straight to the stop where that is longer: a boat set off the
+        path beside its stop has still that far to go.
+        """
         distance = -self._along()
         for index in range(self._piece, len(self._lengths)):
             if self._lengths[index] < 1e-9:
-                return max(distance, 0.0)
+                break
             distance += self._lengths[index]
             if distance > self.model.speed_mps * STOPPING_S * 4:
                 return None
-        return max(distance, 0.0)
+        else:
+            index = len(self._lengths)
+        stop = self._points[index]
+        return max(distance, math.hypot(stop[0] - self.x, stop[1] - self.y))
 
     def _along(self):
         """Return how far along its current piece the boat's projection is, metres."""
@@ -712,14 +750,14 @@ class SteeringBoat(VisitCounts):
         return max(0.0, min(length, ((self.x - start[0]) * (end[0] - start[0])
                                      + (self.y - start[1]) * (end[1] - start[1])) / length))
 
-    def _foot(self):
-        """Return the point of the current piece nearest the boat."""
+    def _foot(self, ahead_m=0.0):
+        """Return the point of the current piece nearest the boat, or ``ahead_m`` on from it."""
         index = min(self._piece, len(self._lengths) - 1)
         start, end = self._points[index], self._points[index + 1]
         length = self._lengths[index]
         if length < 1e-9:
             return start
-        return start + (end - start) * (self._along() / length)
+        return start + (end - start) * (min(length, self._along() + ahead_m) / length)
 
     def _cross_track(self):
         """Return the signed distance from the boat to the current piece (left positive)."""

@@ -292,7 +292,7 @@ def test_plan_steer_sails_the_path_with_the_kinematic_boat(tmp_path):
     assert f'max {steering["max_cross_track_m"]:.3f} m' in result.stdout
 
 
-def test_plan_steer_with_no_margin_sails_still_water_and_stops_short_of_land_in_a_current():
+def test_plan_steer_with_no_margin_holds_its_path_in_a_current_and_stops_in_a_strong_one():
     # The default boat's path runs exactly half the hull from land.  In still water, where
     # pursuit would cut inside it, the boat sails the path itself or turns on the spot to it.
     result = run('plan', PAPER_LAKE_YAML, '--steer')
@@ -303,11 +303,18 @@ def test_plan_steer_with_no_margin_sails_still_water_and_stops_short_of_land_in_
                      result.stdout, re.MULTILINE), result.stdout
     assert re.search(r'^track clearance    0\.500 m from land at the least$', result.stdout,
                      re.MULTILINE), result.stdout
-    # A current sets it off the path toward land: any tracking error there would touch it.
+    # A current sets it off the path toward land.  It crabs back to the path, or turns on
+    # the spot to do so, and never comes nearer land than half its hull.
     result = run('plan', PAPER_LAKE_YAML, '--steer', '--current', '0', '0.3')
     assert result.returncode == 0, result.stderr
+    assert 'steered boat       current (0, 0.3) m/s; reached the end\n' in result.stdout
+    assert re.search(r'^track clearance    0\.500 m from land at the least$', result.stdout,
+                     re.MULTILINE), result.stdout
+    # A current of two thirds of its speed sets it on land at a lane's end: it stops short.
+    result = run('plan', PAPER_LAKE_YAML, '--steer', '--current', '0', '1')
+    assert result.returncode == 0, result.stderr
     line = next(line for line in result.stdout.splitlines() if line.startswith('steered boat'))
-    assert re.fullmatch(r'steered boat       current \(0, 0.3\) m/s; stopped: the next step would '
+    assert re.fullmatch(r'steered boat       current \(0, 1\) m/s; stopped: the next step would '
                         r'bring its hull within 0.5 m of land at \([0-9.]+, [0-9.]+\); with no '
                         r'safety margin the path runs exactly half the hull from land, so any '
                         r'tracking error there is contact: give the boat a margin '

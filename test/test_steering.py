@@ -199,11 +199,30 @@ def test_a_cross_current_is_crabbed_against_and_the_line_held():
     # It starts on the path's heading and turns into the current: a few centimetres of drift.
     assert boat.max_cross_track_m < 0.1
     # Braking to the last pose at a constant deceleration turns the crab angle faster than the
-    # yaw rate follows in the last metre: it ends 4.3 cm off the line.
-    assert abs(boat.cross_track_m) == pytest.approx(0.043, abs=1e-3)
+    # yaw rate follows in the last metre: it ends 3.6 cm off the line.
+    assert abs(boat.cross_track_m) == pytest.approx(0.036, abs=1e-3)
     # At cruise speed the heading points into the current by asin(0.3 / 1.5).
     yaws = [yaw for _, _, yaw in boat.track]
     assert np.median(yaws) == pytest.approx(-math.asin(0.3 / 1.5), abs=1e-3)
+
+
+@pytest.mark.parametrize('current', [(0.3, -0.1), (0.3, 0.0), (0.3, 0.1), (0.5, 0.2)])
+def test_a_boat_with_no_margin_crabs_to_a_lane_end_a_current_sets_it_toward(current):
+    # Land from x = 18: the lane ends half the hull from it, and the current sets the boat
+    # onto it.  Braking there it cannot hold the line on its heading alone; stepping back to
+    # the path it crabs into the current, and ends the lane with its hull off land.
+    lake = open_lake(20, 5)
+    lake.occupancy[:, 18:] = 100
+    boat = boat_on(lake, current=current)
+    boat.keep_track = True
+    boat.start_path([[2.5, 2.5, 0.0], [17.5, 2.5, 0.0], [17.5, 2.5, math.pi],
+                     [2.5, 2.5, math.pi]])
+    assert boat.advance(1000.0) and boat.stopped is None
+    assert boat.polyline_clearance_m(np.array(boat.track)[:, :2]) >= 0.5 - 1e-9
+    assert boat.max_cross_track_m < 0.1
+    # It sailed the lane both ways: 30 m, at 1.5 m/s 20 s, and the pivot and braking.
+    assert 29.9 < boat.distance_m < 31.0
+    assert 20.0 < boat.time_s < 40.0
 
 
 def test_a_current_stronger_than_the_boat_stops_it_and_says_so():
