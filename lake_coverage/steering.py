@@ -121,6 +121,8 @@ class SteeringBoat(VisitCounts):
         #: start), and the boat time it got there.
         self._headway = (0.0, 0.0)
         self._piece_starts = np.zeros(1)
+        #: Boat time handed to ``advance`` and not yet sailed: less than one step.
+        self._owed_s = 0.0
 
     def start_path(self, poses, join_within_m=0.0):
         """
@@ -365,12 +367,18 @@ class SteeringBoat(VisitCounts):
         return math.sqrt(self._square_sum / self._samples) if self._samples else 0.0
 
     def advance(self, seconds):
-        """Sail for ``seconds`` of boat time; return True when the path is done or stopped."""
+        """
+        Sail for ``seconds`` of boat time; return True when the path is done or stopped.
+
+        The boat moves in steps of one length (``STEP_TOOL_WIDTHS`` over its fastest ground
+        speed); time short of a step is owed to the next call.  So a run is the same, step for
+        step, however its time is handed out: in one call, or in a node's wall-clock ticks.
+        """
         step_s = STEP_TOOL_WIDTHS * self.tool_width_m / (
             self.model.speed_mps + math.hypot(*self.current))
-        remaining = float(seconds)
-        while remaining > 1e-12 and not self.finished:
-            remaining -= self._step(min(step_s, remaining))
+        self._owed_s += float(seconds)
+        while self._owed_s >= step_s and not self.finished:
+            self._owed_s -= self._step(step_s)
         return self.finished
 
     # One step.

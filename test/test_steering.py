@@ -335,6 +335,28 @@ def test_a_boat_with_no_margin_sails_the_paper_lake_to_the_end_by_its_path_itsel
     assert report.time_s >= sailed.estimated_time_s
 
 
+def test_a_run_is_the_same_however_its_time_is_handed_out():
+    # A node hands the boat its wall clock's ticks; the run must not depend on them.  In a
+    # current, on lanes half the hull from land, the boat recovers again and again.
+    paper_lake = load_map(PAPER_LAKE_YAML)
+    route = plan_coverage(paper_lake)
+    model = BoatModel(current_mps=0.3)
+    sailed = sail_route(route, paper_lake, model)
+    boats = [SteeringBoat(route.grid.lake_map, paper_lake, sailed.model, 1.0, 1.0, (0.3, 0.0))
+             for _ in range(2)]
+    for boat in boats:
+        boat.start_path(sailed.poses)
+    assert boats[0].advance(1000.0) and boats[0].stopped is None
+    ticks = np.random.default_rng(7).uniform(0.0, 0.3, size=100_000)
+    for seconds in ticks:
+        if boats[1].advance(seconds):
+            break
+    assert boats[0].recovery_turns > 0
+    assert boats[1].track == boats[0].track
+    assert boats[1].time_s == boats[0].time_s
+    assert np.array_equal(boats[1].visit_counts, boats[0].visit_counts)
+
+
 def test_a_step_past_a_land_corner_is_measured_along_its_whole_length():
     # One land cell, the square [5, 6] x [5, 6]; the hull keeps 0.5 m.  A step across the
     # corner's diagonal, 0.45 m from the corner at its middle: both ends are 0.718 m off.
