@@ -19,7 +19,7 @@ hull width from every land square, all along the step.  Pursuit cuts inside the 
 and a boat with no safety margin sails its path exactly half the hull from land, so a pursuit
 step that would not keep clear is replaced by, in turn: a step along the path itself, a slower
 step back toward it (a course over the ground at 45 degrees to the path, crabbed into the
-current like any other), and (a boat that can pivot) a turn on the spot toward the path's
+current, and no slower than it), and (a boat that can pivot) a turn on the spot toward the path's
 heading or to the heading of that step back (``recovery_turns``).  If none keeps clear, or the
 current is stronger than the boat, or it makes no headway along the path for ``stall_s``, the
 boat stops and holds its position, and ``stopped`` says why.  It brakes to a stop at a
@@ -49,7 +49,8 @@ HEADING_GAIN = 2.0
 #: The boat brakes to a stop (a pivot, the path's end) at a constant deceleration that takes
 #: it from cruise speed to rest in this many seconds.
 STOPPING_S = 2.0
-#: On a pose (a pivot, the path's end) within this many metres of it.
+#: On a pose (a pivot, the path's end) within this many metres of it; past a piece's end
+#: once the boat's projection on the piece is that near it.
 ARRIVED_M = 1e-3
 #: A boat this close to the path's line, metres, is on it: a step along the path itself
 #: starts from its foot (floating point keeps pursuit a few nanometres off the line).
@@ -433,18 +434,23 @@ class SteeringBoat(VisitCounts):
         # past the path (beyond it lies the side nearer land), and the boat crabs into the
         # current to make it: its heading through the water is the one to turn to where it
         # must turn on the spot.
-        back = self._crab(toward, speed * 0.5) if merge_m > 1e-6 else None
+        # Over the ground it goes no slower than the current, so that it heads toward the
+        # path, not upstream (slower, it would have to turn into the current and back).
+        drift = math.hypot(*self.current)
+        back = self._crab(toward, max(speed * 0.5, drift)) if merge_m > 1e-6 else None
         back = target if back is None else back[0]
         # On the path already, a step back to it would stand still.
         for fraction in (0.5, 0.2) if merge_m > ON_THE_PATH_M and speed > 1e-9 else ():
-            crab = self._crab(toward, speed * fraction)
+            crab = self._crab(toward, max(speed * fraction, drift))
             if crab is None:
                 continue
-            if abs(wrap_angle(crab[0] - self.yaw)) > math.pi / 2:
-                # Headed away from the way back: turn to it first.
-                break
             heading, water_speed, ground = crab
             step_s = min(dt, merge_m / ground) if ground > 1e-9 else dt
+            off_heading = abs(wrap_angle(heading - self.yaw))
+            if off_heading > math.pi / 2 or (step_s < dt and off_heading > 1e-6):
+                # Headed away from the way back, or about to land on the path off its heading
+                # (it turns as it steps, and would miss the line): turn to it first.
+                break
             x, y, yaw = self._moved(heading, water_speed, step_s)
             if self._keeps_clear(x, y):
                 self._recovering = None
@@ -677,7 +683,7 @@ class SteeringBoat(VisitCounts):
                 along = ((self.x - start[0]) * (end[0] - start[0])
                          + (self.y - start[1]) * (end[1] - start[1])) / length
                 near_end = math.hypot(end[0] - self.x, end[1] - self.y) < ARRIVED_M
-                if not (near_end or along >= length - 1e-9):
+                if not (near_end or along >= length - ARRIVED_M):
                     return
             self._piece += 1
         self.finished = True
@@ -730,23 +736,15 @@ class SteeringBoat(VisitCounts):
         return speed
 
     def _distance_to_stop(self):
-        """
-        Return the distance to the next pivot or the end, if near.
-
-        Along the path, or straight to the stop where that is longer: a boat set off the
-        path beside its stop has still that far to go.
-        """
+        """Return the distance along the path to the next pivot or the end, if near."""
         distance = -self._along()
         for index in range(self._piece, len(self._lengths)):
             if self._lengths[index] < 1e-9:
-                break
+                return max(distance, 0.0)
             distance += self._lengths[index]
             if distance > self.model.speed_mps * STOPPING_S * 4:
                 return None
-        else:
-            index = len(self._lengths)
-        stop = self._points[index]
-        return max(distance, math.hypot(stop[0] - self.x, stop[1] - self.y))
+        return max(distance, 0.0)
 
     def _along(self):
         """Return how far along its current piece the boat's projection is, metres."""

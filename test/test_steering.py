@@ -199,8 +199,8 @@ def test_a_cross_current_is_crabbed_against_and_the_line_held():
     # It starts on the path's heading and turns into the current: a few centimetres of drift.
     assert boat.max_cross_track_m < 0.1
     # Braking to the last pose at a constant deceleration turns the crab angle faster than the
-    # yaw rate follows in the last metre: it ends 3.6 cm off the line.
-    assert abs(boat.cross_track_m) == pytest.approx(0.036, abs=1e-3)
+    # yaw rate follows in the last metre: it ends 4.3 cm off the line.
+    assert abs(boat.cross_track_m) == pytest.approx(0.043, abs=1e-3)
     # At cruise speed the heading points into the current by asin(0.3 / 1.5).
     yaws = [yaw for _, _, yaw in boat.track]
     assert np.median(yaws) == pytest.approx(-math.asin(0.3 / 1.5), abs=1e-3)
