@@ -19,6 +19,7 @@ from lake_coverage.planning import plan_coverage
 from lake_coverage.route import waypoints_of
 from lake_coverage.sailed_plan import plan_and_sail
 from lake_coverage.sailing import LandClearance, sail_route
+from lake_coverage.steering import steer
 from nav_msgs.msg import OccupancyGrid, Odometry, Path
 import numpy as np
 import pytest
@@ -225,6 +226,12 @@ def test_the_default_kinematic_boat_sails_its_path_exactly_half_the_hull_from_la
     assert 'coverage 100.0%' in done and 'stopped' not in done, done
     assert re.search(r'turned on the spot [1-9]\d* times off the pivots of its paths', done), done
     lake_map = load_map(PAPER_LAKE_YAML)
+    # Its steps do not follow the node's wall-clock ticks: it sails as the core does in one go.
+    plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, lambda grid_map: None)
+    core = steer(plan.route, lake_map, plan.sailed)
+    assert (f'repetition rate {core.repetition_rate:.1%}, ' in done
+            and f' in {core.time_s:.1f} s of boat time, ' in done
+            and f'turned on the spot {core.recovery_turns} times ' in done), (done, core)
     land = LandClearance(lake_map.water, lake_map.resolution)
     points = np.array([[m.pose.pose.position.x, m.pose.pose.position.y] for m in poses])
     assert len(points) > 20
