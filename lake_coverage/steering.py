@@ -17,13 +17,13 @@ a pivot.
 It never lets its hull touch land: before each step it checks that its centre keeps half the
 hull width from every land square, all along the step.  Pursuit cuts inside the path's corners,
 and a boat with no safety margin sails its path exactly half the hull from land, so a pursuit
-step that would not keep clear is replaced by, in turn: a step along the path itself, a slower
-step back toward it (a course over the ground at 45 degrees to the path, crabbed into the
-current, and no slower than it), and (a boat that can pivot) a turn on the spot toward the path's
-heading or to the heading of that step back (``recovery_turns``).  If none keeps clear, or the
-current is stronger than the boat, or it makes no headway along the path for ``stall_s``, the
-boat stops and holds its position, and ``stopped`` says why.  It brakes to a stop at a
-constant deceleration.
+step that would not keep clear is replaced by, in turn: a step along the path itself, a step
+back toward it at part of its speed (a course over the ground at 45 degrees to the path,
+crabbed into the current, and no slower than it), and (a boat that can pivot) a turn on the
+spot toward the path's heading or to the heading of that step back (``recovery_turns``).  If
+none keeps clear, or the current is stronger than the boat, or it makes no headway along the
+path for ``stall_s``, the boat stops and holds its position, and ``stopped`` says why.  It
+brakes to a stop at a constant deceleration.
 
 Visits are counted from the tool's footprint: the tool is a segment of the tool width across the
 heading, centred on the boat, and a cell is visited each time the tool starts to sweep over its
@@ -372,14 +372,19 @@ class SteeringBoat(VisitCounts):
         Sail for ``seconds`` of boat time; return True when the path is done or stopped.
 
         The boat moves in steps of one length (``STEP_TOOL_WIDTHS`` over its fastest ground
-        speed); time short of a step is owed to the next call.  So a run is the same, step for
-        step, however its time is handed out: in one call, or in a node's wall-clock ticks.
+        speed); time short of a step is owed to the next call, until the path is done.  So a
+        run is the same, step for step, however its time is handed out: in one call, or in a
+        node's wall-clock ticks.
         """
         step_s = STEP_TOOL_WIDTHS * self.tool_width_m / (
             self.model.speed_mps + math.hypot(*self.current))
         self._owed_s += float(seconds)
         while self._owed_s >= step_s and not self.finished:
             self._owed_s -= self._step(step_s)
+        if self.finished:
+            # Time left over when the path is done, or handed out while it is, is not owed to
+            # the next path.
+            self._owed_s = 0.0
         return self.finished
 
     # One step.
@@ -433,9 +438,9 @@ class SteeringBoat(VisitCounts):
         # The step back is a course over the ground toward the path ahead of the foot, never
         # past the path (beyond it lies the side nearer land), and the boat crabs into the
         # current to make it: its heading through the water is the one to turn to where it
-        # must turn on the spot.
-        # Over the ground it goes no slower than the current, so that it heads toward the
-        # path, not upstream (slower, it would have to turn into the current and back).
+        # must turn on the spot.  It goes no slower over the ground than the current, so that
+        # it heads toward the path, not upstream (slower, it would turn into the current and
+        # then back again).
         drift = math.hypot(*self.current)
         back = self._crab(toward, max(speed * 0.5, drift)) if merge_m > 1e-6 else None
         back = target if back is None else back[0]

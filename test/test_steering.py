@@ -357,6 +357,19 @@ def test_a_run_is_the_same_however_its_time_is_handed_out():
     assert np.array_equal(boats[1].visit_counts, boats[0].visit_counts)
 
 
+def test_time_handed_to_a_boat_that_is_done_is_not_sailed_on_its_next_path():
+    boat = boat_on(open_lake(20, 5))
+    boat.start_path([[2.5, 2.5, 0.0], [17.5, 2.5, 0.0]])
+    assert boat.advance(1000.0)
+    # A node's ticks go on while the boat waits for a path.
+    assert boat.advance(500.0)
+    done_at = boat.time_s
+    boat.start_path([[17.5, 2.5, math.pi], [2.5, 2.5, math.pi]])
+    assert not boat.advance(1.0)
+    # One second of the new path, give or take a step of a tenth of the tool at 1.5 m/s.
+    assert boat.time_s - done_at == pytest.approx(1.0, abs=0.1 / 1.5)
+
+
 def test_a_step_past_a_land_corner_is_measured_along_its_whole_length():
     # One land cell, the square [5, 6] x [5, 6]; the hull keeps 0.5 m.  A step across the
     # corner's diagonal, 0.45 m from the corner at its middle: both ends are 0.718 m off.
