@@ -115,3 +115,20 @@ def test_echo_names_an_unknown_message_type(graph):
     result = ros2(graph, 'topic', 'echo', '/anything', 'no_such_msgs/msg/Nothing', '--once')
     assert result.returncode == 1
     assert result.stderr.strip() == "The message type 'no_such_msgs/msg/Nothing' is invalid"
+
+
+def test_param_lists_gets_and_sets_and_says_what_went_wrong(graph):
+    graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}')
+    listed = ros2(graph, 'param', 'list', '/map_server')
+    assert listed.returncode == 0, listed.stderr
+    assert {'  yaml_filename', '  topic_name', '  frame_id'} <= set(listed.stdout.splitlines())
+    assert ros2(graph, 'param', 'get', '/map_server', 'topic_name').stdout == \
+        'String value is: map\n'
+    # The node's own check refuses a file that is not there, with its reason.
+    refused = ros2(graph, 'param', 'set', '/map_server', 'yaml_filename', '/no/such.yaml')
+    assert refused.returncode == 1
+    assert refused.stderr == 'Setting parameter failed: /no/such.yaml: map file does not exist\n'
+    missing = ros2(graph, 'param', 'get', '/map_server', 'no_such_parameter')
+    assert (missing.returncode, missing.stderr) == (1, 'Parameter not set.\n')
+    nobody = ros2(graph, 'param', 'get', '/no_such_node', 'x', timeout=60)
+    assert (nobody.returncode, nobody.stderr) == (1, 'Node not found\n')

@@ -1,9 +1,10 @@
 """
 The ``ros2`` command: a ros2cli-compatible subset for installs without ros2cli.
 
-``ros2 run``, ``ros2 pkg executables``, ``ros2 topic list|echo|hz`` and ``ros2 node list``,
-with ros2cli's arguments and output formats.  Graph commands run a hidden node (its name starts
-with an underscore, so ``ros2 node list`` does not show it) without a daemon.
+``ros2 run``, ``ros2 pkg executables``, ``ros2 topic list|echo|hz``, ``ros2 node list`` and
+``ros2 param set|get|list``, with ros2cli's arguments and output formats.  Graph commands run a
+hidden node (its name starts with an underscore, so ``ros2 node list`` does not show it)
+without a daemon.
 """
 
 import argparse
@@ -242,6 +243,81 @@ def command_topic_hz(graph, arguments):
               f'{max(gaps):.3f}s std dev: {deviation:.5f}s window: {len(arrivals)}', flush=True)
 
 
+#: How long ``ros2 param`` waits for a node's parameter services, and for their answer.
+PARAMETER_SECONDS = 5.0
+
+
+def _ask(graph, node_name, call, failed):
+    """
+    Return the answer of ``node_name``'s parameter services to ``call(client)``, or None.
+
+    None, said on stderr, when the node's services do not come up or do not answer within
+    ``PARAMETER_SECONDS``; ``failed`` begins the second message.
+    """
+    from rclpy.parameter_client import AsyncParameterClient
+    client = AsyncParameterClient(graph.node, _resolved(node_name))
+    if not client.wait_for_services(timeout_sec=PARAMETER_SECONDS):
+        print('Node not found', file=sys.stderr)
+        return None
+    future = call(client)
+    graph.rclpy.spin_until_future_complete(graph.node, future, timeout_sec=PARAMETER_SECONDS)
+    if future.result() is None:
+        print(f'{failed}: no answer', file=sys.stderr)
+    return future.result()
+
+
+@_with_graph
+def command_param_set(graph, arguments):
+    """Set one parameter, the value read as YAML as ros2cli reads it; say whether it took."""
+    from rcl_interfaces.msg import Parameter as ParameterMessage
+    from rclpy.parameter import get_parameter_value, Parameter
+    parameter = Parameter.from_parameter_msg(ParameterMessage(
+        name=arguments.parameter_name, value=get_parameter_value(arguments.value)))
+    response = _ask(graph, arguments.node_name,
+                    lambda client: client.set_parameters([parameter]), 'Setting parameter failed')
+    if response is None:
+        return 1
+    result = response.results[0]
+    if result.successful:
+        print('Set parameter successful')
+        return 0
+    print('Setting parameter failed' + (f': {result.reason}' if result.reason else ''),
+          file=sys.stderr)
+    return 1
+
+
+@_with_graph
+def command_param_get(graph, arguments):
+    """Print one parameter's value, as ``<Type> value is: <value>``."""
+    from rcl_interfaces.msg import ParameterType
+    from rclpy.parameter import parameter_value_to_python
+    response = _ask(graph, arguments.node_name,
+                    lambda client: client.get_parameters([arguments.parameter_name]),
+                    'Getting parameter failed')
+    if response is None:
+        return 1
+    if not response.values or response.values[0].type == ParameterType.PARAMETER_NOT_SET:
+        print('Parameter not set.', file=sys.stderr)
+        return 1
+    value = response.values[0]
+    kinds = {ParameterType.PARAMETER_BOOL: 'Boolean', ParameterType.PARAMETER_INTEGER: 'Integer',
+             ParameterType.PARAMETER_DOUBLE: 'Double', ParameterType.PARAMETER_STRING: 'String'}
+    print(f'{kinds.get(value.type, "Array")} value is: {parameter_value_to_python(value)}')
+    return 0
+
+
+@_with_graph
+def command_param_list(graph, arguments):
+    """Print a node's parameter names, indented, in order."""
+    response = _ask(graph, arguments.node_name, lambda client: client.list_parameters(),
+                    'Listing parameters failed')
+    if response is None:
+        return 1
+    for name in sorted(response.result.names):
+        print(f'  {name}')
+    return 0
+
+
 def _add_qos_arguments(parser):
     parser.add_argument('--qos-depth', type=int, default=10, metavar='N',
                         help='queue size to subscribe with')
@@ -308,6 +384,21 @@ def build_parser():
     node_list.add_argument('--spin-time', type=float, default=DISCOVERY_SECONDS,
                            help='Spin time in seconds to wait for discovery')
     node_list.set_defaults(handler=command_node_list)
+
+    param = commands.add_parser('param', help='Various param related sub-commands')
+    param_commands = param.add_subparsers(dest='param_command', required=True)
+    param_set = param_commands.add_parser('set', help='Set parameter')
+    param_set.add_argument('node_name', help='Name of the ROS node')
+    param_set.add_argument('parameter_name', help='Name of the parameter')
+    param_set.add_argument('value', help='Value of the parameter (YAML: true, 2.5, text)')
+    param_set.set_defaults(handler=command_param_set)
+    param_get = param_commands.add_parser('get', help='Get parameter')
+    param_get.add_argument('node_name', help='Name of the ROS node')
+    param_get.add_argument('parameter_name', help='Name of the parameter')
+    param_get.set_defaults(handler=command_param_get)
+    param_list = param_commands.add_parser('list', help="Output a list of a node's parameters")
+    param_list.add_argument('node_name', help='Name of the ROS node')
+    param_list.set_defaults(handler=command_param_list)
     return parser
 
 
