@@ -54,6 +54,8 @@ boat:
     rate_hz: 10.0
     # Boat seconds per wall-clock second.
     time_scale: 1.0
+    # true: the boat holds where it is and no boat time passes; false: it sails on.
+    paused: false
     # true: the kinematic boat (lake_coverage.steering), with the limits and current below;
     # steer the planner's path_mode: sailed.  Read at start-up.
     steer: false

@@ -3,10 +3,11 @@
 import math
 import re
 import signal
+import subprocess
 
 from builtin_interfaces.msg import Time
 from conftest import PAPER_LAKE_YAML, record_reliability, REPOSITORY
-from geometry_msgs.msg import PoseWithCovarianceStamped
+from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
 from lake_coverage.boat_model import BoatModel
 from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.geometry import cell_centres, points_to_cells
@@ -24,6 +25,7 @@ from nav_msgs.msg import OccupancyGrid, Odometry, Path
 import numpy as np
 import pytest
 from rclpy.parameter import Parameter
+from ros_harness import ROS2
 from std_msgs.msg import Float32
 
 pytestmark = pytest.mark.ros
@@ -207,6 +209,53 @@ def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(g
     assert graph.get_parameters('planner', ['turn_radius_m']) == [3.0]
     record_reliability('planner: turning radius, yaw rate or speed out of range', 3,
                        'rejected with the reason, old value kept')
+
+
+def test_a_paused_boat_holds_where_it_is_and_sails_on_when_resumed(graph):
+    graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}')
+    graph.start('planner')
+    boat = graph.start('boat', '-p', 'time_scale:=2.0')
+    poses, progress = [], []
+    graph.node.create_subscription(PoseStamped, '/boat/pose', poses.append, 100)
+    graph.node.create_subscription(Float32, '/coverage/progress',
+                                   lambda message: progress.append(message.data), 100)
+    assert graph.spin_until(lambda: progress and progress[-1] > 0.1, 60), boat.log()[-2000:]
+
+    def ros2(*arguments):
+        # As a user pauses it: with the ros2 command, from another process.
+        return subprocess.run([ROS2, 'param', *arguments], capture_output=True, text=True,
+                              timeout=60, env=graph.environment)
+
+    result = ros2('set', '/boat', 'paused', 'true')
+    assert (result.returncode, result.stdout) == (0, 'Set parameter successful\n'), result
+    x, y, boat_s = (float(value) for value in boat.wait_for_log(
+        r'paused: holding \(([0-9.]+), ([0-9.]+)\) after ([0-9.]+) s of boat time'))
+    # What was on its way before the pause arrives first.
+    graph.spin_until(lambda: False, 0.5)
+    del poses[:], progress[:]
+    graph.spin_until(lambda: False, 3.0)
+    # Still publishing, and not moving: every pose heard in 3 s is where it holds.
+    assert len(poses) >= 10 and len(set(progress)) == 1
+    assert all(abs(pose.pose.position.x - x) < 0.051 and abs(pose.pose.position.y - y) < 0.051
+               for pose in poses)
+    assert ros2('get', '/boat', 'paused').stdout == 'Boolean value is: True\n'
+    refused = ros2('set', '/boat', 'paused', 'maybe')
+    assert refused.returncode == 1 and refused.stderr == (
+        "Setting parameter failed: Wrong parameter type, expected 'Type.BOOL' got "
+        "'Type.STRING'\n"), refused
+    assert ros2('set', '/boat', 'paused', 'false').returncode == 0
+    boat.wait_for_log(re.escape(f'resumed: sailing on from ({x:.1f}, {y:.1f}) after '
+                                f'{boat_s:.1f} s of boat time'))
+    done = boat.wait_for_log(r'path done: .*', timeout=120)
+    assert 'coverage 100.0%' in done, done
+    # The pause took no boat time: the path's length at 1.5 m/s, as without it.
+    sailed_m, sailed_s, wall_s = (float(value) for value in re.search(
+        r'sailed ([0-9.]+) m in ([0-9.]+) s of boat time \(([0-9.]+) s wall clock\)',
+        done).groups())
+    assert sailed_s == pytest.approx(sailed_m / 1.5, abs=0.1)
+    assert wall_s > sailed_s / 2.0 + 3.0
+    record_reliability('boat: paused and resumed with ros2 param set', 1,
+                       'held its pose and counts, sailed on from there; a bad value refused')
 
 
 def test_the_default_kinematic_boat_sails_its_path_exactly_half_the_hull_from_land(graph):

@@ -81,6 +81,9 @@ class Boat(LakeCoverageNode):
         self.declare_parameter('time_scale', 1.0, describe(
             'boat seconds per wall-clock second (a faster-than-real-time simulation)',
             floating_point_range=[FloatingPointRange(from_value=0.01, to_value=100000.0)]))
+        self.declare_parameter('paused', False, describe(
+            'true: the boat holds where it is and no boat time passes (its pose and counts are '
+            'still published); false: it sails on from there'))
         self.declare_parameter('steer', False, describe(
             'sail as the kinematic boat (turning radius, yaw rate, current) instead of sliding '
             'along the path; read at start-up', read_only=True))
@@ -216,6 +219,12 @@ class Boat(LakeCoverageNode):
                              self.get_parameter('current_y_mps').value), keep_track=False)
 
     def _parameters_set(self, parameters):
+        for parameter in parameters:
+            if parameter.name == 'paused' and self.simulation is not None:
+                x, y, _ = self.simulation.pose() or (math.nan, math.nan, 0.0)
+                state = 'paused: holding' if parameter.value else 'resumed: sailing on from'
+                self.get_logger().info(f'{state} ({x:.1f}, {y:.1f}) after '
+                                       f'{self.simulation.time_s:.1f} s of boat time')
         if any(parameter.name == 'rate_hz' for parameter in parameters):
             self.timer.cancel()
             self.timer = self.create_timer(1.0 / self.get_parameter('rate_hz').value,
@@ -412,7 +421,7 @@ class Boat(LakeCoverageNode):
         now = time.monotonic()
         elapsed, self._last_tick = now - self._last_tick, now
         visits_before = simulation.visits
-        if not simulation.finished:
+        if not (simulation.finished or self.get_parameter('paused').value):
             seconds = elapsed * self.get_parameter('time_scale').value
             if isinstance(simulation, SteeringBoat):
                 unable_before = len(simulation.pivots_it_cannot_make)
@@ -488,7 +497,7 @@ class Boat(LakeCoverageNode):
         self.progress_publisher.publish(Float32(data=simulation.progress()))
         self.repetition_publisher.publish(Float32(data=simulation.repetition_rate()))
         if isinstance(simulation, SteeringBoat):
-            moving = not simulation.finished
+            moving = not (simulation.finished or self.get_parameter('paused').value)
             self.odom_publisher.publish(odometry(
                 x, y, yaw, simulation.velocity if moving else (0.0, 0.0),
                 simulation.yaw_rate if moving else 0.0, self.frame_id, stamp))
