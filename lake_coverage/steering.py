@@ -556,12 +556,8 @@ class SteeringBoat(VisitCounts):
         direction = self._sailing_direction()
         if direction is None:
             return None
-        ux, uy = direction
-        speed = self._ground_speed_along(math.atan2(uy, ux), max(ground_speed, 1e-3))
-        if not speed:
-            return None
-        wx, wy = self._water_velocity(speed * ux, speed * uy)
-        return math.atan2(wy, wx)
+        crab = self._crab(math.atan2(direction[1], direction[0]), max(ground_speed, 1e-3))
+        return None if crab is None or not crab[2] else crab[0]
 
     def _step_along_the_path(self, ground_speed, dt):
         """
