@@ -90,15 +90,17 @@ def test_lists_and_hz(graph, paper_lake):
     topics = topic_list.communicate(timeout=60)[0].splitlines()
     assert '/coverage_path [nav_msgs/msg/Path]' in topics
     assert '/map [nav_msgs/msg/OccupancyGrid]' in topics
-    # Each report covers every message since the first, as ros2topic's does. The first second
-    # may hold only a few messages, where one late timer tick moves the rate by a third: judge
-    # the reports over at least 20 messages.
+    # Each report covers every message since the first, as ros2topic's does. On a busy
+    # machine the boat's first message can come late, and the timer's missed ticks at once
+    # after it: in a suite run one 0.32 s stall read 12.0 Hz over 20 messages and 11.3 Hz over
+    # 30. Judge the reports over at least 40 messages, where such a stall moves the rate by
+    # under 10 %.
     reports = []
     lines = []
     deadline = time.monotonic() + 60
-    while len([report for report in reports if report[1] >= 20]) < 2:
+    while len([report for report in reports if report[1] >= 40]) < 2:
         ready, _, _ = select.select([hz.stdout], [], [], max(0.0, deadline - time.monotonic()))
-        assert ready, f'ros2 topic hz printed no rate over 20 messages within 60 s: {lines}'
+        assert ready, f'ros2 topic hz printed no rate over 40 messages within 60 s: {lines}'
         lines.append(hz.stdout.readline())
         if lines[-1].startswith('average rate'):
             reports.append([float(lines[-1].split()[-1]), 0])
@@ -106,7 +108,7 @@ def test_lists_and_hz(graph, paper_lake):
             reports[-1][1] = int(lines[-1].split()[-1])
     hz.send_signal(signal.SIGINT)
     assert hz.wait(30) == 0
-    rates = [rate for rate, window in reports if window >= 20]
+    rates = [rate for rate, window in reports if window >= 40]
     assert all(8.0 < rate < 12.0 for rate in rates), reports
     assert os.path.basename(ROS2) == 'ros2'
 
