@@ -212,20 +212,33 @@ def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(g
 
 
 def test_a_paused_boat_holds_where_it_is_and_sails_on_when_resumed(graph):
+    boat = graph.start('boat', '-p', 'time_scale:=4.0', '-p', 'paused:=true')
+    boat.wait_for_log(r'paused: the boat will hold where it is, and no boat time will pass, '
+                      r'until paused is false')
     graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}')
     graph.start('planner')
-    boat = graph.start('boat', '-p', 'time_scale:=2.0')
+    boat.wait_for_log(r'sailing a new path of \d+ poses; paused: it holds where it is until '
+                      r'paused is false')
     poses, progress = [], []
     graph.node.create_subscription(PoseStamped, '/boat/pose', poses.append, 100)
     graph.node.create_subscription(Float32, '/coverage/progress',
                                    lambda message: progress.append(message.data), 100)
-    assert graph.spin_until(lambda: progress and progress[-1] > 0.1, 60), boat.log()[-2000:]
+    # Paused before its path came, it holds at the path's start.
+    assert graph.spin_until(lambda: len(poses) >= 5 and len(progress) >= 5, 30)
+    assert set(progress) == {progress[0]}
+    start = poses[0].pose.position
+    assert all((pose.pose.position.x, pose.pose.position.y) == (start.x, start.y)
+               for pose in poses)
 
     def ros2(*arguments):
         # As a user pauses it: with the ros2 command, from another process.
         return subprocess.run([ROS2, 'param', *arguments], capture_output=True, text=True,
                               timeout=60, env=graph.environment)
 
+    assert ros2('set', '/boat', 'paused', 'false').returncode == 0
+    boat.wait_for_log(re.escape(f'resumed: sailing on from ({start.x:.1f}, {start.y:.1f}) '
+                                'after 0.0 s of boat time'))
+    assert graph.spin_until(lambda: progress and progress[-1] > 0.1, 60), boat.log()[-2000:]
     result = ros2('set', '/boat', 'paused', 'true')
     assert (result.returncode, result.stdout) == (0, 'Set parameter successful\n'), result
     x, y, boat_s = (float(value) for value in boat.wait_for_log(
@@ -253,9 +266,10 @@ def test_a_paused_boat_holds_where_it_is_and_sails_on_when_resumed(graph):
         r'sailed ([0-9.]+) m in ([0-9.]+) s of boat time \(([0-9.]+) s wall clock\)',
         done).groups())
     assert sailed_s == pytest.approx(sailed_m / 1.5, abs=0.1)
-    assert wall_s > sailed_s / 2.0 + 3.0
-    record_reliability('boat: paused and resumed with ros2 param set', 1,
-                       'held its pose and counts, sailed on from there; a bad value refused')
+    assert wall_s > sailed_s / 4.0 + 3.0
+    record_reliability('boat: paused at start, and paused and resumed with ros2 param set', 1,
+                       'said so, held its pose and counts, sailed on from there; a bad value '
+                       'refused')
 
 
 def test_the_default_kinematic_boat_sails_its_path_exactly_half_the_hull_from_land(graph):

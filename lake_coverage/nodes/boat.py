@@ -56,6 +56,9 @@ ASK_AGAIN_WHILE_BLOCKED_S = 2.0
 #: The boat logs its figures each time its coverage passes another this share of the reachable
 #: water: a user with no RViz or Foxglove sees it is under way, and how well.
 PROGRESS_LOG_STEP = 0.1
+#: Logged when the boat is paused before it has anything to sail.
+PAUSED_BEFORE_SAILING = ('paused: the boat will hold where it is, and no boat time will pass, '
+                         'until paused is false')
 
 
 def same_grid(first, second):
@@ -186,6 +189,8 @@ class Boat(LakeCoverageNode):
         self.observed_timer = self.create_timer(
             1.0 / self.get_parameter('observed_map_rate_hz').value, self._publish_observed)
         self.get_logger().info('waiting for /map and /coverage_path')
+        if self.get_parameter('paused').value:
+            self.get_logger().info(PAUSED_BEFORE_SAILING)
 
     def destroy_node(self):
         """Say how far the boat got, finish the recording, if any, then destroy the node."""
@@ -220,7 +225,10 @@ class Boat(LakeCoverageNode):
 
     def _parameters_set(self, parameters):
         for parameter in parameters:
-            if parameter.name == 'paused' and self.simulation is not None:
+            if parameter.name == 'paused' and self.simulation is None:
+                self.get_logger().info(PAUSED_BEFORE_SAILING if parameter.value else
+                                       'resumed: the boat sails once it has a map and a path')
+            elif parameter.name == 'paused':
                 x, y, _ = self.simulation.pose() or (math.nan, math.nan, 0.0)
                 state = 'paused: holding' if parameter.value else 'resumed: sailing on from'
                 self.get_logger().info(f'{state} ({x:.1f}, {y:.1f}) after '
@@ -387,7 +395,10 @@ class Boat(LakeCoverageNode):
         joined = f', joined by {way} of {leg_m:.1f} m from where the boat is' if leg_m else ''
         if joined and along_m > 0:
             joined += f', {along_m:.1f} m along it (no clear way reaches its first pose)'
-        self.get_logger().info(f'sailing a new path of {len(message.poses)} poses{joined}')
+        held = '; paused: it holds where it is until paused is false' \
+            if self.get_parameter('paused').value else ''
+        self.get_logger().info(
+            f'sailing a new path of {len(message.poses)} poses{joined}{held}')
         jump_m = getattr(self.simulation, 'jump_m', 0.0)
         if jump_m > 0:
             self.get_logger().warning(
