@@ -10,13 +10,19 @@ The protocol has no latched channels, so the view keeps the last message of each
 topic and sends it to each client that subscribes, to that client alone: a Foxglove window
 opened after the map and the path were published still shows them.
 
-No ROS here: the node (``lake_coverage.nodes.foxglove``) subscribes and hands over the bytes.
-Every method may be called from any thread; the server calls back from its own.
+Given ``parameters``, the view also has the protocol's parameters capability: Foxglove's
+Parameters panel lists, reads and sets the parameters that object gets and sets, by the names
+it gives (the node gives ``/NODE.PARAMETER``, as foxglove_bridge does).
+
+No ROS here: the node (``lake_coverage.nodes.foxglove``) subscribes and hands over the bytes,
+and reaches the other nodes' parameters.  Every method may be called from any thread; the
+server calls back from its own.
 """
 
 import threading
 
 import foxglove
+from foxglove.websocket import Capability
 from lake_coverage.errors import LakeCoverageError
 from lake_coverage.recording import message_definition
 
@@ -29,8 +35,30 @@ class LiveViewError(LakeCoverageError):
     """The live view cannot start; the message names the address and why."""
 
 
+def to_foxglove_parameter(name, value):
+    """
+    Return a Foxglove parameter of a native value: bool, int, float, str, bytes or a list.
+
+    A float is marked as one (``1.0`` would read as an integer on the wire), and so is a list
+    of floats.
+    """
+    kind = None
+    if isinstance(value, float):
+        kind = foxglove.ParameterType.Float64
+    elif isinstance(value, bytes):
+        kind = foxglove.ParameterType.ByteArray
+    elif isinstance(value, list) and value and all(isinstance(v, float) for v in value):
+        kind = foxglove.ParameterType.Float64Array
+    return foxglove.Parameter(name, value=value, type=kind)
+
+
 class _Listener:
-    """The server's callbacks: a new subscriber to a latched channel gets its last message."""
+    """
+    The server's callbacks.
+
+    A new subscriber to a latched channel gets its last message; parameter requests go to the
+    view's ``parameters``.
+    """
 
     def __init__(self, view):
         self.view = view
@@ -41,13 +69,29 @@ class _Listener:
     def on_unsubscribe(self, client, channel):
         pass
 
+    def on_get_parameters(self, client, param_names, request_id=None):
+        return [to_foxglove_parameter(name, value)
+                for name, value in self.view.parameters.get_parameters(list(param_names))]
+
+    def on_set_parameters(self, client, parameters, request_id=None):
+        asked = [(parameter.name, parameter.get_value()) for parameter in parameters]
+        return [to_foxglove_parameter(name, value)
+                for name, value in self.view.parameters.set_parameters(asked)]
+
 
 class LiveView:
     """A Foxglove WebSocket server with one channel per ROS 2 topic."""
 
-    def __init__(self, host=DEFAULT_HOST, port=DEFAULT_PORT, name='lake_coverage'):
+    def __init__(self, host=DEFAULT_HOST, port=DEFAULT_PORT, name='lake_coverage',
+                 parameters=None):
         """
         Start serving on ``host:port``; port 0 takes a free port (see ``port``).
+
+        ``parameters``, if given, serves clients' parameter requests, from the server's thread:
+        its ``get_parameters(names)`` returns ``(name, value)`` pairs of those names (all it
+        has for no names), and its ``set_parameters(pairs)`` sets ``(name, value)`` pairs and
+        returns the values they have after it.  Values are native: bool, int, float, str,
+        bytes, or lists of them.
 
         :raises LiveViewError: when the address cannot be served, for example a port in use.
         """
@@ -55,8 +99,11 @@ class LiveView:
         self._channels = {}
         self._latched = {}
         self.host = host
+        self.parameters = parameters
+        capabilities = [Capability.Parameters] if parameters is not None else []
         try:
             self._server = foxglove.start_server(name=name, host=host, port=port,
+                                                 capabilities=capabilities,
                                                  server_listener=_Listener(self))
         except (RuntimeError, OSError, ValueError, OverflowError) as error:
             reason = str(error).removeprefix('FoxgloveError: ')

@@ -7,6 +7,7 @@ messages' CDR is decoded here with rclpy and compared with what the test publish
 
 import base64
 import json
+import os
 import re
 import shutil
 import signal
@@ -33,15 +34,18 @@ def start_view(graph, *parameters):
     return view, url
 
 
-def start_client(url, seconds, vanish_after=None):
+def start_client(url, seconds, vanish_after=None, parameter_requests=None):
     assert NODE is not None and (CLIENT / 'node_modules' / '@foxglove' / 'ws-protocol').is_dir(), \
         'the Foxglove client needs Node.js and its packages: run make test (npm ci in ' \
         'test/foxglove_client)'
     arguments = [NODE, str(CLIENT / 'client.js'), url, str(seconds)]
     if vanish_after is not None:
         arguments.append(str(vanish_after))
+    environment = dict(os.environ)
+    if parameter_requests is not None:
+        environment['FOXGLOVE_PARAMETER_REQUESTS'] = json.dumps(parameter_requests)
     return subprocess.Popen(arguments, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True)
+                            text=True, env=environment)
 
 
 def events(client, timeout=60):
@@ -149,6 +153,42 @@ def test_a_client_that_vanishes_mid_stream_leaves_the_view_serving(graph):
     assert len(received(later_events, '/map', OccupancyGrid)) == 1
     assert len(received(later_events, '/coverage/progress', Float32)) >= 5
     assert view.alive()
+    assert view.stop(signal.SIGINT) == 0
+    assert 'Traceback' not in view.log()
+
+
+def test_foxglove_reads_and_sets_the_nodes_parameters_and_pauses_the_boat(graph):
+    boat = graph.start('boat')
+    view, url = start_view(graph)
+    view.wait_for_log(r"forwarding /boat's parameters, as /boat\.NAME in Foxglove", timeout=30)
+    client = start_client(url, 60, parameter_requests=[
+        {'get': ['/boat.paused', '/boat.time_scale']},
+        # A whole number for a float parameter, as Foxglove's panel sends 2.0.
+        {'set': [{'name': '/boat.paused', 'value': True},
+                 {'name': '/boat.time_scale', 'value': 2}]},
+        {'set': [{'name': '/boat.rate_hz', 'value': 0.1}]},
+        {'set': [{'name': '/nobody.speed_mps', 'value': 1.0}]},
+        {'get': []}])
+    answers = [e for e in events(client) if e['event'] == 'parameterValues']
+    replies = {int(e['id']): {p['name']: p['value'] for p in e['parameters']} for e in answers}
+    # Floats say so: a whole one reads as an integer on the wire.
+    assert [p.get('type') for p in answers[0]['parameters']] == [None, 'float64']
+    assert replies[0] == {'/boat.paused': False, '/boat.time_scale': 1.0}
+    assert replies[1] == {'/boat.paused': True, '/boat.time_scale': 2.0}
+    # Out of the boat's range: refused, and the value it keeps comes back.
+    assert replies[2] == {'/boat.rate_hz': 10.0}
+    assert replies[3] == {}
+    everything = replies[4]
+    assert (everything['/boat.paused'], everything['/boat.time_scale'],
+            everything['/boat.rate_hz']) == (True, 2.0, 10.0)
+    assert everything['/foxglove.port'] == 0 and '/boat.speed_mps' in everything
+    boat.wait_for_log(r'paused: the boat will hold where it is, and no boat time will pass')
+    log = view.log()
+    assert 'Foxglove set /boat.paused to True' in log
+    assert 'Foxglove set /boat.time_scale to 2.0' in log
+    assert re.search(r'WARN.*/boat refused Foxglove setting rate_hz to 0\.1: .*rate_hz', log), log
+    assert re.search(r"WARN.*Foxglove asked to set '/nobody\.speed_mps': no node '/nobody'",
+                     log), log
     assert view.stop(signal.SIGINT) == 0
     assert 'Traceback' not in view.log()
 

@@ -9,9 +9,15 @@ progress and repetition rate, and any topic that appears later.  It looks for ne
 stay latched for Foxglove windows opened later.  Messages go through as the CDR bytes received,
 never decoded.  Open ``ws://HOST:PORT`` in Foxglove ("Open connection", "Foxglove WebSocket")
 with the layout ``config/lake_coverage.foxglove.json``.
+
+Foxglove's Parameters panel lists and sets every node's parameters, named ``/NODE.PARAMETER``
+as foxglove_bridge names them: ``/boat.paused`` pauses the boat.  The node forwards each
+request to that node's parameter services, as ``ros2 param`` does, and logs what it set and
+what a node refused, with the node's reason.
 """
 
 import re
+import threading
 
 from lake_coverage.errors import LakeCoverageError
 from lake_coverage.live_view import DEFAULT_HOST, DEFAULT_PORT, LiveView
@@ -19,10 +25,14 @@ from lake_coverage.messages import message_class
 from lake_coverage.nodes.common import describe, exit_with, LakeCoverageNode, run_node
 from lake_coverage.nodes.common import StartupError
 from rcl_interfaces.msg import IntegerRange, ParameterType
+from rclpy.parameter import Parameter, parameter_value_to_python
+from rclpy.parameter_client import AsyncParameterClient
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-#: How often the graph is searched for new topics, seconds.
+#: How often the graph is searched for new topics and nodes, seconds.
 DISCOVERY_PERIOD_S = 0.5
+#: How long a Foxglove parameter request waits for one node's answer, seconds.
+PARAMETER_ANSWER_S = 2.0
 
 
 def subscription_qos(publishers):
@@ -41,6 +51,123 @@ def subscription_qos(publishers):
         reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
         durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
     return qos, latched
+
+
+class GraphParameters:
+    """
+    The parameters of the graph's nodes, by Foxglove's names ``/NODE.PARAMETER``.
+
+    The live view's ``parameters``: its two methods run on the server's thread and wait
+    (at most ``PARAMETER_ANSWER_S`` a node) for the node's executor, spinning on its own
+    thread, to bring the answers.  The service clients are made there too, by ``discover``.
+    """
+
+    def __init__(self, node):
+        self.node = node
+        self.clients = {}
+
+    def discover(self):
+        """Make a parameter client for each node that has appeared (on the node's thread)."""
+        for name, namespace in self.node.get_node_names_and_namespaces():
+            full_name = f'{namespace.rstrip("/")}/{name}'
+            if not name.startswith('_') and full_name not in self.clients:
+                self.clients[full_name] = AsyncParameterClient(self.node, full_name)
+                self.node.get_logger().info(
+                    f"forwarding {full_name}'s parameters, as {full_name}.NAME in Foxglove")
+
+    def get_parameters(self, names):
+        """Return ``(name, value)`` of the names that are set; of every parameter for none."""
+        if not names:
+            pairs = []
+            for node_name, client in self._ready():
+                listed = self._answer(node_name, client.list_parameters())
+                if listed is not None:
+                    pairs += self._values(node_name, client, sorted(listed.result.names))
+            return pairs
+        pairs = []
+        for node_name, asked in self._by_node(names, 'get').items():
+            pairs += self._values(node_name, self.clients[node_name], asked)
+        return pairs
+
+    def set_parameters(self, pairs):
+        """Set ``(name, value)`` pairs; log each, and return every value asked after it."""
+        values = dict(pairs)
+        answered = []
+        for node_name, asked in self._by_node([name for name, _ in pairs], 'set').items():
+            client = self.clients[node_name]
+            declared = dict(self._values(node_name, client, asked))
+            parameters = []
+            for name in asked:
+                full_name = f'{node_name}.{name}'
+                value = self._as_declared(values[full_name], declared.get(full_name))
+                try:
+                    parameters.append(Parameter(name, value=value))
+                except TypeError:
+                    self.node.get_logger().warning(
+                        f'Foxglove asked to set {full_name} to {value!r}: not a ROS parameter '
+                        'value')
+            response = self._answer(node_name, client.set_parameters(parameters)) \
+                if parameters else None
+            for parameter, result in zip(parameters, response.results if response else []):
+                full_name = f'{node_name}.{parameter.name}'
+                if result.successful:
+                    self.node.get_logger().info(
+                        f'Foxglove set {full_name} to {parameter.value!r}')
+                else:
+                    self.node.get_logger().warning(
+                        f'{node_name} refused Foxglove setting {parameter.name} to '
+                        f'{parameter.value!r}: {result.reason or "no reason given"}')
+            answered += self._values(node_name, client, asked)
+        return answered
+
+    @staticmethod
+    def _as_declared(value, declared):
+        """Return ``value`` as a float (or floats) where the parameter holds floats."""
+        def whole(item):
+            return isinstance(item, int) and not isinstance(item, bool)
+        if isinstance(declared, float) and whole(value):
+            return float(value)
+        if isinstance(declared, list) and declared and isinstance(declared[0], float) and \
+                isinstance(value, list) and all(whole(item) for item in value):
+            return [float(item) for item in value]
+        return value
+
+    def _ready(self):
+        # A copy in one step: ``discover`` may add a client meanwhile, on the node's thread.
+        clients = dict(self.clients)
+        return [(name, clients[name]) for name in sorted(clients)
+                if clients[name].services_are_ready()]
+
+    def _by_node(self, names, verb):
+        """Group ``/NODE.PARAMETER`` names by node; log the ones no node here has."""
+        grouped = {}
+        for full_name in names:
+            node_name, dot, name = full_name.partition('.')
+            client = self.clients.get(node_name)
+            if not dot or client is None or \
+                    not client.wait_for_services(timeout_sec=PARAMETER_ANSWER_S):
+                self.node.get_logger().warning(
+                    f'Foxglove asked to {verb} {full_name!r}: no node {node_name!r} answers '
+                    'parameter requests (a name is /NODE.PARAMETER)')
+                continue
+            grouped.setdefault(node_name, []).append(name)
+        return grouped
+
+    def _values(self, node_name, client, names):
+        response = self._answer(node_name, client.get_parameters(names)) if names else None
+        return [(f'{node_name}.{name}', parameter_value_to_python(value))
+                for name, value in zip(names, response.values if response else [])
+                if value.type != ParameterType.PARAMETER_NOT_SET]
+
+    def _answer(self, node_name, future):
+        """Wait for a request's answer; None, logged, when none comes in time."""
+        answered = threading.Event()
+        future.add_done_callback(lambda _: answered.set())
+        if answered.wait(PARAMETER_ANSWER_S) and future.result() is not None:
+            return future.result()
+        self.node.get_logger().warning(
+            f'{node_name} did not answer a parameter request within {PARAMETER_ANSWER_S:g} s')
+        return None
 
 
 class FoxgloveView(LakeCoverageNode):
@@ -64,8 +191,9 @@ class FoxgloveView(LakeCoverageNode):
         except re.error as error:
             raise StartupError(f'topics: bad regular expression {error.pattern!r}: {error}')
         host, port = self.get_parameter('host').value, self.get_parameter('port').value
+        self.parameters = GraphParameters(self)
         try:
-            self.view = LiveView(host, port)
+            self.view = LiveView(host, port, parameters=self.parameters)
         except LakeCoverageError as error:
             raise StartupError(str(error)) from None
         # Topics served, and topics that cannot be (each reported once).
@@ -78,6 +206,7 @@ class FoxgloveView(LakeCoverageNode):
         self.create_timer(DISCOVERY_PERIOD_S, self._discover)
 
     def _discover(self):
+        self.parameters.discover()
         for topic, types in self.get_topic_names_and_types():
             if topic in self.served or topic in self.refused:
                 continue

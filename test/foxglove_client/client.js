@@ -3,6 +3,11 @@
 // one JSON object per line: the server info, each advertisement, and each message with its data
 // in base64.  It closes the connection after SECONDS, or exits without closing it (a client
 // that vanishes mid-stream) after MESSAGES messages when a third argument is given.
+//
+// FOXGLOVE_PARAMETER_REQUESTS, if set, is a JSON list of parameter requests made one after
+// another once the server has said hello: {"get": [NAME, ...]} or {"set": [{"name", "value"}]}.
+// Each reply is printed as a parameterValues event with the request's index as its id, and the
+// client closes once the last has come.
 "use strict";
 const { FoxgloveClient } = require("@foxglove/ws-protocol");
 const WebSocket = require("ws");
@@ -22,7 +27,33 @@ let received = 0;
 client.on("open", () => print({ event: "open", subprotocol: ws.protocol }));
 client.on("error", (error) => print({ event: "error", message: String(error && error.message) }));
 client.on("close", () => print({ event: "close" }));
-client.on("serverInfo", (info) => print({ event: "serverInfo", info }));
+const requests = JSON.parse(process.env.FOXGLOVE_PARAMETER_REQUESTS || "[]");
+let nextRequest = 0;
+const requestNext = () => {
+  if (nextRequest >= requests.length) {
+    client.close();
+    setTimeout(() => process.exit(0), 200);
+    return;
+  }
+  const request = requests[nextRequest];
+  const id = String(nextRequest);
+  nextRequest += 1;
+  if (request.get !== undefined) {
+    client.getParameters(request.get, id);
+  } else {
+    client.setParameters(request.set, id);
+  }
+};
+client.on("serverInfo", (info) => {
+  print({ event: "serverInfo", info });
+  if (requests.length > 0) {
+    requestNext();
+  }
+});
+client.on("parameterValues", ({ parameters, id }) => {
+  print({ event: "parameterValues", id, parameters });
+  requestNext();
+});
 client.on("advertise", (channels) => {
   for (const channel of channels) {
     print({ event: "advertise", channel });
