@@ -121,6 +121,10 @@ def test_echo_names_an_unknown_message_type(graph):
 
 def test_param_lists_gets_and_sets_and_says_what_went_wrong(graph):
     graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}')
+    # With no node named, every node's under its name, as ros2cli lists them. It listens for
+    # the graph for 3 s or more: beside the other commands.
+    every = subprocess.Popen([ROS2, 'param', 'list'], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True, env=graph.environment)
     listed = ros2(graph, 'param', 'list', '/map_server')
     assert listed.returncode == 0, listed.stderr
     assert {'  yaml_filename', '  topic_name', '  frame_id'} <= set(listed.stdout.splitlines())
@@ -134,3 +138,7 @@ def test_param_lists_gets_and_sets_and_says_what_went_wrong(graph):
     assert (missing.returncode, missing.stderr) == (1, 'Parameter not set.\n')
     nobody = ros2(graph, 'param', 'get', '/no_such_node', 'x', timeout=60)
     assert (nobody.returncode, nobody.stderr) == (1, 'Node not found\n')
+    every_out, every_err = every.communicate(timeout=60)
+    assert every.returncode == 0, every_err
+    assert every_out.startswith('/map_server:\n') and every_out.count(':\n') == 1 and \
+        listed.stdout in every_out

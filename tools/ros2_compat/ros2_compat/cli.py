@@ -127,15 +127,17 @@ def command_topic_list(graph, arguments):
     return 0
 
 
+def _node_names(graph, spin_time):
+    """Return the fully qualified names of the graph's visible nodes, sorted."""
+    nodes = graph.settle(spin_time, graph.node.get_node_names_and_namespaces)
+    return sorted({namespace.rstrip('/') + '/' + name for name, namespace in nodes
+                   if not name.startswith('_')})
+
+
 @_with_graph
 def command_node_list(graph, arguments):
     """Print the fully qualified names of the graph's visible nodes."""
-    names = set()
-    nodes = graph.settle(arguments.spin_time, graph.node.get_node_names_and_namespaces)
-    for name, namespace in nodes:
-        if not name.startswith('_'):
-            names.add(namespace.rstrip('/') + '/' + name)
-    for name in sorted(names):
+    for name in _node_names(graph, arguments.spin_time):
         print(name)
     return 0
 
@@ -247,17 +249,17 @@ def command_topic_hz(graph, arguments):
 PARAMETER_SECONDS = 5.0
 
 
-def _ask(graph, node_name, call, failed):
+def _ask(graph, node_name, call, failed, not_found='Node not found'):
     """
     Return the answer of ``node_name``'s parameter services to ``call(client)``, or None.
 
-    None, said on stderr, when the node's services do not come up or do not answer within
-    ``PARAMETER_SECONDS``; ``failed`` begins the second message.
+    None, said on stderr, when the node's services do not come up (``not_found``) or do not
+    answer within ``PARAMETER_SECONDS``; ``failed`` begins the second message.
     """
     from rclpy.parameter_client import AsyncParameterClient
     client = AsyncParameterClient(graph.node, _resolved(node_name))
     if not client.wait_for_services(timeout_sec=PARAMETER_SECONDS):
-        print('Node not found', file=sys.stderr)
+        print(not_found, file=sys.stderr)
         return None
     future = call(client)
     graph.rclpy.spin_until_future_complete(graph.node, future, timeout_sec=PARAMETER_SECONDS)
@@ -308,14 +310,30 @@ def command_param_get(graph, arguments):
 
 @_with_graph
 def command_param_list(graph, arguments):
-    """Print a node's parameter names, indented, in order."""
-    response = _ask(graph, arguments.node_name, lambda client: client.list_parameters(),
-                    'Listing parameters failed')
-    if response is None:
-        return 1
-    for name in sorted(response.result.names):
-        print(f'  {name}')
-    return 0
+    """
+    Print a node's parameter names, indented, in order.
+
+    With no node named, every visible node's, each under its name and a colon, as ros2cli
+    does; a node that does not answer is named on stderr, and the exit status is then 1.
+    """
+    if arguments.node_name is not None:
+        node_names = [arguments.node_name]
+    else:
+        node_names = _node_names(graph, arguments.spin_time)
+    status = 0
+    for node_name in node_names:
+        response = _ask(graph, node_name, lambda client: client.list_parameters(),
+                        f'Listing parameters of {node_name} failed',
+                        not_found=f'Node not found: {node_name}'
+                        if arguments.node_name is None else 'Node not found')
+        if response is None:
+            status = 1
+            continue
+        if arguments.node_name is None:
+            print(f'{node_name}:')
+        for name in sorted(response.result.names):
+            print(f'  {name}')
+    return status
 
 
 def _add_qos_arguments(parser):
@@ -396,8 +414,12 @@ def build_parser():
     param_get.add_argument('node_name', help='Name of the ROS node')
     param_get.add_argument('parameter_name', help='Name of the parameter')
     param_get.set_defaults(handler=command_param_get)
-    param_list = param_commands.add_parser('list', help="Output a list of a node's parameters")
-    param_list.add_argument('node_name', help='Name of the ROS node')
+    param_list = param_commands.add_parser('list', help='Output a list of available parameters')
+    param_list.add_argument('node_name', nargs='?',
+                            help='Name of the ROS node (default: every node)')
+    param_list.add_argument('--spin-time', type=float, default=DISCOVERY_SECONDS,
+                            help='Spin time in seconds to wait for discovery (only applies '
+                            'when not naming a node)')
     param_list.set_defaults(handler=command_param_list)
     return parser
 
