@@ -677,8 +677,8 @@ class SteeringBoat(VisitCounts):
             start, end = self._points[self._piece], self._points[self._piece + 1]
             length = self._lengths[self._piece]
             if length < 1e-9:
-                # A pivot: passed once the heading is that of the piece after it.
-                if abs(wrap_angle(self._yaws[self._piece + 1] - self.yaw)) > 1e-9:
+                # A pivot: passed once the heading is the one that sails the piece after it.
+                if abs(wrap_angle(self._pivot_heading(self._piece) - self.yaw)) > 1e-9:
                     return
             else:
                 along = ((self.x - start[0]) * (end[0] - start[0])
@@ -693,8 +693,25 @@ class SteeringBoat(VisitCounts):
         """Return the heading to turn to when the boat stands on a pivot of the path."""
         index = self._piece
         if index < len(self._lengths) and self._lengths[index] < 1e-9:
-            return float(self._yaws[index + 1])
+            return self._pivot_heading(index)
         return None
+
+    def _pivot_heading(self, index):
+        """
+        Return the heading the pivot ``index`` of the path turns the boat to.
+
+        The path's heading after it, or in a current the heading through the water that sails
+        the piece after it at cruise speed over the ground (as far as the current allows): a
+        boat that set off on the path's heading would be set off its line before it had
+        turned the difference.
+        """
+        yaw = float(self._yaws[index + 1])
+        if self.current == (0.0, 0.0) or index + 1 >= len(self._lengths) or \
+                self._lengths[index + 1] < 1e-9:
+            return yaw
+        ux, uy = self._piece_direction(index + 1)
+        crab = self._crab(math.atan2(uy, ux), self.model.speed_mps)
+        return yaw if crab is None or not crab[2] else crab[0]
 
     def _guidance(self, dt):
         """Return (course, speed) over the ground toward the lookahead point."""

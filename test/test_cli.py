@@ -310,11 +310,19 @@ def test_plan_steer_with_no_margin_holds_its_path_in_a_current_and_stops_in_a_st
     assert 'steered boat       current (0, 0.3) m/s; reached the end\n' in result.stdout
     assert re.search(r'^track clearance    0\.500 m from land at the least$', result.stdout,
                      re.MULTILINE), result.stdout
-    # A current of two thirds of its speed sets it on land at a lane's end: it stops short.
+    # So it does in a current of two thirds of its speed: its pivots end on the heading that
+    # holds the next piece's line.
     result = run('plan', PAPER_LAKE_YAML, '--steer', '--current', '0', '1')
     assert result.returncode == 0, result.stderr
+    assert 'steered boat       current (0, 1) m/s; reached the end\n' in result.stdout
+    assert re.search(r'^track clearance    0\.500 m from land at the least$', result.stdout,
+                     re.MULTILINE), result.stdout
+    # A current of 1.41 m/s, nearly its 1.5 m/s, sets it on land at a lane's end: it stops
+    # short, and says what would help.
+    result = run('plan', PAPER_LAKE_YAML, '--steer', '--current', '-1', '-1')
+    assert result.returncode == 0, result.stderr
     line = next(line for line in result.stdout.splitlines() if line.startswith('steered boat'))
-    assert re.fullmatch(r'steered boat       current \(0, 1\) m/s; stopped: the next step would '
+    assert re.fullmatch(r'steered boat       current \(-1, -1\) m/s; stopped: the next step would '
                         r'bring its hull within 0.5 m of land at \([0-9.]+, [0-9.]+\); with no '
                         r'safety margin the path runs exactly half the hull from land, so any '
                         r'tracking error there is contact: give the boat a margin '

@@ -206,6 +206,24 @@ def test_a_cross_current_is_crabbed_against_and_the_line_held():
     assert np.median(yaws) == pytest.approx(-math.asin(0.3 / 1.5), abs=1e-3)
 
 
+def test_a_pivot_in_a_current_ends_on_the_heading_that_holds_the_next_line():
+    # East, a pivot, then north across a current from the west: it turns on the spot to the
+    # heading that sails north over the ground at cruise speed, asin(0.3 / 1.5) west of north.
+    boat = boat_on(open_lake(10, 20), current=(0.3, 0.0))
+    boat.keep_track = True
+    boat.start_path([[1.5, 1.5, 0.0], [6.5, 1.5, 0.0], [6.5, 1.5, math.pi / 2],
+                     [6.5, 18.5, math.pi / 2]])
+    assert boat.advance(1000.0) and boat.stopped is None
+    track = np.array(boat.track)
+    pivoted = track[track[:, 1] < 1.5]
+    # Braking onto the pivot with the current behind it, it stops 3 cm past it.
+    assert pivoted[-1, :2] == pytest.approx((6.5308, 1.4975), abs=1e-4)
+    assert pivoted[-1, 2] == pytest.approx(math.pi / 2 + math.asin(0.2), abs=1e-12)
+    # Set off on the path's heading instead, the current took it 8.0 cm east of the lane.
+    lane = track[(track[:, 1] > 1.6) & (track[:, 1] < 17.5)]
+    assert np.abs(lane[:, 0] - 6.5).max() < 0.028
+
+
 @pytest.mark.parametrize('current', [(0.3, -0.1), (0.3, 0.0), (0.3, 0.1), (0.5, 0.2)])
 def test_a_boat_with_no_margin_crabs_to_a_lane_end_a_current_sets_it_toward(current):
     # Land from x = 18: the lane ends half the hull from it, and the current sets the boat
