@@ -34,7 +34,8 @@ planner:
     turn_radius_m: .nan
     yaw_rate_dps: 30.0
     # The strongest steady current the sailed path must be held in, m/s (below speed_mps): its
-    # turns are no tighter than turn_radius_m * (1 + current_mps / speed_mps)^2.  0: still water.
+    # turns are as wide as the boat holds in it at its speed, yaw rate and radius
+    # (lake_coverage.boat_model).  0: still water.
     current_mps: 0.0
     # Angle of the lanes from the map x axis, degrees (0: along x, 90: along y); .nan: auto, the
     # angle of the least estimated mission time (lake_coverage.lanes.choose_angle).

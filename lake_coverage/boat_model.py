@@ -14,15 +14,21 @@ same formula with ``L = 0``.  A straight run of length L takes L / speed_mps.
 
 In a steady current of speed ``c`` a turn of radius ``R`` over the ground asks more of the boat
 than in still water.  Through the water the boat moves at ``u = g t - c`` (``g`` its speed over
-the ground along the path's tangent ``t``); where it runs downstream ``u = g - c`` and its
-heading turns at ``g**2 / (R (g - c))``, so its turning radius through the water is
-``R (g - c)**2 / g**2``.
-At the fastest it can go there, ``g = v + c``, that is at least its own radius ``r`` when
+the ground along the path's tangent ``t``); where it runs downstream its speed through the
+water is ``s = g - c`` and its heading turns at ``(s + c)**2 / (R s)``.  The boat holds the
+turn when that is at most its yaw rate ``w`` and its turning radius through the water,
+``R s**2 / (s + c)**2``, is at least its own radius ``r``:
 
-    R >= r (1 + c / v)**2,
+    R >= (s + c)**2 / (s min(w, s / r)).
 
-the path's turning radius (``BoatModel.path_turn_radius_m``).  A boat that slowed down would
-need a wider turn still.  The estimated time is that of still water.
+Over ``s`` from 0 to the cruise speed ``v`` the right side is least at
+``s = min(v, max(w r, c))``, and that least ``R`` is the path's turning radius
+(``BoatModel.path_turn_radius_m``).  Where ``w r >= v`` (a boat whose yaw rate lets it turn at
+its radius at cruise speed) it is ``r (1 + c / v)**2``.  A boat slow to turn is not: the
+default boat, 1.5 m/s, 30 deg/s and 1 m, turns at its radius at 0.52 m/s at most, and needs
+2.47 m in 0.3 m/s, not the 1.44 m of that formula; on the demo lake among obstacles such a
+boat was carried 1.77 m outside a loop of 1.47 m with the current behind it.  The estimated
+time is that of still water.
 """
 
 from dataclasses import asdict, dataclass
@@ -100,10 +106,18 @@ class BoatModel:
         """
         Return the tightest radius the path may turn at, m: the turning radius in still water.
 
-        In a current it is ``turn_radius_m * (1 + current_mps / speed_mps) ** 2`` (the module's
-        docstring says why).  Call on a ``resolved`` model.
+        In a current it is the least ``R = (s + c)**2 / (s min(w, s / r))`` over the speeds
+        ``s`` through the water up to cruise speed, at ``s = min(v, max(w r, c))`` (the
+        module's docstring says why); where ``w r >= v`` that is ``r (1 + c / v)**2``.  A boat
+        that pivots (radius 0) turns on the spot, in a current too.  Call on a ``resolved``
+        model.
         """
-        return self.turn_radius_m * (1.0 + self.current_mps / self.speed_mps) ** 2
+        radius, current, speed = self.turn_radius_m, self.current_mps, self.speed_mps
+        if radius <= 0 or current <= 0:
+            return radius
+        yaw_rate = self.yaw_rate_rps
+        water = min(speed, max(yaw_rate * radius, current))
+        return (water + current) ** 2 / (water * min(yaw_rate, water / radius))
 
     @property
     def yaw_rate_rps(self):
@@ -174,8 +188,8 @@ def path_turn_radius_in_m(model, current_mps):
     """
     Return the tightest turn (m) the boat of a resolved ``model`` holds in a current, or inf.
 
-    That is ``model``'s radius times ``(1 + current_mps / speed_mps) ** 2`` (the module's
-    docstring); a current as fast as the boat or faster leaves it no turn it holds downstream.
+    That is ``BoatModel.path_turn_radius_m`` in that current (the module's docstring); a
+    current as fast as the boat or faster leaves it no turn it holds downstream.
     """
     if not current_mps < model.speed_mps:
         return math.inf

@@ -670,8 +670,8 @@ def command_bench(arguments):
             f'## The sailed path of {ours}\n\nThe boat model: {model.speed_mps:g} m/s, '
             f'turning radius {_radius(model.turn_radius_m)}, yaw rate {model.yaw_rate_dps:g} '
             'deg/s'
-            + (f', paths held in a current of up to {model.current_mps:g} m/s (turns of at '
-               f'least the radius x {(1 + model.current_mps / model.speed_mps) ** 2:.4g})'
+            + (f', paths held in a current of up to {model.current_mps:g} m/s (turns as '
+               'wide as the boat holds in it, `BoatModel.path_turn_radius_m`)'
                if model.current_mps else '')
             + (', with the shore pass (--shore-pass: right round every shore, where the '
                'route first meets it)' if arguments.shore_pass else '')
@@ -852,8 +852,9 @@ def build_parser():
     plan.add_argument('--current', nargs=2, type=float, default=(0.0, 0.0),
                       metavar=('CX', 'CY'),
                       help='steady water current over the ground, m/s: the path turns wide '
-                           'enough for the boat to hold it in that current (radius x (1 + '
-                           'current / speed)^2), and --steer sails in it')
+                           'enough for the boat to hold it in that current at its speed, yaw '
+                           'rate and radius (BoatModel.path_turn_radius_m), and --steer sails '
+                           'in it')
     add_max_map_cells_argument(plan)
     plan.add_argument('--json', type=Path, metavar='OUT.json',
                       help='write planner, start, route cells and metrics as JSON')
@@ -991,8 +992,9 @@ def build_parser():
     add_boat_model_arguments(bench)
     bench.add_argument('--current-speed', type=float, metavar='M/S',
                        help='strongest steady current, m/s, the sailed paths must be held in: '
-                            'their turns are at least the radius x (1 + current / speed)^2, as '
-                            "the planner node's current_mps (default 0; not with --obstacles)")
+                            'their turns are as wide as the boat holds in it '
+                            "(BoatModel.path_turn_radius_m), as the planner node's current_mps "
+                            '(default 0; not with --obstacles)')
     bench.add_argument('--markdown', type=Path, metavar='OUT.md',
                        help='also write the tables to this file')
     bench.add_argument('--png-dir', type=Path, metavar='DIR',

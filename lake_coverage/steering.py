@@ -65,6 +65,8 @@ STALL_S = 60.0
 JOIN_ALONG_RADII = 4.0
 #: ... this many of them at most.
 JOIN_TRIES = 16
+#: How many ground speeds, from cruise speed down, a curve's speed in a current is chosen from.
+CURVE_SPEED_TRIES = 24
 
 
 class SteeringBoat(VisitCounts):
@@ -122,6 +124,7 @@ class SteeringBoat(VisitCounts):
         #: start), and the boat time it got there.
         self._headway = (0.0, 0.0)
         self._piece_starts = np.zeros(1)
+        self._piece_speeds = np.zeros(0)
         #: Boat time handed to ``advance`` and not yet sailed: less than one step.
         self._owed_s = 0.0
 
@@ -170,6 +173,7 @@ class SteeringBoat(VisitCounts):
         self.speed = 0.0
         self._piece = 0
         self._piece_starts = np.concatenate([[0.0], np.cumsum(self._lengths)])
+        self._piece_speeds = self._curve_speeds()
         self._headway = (0.0, self.time_s)
         self._recovering = None
         self._clear_for_m = 0.0
@@ -747,11 +751,64 @@ class SteeringBoat(VisitCounts):
             length = self._lengths[index]
             if length < 1e-9 or ahead > reach:
                 break
-            turn = abs(wrap_angle(self._yaws[index + 1] - self._yaws[index]))
-            if turn > 1e-9:
-                speed = min(speed, self.model.yaw_rate_rps * length / turn)
+            speed = min(speed, self._piece_speeds[index])
             ahead += length
         return speed
+
+    def _curve_speeds(self):
+        """
+        Return the fastest ground speed, m/s, at which the boat's heading turns as each piece's.
+
+        In still water the heading is the path's, and turns at most at the yaw rate: the
+        speed is the yaw rate times the piece's length over its turn (infinite on a piece
+        that does not turn).  In a current the heading is the crab heading into it, which
+        turns faster than the path where the current comes from behind; and a boat slow
+        through the water turns no tighter than its radius there.  So on each turning piece
+        the speed is the fastest of ``CURVE_SPEED_TRIES`` ground speeds, from cruise speed
+        down, at which the crab headings at the piece's two ends differ by no more than the
+        boat can turn while it sails the piece, or the one that comes nearest.  None is so
+        slow that the boat goes through the water along its course slower than it must to
+        turn at its radius (slower, it crabs ever more sideways and steers ever less).
+        """
+        lengths, yaws, model = self._lengths, self._yaws, self.model
+        turns = np.abs(wrap_angle(yaws[1:] - yaws[:-1]))
+        turning = (turns > 1e-9) & (lengths >= 1e-9)
+        speeds = np.full(len(lengths), math.inf)
+        speeds[turning] = model.yaw_rate_rps * lengths[turning] / turns[turning]
+        if self.current == (0.0, 0.0) or not turning.any():
+            return speeds
+        length = lengths[turning]
+        # Rows: the piece's two ends; columns: the turning pieces.
+        ends = np.stack([yaws[:-1][turning], yaws[1:][turning]])
+        ux, uy = np.cos(ends), np.sin(ends)
+        cx, cy = self.current
+        drift = math.hypot(cx, cy)
+        along = ux * cx + uy * cy
+        fastest = along + np.sqrt(np.maximum(
+            model.speed_mps ** 2 - drift * drift + along * along, 0.0))
+
+        def shortfall(ground_speed):
+            # How many times over the turn the crab heading needs is what the boat can turn.
+            ground = np.minimum(ground_speed, fastest)
+            wx, wy = ground * ux - cx, ground * uy - cy
+            needed = np.abs(wrap_angle(np.arctan2(wy[1], wx[1]) - np.arctan2(wy[0], wx[0])))
+            rate = np.full(len(length), model.yaw_rate_rps)
+            if model.turn_radius_m > 0:
+                rate = np.minimum(rate, np.hypot(wx, wy).min(axis=0) / model.turn_radius_m)
+            possible = rate * length / np.maximum(ground.mean(axis=0), 1e-9)
+            return needed / np.maximum(possible, 1e-12)
+
+        turning_water = min(model.speed_mps, model.yaw_rate_rps * model.turn_radius_m)
+        slowest = np.clip(along.max(axis=0) + turning_water, 0.1 * model.speed_mps,
+                          model.speed_mps)
+        tries = np.linspace(0.0, 1.0, CURVE_SPEED_TRIES)[:, None]
+        candidates = model.speed_mps - tries * (model.speed_mps - slowest)[None, :]
+        shortfalls = np.array([shortfall(candidate) for candidate in candidates])
+        held = shortfalls <= 1.0
+        chosen = np.where(held.any(axis=0), held.argmax(axis=0), shortfalls.argmin(axis=0))
+        speeds[turning] = np.minimum(speeds[turning],
+                                     candidates[chosen, np.arange(len(length))])
+        return speeds
 
     def _distance_to_stop(self):
         """Return the distance along the path to the next pivot or the end, if near."""

@@ -212,8 +212,8 @@ def test_bench_current_speed_widens_the_sailed_turns_as_the_planner_node_does():
         row, = (line for line in completed.stdout.splitlines()
                 if line.startswith(f'| pond-50 | {DEFAULT_PLANNER} | ') and line.count('|') > 20)
         figures[current] = (completed.stdout, row.split(' | ')[2])
-    assert 'paths held in a current of up to 0.3 m/s (turns of at least the radius x 1.44)' in \
-        figures['0.3'][0]
+    assert 'paths held in a current of up to 0.3 m/s (turns as wide as the boat holds in it, ' \
+        '`BoatModel.path_turn_radius_m`)' in figures['0.3'][0]
     assert 'held in a current' not in figures['0'][0]
     # The time column is that of the path planned for the current, and of none without it.
     lake_map = dict(benchmark.suite())['pond-50']()

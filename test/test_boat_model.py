@@ -67,6 +67,18 @@ def test_in_a_current_the_path_turns_wider_by_the_square_of_one_plus_current_ove
     assert BoatModel(2.0, 0.0, 30.0, 1.0).resolved(6.0).path_turn_radius_m == 0.0
 
 
+def test_a_boat_slow_to_turn_turns_wider_still_in_a_current():
+    # 1 m at 30 deg/s (pi / 6 rad/s) turns at its radius at pi / 6 m/s at most, under its
+    # 1.5 m/s: the turn is widest downstream at that speed, 1 x (1 + 0.3 / (pi / 6))^2 m.
+    assert BoatModel(1.5, 1.0, 30.0, 0.3).resolved(2.0).path_turn_radius_m == \
+        pytest.approx((1.0 + 0.3 * 6.0 / math.pi) ** 2)
+    assert (1.0 + 0.3 * 6.0 / math.pi) ** 2 == pytest.approx(2.4742, abs=1e-4)
+    # 0.5 m turns at its radius at pi / 12 m/s, slower than the 0.3 m/s current: it turns
+    # at its yaw rate, least wide through the water at the current's speed, 4 x 0.3 / (pi / 6).
+    assert BoatModel(1.5, 0.5, 30.0, 0.3).resolved(1.0).path_turn_radius_m == \
+        pytest.approx(4.0 * 0.3 * 6.0 / math.pi)
+
+
 def test_the_turning_radius_defaults_to_half_the_tool_width():
     assert BoatModel().resolved(3.0) == BoatModel(1.5, 1.5, 30.0)
     assert BoatModel(turn_radius_m=0).resolved(3.0).turn_radius_m == 0.0

@@ -285,21 +285,31 @@ def u_turn(radius, x0=10.0, x1=50.0, y0=20.0, pieces=64):
     return np.vstack([[[x0, y0, 0.0]], arc, [[x0, y0 + 2 * radius, math.pi]]])
 
 
-def test_a_turn_planned_for_the_current_is_held_and_one_at_the_bare_radius_is_not():
-    model = BoatModel(1.5, 6.0, 30.0, 0.3).resolved(6.0)
-    worst = {}
-    for radius in (6.0, model.path_turn_radius_m):
-        errors = []
-        for current in ((0.3, 0.0), (0.0, 0.3), (-0.3, 0.0), (0.0, -0.3)):
-            boat = boat_on(open_lake(100, 60), model, tool=6.0, hull=4.0, current=current)
-            boat.start_path(u_turn(radius))
-            assert boat.advance(1000.0) and boat.stopped is None
-            errors.append(boat.max_cross_track_m)
-        worst[radius] = max(errors)
-    # Over the ground a half circle of the boat's own 6 m needs it to turn tighter than 6 m
-    # through the water where it runs downstream, so it runs wide; 8.64 m does not.
-    assert worst[6.0] > 3.0
-    assert worst[model.path_turn_radius_m] < 0.5
+def worst_u_turn_error(model, radius, tool, hull):
+    """Return the largest cross-track error of ``u_turn(radius)`` in 0.3 m/s from 4 sides."""
+    errors = []
+    for current in ((0.3, 0.0), (0.0, 0.3), (-0.3, 0.0), (0.0, -0.3)):
+        boat = boat_on(open_lake(100, 60), model, tool=tool, hull=hull, current=current)
+        boat.start_path(u_turn(radius))
+        assert boat.advance(1000.0) and boat.stopped is None
+        errors.append(boat.max_cross_track_m)
+    return max(errors)
+
+
+# A 6 m boat at 30 deg/s turns at its radius at cruise speed: over the ground a half circle of
+# its own 6 m needs it to turn tighter than 6 m through the water where it runs downstream, so
+# it runs wide, and 6 x (1 + 0.3 / 1.5)^2 = 8.64 m does not.  The default boat on 2 m cells (1
+# m) turns at its radius at 0.52 m/s at most: at 1 x (1 + 0.3 / 1.5)^2 = 1.44 m it was carried
+# 1.975 m outside the half circle with the current behind it.  Its path turns at 2.47 m, and on
+# each piece it goes no faster than its crab heading can turn as the piece does; sailed at the
+# still-water curve speeds, 2.47 m was 1.529 m off.
+@pytest.mark.parametrize('radius_m, tool_m, hull_m, tighter_m, wide_by_m, held_within_m', [
+    (6.0, 6.0, 4.0, 6.0, 3.0, 0.5), (1.0, 2.0, 2.0, 1.44, 1.9, 0.1)])
+def test_a_turn_planned_for_the_current_is_held_and_a_tighter_one_is_not(
+        radius_m, tool_m, hull_m, tighter_m, wide_by_m, held_within_m):
+    model = BoatModel(1.5, radius_m, 30.0, 0.3).resolved(tool_m)
+    assert worst_u_turn_error(model, tighter_m, tool_m, hull_m) > wide_by_m
+    assert worst_u_turn_error(model, model.path_turn_radius_m, tool_m, hull_m) < held_within_m
 
 
 def test_turns_too_tight_for_the_boat_in_its_current_are_named_with_both_radii():

@@ -150,8 +150,8 @@ class Planner(LakeCoverageNode):
                 FloatingPointRange(from_value=0.1, to_value=3600.0)]))
         self.declare_parameter('current_mps', 0.0, describe(
             'the strongest steady current the sailed path must be held in, m/s, below '
-            'speed_mps: its turns are no tighter than turn_radius_m * (1 + current_mps / '
-            'speed_mps)^2; 0: still water', floating_point_range=[
+            'speed_mps: its turns are as wide as the boat holds in it at its speed, yaw rate '
+            'and radius (lake_coverage.boat_model); 0: still water', floating_point_range=[
                 FloatingPointRange(from_value=0.0, to_value=1000.0)]))
         self.declare_parameter('lane_angle_deg', math.nan, describe(
             'angle of the lanes from the map x axis, degrees (0 and 90: along x and y); NaN: '
