@@ -139,18 +139,26 @@ class GraphParameters:
                 if clients[name].services_are_ready()]
 
     def _by_node(self, names, verb):
-        """Group ``/NODE.PARAMETER`` names by node; log the ones no node here has."""
-        grouped = {}
+        """
+        Group ``/NODE.PARAMETER`` names by node; log the ones no node here has.
+
+        Each node's services are waited for once, however many of its names are asked.
+        """
+        asked = {}
         for full_name in names:
             node_name, dot, name = full_name.partition('.')
+            asked.setdefault(node_name if dot else None, []).append((full_name, name))
+        grouped = {}
+        for node_name, pairs in asked.items():
             client = self.clients.get(node_name)
-            if not dot or client is None or \
-                    not client.wait_for_services(timeout_sec=PARAMETER_ANSWER_S):
-                self.node.get_logger().warning(
-                    f'Foxglove asked to {verb} {full_name!r}: no node {node_name!r} answers '
-                    'parameter requests (a name is /NODE.PARAMETER)')
+            if client is not None and client.wait_for_services(timeout_sec=PARAMETER_ANSWER_S):
+                grouped[node_name] = [name for _, name in pairs]
                 continue
-            grouped.setdefault(node_name, []).append(name)
+            for full_name, _ in pairs:
+                self.node.get_logger().warning(
+                    f'Foxglove asked to {verb} {full_name!r}: no node '
+                    f'{full_name.partition(".")[0]!r} answers parameter requests (a name is '
+                    '/NODE.PARAMETER)')
         return grouped
 
     def _values(self, node_name, client, names):

@@ -316,20 +316,19 @@ def command_param_list(graph, arguments):
     With no node named, every visible node's, each under its name and a colon, as ros2cli
     does; a node that does not answer is named on stderr, and the exit status is then 1.
     """
-    if arguments.node_name is not None:
-        node_names = [arguments.node_name]
-    else:
-        node_names = _node_names(graph, arguments.spin_time)
+    every_node = arguments.node_name is None
+    node_names = _node_names(graph, arguments.spin_time) if every_node else \
+        [arguments.node_name]
     status = 0
     for node_name in node_names:
         response = _ask(graph, node_name, lambda client: client.list_parameters(),
                         f'Listing parameters of {node_name} failed',
-                        not_found=f'Node not found: {node_name}'
-                        if arguments.node_name is None else 'Node not found')
+                        not_found=f'Node not found: {node_name}' if every_node
+                        else 'Node not found')
         if response is None:
             status = 1
             continue
-        if arguments.node_name is None:
+        if every_node:
             print(f'{node_name}:')
         for name in sorted(response.result.names):
             print(f'  {name}')
