@@ -1,5 +1,6 @@
 """``make demo`` as a user runs it, and its recording read back by mcap-ros2-support."""
 
+import importlib.util
 import math
 import os
 from pathlib import Path
@@ -31,8 +32,9 @@ def lake_map_of(grid):
 
 def test_the_demo_covers_the_lake_records_the_run_and_replays_its_picture(tmp_path):
     domain_id, domain_lock = claim_domain_id()
+    # The boat sails the path in 5 s of wall clock, not the 20 s a user watches.
     environment = dict(os.environ, OUT=str(tmp_path), FOXGLOVE_PORT='0',
-                       DEMO_ROS_DOMAIN_ID=str(domain_id),
+                       DEMO_ROS_DOMAIN_ID=str(domain_id), DEMO_SAIL_SECONDS='5',
                        ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', PYTHONUNBUFFERED='1')
     with domain_lock:
         demo = subprocess.run([sys.executable, str(REPOSITORY / 'tools' / 'demo.py')],
@@ -80,3 +82,29 @@ def test_the_demo_covers_the_lake_records_the_run_and_replays_its_picture(tmp_pa
     assert replay.returncode == 0, replay.stderr
     live = np.asarray(Image.open(tmp_path / 'demo_lake_sailed.png'))
     assert np.array_equal(np.asarray(Image.open(replayed)), live)
+
+
+def demo_module():
+    """Return tools/demo.py as a module (it starts nothing on import)."""
+    spec = importlib.util.spec_from_file_location('demo', REPOSITORY / 'tools' / 'demo.py')
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.parametrize('text, seconds', [(None, 20.0), ('', 20.0), ('5', 5.0), ('0.5', 0.5)])
+def test_the_sail_time_is_20_s_unless_set(monkeypatch, text, seconds):
+    if text is None:
+        monkeypatch.delenv('DEMO_SAIL_SECONDS', raising=False)
+    else:
+        monkeypatch.setenv('DEMO_SAIL_SECONDS', text)
+    assert demo_module().sail_seconds() == seconds
+
+
+@pytest.mark.parametrize('text', ['soon', '0', '-3', 'inf', 'nan'])
+def test_a_bad_sail_time_is_one_line_that_says_what_was_wrong(monkeypatch, text):
+    monkeypatch.setenv('DEMO_SAIL_SECONDS', text)
+    with pytest.raises(SystemExit) as stopped:
+        demo_module().sail_seconds()
+    assert str(stopped.value) == (f'demo: DEMO_SAIL_SECONDS is {text!r}; it must be a positive '
+                                  'number of seconds')

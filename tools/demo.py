@@ -9,7 +9,8 @@ a random ROS_DOMAIN_ID, printed first, so that other terminals can watch with th
 
 out/demo_bag is the demo's own output, like its pictures: a previous demo's is removed first.
 FOXGLOVE_PORT sets the live view's port (8765 by default; 0: any free port), DEMO_ROS_DOMAIN_ID
-the domain.
+the domain, DEMO_SAIL_SECONDS the wall-clock seconds the boat takes to sail the path (20 by
+default; the tests take 5).
 """
 
 import math
@@ -36,7 +37,19 @@ REPOSITORY = Path(__file__).resolve().parents[1]
 OUT = Path(os.environ.get('OUT', REPOSITORY / 'out'))
 ROS2 = shutil.which('ros2') or str(Path(sys.executable).parent / 'ros2')
 BOAT_SPEED_MPS = 1.5
-SAIL_SECONDS = 20.0
+
+
+def sail_seconds():
+    """Return DEMO_SAIL_SECONDS (20 when unset), or exit with what was wrong with it."""
+    text = os.environ.get('DEMO_SAIL_SECONDS') or '20'
+    try:
+        seconds = float(text)
+    except ValueError:
+        seconds = math.nan
+    if not 0.0 < seconds < math.inf:
+        raise SystemExit(f'demo: DEMO_SAIL_SECONDS is {text!r}; it must be a positive number '
+                         'of seconds')
+    return seconds
 
 
 def start(executable, log_name, *ros_arguments):
@@ -66,6 +79,7 @@ def wait_for(node, condition, timeout, what):
 
 def main():
     """Run the demo; exit status 0 when the boat covered the lake and every node stopped."""
+    sail_s = sail_seconds()
     OUT.mkdir(parents=True, exist_ok=True)
     # A domain of its own, so that other ROS graphs on the machine neither hear nor disturb it;
     # DEMO_ROS_DOMAIN_ID chooses it (the tests give it one of theirs).
@@ -108,7 +122,7 @@ def main():
         print('planner: ' + re.findall(r'planned .*', planned)[-1])
         points = path_to_points(path)
         length = float(np.hypot(*np.diff(points, axis=0).T).sum())
-        time_scale = max(1.0, length / (BOAT_SPEED_MPS * SAIL_SECONDS))
+        time_scale = max(1.0, length / (BOAT_SPEED_MPS * sail_s))
         processes['boat'] = start('boat', 'demo_boat.log', '-p', f'speed_mps:={BOAT_SPEED_MPS}',
                                   '-p', f'time_scale:={time_scale:.1f}',
                                   '-p', f'record_path:={bag}')
@@ -128,8 +142,10 @@ def main():
                 print(f'  [{bar:<40}] {value:6.1%} covered, repetition '
                       f'{(rate.data if rate else 0.0):5.1%}, {time.monotonic() - began:4.1f} s',
                       flush=True)
-            if time.monotonic() - began > 120:
-                raise SystemExit('demo: the boat did not finish within 120 s')
+            # The sail takes sail_s of wall clock at the time scale chosen; the rest is slack
+            # for a loaded machine.
+            if time.monotonic() - began > sail_s + 100.0:
+                raise SystemExit(f'demo: the boat did not finish within {sail_s + 100.0:.0f} s')
         print('boat: ' + re.findall(r'path done: .*', (OUT / 'demo_boat.log').read_text())[-1])
         # The boat publishes its final visit counts before it logs "path done", but the grid
         # may still be on its way when the small progress message has come: once a picture
