@@ -4,8 +4,11 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 OUT ?= out
-# pytest-xdist worker processes for `make test` and `make check`: one per core by default.
-JOBS ?= auto
+# pytest-xdist worker processes for `make test` and `make check`: one more than the cores. The
+# node tests spend part of their time waiting on the processes they start (with one worker per
+# core, a fresh clone's pytest used 826 CPU-seconds in 500 s on 2 cores); a third worker fills
+# that: 431 s (one run each).
+JOBS ?= $(shell cores=$$(nproc 2>/dev/null || echo 1); echo $$((cores + 1)))
 
 .PHONY: venv bytecode demo geo-demo geo-bench sail-bench paper bench figures test check clean
 
