@@ -237,13 +237,17 @@ def check_sail(lake, truth, result):
         float(np.hypot(*np.diff(result.track[:, :2], axis=0).T).sum()), abs=1e-6)
 
 
-@settings(max_examples=example_count(12), deadline=None,
-          suppress_health_check=[HealthCheck.too_slow])
-@given(lakes(st.integers(16, 36)), st.integers(0, 12), st.floats(1.5, 6.0),
-       st.sampled_from([3.0, 6.0, 12.0]), st.sampled_from([360.0, 120.0]))
-def test_a_sail_never_enters_the_truths_land_and_covers_all_it_can_reach(
-        lake, count, size, sensor_range, fov):
-    width, height, seed = lake
+#: The random sails' lakes, cells a side; their obstacles (count, size in cells), sensor
+#: ranges (m), fields of view (degrees) and examples.  With lakes of up to 36 cells a side a
+#: sail among 12 obstacles of 6 cells with a 3 m sensor took up to 10.9 s (53 replans; 4.0 s
+#: on 28 x 28), and one run of this test 54 s.  ``tools/test_budget.py --sails`` bounds it now
+#: at 58 s of CPU: 4.9 s for the worst of its sails, with their checks, times 12.
+SAIL_SIDES, SAIL_OBSTACLES, SAIL_SIZES = (16, 28), (0, 12), (1.5, 6.0)
+SAIL_SENSOR_RANGES, SAIL_FIELDS_OF_VIEW, SAIL_EXAMPLES = (3.0, 6.0, 12.0), (360.0, 120.0), 12
+
+
+def check_random_sail(width, height, seed, count, size, sensor_range, fov):
+    """Sail a random lake among random obstacles, and check it (or its one refusal)."""
     lake_map = generate_lake(width, height, seed)
     truth, _ = add_obstacles(lake_map, count, size, seed)
     try:
@@ -254,6 +258,15 @@ def test_a_sail_never_enters_the_truths_land_and_covers_all_it_can_reach(
         assert 'in the truth map: the boat cannot set off there' in str(error)
         return
     check_sail(lake_map, truth, result)
+
+
+@settings(max_examples=example_count(SAIL_EXAMPLES), deadline=None,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(lakes(st.integers(*SAIL_SIDES)), st.integers(*SAIL_OBSTACLES), st.floats(*SAIL_SIZES),
+       st.sampled_from(SAIL_SENSOR_RANGES), st.sampled_from(SAIL_FIELDS_OF_VIEW))
+def test_a_sail_never_enters_the_truths_land_and_covers_all_it_can_reach(
+        lake, count, size, sensor_range, fov):
+    check_random_sail(*lake, count, size, sensor_range, fov)
 
 
 def test_a_corridor_sealed_by_an_obstacle_is_reported_and_the_rest_covered():
