@@ -25,6 +25,36 @@ RETRACE_CELLS = math.sqrt(0.5)
 RETRACE_SPACING_CELLS = 0.25
 
 
+def retracing_start(points, way, reach_m, spacing_m, within_m):
+    """
+    Return the start of the polyline ``points`` that retraces the polyline ``way``.
+
+    ``points`` is sampled every ``spacing_m`` from its first point, and at ``reach_m`` (or its
+    end, if nearer); the samples up to the first one further than ``within_m`` from ``way``
+    are returned: (K x 2 points, the K indices of the pieces of ``points`` they lie on, the K
+    metres along ``points``).  K is 0 when ``points`` starts off the way, or has no length.
+    Any one frame, metres.
+    """
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    way = np.asarray(way, dtype=np.float64).reshape(-1, 2)
+    empty = np.zeros((0, 2)), np.zeros(0, dtype=np.int64), np.zeros(0)
+    if len(points) < 2 or len(way) < 2:
+        return empty
+    lengths = np.hypot(*np.diff(points, axis=0).T)
+    begins = np.concatenate([[0.0], np.cumsum(lengths)])
+    reach = min(reach_m, begins[-1])
+    along = np.append(np.arange(0.0, reach, spacing_m), reach)
+    pieces = np.clip(np.searchsorted(begins, along, side='right') - 1, 0, len(lengths) - 1)
+    fraction = np.divide(along - begins[pieces], lengths[pieces], out=np.zeros(len(along)),
+                         where=lengths[pieces] > 0)
+    samples = points[pieces] + fraction[:, None] * (points[pieces + 1] - points[pieces])
+    off_way = np.array([feet_on_segments(sample, way[:-1], way[1:])[1].min()
+                        for sample in samples])
+    departs = np.flatnonzero(off_way > within_m)
+    retracing = departs[0] if len(departs) else len(samples)
+    return samples[:retracing], pieces[:retracing], along[:retracing]
+
+
 def first_land_along(points, lake_map):
     """
     Return how far along a polyline (N x 2 map metres) it first is in land of ``lake_map``.
@@ -149,6 +179,9 @@ class BoatSimulation(VisitCounts):
         self.jump_m = 0.0
         #: How far along its newest path it joined it, metres (0: at its first point).
         self.joined_along_m = 0.0
+        #: Whether it joined its newest path behind the boat, on the way it came
+        #: (``_join_behind``); the sliding boat joins a path further along it only there.
+        self.joined_behind = False
 
     def start_path(self, points, join_within_m=0.0, land_map=None):
         """
@@ -163,8 +196,11 @@ class BoatSimulation(VisitCounts):
         A path that starts further away, but within ``join_within_m`` of the way the boat came
         on its current path, began where the boat was: a rest planned while it sailed on.  The
         boat joins it where it passes nearest (``_join_behind``), and ``joined_along_m`` says
-        how far along it that is (0 otherwise).  Otherwise it is put on the first point, and
-        ``jump_m`` says how far that was.
+        how far along it that is (0 otherwise); where the path leaves the boat's way behind it
+        (a rest planned anew from where the boat was), the boat sails back to its first point
+        (straight, or else back along its way), on the same conditions as a leg to a path near
+        it.  ``joined_behind`` says it joined either way.  Otherwise it is put on the first
+        point, and ``jump_m`` says how far that was.
 
         :raises ValueError: when the path is empty, not finite, or leaves the map or its water.
         """
@@ -173,71 +209,65 @@ class BoatSimulation(VisitCounts):
         gap = 0.0
         if here is not None and len(points) and np.isfinite(points[0]).all():
             gap = math.hypot(points[0, 0] - here[0], points[0, 1] - here[1])
-            joined = (np.array([here[:2], points[0]]), 1, 0.0) if gap <= join_within_m else \
+            legs = [(np.array([here[:2], points[0]]), 1, 0.0)] if gap <= join_within_m else \
                 self._join_behind(points, join_within_m)
-            if gap > 0.0 and joined is not None:
-                leg, after, along_m = joined
+            for leg, after, along_m in legs if gap > 0.0 else ():
                 if land_map is None or len(leg) == 1 or math.isinf(
                         first_land_along(leg, land_map)):
                     try:
                         self._start(np.vstack([leg, points[after:]]))
                         self._given = points
                         self.jump_m, self.joined_along_m = 0.0, along_m
+                        self.joined_behind = gap > join_within_m
                         return
                     except ValueError:
-                        pass  # The leg crosses land: the path starts at its first point.
+                        pass  # The leg crosses land: the next, or the path's first point.
         self._start(points)
         self._given = points
-        self.jump_m, self.joined_along_m = gap, 0.0
+        self.jump_m, self.joined_along_m, self.joined_behind = gap, 0.0, False
 
     def _join_behind(self, points, join_within_m):
         """
-        Return (leg from the boat, index of the next point, metres along), or None.
+        Return the ways to join ``points`` behind the boat: [(leg, index of the next, along)].
 
         When ``points`` starts within ``join_within_m`` of the way the boat came on its current
         path, d metres back, it may retrace that way: a rest planned from where the boat was.
         The boat joins it at the point of that retracing start (within ``RETRACE_CELLS`` of
         its way, and of the path's first d + ``join_within_m`` metres) nearest the boat, when
         that point is within ``join_within_m``; it leaves out the path before, which it sailed.
+        Otherwise (a rest planned anew from where the boat was leaves its way at once) the boat
+        sails back to the path's first point (metres along: 0): by a straight leg, or else back
+        along the way it came and from there to the point.  The list is empty when the path
+        does not start near the boat's way.
         """
         index = int(np.searchsorted(self._cumulative, self._along, side='right'))
         sailed = np.vstack([self._points[:index], self.pose()[:2]])
         if len(sailed) < 2 or len(points) < 2:
-            return None
+            return []
         feet, distances = feet_on_segments(points[0], sailed[:-1], sailed[1:])
         near = np.flatnonzero(distances <= join_within_m)
         if len(near) == 0:
-            return None
+            return []
         last = int(near[-1])
         behind_m = self._along - self._cumulative[last] - math.hypot(*(feet[last] - sailed[last]))
-        # The way back from the boat to there (two points at least), and points along the
-        # path's start to compare with it.
-        way = sailed[last:]
-        lengths = np.hypot(*np.diff(points, axis=0).T)
-        begins = np.concatenate([[0.0], np.cumsum(lengths)])
-        reach = min(behind_m + join_within_m, begins[-1])
-        spacing = RETRACE_SPACING_CELLS * self.lake_map.resolution
-        along = np.append(np.arange(0.0, reach, spacing), reach)
-        piece = np.clip(np.searchsorted(begins, along, side='right') - 1, 0, len(lengths) - 1)
-        fraction = np.divide(along - begins[piece], lengths[piece], out=np.zeros(len(along)),
-                             where=lengths[piece] > 0)
-        samples = points[piece] + fraction[:, None] * (points[piece + 1] - points[piece])
-        off_way = np.array([feet_on_segments(sample, way[:-1], way[1:])[1].min()
-                            for sample in samples])
-        departs = np.flatnonzero(off_way > RETRACE_CELLS * self.lake_map.resolution)
-        retracing = departs[0] if len(departs) else len(samples)
-        if retracing == 0:
-            return None
+        # The way back from the boat to there (two points at least).
+        samples, pieces, along = retracing_start(
+            points, sailed[last:], behind_m + join_within_m,
+            RETRACE_SPACING_CELLS * self.lake_map.resolution,
+            RETRACE_CELLS * self.lake_map.resolution)
         here = sailed[-1]
-        gaps = np.hypot(*(samples[:retracing] - here).T)
-        best = int(np.argmin(gaps))
-        if gaps[best] > join_within_m:
-            return None
-        foot, after = samples[best], int(piece[best]) + 1
+        gaps = np.hypot(*(samples - here).T)
+        best = int(np.argmin(gaps)) if len(samples) else None
+        if best is None or gaps[best] > join_within_m:
+            # It began on the way the boat came, and leaves it behind the boat.
+            back = np.vstack([sailed[:last:-1], feet[last], points[0]])
+            kept = np.concatenate([[True], np.hypot(*np.diff(back, axis=0).T) > 1e-9])
+            return [(np.array([here, points[0]]), 1, 0.0), (back[kept], 1, 0.0)]
+        foot, after = samples[best], int(pieces[best]) + 1
         if math.hypot(*(foot - points[after])) <= 1e-9:
             foot, after = points[after], after + 1
         leg = np.array([here] if gaps[best] <= 1e-9 else [here, foot])
-        return leg, after, float(along[best])
+        return [(leg, after, float(along[best]))]
 
     def _start(self, points):
         if len(points) == 0:

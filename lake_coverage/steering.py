@@ -36,9 +36,11 @@ import math
 from lake_coverage.boat_model import path_turn_radius_in_m, turn_radii_m
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.geometry import (
-    cell_centre, map_point_to_grid, map_to_grid, points_to_cells, wrap_angle)
+    cell_centre, feet_on_segments, map_point_to_grid, map_to_grid, points_to_cells,
+    wrap_angle)
 from lake_coverage.preparation import reachable_from
-from lake_coverage.simulation import VisitCounts
+from lake_coverage.simulation import (
+    RETRACE_CELLS, RETRACE_SPACING_CELLS, retracing_start, VisitCounts)
 import numpy as np
 import shapely
 
@@ -111,6 +113,8 @@ class SteeringBoat(VisitCounts):
         self._given = np.zeros((0, 2))
         self.leg_m = None
         self.jump_m = 0.0
+        self.joined_along_m, self.joined_behind = 0.0, False
+        self._sailing_back = False
         self._pivot_counted = None
         #: Where (x, y, map frame) the boat turned on the spot at a pivot of its paths though
         #: its model cannot pivot (``can_pivot`` false): the path has no other manoeuvre there.
@@ -154,6 +158,7 @@ class SteeringBoat(VisitCounts):
             raise ValueError('the path has poses that are not finite numbers')
         sailed_before = len(self._points) > 0
         was = (self.x, self.y)
+        self._sailing_back = False
         joined = self._join(poses, join_within_m) if sailed_before else None
         if sailed_before and joined is None:
             clearance = self.polyline_clearance_m(poses[:1, :2])
@@ -168,8 +173,10 @@ class SteeringBoat(VisitCounts):
         self.leg_m = None
         #: How far along the path the way meets it, metres (0: on its first pose).
         self.joined_along_m = 0.0
+        #: Whether it joined the path behind the boat, on the way it came (``_join_behind``).
+        self.joined_behind = False
         if joined is not None:
-            way, after, self.joined_along_m = joined
+            way, after, self.joined_along_m, self.joined_behind = joined
             self.leg_m = float(np.hypot(*np.diff(way[:, :2], axis=0).T).sum())
             poses = np.vstack([way, after])
         self._points, self._yaws = poses[:, :2].copy(), poses[:, 2].copy()
@@ -200,20 +207,109 @@ class SteeringBoat(VisitCounts):
 
     def _join(self, poses, join_within_m):
         """
-        Return (way, the path after it, metres along the path), or None to start on its first pose.
+        Return (way, the path after it, metres along, behind), or None: start on the first pose.
 
-        ``way`` (K x 3) runs from the boat onto the path and ends on it.  The first pose must be
-        within ``join_within_m``.  The way goes to it where one is clear (``_way_to``), else to
-        the first of a few points further along the path that one reaches
-        (``_join_points``): the boat then leaves out the path before that point.
+        ``way`` (K x 3) runs from the boat onto the path and ends on it.  When the first pose is
+        within ``join_within_m``, the way goes to it where one is clear (``_way_to``), else to
+        the first of a few points further along the path that one reaches (``_join_points``).
+        Otherwise, or when none is clear, it goes to a point of the path's start that retraces
+        the way the boat came (``_join_behind``), and ``behind`` is true.  The boat leaves out
+        the path before the point it joins at.
         """
-        if math.hypot(poses[0, 0] - self.x, poses[0, 1] - self.y) > join_within_m:
-            return None
-        for pose, after, along in self._join_points(poses, join_within_m):
-            way = self._way_to(pose)
-            if way is not None:
-                return way, poses[after:], along
+        near = math.hypot(poses[0, 0] - self.x, poses[0, 1] - self.y) <= join_within_m
+        ahead = self._join_points(poses, join_within_m) if near else ()
+        for behind, candidates in ((False, ahead),
+                                   (True, self._join_behind(poses, join_within_m))):
+            for pose, after, along in candidates:
+                way = self._way_to(pose)
+                if way is not None:
+                    return way, poses[after:], along, behind
+        way = None if near else self._way_back(poses, join_within_m)
+        if way is not None:
+            self._sailing_back = True
+            return way, poses[1:], 0.0, True
         return None
+
+    def _way_back(self, poses, join_within_m):
+        """
+        Return the poses (K x 3) from the boat back along the way it came to the first pose.
+
+        For a boat that can pivot, when the first pose is within ``join_within_m`` of the way
+        it came on its current path, behind its current piece, and no straight leg reaches it
+        (``_join_behind``): it turns about on the spot, sails its path backwards (its poses in
+        reverse order, each heading turned about) to the point nearest the first pose, and a
+        straight leg from there to it.  None when it cannot pivot, or when that way does not
+        keep its hull off land.
+        """
+        if not self.model.can_pivot or len(self._lengths) == 0:
+            return None
+        index = min(self._piece, len(self._lengths) - 1)
+        came = np.vstack([self._points[:index + 1], self._foot(), (self.x, self.y)])
+        feet, distances = feet_on_segments(poses[0, :2], came[:-1], came[1:])
+        near = np.flatnonzero(distances[:index] <= join_within_m)
+        if len(near) == 0:
+            return None
+        last = int(near[-1])
+        points, yaws = self._points[last + 1:index + 1][::-1], self._yaws[last + 1:index + 1][::-1]
+        gap = points[0] - (self.x, self.y)
+        about = math.atan2(gap[1], gap[0]) if math.hypot(*gap) > 1e-9 else \
+            wrap_angle(yaws[0] + math.pi)
+        start, end = self._points[last + 1], self._points[last]
+        foot = (*feet[last], math.atan2(end[1] - start[1], end[0] - start[0]))
+        leg = poses[0, :2] - feet[last]
+        heading = math.atan2(leg[1], leg[0]) if math.hypot(*leg) > 1e-9 else poses[0, 2]
+        way = np.vstack([[(self.x, self.y, self.yaw), (self.x, self.y, about)],
+                         # Each heading turned about: yaw + pi, in [-pi, pi).
+                         np.column_stack([points, yaws % (2 * math.pi) - math.pi]),
+                         [foot, (*feet[last], heading), (*poses[0, :2], heading), poses[0]]])
+        # Drop poses that repeat the one before: a pivot of no angle would stop the boat.
+        repeats = np.all(np.abs(np.diff(way, axis=0)) <= 1e-9, axis=1)
+        way = way[np.concatenate([[True], ~repeats])]
+        if self.polyline_clearance_m(way[:, :2]) < self.half_hull_m - 1e-9:
+            return None
+        return way
+
+    def _join_behind(self, poses, join_within_m):
+        """
+        Yield (pose, index of the next pose, metres along) of points behind the boat to join at.
+
+        A path whose first pose is within ``join_within_m`` of the way the boat came on its
+        current path (that path's pieces up to the boat's foot on it, then the boat), d metres
+        back, may retrace that way: a rest planned from where the boat was, while it sailed on.
+        The points of its retracing start (within ``RETRACE_CELLS`` of the way, and of its
+        first d + ``join_within_m`` metres) that are within ``join_within_m`` of the boat are
+        yielded, furthest along first and ``JOIN_TRIES`` at most, each with its piece's
+        heading.  The furthest is just ahead of the boat where the path goes on along its way
+        (the boat sails on onto it, where the nearest, just behind, would turn it about), or
+        where the path leaves its way behind the boat.  The boat that joins one leaves out the
+        path before it, which it sailed.  Last, when the first pose is further than
+        ``join_within_m`` from the boat, the first pose itself: the boat sails back there (a
+        rest planned anew from where it was leaves its way at once).
+        """
+        if len(self._lengths) == 0 or len(poses) < 2:
+            return
+        index = min(self._piece, len(self._lengths) - 1)
+        came = np.vstack([self._points[:index + 1], self._foot(), (self.x, self.y)])
+        feet, distances = feet_on_segments(poses[0, :2], came[:-1], came[1:])
+        near = np.flatnonzero(distances <= join_within_m)
+        if len(near) == 0:
+            return
+        last = int(near[-1])
+        behind_m = float(np.hypot(*np.diff(came[last:], axis=0).T).sum()) - \
+            math.hypot(*(feet[last] - came[last]))
+        resolution = self.grid.resolution
+        samples, pieces, along = retracing_start(
+            poses[:, :2], came[last:], behind_m + join_within_m,
+            RETRACE_SPACING_CELLS * resolution, RETRACE_CELLS * resolution)
+        within = np.hypot(samples[:, 0] - self.x, samples[:, 1] - self.y) <= join_within_m
+        for best in np.flatnonzero(within)[::-1][:JOIN_TRIES]:
+            piece = int(pieces[best])
+            start, end = poses[piece, :2], poses[piece + 1, :2]
+            heading = math.atan2(end[1] - start[1], end[0] - start[0]) \
+                if math.hypot(*(end - start)) >= 1e-9 else poses[piece, 2]
+            yield np.array([*samples[best], heading]), piece + 1, float(along[best])
+        if math.hypot(poses[0, 0] - self.x, poses[0, 1] - self.y) > join_within_m:
+            yield poses[0], 1, 0.0
 
     def _join_points(self, poses, join_within_m):
         """
@@ -325,6 +421,11 @@ class SteeringBoat(VisitCounts):
     def leg_curved(self):
         """Tell whether the boat joined its path on a curve (it cannot pivot), not a leg."""
         return not self.model.can_pivot and bool(self.leg_m)
+
+    @property
+    def leg_retraced(self):
+        """Tell whether the boat joined its path by sailing its last one backwards."""
+        return self._sailing_back
 
     def turns_too_tight(self, poses):
         """

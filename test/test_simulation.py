@@ -5,7 +5,7 @@ import math
 from lake_coverage.geometry import cell_centres, line_cells, points_to_cells, travel_headings
 from lake_coverage.maps import lake_map_from_matrix, LakeMap
 from lake_coverage.planning import plan_coverage
-from lake_coverage.simulation import BoatSimulation, first_land_along
+from lake_coverage.simulation import BoatSimulation, first_land_along, retracing_start
 import numpy as np
 import pytest
 
@@ -88,12 +88,17 @@ def test_a_new_path_near_the_boat_is_joined_from_where_the_boat_is():
     boat.advance(100.0, 1.0)
     assert boat.distance_m == pytest.approx(1.25 + math.hypot(0.75, 1.0) + 3.0)
     assert boat.visit_counts[2, 2:].tolist() == [1, 1, 1, 1]
-    # Too far to join, or a leg across land: the path starts at its first point.
-    # It says how far it was put: from (5.5, 2.5) m, the end of the rest, to (0.5, 0.5) m.
+    # Too far to join from (5.5, 2.5) m, the end of the rest, but within 2 m of the way the
+    # boat came on it (its first point, at (1.75, 1.5) m, is 1.6 m away): the boat sails
+    # straight back to its first point, over the water.
     boat.start_path(cell_centres([(0, 0), (2, 0)], lake_map), join_within_m=2.0)
-    assert boat.pose()[:2] == (0.5, 0.5)
-    assert boat.jump_m == math.hypot(5.0, 2.0)
-    boat.advance(1.5, 1.0)  # at (2.0, 0.5) m
+    assert boat.pose()[:2] == (5.5, 2.5)
+    assert (boat.jump_m, boat.joined_along_m, boat.joined_behind) == (0.0, 0.0, True)
+    assert boat.path_points.tolist() == [[5.5, 2.5], [0.5, 0.5], [2.5, 0.5]]
+    boat.advance(math.hypot(5.0, 2.0) + 1.5, 1.0)  # at (2.0, 0.5) m
+    assert boat.pose()[:2] == pytest.approx((2.0, 0.5))
+    # A leg across land: the path starts at its first point, and the boat says how far it was
+    # put.
     boat.start_path(cell_centres([(4, 0), (5, 0)], lake_map), join_within_m=3.0)
     assert boat.pose()[:2] == (4.5, 0.5)
     assert boat.jump_m == 2.5
@@ -136,14 +141,49 @@ def test_a_rest_that_starts_behind_the_boat_is_joined_where_it_passes_nearest():
     assert (boat.jump_m, boat.joined_along_m) == (0.0, 2.0)
     boat.advance(100.0, 1.0)
     assert boat.distance_m == 6.0 + 2.0 + 1.0 + 6.0
-    # Where it leaves is farther than join_within_m: put on the first point, as before.
+    # Where it leaves is farther than join_within_m: the boat sails straight back to the
+    # first point, on its way.
     boat = boat_at_6_5()
     boat.start_path([[2.5, 1.5], [4.5, 1.5], [4.5, 2.5], [10.5, 2.5]], join_within_m=1.9)
-    assert (boat.pose()[:2], boat.jump_m, boat.joined_along_m) == ((2.5, 1.5), 4.0, 0.0)
-    # Not near the way it came: put on the first point.
+    assert (boat.pose()[:2], boat.jump_m, boat.joined_along_m) == ((6.5, 1.5), 0.0, 0.0)
+    assert boat.joined_behind and boat.path_points[:2].tolist() == [[6.5, 1.5], [2.5, 1.5]]
+    # Across land of the real lake, it is put on the first point.
+    truth = LakeMap(lake_map.occupancy.copy(), 1.0)
+    truth.occupancy[1, 5] = 100
     boat = boat_at_6_5()
-    boat.start_path([[2.5, 3.5], [10.5, 3.5]], join_within_m=2.0)
+    boat.start_path([[2.5, 1.5], [4.5, 1.5], [4.5, 2.5], [10.5, 2.5]], join_within_m=1.9,
+                    land_map=truth)
+    assert (boat.pose()[:2], boat.jump_m, boat.joined_behind) == ((2.5, 1.5), 4.0, False)
+    # Where the straight leg back crosses land (the boat came east, then north past a rock at
+    # (5, 2)), it sails back along the way it came.
+    rocky = LakeMap(np.zeros((5, 12), dtype=np.int8), 1.0)
+    rocky.occupancy[2, 5] = 100
+    boat = BoatSimulation(rocky)
+    boat.start_path([[0.5, 1.5], [6.5, 1.5], [6.5, 3.5]])
+    boat.advance(100.0, 1.0)
+    boat.start_path([[4.5, 1.5], [0.5, 1.5]], join_within_m=1.9)
+    assert (boat.pose()[:2], boat.jump_m, boat.joined_behind) == ((6.5, 3.5), 0.0, True)
+    assert boat.path_points.tolist() == [[6.5, 3.5], [6.5, 1.5], [4.5, 1.5], [0.5, 1.5]]
+    boat.advance(100.0, 1.0)
+    assert boat.distance_m == 8.0 + 2.0 + 2.0 + 4.0
+    # Not near the way it came (2 m off it, beyond 1.9 m): put on the first point.
+    boat = boat_at_6_5()
+    boat.start_path([[2.5, 3.5], [10.5, 3.5]], join_within_m=1.9)
     assert (boat.pose()[:2], boat.jump_m) == ((2.5, 3.5), math.hypot(4.0, 2.0))
+
+
+def test_the_start_of_a_path_that_retraces_a_way_is_sampled_up_to_where_it_leaves_it():
+    way = [[0.0, 0.0], [3.0, 0.0]]
+    samples, pieces, along = retracing_start([[0.0, 0.0], [4.0, 0.0], [4.0, 2.0]], way,
+                                             reach_m=10.0, spacing_m=1.0, within_m=0.5)
+    # (4, 0) is 1 m past the way's end: the path leaves the way there.
+    assert samples.tolist() == [[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [3.0, 0.0]]
+    assert (pieces.tolist(), along.tolist()) == ([0, 0, 0, 0], [0.0, 1.0, 2.0, 3.0])
+    # The reach ends the samples, with one at the reach itself.
+    samples, pieces, along = retracing_start([[0.0, 0.0], [4.0, 0.0]], way, 1.5, 1.0, 0.5)
+    assert along.tolist() == [0.0, 1.0, 1.5] and samples[-1].tolist() == [1.5, 0.0]
+    # A path that starts off the way retraces none of it.
+    assert len(retracing_start([[0.0, 1.0], [3.0, 0.0]], way, 10.0, 1.0, 0.5)[0]) == 0
 
 
 @pytest.mark.parametrize('points, message', [

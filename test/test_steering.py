@@ -98,6 +98,85 @@ def test_a_new_path_behind_land_or_too_far_starts_on_its_first_pose():
     assert boat.track[0] == (10.5, 5.5, math.pi) and boat.jump_m == pytest.approx(4.0, abs=1e-3)
 
 
+def test_a_rest_that_starts_behind_the_boat_is_joined_on_the_way_it_came():
+    # At 60 times real time the boat sails metres on while the planner plans the rest from
+    # where it was: the rest's first pose is then behind it, on the way it came.
+    lake = open_lake(12, 4)
+
+    def boat_at_6_5(model=BoatModel(1.5, 0.0, 30.0)):
+        boat = boat_on(lake, model=model)
+        boat.start_path([[0.5, 1.5, 0.0], [10.5, 1.5, 0.0]])
+        while boat.x < 6.45:
+            boat.advance(0.1)
+        assert (boat.x, boat.y, boat.yaw) == pytest.approx((6.5, 1.5, 0.0))
+        return boat
+
+    # The same lane on, from 4 m back: the rest retraces the way up to 0.5 m ahead of the boat
+    # (half a cell's diagonal, at 0.25 m samples), where the boat joins it and sails on.
+    boat = boat_at_6_5()
+    rest = [[2.5, 1.5, 0.0], [10.5, 1.5, 0.0]]
+    boat.start_path(rest, join_within_m=2.0)
+    assert (boat.joined_behind, boat.jump_m) == (True, 0.0)
+    assert (boat.joined_along_m, boat.leg_m) == pytest.approx((4.5, 0.5))
+    assert boat.is_current_path(np.array(rest)[:, :2])
+    assert boat.advance(100.0) and boat.stopped is None
+    assert (boat.x, boat.y) == pytest.approx((10.5, 1.5), abs=1e-3)
+    # It never turned back: 6 m, the 0.5 m leg and the lane's last 3.5 m.
+    assert boat.distance_m == pytest.approx(10.0, abs=1e-3)
+    assert np.abs(np.array(boat.track)[:, 2]).max() < 1e-9
+    # A rest that leaves the way 2 m behind the boat, for the next lane: the boat goes back to
+    # where it leaves, since that lane is not swept.
+    boat = boat_at_6_5()
+    boat.start_path([[2.5, 1.5, 0.0], [4.5, 1.5, 0.0], [4.5, 1.5, math.pi / 2],
+                     [4.5, 2.5, math.pi / 2], [4.5, 2.5, 0.0], [10.5, 2.5, 0.0]], 2.0)
+    assert (boat.joined_behind, boat.jump_m) == (True, 0.0)
+    assert (boat.joined_along_m, boat.leg_m) == pytest.approx((2.0, 2.0))
+    assert boat.advance(1000.0) and boat.stopped is None
+    assert (boat.x, boat.y) == pytest.approx((10.5, 2.5), abs=1e-3)
+    assert boat.distance_m == pytest.approx(6.0 + 2.0 + 1.0 + 6.0, abs=1e-3)
+    # Where it leaves is farther than join_within_m: the boat sails back to the first pose on
+    # a straight leg, its hull clear of land.
+    leaves = [[2.5, 1.5, 0.0], [4.5, 1.5, 0.0], [4.5, 1.5, math.pi / 2], [4.5, 2.5, math.pi / 2]]
+    boat = boat_at_6_5()
+    boat.start_path(leaves, 1.9)
+    assert (boat.joined_behind, boat.joined_along_m, boat.jump_m) == (True, 0.0, 0.0)
+    assert boat.leg_m == pytest.approx(4.0) and not boat.leg_retraced
+    assert boat.advance(1000.0) and boat.stopped is None
+    assert boat.distance_m == pytest.approx(6.0 + 4.0 + 2.0 + 1.0, abs=1e-3)
+    # Where a straight leg back crosses land (the boat came east, then north past a rock at
+    # (5, 2)), it turns about and sails its path backwards to the lane, 0.5 m off the rock.
+    rocky = open_lake(12, 6)
+    rocky.occupancy[2, 5] = 100
+    came = [[0.5, 1.5, 0.0], [6.5, 1.5, 0.0], [6.5, 1.5, math.pi / 2], [6.5, 4.5, math.pi / 2]]
+    west = [[4.5, 1.5, math.pi], [0.5, 1.5, math.pi]]
+    boat = boat_on(rocky)
+    boat.start_path(came)
+    assert boat.advance(1000.0) and boat.stopped is None
+    boat.start_path(west, 1.9)
+    assert (boat.joined_behind, boat.joined_along_m, boat.jump_m) == (True, 0.0, 0.0)
+    assert boat.leg_m == pytest.approx(3.0 + 2.0) and boat.leg_retraced
+    assert boat.advance(1000.0) and boat.stopped is None
+    assert boat.distance_m == pytest.approx(9.0 + 5.0 + 4.0, abs=1e-3)
+    track = np.array(boat.track)
+    assert (np.isclose(track[:, 0], 6.5) | np.isclose(track[:, 1], 1.5)).all()
+    # A boat that cannot pivot has no such way (nor a clear Dubins curve), and a rest 2 m off
+    # the way the boat came (beyond 1.9 m) is not behind it: put on the first pose.
+    boat = boat_on(rocky, model=BoatModel(1.5, 0.5, 30.0, can_pivot=False))
+    boat.start_path(came)
+    assert boat.advance(1000.0) and boat.stopped is None
+    boat.start_path(west, 1.9)
+    assert (boat.joined_behind, boat.leg_m) == (False, None)
+    assert boat.jump_m == pytest.approx(math.hypot(2.0, 3.0), abs=1e-3)
+    boat = boat_at_6_5()
+    boat.start_path([[2.5, 3.5, 0.0], [10.5, 3.5, 0.0]], 1.9)
+    assert (boat.joined_behind, boat.jump_m) == (False, pytest.approx(math.hypot(4.0, 2.0)))
+    # A boat that cannot pivot joins at the same point, on a Dubins curve (here a straight).
+    boat = boat_at_6_5(BoatModel(1.5, 1.0, 30.0, can_pivot=False))
+    boat.start_path(rest, join_within_m=2.0)
+    assert (boat.joined_behind, boat.leg_curved, boat.jump_m) == (True, True, 0.0)
+    assert (boat.joined_along_m, boat.leg_m) == pytest.approx((4.5, 0.5))
+
+
 def test_a_polylines_clearance_is_the_exact_distance_to_the_land_squares_and_the_edge():
     lake = open_lake(20, 8)
     lake.occupancy[0, 10] = 100  # the square [10, 11] x [0, 1]

@@ -371,6 +371,7 @@ class Boat(LakeCoverageNode):
             self.get_logger().error('ignored path: its first pose is on land the map does not '
                                     'show; keeping the current path')
             return
+        was = self.simulation.pose()
         try:
             # The planner starts the rest of a path at the navigable cell nearest the boat:
             # sail there from where the boat is rather than jump.
@@ -402,15 +403,25 @@ class Boat(LakeCoverageNode):
             self._sailing_since_wall = self._last_tick
         leg_m = getattr(self.simulation, 'leg_m', None)
         way = 'a Dubins curve' if getattr(self.simulation, 'leg_curved', False) else \
+            'its last path backwards' if getattr(self.simulation, 'leg_retraced', False) else \
             'a straight leg'
         along_m = self.simulation.joined_along_m
         joined = f', joined by {way} of {leg_m:.1f} m from where the boat is' if leg_m else ''
+        behind = self.simulation.joined_behind
         if joined and along_m > 0:
-            joined += f', {along_m:.1f} m along it (no clear way reaches its first pose)'
+            joined += f', {along_m:.1f} m along it (' + (
+                'it starts on the way the boat came, which it leaves out)'
+                if behind else 'no clear way reaches its first pose)')
+        elif joined and behind:
+            joined += ', back to its first pose on the way the boat came'
         elif along_m > 0:
             # The sliding boat: a rest planned from where it was, which it sailed on from.
             joined = (f', joined {along_m:.1f} m along it: it starts on the way the boat came, '
                       'which it leaves out')
+        elif behind:
+            # The sliding boat: a rest planned anew from where it was, which it sails back to.
+            joined = (f', joined by a straight leg of {math.dist(was[:2], points[0]):.1f} m '
+                      'from where the boat is, back to its first pose on the way the boat came')
         held = '; paused: it holds where it is until paused is false' \
             if self.get_parameter('paused').value else ''
         self.get_logger().info(
