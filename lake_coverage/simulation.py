@@ -182,6 +182,9 @@ class BoatSimulation(VisitCounts):
         #: Whether it joined its newest path behind the boat, on the way it came
         #: (``_join_behind``); the sliding boat joins a path further along it only there.
         self.joined_behind = False
+        #: The length of the leg it joined its newest path by, metres, or None: it started on
+        #: the first point.  ``leg_retraced``: the leg runs back along the way it came.
+        self.leg_m, self.leg_retraced = None, False
 
     def start_path(self, points, join_within_m=0.0, land_map=None):
         """
@@ -219,12 +222,15 @@ class BoatSimulation(VisitCounts):
                         self._given = points
                         self.jump_m, self.joined_along_m = 0.0, along_m
                         self.joined_behind = gap > join_within_m
+                        self.leg_m = float(np.hypot(*np.diff(leg, axis=0).T).sum())
+                        self.leg_retraced = len(leg) > 2
                         return
                     except ValueError:
                         pass  # The leg crosses land: the next, or the path's first point.
         self._start(points)
         self._given = points
         self.jump_m, self.joined_along_m, self.joined_behind = gap, 0.0, False
+        self.leg_m, self.leg_retraced = None, False
 
     def _join_behind(self, points, join_within_m):
         """

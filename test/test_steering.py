@@ -8,8 +8,10 @@ from lake_coverage.boat_model import BoatModel
 from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.maps import LakeMap, load_map
+from lake_coverage.nodes.boat import how_it_joined
 from lake_coverage.planning import plan_coverage
 from lake_coverage.sailing import sail_route
+from lake_coverage.simulation import BoatSimulation
 from lake_coverage.steering import steer, SteeringBoat
 import numpy as np
 import pytest
@@ -175,6 +177,38 @@ def test_a_rest_that_starts_behind_the_boat_is_joined_on_the_way_it_came():
     boat.start_path(rest, join_within_m=2.0)
     assert (boat.joined_behind, boat.leg_curved, boat.jump_m) == (True, True, 0.0)
     assert (boat.joined_along_m, boat.leg_m) == pytest.approx((4.5, 0.5))
+
+
+def test_the_boat_node_says_how_either_boat_joined_its_path():
+    lake = open_lake(12, 6)
+    lake.occupancy[2, 5] = 100  # a rock at (5, 2)
+    sliding = BoatSimulation(lake)
+    sliding.start_path([[0.5, 1.5], [6.5, 1.5]])
+    sliding.advance(6.0, 1.0)  # at (6.5, 1.5) m
+    assert how_it_joined(sliding) == ''  # its first path
+    sliding.start_path([[6.5, 3.5], [8.5, 3.5]], join_within_m=2.0)
+    assert how_it_joined(sliding) == ', joined by a straight leg of 2.0 m from where the boat is'
+    sliding.start_path([[0.5, 1.5], [6.5, 1.5], [6.5, 3.5]])
+    sliding.advance(5.0, 1.0)  # at (5.5, 1.5) m
+    sliding.start_path([[2.5, 1.5], [10.5, 1.5]], join_within_m=2.0)
+    assert how_it_joined(sliding) == (', joined 3.0 m along it: it starts on the way the boat '
+                                      'came, which it leaves out')
+    sliding.start_path([[0.5, 1.5], [6.5, 1.5], [6.5, 3.5]])
+    sliding.advance(100.0, 1.0)  # at (6.5, 3.5) m
+    sliding.start_path([[4.5, 1.5], [0.5, 1.5]], join_within_m=1.9)
+    assert how_it_joined(sliding) == (', joined by its last path backwards of 4.0 m from where '
+                                      'the boat is, back to its first pose on the way the boat '
+                                      'came')
+    steered = boat_on(lake)
+    steered.start_path([[0.5, 1.5, 0.0], [6.5, 1.5, 0.0], [6.5, 1.5, math.pi / 2],
+                        [6.5, 4.5, math.pi / 2]])
+    assert steered.advance(1000.0)
+    steered.start_path([[4.5, 1.5, math.pi], [0.5, 1.5, math.pi]], 1.9)
+    assert how_it_joined(steered) == (', joined by its last path backwards of 5.0 m from where '
+                                      'the boat is, back to its first pose on the way the boat '
+                                      'came')
+    steered.start_path([[9.5, 0.5, 0.0], [10.5, 0.5, 0.0]], 1.9)  # put there
+    assert how_it_joined(steered) == '' and steered.jump_m > 0
 
 
 def test_a_polylines_clearance_is_the_exact_distance_to_the_land_squares_and_the_edge():

@@ -371,7 +371,6 @@ class Boat(LakeCoverageNode):
             self.get_logger().error('ignored path: its first pose is on land the map does not '
                                     'show; keeping the current path')
             return
-        was = self.simulation.pose()
         try:
             # The planner starts the rest of a path at the navigable cell nearest the boat:
             # sail there from where the boat is rather than jump.
@@ -401,27 +400,7 @@ class Boat(LakeCoverageNode):
         self._last_tick = time.monotonic()
         if self._sailing_since_wall is None:
             self._sailing_since_wall = self._last_tick
-        leg_m = getattr(self.simulation, 'leg_m', None)
-        way = 'a Dubins curve' if getattr(self.simulation, 'leg_curved', False) else \
-            'its last path backwards' if getattr(self.simulation, 'leg_retraced', False) else \
-            'a straight leg'
-        along_m = self.simulation.joined_along_m
-        joined = f', joined by {way} of {leg_m:.1f} m from where the boat is' if leg_m else ''
-        behind = self.simulation.joined_behind
-        if joined and along_m > 0:
-            joined += f', {along_m:.1f} m along it (' + (
-                'it starts on the way the boat came, which it leaves out)'
-                if behind else 'no clear way reaches its first pose)')
-        elif joined and behind:
-            joined += ', back to its first pose on the way the boat came'
-        elif along_m > 0:
-            # The sliding boat: a rest planned from where it was, which it sailed on from.
-            joined = (f', joined {along_m:.1f} m along it: it starts on the way the boat came, '
-                      'which it leaves out')
-        elif behind:
-            # The sliding boat: a rest planned anew from where it was, which it sails back to.
-            joined = (f', joined by a straight leg of {math.dist(was[:2], points[0]):.1f} m '
-                      'from where the boat is, back to its first pose on the way the boat came')
+        joined = how_it_joined(self.simulation)
         held = '; paused: it holds where it is until paused is false' \
             if self.get_parameter('paused').value else ''
         self.get_logger().info(
@@ -565,6 +544,28 @@ class Boat(LakeCoverageNode):
             simulation.visited_cells(), lake_map, self.frame_id, stamp))
         self.counts_publisher.publish(visit_count_grid(
             simulation.visit_counts, lake_map, self.frame_id, stamp))
+
+
+def how_it_joined(boat):
+    """
+    Return how ``boat`` joined the path it was given last, for the log ('' if it did not).
+
+    ``boat`` is a simulation.BoatSimulation or a steering.SteeringBoat just after its
+    ``start_path``: its ``leg_m`` (the way it joined by, metres, or None), ``leg_curved``,
+    ``leg_retraced``, ``joined_along_m`` and ``joined_behind``.
+    """
+    leg_m, along_m, behind = boat.leg_m, boat.joined_along_m, boat.joined_behind
+    way = 'a Dubins curve' if getattr(boat, 'leg_curved', False) else \
+        'its last path backwards' if boat.leg_retraced else 'a straight leg'
+    joined = f', joined by {way} of {leg_m:.1f} m from where the boat is' if leg_m else ''
+    if along_m > 0:
+        why = 'it starts on the way the boat came, which it leaves out' if behind else \
+            'no clear way reaches its first pose'
+        return f'{joined}, {along_m:.1f} m along it ({why})' if joined else \
+            f', joined {along_m:.1f} m along it: {why}'
+    if behind:
+        return f'{joined}, back to its first pose on the way the boat came'
+    return joined
 
 
 def main(args=None):
