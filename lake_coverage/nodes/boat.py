@@ -411,9 +411,11 @@ class Boat(LakeCoverageNode):
                 not self.simulation.model.can_pivot
             self.get_logger().warning(
                 f'put the boat on the first pose of the new path, {self.simulation.jump_m:.2f} '
-                'm from where it was: no way there keeps its hull off land'
-                + (' (a Dubins curve, can_pivot false)' if dubins else ' (a straight leg)')
-                + ', or the path starts farther away than a rest does')
+                'm from where it was: no way there keeps its hull off land ('
+                + ('a Dubins curve, can_pivot false' if dubins else
+                   'a straight leg, or back along the way it came')
+                + '), or the path starts farther away than a rest does and not on the way the '
+                'boat came')
 
     def _warn_of_tight_turns(self, poses):
         """Say so when the path turns tighter than this boat holds in its current."""
