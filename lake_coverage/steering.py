@@ -243,8 +243,7 @@ class SteeringBoat(VisitCounts):
         """
         if not self.model.can_pivot or len(self._lengths) == 0:
             return None
-        index = min(self._piece, len(self._lengths) - 1)
-        came = np.vstack([self._points[:index + 1], self._foot(), (self.x, self.y)])
+        index, came = self._way_came()
         feet, distances = feet_on_segments(poses[0, :2], came[:-1], came[1:])
         near = np.flatnonzero(distances[:index] <= join_within_m)
         if len(near) == 0:
@@ -254,20 +253,32 @@ class SteeringBoat(VisitCounts):
         gap = points[0] - (self.x, self.y)
         about = math.atan2(gap[1], gap[0]) if math.hypot(*gap) > 1e-9 else \
             wrap_angle(yaws[0] + math.pi)
-        start, end = self._points[last + 1], self._points[last]
-        foot = (*feet[last], math.atan2(end[1] - start[1], end[0] - start[0]))
+        # Each heading turned about: yaw + pi, in [-pi, pi).
+        backwards = np.column_stack([points, yaws % (2 * math.pi) - math.pi])
         leg = poses[0, :2] - feet[last]
         heading = math.atan2(leg[1], leg[0]) if math.hypot(*leg) > 1e-9 else poses[0, 2]
-        way = np.vstack([[(self.x, self.y, self.yaw), (self.x, self.y, about)],
-                         # Each heading turned about: yaw + pi, in [-pi, pi).
-                         np.column_stack([points, yaws % (2 * math.pi) - math.pi]),
-                         [foot, (*feet[last], heading), (*poses[0, :2], heading), poses[0]]])
+        # It reaches the foot with the heading it had (no pivot there), then turns to the leg.
+        way = np.vstack([[(self.x, self.y, self.yaw), (self.x, self.y, about)], backwards,
+                         [(*feet[last], backwards[-1, 2]), (*feet[last], heading),
+                          (*poses[0, :2], heading), poses[0]]])
         # Drop poses that repeat the one before: a pivot of no angle would stop the boat.
-        repeats = np.all(np.abs(np.diff(way, axis=0)) <= 1e-9, axis=1)
+        steps = np.diff(way, axis=0)
+        repeats = (np.abs(steps[:, :2]) <= 1e-9).all(axis=1) & \
+            (np.abs(np.angle(np.exp(1j * steps[:, 2]))) <= 1e-9)
         way = way[np.concatenate([[True], ~repeats])]
         if self.polyline_clearance_m(way[:, :2]) < self.half_hull_m - 1e-9:
             return None
         return way
+
+    def _way_came(self):
+        """
+        Return (current piece, the way the boat came on its path: N x 2 metres, to the boat).
+
+        The way is the path's points up to the current piece's start, the boat's foot on that
+        piece, and the boat; its pieces before the current piece's index are the path's own.
+        """
+        index = min(self._piece, len(self._lengths) - 1)
+        return index, np.vstack([self._points[:index + 1], self._foot(), (self.x, self.y)])
 
     def _join_behind(self, poses, join_within_m):
         """
@@ -288,8 +299,7 @@ class SteeringBoat(VisitCounts):
         """
         if len(self._lengths) == 0 or len(poses) < 2:
             return
-        index = min(self._piece, len(self._lengths) - 1)
-        came = np.vstack([self._points[:index + 1], self._foot(), (self.x, self.y)])
+        _, came = self._way_came()
         feet, distances = feet_on_segments(poses[0, :2], came[:-1], came[1:])
         near = np.flatnonzero(distances <= join_within_m)
         if len(near) == 0:
