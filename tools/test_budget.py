@@ -72,7 +72,7 @@ SAIL_SEEDS = (0, 1, 10 ** 6)
 
 
 def sails_budget():
-    """Print the slowest worst-case random sail, and it times the examples: a bound on CPU."""
+    """Print each worst-case random sail's time, and the slowest times the examples: a bound."""
     side = test_replanning.SAIL_SIDES[1]
     count, size = test_replanning.SAIL_OBSTACLES[1], test_replanning.SAIL_SIZES[1]
     print(f'random sails: {side} x {side} lakes, {count} obstacles of {size:g} cells')
