@@ -55,6 +55,27 @@ def retracing_start(points, way, reach_m, spacing_m, within_m):
     return samples[:retracing], pieces[:retracing], along[:retracing]
 
 
+def jump_reason(first, boat, way, join_within_m, kind, kept='the boat'):
+    """
+    Return why a boat at ``boat`` (x, y) was put on a new path's ``first`` point, for the log.
+
+    ``way`` (N x 2) is the way it came on its current path, ending at the boat, and ``kind``
+    the ways it tried, such as 'a straight leg'.  A first point within ``join_within_m`` of the
+    boat, or of its way, had no way there that kept ``kept`` off land; one further from both is
+    too far for a rest.  Map metres.
+    """
+    gap = math.dist(first, boat)
+    if gap <= join_within_m:
+        return f'no way there keeps {kept} off land ({kind})'
+    way = np.asarray(way, dtype=np.float64).reshape(-1, 2)
+    off_way = feet_on_segments(first, way[:-1], way[1:])[1].min() if len(way) > 1 else gap
+    if off_way <= join_within_m:
+        return (f'it starts {off_way:.2f} m from the way the boat came, and no way back there '
+                f'keeps {kept} off land ({kind})')
+    return (f'it starts {gap:.2f} m from the boat and {off_way:.2f} m from the way it came, '
+            f'further than a rest does ({join_within_m:.2f} m)')
+
+
 def first_land_along(points, lake_map):
     """
     Return how far along a polyline (N x 2 map metres) it first is in land of ``lake_map``.
@@ -185,6 +206,7 @@ class BoatSimulation(VisitCounts):
         #: The length of the leg it joined its newest path by, metres, or None: it started on
         #: the first point.  ``leg_retraced``: the leg runs back along the way it came.
         self.leg_m, self.leg_retraced = None, False
+        self.jump_reason = ''
 
     def start_path(self, points, join_within_m=0.0, land_map=None):
         """
@@ -227,10 +249,21 @@ class BoatSimulation(VisitCounts):
                         return
                     except ValueError:
                         pass  # The leg crosses land: the next, or the path's first point.
+        reason = '' if gap == 0.0 else jump_reason(
+            points[0], here[:2], self._way_came(), join_within_m,
+            'a straight leg' if gap <= join_within_m else
+            'a straight leg, or back along the way it came')
         self._start(points)
         self._given = points
         self.jump_m, self.joined_along_m, self.joined_behind = gap, 0.0, False
         self.leg_m, self.leg_retraced = None, False
+        #: Why it was put on the first point ('' when it was not): ``jump_reason``.
+        self.jump_reason = reason
+
+    def _way_came(self):
+        """Return the way the boat came on its current path: N x 2 metres, ending at the boat."""
+        index = int(np.searchsorted(self._cumulative, self._along, side='right'))
+        return np.vstack([self._points[:index], self.pose()[:2]])
 
     def _join_behind(self, points, join_within_m):
         """
@@ -246,8 +279,7 @@ class BoatSimulation(VisitCounts):
         along the way it came and from there to the point.  The list is empty when the path
         does not start near the boat's way.
         """
-        index = int(np.searchsorted(self._cumulative, self._along, side='right'))
-        sailed = np.vstack([self._points[:index], self.pose()[:2]])
+        sailed = self._way_came()
         if len(sailed) < 2 or len(points) < 2:
             return []
         feet, distances = feet_on_segments(points[0], sailed[:-1], sailed[1:])

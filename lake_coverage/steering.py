@@ -40,7 +40,7 @@ from lake_coverage.geometry import (
     wrap_angle)
 from lake_coverage.preparation import reachable_from
 from lake_coverage.simulation import (
-    RETRACE_CELLS, RETRACE_SPACING_CELLS, retracing_start, VisitCounts)
+    jump_reason, RETRACE_CELLS, RETRACE_SPACING_CELLS, retracing_start, VisitCounts)
 import numpy as np
 import shapely
 
@@ -112,7 +112,7 @@ class SteeringBoat(VisitCounts):
         self._clear_for_m = 0.0
         self._given = np.zeros((0, 2))
         self.leg_m = None
-        self.jump_m = 0.0
+        self.jump_m, self.jump_reason, self._jump_reason = 0.0, '', ''
         self.joined_along_m, self.joined_behind = 0.0, False
         self._sailing_back = False
         self._pivot_counted = None
@@ -158,7 +158,7 @@ class SteeringBoat(VisitCounts):
             raise ValueError('the path has poses that are not finite numbers')
         sailed_before = len(self._points) > 0
         was = (self.x, self.y)
-        self._sailing_back = False
+        self._sailing_back, self._jump_reason = False, ''
         joined = self._join(poses, join_within_m) if sailed_before else None
         if sailed_before and joined is None:
             clearance = self.polyline_clearance_m(poses[:1, :2])
@@ -184,9 +184,11 @@ class SteeringBoat(VisitCounts):
             np.zeros(0)
         self.x, self.y, self.yaw = (float(value) for value in poses[0])
         #: How far the boat was put to start this path, metres: a boat that had sailed and
-        #: found no clear way to join it (0 when it joined, or for its first path).
+        #: found no clear way to join it (0 when it joined, or for its first path), and why
+        #: (``simulation.jump_reason``; '' when it was not put there).
         self.jump_m = math.hypot(self.x - was[0], self.y - was[1]) \
             if sailed_before and joined is None else 0.0
+        self.jump_reason = self._jump_reason if self.jump_m > 0 else ''
         self.speed = 0.0
         self._piece = 0
         self._piece_starts = np.concatenate([[0.0], np.cumsum(self._lengths)])
@@ -228,6 +230,11 @@ class SteeringBoat(VisitCounts):
         if way is not None:
             self._sailing_back = True
             return way, poses[1:], 0.0, True
+        kind = 'a Dubins curve, can_pivot false' if not self.model.can_pivot else \
+            'a straight leg' if near else 'a straight leg, or its last path backwards'
+        self._jump_reason = jump_reason(
+            poses[0, :2], (self.x, self.y), self._way_came()[1] if len(self._lengths) else
+            np.array([(self.x, self.y)]), join_within_m, kind, kept='its hull')
         return None
 
     def _way_back(self, poses, join_within_m):

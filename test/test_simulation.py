@@ -101,6 +101,7 @@ def test_a_new_path_near_the_boat_is_joined_from_where_the_boat_is():
     # put.
     boat.start_path(cell_centres([(4, 0), (5, 0)], lake_map), join_within_m=3.0)
     assert boat.pose()[:2] == (4.5, 0.5)
+    assert boat.jump_reason == 'no way there keeps the boat off land (a straight leg)'
     assert boat.jump_m == 2.5
     # A leg over the map's water through land of the real lake (a moored boat at (4, 1)): the
     # path starts at its first point; without the real lake, the leg is sailed.
@@ -154,6 +155,9 @@ def test_a_rest_that_starts_behind_the_boat_is_joined_where_it_passes_nearest():
     boat.start_path([[2.5, 1.5], [4.5, 1.5], [4.5, 2.5], [10.5, 2.5]], join_within_m=1.9,
                     land_map=truth)
     assert (boat.pose()[:2], boat.jump_m, boat.joined_behind) == ((2.5, 1.5), 4.0, False)
+    assert boat.jump_reason == ('it starts 0.00 m from the way the boat came, and no way back '
+                                'there keeps the boat off land (a straight leg, or back along '
+                                'the way it came)')
     # Where the straight leg back crosses land (the boat came east, then north past a rock at
     # (5, 2)), it sails back along the way it came.
     rocky = LakeMap(np.zeros((5, 12), dtype=np.int8), 1.0)
@@ -170,6 +174,8 @@ def test_a_rest_that_starts_behind_the_boat_is_joined_where_it_passes_nearest():
     boat = boat_at_6_5()
     boat.start_path([[2.5, 3.5], [10.5, 3.5]], join_within_m=1.9)
     assert (boat.pose()[:2], boat.jump_m) == ((2.5, 3.5), math.hypot(4.0, 2.0))
+    assert boat.jump_reason == ('it starts 4.47 m from the boat and 2.00 m from the way it came, '
+                                'further than a rest does (1.90 m)')
 
 
 def test_the_start_of_a_path_that_retraces_a_way_is_sampled_up_to_where_it_leaves_it():

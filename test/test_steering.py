@@ -89,8 +89,12 @@ def test_a_new_path_behind_land_or_too_far_starts_on_its_first_pose():
         assert boat.jump_m == 0.0  # its first path: nothing to join
         boat.start_path([[10.5, 1.5 + gap, math.pi], [2.5, 1.5 + gap, math.pi]], join_within_m)
         assert boat.track[0] == (10.5, 1.5 + gap, math.pi) and boat.leg_m is None
-        # It was put there, and says how far.
+        # It was put there, and says how far and why.
         assert boat.jump_m == pytest.approx(gap, abs=1e-3)
+        assert boat.jump_reason == (
+            'no way there keeps its hull off land (a straight leg)' if gap <= join_within_m else
+            'it starts 4.00 m from the boat and 4.00 m from the way it came, further than a '
+            'rest does (3.00 m)')
     # Never where its hull would be on land: a path that starts on the wall is refused, and
     # the boat keeps the one it has.
     with pytest.raises(ValueError, match=re.escape(
@@ -169,9 +173,14 @@ def test_a_rest_that_starts_behind_the_boat_is_joined_on_the_way_it_came():
     boat.start_path(west, 1.9)
     assert (boat.joined_behind, boat.leg_m) == (False, None)
     assert boat.jump_m == pytest.approx(math.hypot(2.0, 3.0), abs=1e-3)
+    assert boat.jump_reason == ('it starts 0.00 m from the way the boat came, and no way back '
+                                'there keeps its hull off land (a Dubins curve, can_pivot '
+                                'false)')
     boat = boat_at_6_5()
     boat.start_path([[2.5, 3.5, 0.0], [10.5, 3.5, 0.0]], 1.9)
     assert (boat.joined_behind, boat.jump_m) == (False, pytest.approx(math.hypot(4.0, 2.0)))
+    assert boat.jump_reason == ('it starts 4.47 m from the boat and 2.00 m from the way it came, '
+                                'further than a rest does (1.90 m)')
     # A boat that cannot pivot joins at the same point, on a Dubins curve (here a straight).
     boat = boat_at_6_5(BoatModel(1.5, 1.0, 30.0, can_pivot=False))
     boat.start_path(rest, join_within_m=2.0)

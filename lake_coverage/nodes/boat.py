@@ -407,15 +407,9 @@ class Boat(LakeCoverageNode):
             f'sailing a new path of {len(message.poses)} poses{joined}{held}')
         if self.simulation.jump_m > 0:
             self._jumps = (self._jumps[0] + 1, self._jumps[1] + self.simulation.jump_m)
-            dubins = isinstance(self.simulation, SteeringBoat) and \
-                not self.simulation.model.can_pivot
             self.get_logger().warning(
                 f'put the boat on the first pose of the new path, {self.simulation.jump_m:.2f} '
-                'm from where it was: no way there keeps its hull off land ('
-                + ('a Dubins curve, can_pivot false' if dubins else
-                   'a straight leg, or back along the way it came')
-                + '), or the path starts farther away than a rest does and not on the way the '
-                'boat came')
+                f'm from where it was: {self.simulation.jump_reason}')
 
     def _warn_of_tight_turns(self, poses):
         """Say so when the path turns tighter than this boat holds in its current."""
