@@ -55,6 +55,48 @@ def retracing_start(points, way, reach_m, spacing_m, within_m):
     return samples[:retracing], pieces[:retracing], along[:retracing]
 
 
+def last_piece_near(point, way, within_m):
+    """
+    Return (index, foot) of the last piece of the polyline ``way`` within ``within_m`` of a point.
+
+    ``foot`` is the point of that piece nearest ``point``; None when no piece is that near (or
+    ``way`` has no piece).  Any one frame, metres.
+    """
+    way = np.asarray(way, dtype=np.float64).reshape(-1, 2)
+    if len(way) < 2:
+        return None
+    feet, distances = feet_on_segments(point, way[:-1], way[1:])
+    near = np.flatnonzero(distances <= within_m)
+    if len(near) == 0:
+        return None
+    return int(near[-1]), feet[near[-1]]
+
+
+def retraced_behind(points, way, join_within_m, resolution):
+    """
+    Return the start of a new path ``points`` that retraces the way a boat came, or None.
+
+    ``way`` (N x 2) is the way the boat came on its current path, ending at the boat.  When
+    ``points`` starts within ``join_within_m`` of it (``last_piece_near``: piece ``index``,
+    ``foot``), d metres back from the boat along it, the start of ``points`` within
+    ``RETRACE_CELLS`` cells of ``resolution`` of the way from that piece on, and within its
+    first d + ``join_within_m`` metres, is sampled every ``RETRACE_SPACING_CELLS`` cells
+    (``retracing_start``): (index, foot, samples, their pieces of ``points``, metres along).
+    """
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    way = np.asarray(way, dtype=np.float64).reshape(-1, 2)
+    near = last_piece_near(points[0], way, join_within_m) if len(points) > 1 else None
+    if near is None:
+        return None
+    index, foot = near
+    behind_m = float(np.hypot(*np.diff(way[index:], axis=0).T).sum()) - \
+        math.hypot(*(foot - way[index]))
+    samples, pieces, along = retracing_start(
+        points, way[index:], behind_m + join_within_m, RETRACE_SPACING_CELLS * resolution,
+        RETRACE_CELLS * resolution)
+    return index, foot, samples, pieces, along
+
+
 def jump_reason(first, boat, way, join_within_m, kind, kept='the boat'):
     """
     Return why a boat at ``boat`` (x, y) was put on a new path's ``first`` point, for the log.
@@ -280,25 +322,16 @@ class BoatSimulation(VisitCounts):
         does not start near the boat's way.
         """
         sailed = self._way_came()
-        if len(sailed) < 2 or len(points) < 2:
+        retraced = retraced_behind(points, sailed, join_within_m, self.lake_map.resolution)
+        if retraced is None:
             return []
-        feet, distances = feet_on_segments(points[0], sailed[:-1], sailed[1:])
-        near = np.flatnonzero(distances <= join_within_m)
-        if len(near) == 0:
-            return []
-        last = int(near[-1])
-        behind_m = self._along - self._cumulative[last] - math.hypot(*(feet[last] - sailed[last]))
-        # The way back from the boat to there (two points at least).
-        samples, pieces, along = retracing_start(
-            points, sailed[last:], behind_m + join_within_m,
-            RETRACE_SPACING_CELLS * self.lake_map.resolution,
-            RETRACE_CELLS * self.lake_map.resolution)
+        last, foot_behind, samples, pieces, along = retraced
         here = sailed[-1]
         gaps = np.hypot(*(samples - here).T)
         best = int(np.argmin(gaps)) if len(samples) else None
         if best is None or gaps[best] > join_within_m:
             # It began on the way the boat came, and leaves it behind the boat.
-            back = np.vstack([sailed[:last:-1], feet[last], points[0]])
+            back = np.vstack([sailed[:last:-1], foot_behind, points[0]])
             kept = np.concatenate([[True], np.hypot(*np.diff(back, axis=0).T) > 1e-9])
             return [(np.array([here, points[0]]), 1, 0.0), (back[kept], 1, 0.0)]
         foot, after = samples[best], int(pieces[best]) + 1

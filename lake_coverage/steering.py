@@ -36,11 +36,10 @@ import math
 from lake_coverage.boat_model import path_turn_radius_in_m, turn_radii_m
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.geometry import (
-    cell_centre, feet_on_segments, map_point_to_grid, map_to_grid, points_to_cells,
-    wrap_angle)
+    cell_centre, map_point_to_grid, map_to_grid, points_to_cells, wrap_angle)
 from lake_coverage.preparation import reachable_from
 from lake_coverage.simulation import (
-    jump_reason, RETRACE_CELLS, RETRACE_SPACING_CELLS, retracing_start, VisitCounts)
+    jump_reason, last_piece_near, retraced_behind, VisitCounts)
 import numpy as np
 import shapely
 
@@ -251,22 +250,22 @@ class SteeringBoat(VisitCounts):
         if not self.model.can_pivot or len(self._lengths) == 0:
             return None
         index, came = self._way_came()
-        feet, distances = feet_on_segments(poses[0, :2], came[:-1], came[1:])
-        near = np.flatnonzero(distances[:index] <= join_within_m)
-        if len(near) == 0:
+        # Only the pieces behind the current one: a straight leg was the way along that.
+        near = last_piece_near(poses[0, :2], came[:index + 1], join_within_m)
+        if near is None:
             return None
-        last = int(near[-1])
+        last, foot = near
         points, yaws = self._points[last + 1:index + 1][::-1], self._yaws[last + 1:index + 1][::-1]
         gap = points[0] - (self.x, self.y)
         about = math.atan2(gap[1], gap[0]) if math.hypot(*gap) > 1e-9 else \
             wrap_angle(yaws[0] + math.pi)
         # Each heading turned about: yaw + pi, in [-pi, pi).
         backwards = np.column_stack([points, yaws % (2 * math.pi) - math.pi])
-        leg = poses[0, :2] - feet[last]
+        leg = poses[0, :2] - foot
         heading = math.atan2(leg[1], leg[0]) if math.hypot(*leg) > 1e-9 else poses[0, 2]
         # It reaches the foot with the heading it had (no pivot there), then turns to the leg.
         way = np.vstack([[(self.x, self.y, self.yaw), (self.x, self.y, about)], backwards,
-                         [(*feet[last], backwards[-1, 2]), (*feet[last], heading),
+                         [(*foot, backwards[-1, 2]), (*foot, heading),
                           (*poses[0, :2], heading), poses[0]]])
         # Drop poses that repeat the one before: a pivot of no angle would stop the boat.
         steps = np.diff(way, axis=0)
@@ -294,30 +293,24 @@ class SteeringBoat(VisitCounts):
         A path whose first pose is within ``join_within_m`` of the way the boat came on its
         current path (that path's pieces up to the boat's foot on it, then the boat), d metres
         back, may retrace that way: a rest planned from where the boat was, while it sailed on.
-        The points of its retracing start (within ``RETRACE_CELLS`` of the way, and of its
-        first d + ``join_within_m`` metres) that are within ``join_within_m`` of the boat are
-        yielded, furthest along first and ``JOIN_TRIES`` at most, each with its piece's
-        heading.  The furthest is just ahead of the boat where the path goes on along its way
-        (the boat sails on onto it, where the nearest, just behind, would turn it about), or
-        where the path leaves its way behind the boat.  The boat that joins one leaves out the
-        path before it, which it sailed.  Last, when the first pose is further than
-        ``join_within_m`` from the boat, the first pose itself: the boat sails back there (a
-        rest planned anew from where it was leaves its way at once).
+        The points of its retracing start (``simulation.retraced_behind``: within
+        ``RETRACE_CELLS`` of the way, and of its first d + ``join_within_m`` metres) that are
+        within ``join_within_m`` of the boat are yielded, furthest along first and
+        ``JOIN_TRIES`` at most, each with its piece's heading.  The furthest is just ahead of
+        the boat where the path goes on along its way (the boat sails on onto it, where the
+        nearest, just behind, would turn it about), or where the path leaves its way behind
+        the boat.  The boat that joins one leaves out the path before it, which it sailed.
+        Last, when the first pose is further than ``join_within_m`` from the boat, the first
+        pose itself: the boat sails back there (a rest planned anew from where it was leaves
+        its way at once).
         """
         if len(self._lengths) == 0 or len(poses) < 2:
             return
-        _, came = self._way_came()
-        feet, distances = feet_on_segments(poses[0, :2], came[:-1], came[1:])
-        near = np.flatnonzero(distances <= join_within_m)
-        if len(near) == 0:
+        retraced = retraced_behind(poses[:, :2], self._way_came()[1], join_within_m,
+                                   self.grid.resolution)
+        if retraced is None:
             return
-        last = int(near[-1])
-        behind_m = float(np.hypot(*np.diff(came[last:], axis=0).T).sum()) - \
-            math.hypot(*(feet[last] - came[last]))
-        resolution = self.grid.resolution
-        samples, pieces, along = retracing_start(
-            poses[:, :2], came[last:], behind_m + join_within_m,
-            RETRACE_SPACING_CELLS * resolution, RETRACE_CELLS * resolution)
+        _, _, samples, pieces, along = retraced
         within = np.hypot(samples[:, 0] - self.x, samples[:, 1] - self.y) <= join_within_m
         for best in np.flatnonzero(within)[::-1][:JOIN_TRIES]:
             piece = int(pieces[best])
