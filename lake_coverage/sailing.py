@@ -73,8 +73,6 @@ _SWEEP_TILE = 128
 _SNAP_GRID_M = 1e-6
 # Pieces per quarter circle of the buffers of tool_reach.
 _REACH_QUAD_SEGMENTS = 16
-#: A Dubins path of more poses than this is first made at about this many, to reject it early.
-_FEW_DUBINS_POSES = 6
 #: How much further apart than a curve's length over its pieces two of its poses may be, metres.
 _CURVE_SLACK_M = 1e-6
 
@@ -1076,14 +1074,15 @@ class _PathBuilder:
                 self._filleted[groups[index][0]] = True
         # From the first corner to the last: a Dubins curve that began before the corner
         # would cut off the end of a lane, and the tool would leave it unswept.
-        space = ompl_base.DubinsStateSpace(self.radius)
         rest = [index for index, turn in enumerate(turns) if turn is None]
         if self.pivoting_model is not None:
             rest = self._quicker_than_pivots(groups, rest, geometry)
-        curves = [_dubins(space, corners[groups[i][0]], headings[groups[i][0] - 1],
-                          corners[groups[i][1]], headings[groups[i][1]], self.spacing,
-                          lambda points: self._on_navigable_cells([points])[0], self.longest_m)
-                  for i in rest]
+        # Moved into place from the shapes made once (``_quicker_than_pivots`` has made most
+        # of them): making each curve with OMPL took a quarter of smoothing on reservoir-1600.
+        firsts, lasts = np.array([groups[index] for index in rest],
+                                 dtype=np.int64).reshape(-1, 2).T
+        curves = self._curves.between(corners[firsts], headings[firsts - 1], corners[lasts],
+                                      headings[lasts]) if rest else []
         made = [(index, curve) for index, curve in zip(rest, curves) if curve is not None]
         for (index, curve), ok in zip(made, self._sailable([curve for _, curve in made])):
             if ok:
@@ -1535,15 +1534,10 @@ def dubins_poses(radius, begin, end, spacing, longest_m=math.inf):
                    end[2], spacing, longest_m=longest_m)
 
 
-def _dubins(space, begin, heading_in, end, heading_out, spacing, on_cells=None,
-            longest_m=math.inf):
+def _dubins(space, begin, heading_in, end, heading_out, spacing, longest_m=math.inf):
     """
     Return poses along the shortest path of OMPL's Dubins ``space`` (its turning radius).
 
-    :param on_cells: None, or a test of a polyline's points (K x 2) that every subset of the
-        path's poses must pass: a few of the poses are made first, and a path whose few fail
-        is not made (None is returned).  OMPL makes each pose in a call from Python, which is
-        what a path costs, and most paths that fail, fail on a few poses.
     :param longest_m: a path longer than this is not made (None is returned): beyond
         ``longest_dubins_m`` of the map it cannot stay on the map.  None is returned as well for
         a path whose consecutive poses lie further apart than its length over its pieces.
@@ -1557,20 +1551,11 @@ def _dubins(space, begin, heading_in, end, heading_out, spacing, on_cells=None,
     if length > longest_m:
         return None
     pieces = max(1, math.ceil(length / spacing))
-    fractions = np.linspace(0.0, 1.0, pieces + 1)
-
-    def poses_at(chosen):
-        poses = []
-        for fraction in chosen:
-            space.interpolate(start, goal, float(fraction), state)
-            poses.append([state.getX(), state.getY(), state.getYaw()])
-        return np.array(poses)
-
-    if on_cells is not None and pieces > _FEW_DUBINS_POSES:
-        few = poses_at(fractions[1:-1:math.ceil(pieces / _FEW_DUBINS_POSES)])
-        if not on_cells(few[:, :2]):
-            return None
-    poses = poses_at(fractions)
+    poses = []
+    for fraction in np.linspace(0.0, 1.0, pieces + 1):
+        space.interpolate(start, goal, float(fraction), state)
+        poses.append([state.getX(), state.getY(), state.getYaw()])
+    poses = np.array(poses)
     # The ends exactly on the legs, so that the straight pieces beside them stay straight.
     poses[0] = [float(begin[0]), float(begin[1]), float(heading_in)]
     poses[-1] = [float(end[0]), float(end[1]), float(heading_out)]
