@@ -354,9 +354,20 @@ class LandClearance:
 
 
 def _segments(starts, ends):
-    """Return shapely LineStrings from each of ``starts`` to each of ``ends`` (K, 2)."""
-    return shapely.linestrings(np.stack(
-        [np.asarray(starts, dtype=np.float64), np.asarray(ends, dtype=np.float64)], axis=1))
+    """
+    Return shapely geometries from each of ``starts`` to each of ``ends`` (K, 2).
+
+    Each is a LineString, or a Point where its two ends are the same (a pivot's piece): GEOS
+    finds no land within any distance of a line of no length, so a query of the tree with one
+    would miss land it lies next to.
+    """
+    starts = np.asarray(starts, dtype=np.float64).reshape(-1, 2)
+    ends = np.asarray(ends, dtype=np.float64).reshape(-1, 2)
+    pieces = shapely.linestrings(np.stack([starts, ends], axis=1))
+    same = (starts == ends).all(axis=1)
+    if same.any():
+        pieces[same] = shapely.points(starts[same])
+    return pieces
 
 
 def sail_route(route, lake_map, model, shore_pass=False, visited=None):

@@ -329,6 +329,23 @@ def test_land_clearance_is_exact_along_a_segment():
     assert not land.clear([[0.5, 1.5], [1.5, 1.5]], 0.51)
 
 
+def test_land_clearance_sees_land_beside_a_piece_of_no_length():
+    # A pivot's piece, and a polyline of one point: GEOS finds no land within any distance of
+    # a line of no length, so these were clear at 0.3 m from the land square at (2..3, 2..3).
+    rock = lake(['.....',
+                 '.....',
+                 '..#..',
+                 '.....',
+                 '.....'])
+    land = LandClearance(rock.water, 1.0)
+    assert not land.clear([[2.5, 1.7]], 0.5)
+    assert not land.clear([[2.5, 1.7], [2.5, 1.7]], 0.5)
+    assert land.clear([[2.5, 1.2]], 0.5)
+    assert land.segments_within([[2.5, 1.7], [0.5, 0.5]], [[2.5, 1.7], [4.5, 0.5]],
+                                0.5).tolist() == [True, False]
+    assert land.distances([[2.5, 1.7], [2.5, 1.7]]) == pytest.approx([0.3])
+
+
 def test_the_swept_area_of_a_straight_lane_is_its_rectangle():
     corridor = lake(['......'])
     cells = [(x, 0) for x in range(6)]
