@@ -1175,5 +1175,6 @@ def track_figures(track, grid, start, lake_map):
     water = sweepable_water(grid.navigable, start, grid.boat.tool_width_m)
     swept, _ = swept_area(on_grid, grid.boat.tool_width_m, water)
     land = LandClearance(lake_map.water, lake_map.resolution, lake_map.shore)
-    lowest = float(land.distances(map_to_grid(track[:, :2], lake_map.origin)).min())
+    lowest = land.lowest_distance(map_to_grid(track[:, :2], lake_map.origin),
+                                  grid.boat.clearance_m + lake_map.resolution)
     return swept, float(water.area), lowest

@@ -329,21 +329,39 @@ def test_land_clearance_is_exact_along_a_segment():
     assert not land.clear([[0.5, 1.5], [1.5, 1.5]], 0.51)
 
 
+def rock_land():
+    """Return the LandClearance of a 5 m square lake with one land cell at (2..3, 2..3) m."""
+    return LandClearance(lake(['.....',
+                               '.....',
+                               '..#..',
+                               '.....',
+                               '.....']).water, 1.0)
+
+
 def test_land_clearance_sees_land_beside_a_piece_of_no_length():
     # A pivot's piece, and a polyline of one point: GEOS finds no land within any distance of
-    # a line of no length, so these were clear at 0.3 m from the land square at (2..3, 2..3).
-    rock = lake(['.....',
-                 '.....',
-                 '..#..',
-                 '.....',
-                 '.....'])
-    land = LandClearance(rock.water, 1.0)
+    # a line of no length, so these were clear at 0.3 m from the land square.
+    land = rock_land()
     assert not land.clear([[2.5, 1.7]], 0.5)
     assert not land.clear([[2.5, 1.7], [2.5, 1.7]], 0.5)
     assert land.clear([[2.5, 1.2]], 0.5)
     assert land.segments_within([[2.5, 1.7], [0.5, 0.5]], [[2.5, 1.7], [4.5, 0.5]],
                                 0.5).tolist() == [True, False]
     assert land.distances([[2.5, 1.7], [2.5, 1.7]]) == pytest.approx([0.3])
+    assert land.distances([[2.5, 1.7], [2.5, 1.7]], within_m=0.5) == pytest.approx([0.3])
+
+
+def test_land_clearance_within_a_distance_is_exact_near_land_and_inf_beyond():
+    land = rock_land()
+    # A lane 0.3 m below the rock, a pivot on it, and one 1.5 m below it, 0.5 m from the
+    # map's bottom edge.
+    path = [[0.5, 1.7], [4.5, 1.7], [4.5, 1.7], [4.5, 0.5], [0.5, 0.5]]
+    assert land.distances(path).tolist() == pytest.approx([0.3, 0.5, 0.5, 0.5])
+    assert land.distances(path, within_m=0.4).tolist() == pytest.approx(
+        [0.3, math.inf, math.inf, math.inf])
+    assert land.lowest_distance(path, 0.4) == pytest.approx(0.3)
+    # A guess below the lowest: every piece is measured.
+    assert land.lowest_distance(path, 0.1) == pytest.approx(0.3)
 
 
 def test_the_swept_area_of_a_straight_lane_is_its_rectangle():
