@@ -195,6 +195,22 @@ def test_a_parameter_file_gives_its_sections_values_or_says_in_one_line_what_is_
         assert str(raised.value) == error.format(path)
 
 
+def test_param_load_says_what_is_wrong_with_the_file_before_ros_starts(
+        tmp_path, monkeypatch, capsys):
+    # In this process, with rclpy unable to start: the file's error is all that is said.
+    import rclpy
+    from ros2_compat.cli import main
+
+    def no_ros(*arguments, **keywords):
+        raise AssertionError('rclpy.init called before the parameter file was read')
+    monkeypatch.setattr(rclpy, 'init', no_ros)
+    # main sets AMENT_PREFIX_PATH when it is unset; undone after the test.
+    monkeypatch.setenv('AMENT_PREFIX_PATH', os.environ.get('AMENT_PREFIX_PATH', ''))
+    missing = tmp_path / 'missing.yaml'
+    assert main(['param', 'load', '/boat', str(missing)]) == 1
+    assert capsys.readouterr() == ('', f'cannot read {missing}: No such file or directory\n')
+
+
 def test_param_lists_gets_and_sets_and_says_what_went_wrong(graph):
     # Once the node is up: a fresh-clone run found no node in the 10 s the listing waits at
     # most, started beside a map_server still starting on a busy machine.

@@ -103,11 +103,11 @@ class _Graph:
 
 
 def _with_graph(function):
-    def run(arguments):
+    def run(arguments, *given):
         graph = _Graph()
         from rclpy.executors import ExternalShutdownException
         try:
-            return function(graph, arguments)
+            return function(graph, arguments, *given)
         except (KeyboardInterrupt, ExternalShutdownException):
             return 0
         except UnknownMessageType as error:
@@ -470,13 +470,13 @@ def _parameter_file_values(path, node_name, use_wildcard):
     return list(pairs.items())
 
 
-@_with_graph
-def command_param_load(graph, arguments):
+def command_param_load(arguments):
     """
     Set a node's parameters from a parameter file; say of each whether it took.
 
     As ros2cli: one line each, ``Set parameter NAME successful`` on stdout, or ``Set parameter
     NAME failed: `` and the node's reason on stderr.  The exit status is 1 when any failed.
+    The file is read before ROS starts: a file that cannot be loaded is said at once.
     """
     from rclpy.parameter import Parameter
     node_name = _resolved(arguments.node_name)
@@ -500,6 +500,13 @@ def command_param_load(graph, arguments):
             print(f'Set parameter {name} failed: {value!r} is not a ROS parameter value',
                   file=sys.stderr)
             status = 1
+    return max(status, _set_loaded_parameters(arguments, node_name, parameters))
+
+
+@_with_graph
+def _set_loaded_parameters(graph, arguments, node_name, parameters):
+    """Set ``parameters`` on ``node_name``; say of each whether it took; return 1 if any failed."""
+    status = 0
     client = _parameter_client(graph, node_name)
     response = client and _answer(graph, client.set_parameters(parameters),
                                   'Setting parameters failed')
