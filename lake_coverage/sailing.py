@@ -379,9 +379,10 @@ def _segments(starts, ends):
     """
     Return shapely geometries from each of ``starts`` to each of ``ends`` (K, 2).
 
-    Each is a LineString, or a Point where its two ends are the same (a pivot's piece): GEOS
-    finds no land within any distance of a line of no length, so a query of the tree with one
-    would miss land it lies next to.
+    Each is a LineString, or a Point where its two ends are the same (a pivot's piece).  GEOS
+    takes a line of no length to be invalid (libgeos/geos#710): the tree's ``dwithin`` query,
+    a prepared predicate, finds nothing near one (shapely 2.2.0, GEOS 3.14.1), though
+    ``shapely.distance`` measures it.
     """
     starts = np.asarray(starts, dtype=np.float64).reshape(-1, 2)
     ends = np.asarray(ends, dtype=np.float64).reshape(-1, 2)
