@@ -20,7 +20,12 @@ DILATED_MAX_RADIUS = 4 * math.sqrt(2.0)
 
 
 def shore_segments(shore):
-    """Return the shoreline's segments (exteriors and holes) as an array of LineStrings."""
+    """
+    Return the shoreline's segments (exteriors and holes) as an array of shapely geometries.
+
+    Each is a LineString, or a Point where a ring repeats a vertex: the tree's ``dwithin``
+    query finds nothing near a line of no length (``sailing._segments``).
+    """
     pieces = []
     for polygon in getattr(shore, 'geoms', [shore]):
         for ring in [polygon.exterior, *polygon.interiors]:
@@ -28,7 +33,11 @@ def shore_segments(shore):
             pieces.append(np.stack([points[:-1], points[1:]], axis=1))
     if not pieces:
         return np.array([], dtype=object)
-    return shapely.linestrings(np.concatenate(pieces))
+    pieces = np.concatenate(pieces)
+    segments = shapely.linestrings(pieces)
+    repeated = (pieces[:, 0] == pieces[:, 1]).all(axis=1)
+    segments[repeated] = shapely.points(pieces[repeated, 0])
+    return segments
 
 
 def shore_safe(safe, shore, clearance_m, resolution):

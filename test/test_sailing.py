@@ -15,6 +15,7 @@ from lake_coverage.route import CoverageRoute, measure_route, measure_sweep
 from lake_coverage.sailing import (
     _dubins, _fillets, dubins_poses, LandClearance, longest_dubins_m, on_navigable_cells,
     outer_sectors_unswept, sail_route, smooth_route, sweepable_water, tool_reach)
+from lake_coverage.shore import shore_segments
 import numpy as np
 import pytest
 import shapely
@@ -362,6 +363,18 @@ def test_land_clearance_within_a_distance_is_exact_near_land_and_inf_beyond():
     assert land.lowest_distance(path, 0.4) == pytest.approx(0.3)
     # A guess below the lowest: every piece is measured.
     assert land.lowest_distance(path, 0.1) == pytest.approx(0.3)
+
+
+def test_a_shoreline_that_repeats_a_vertex_has_a_point_there_that_queries_find():
+    shore = shapely.Polygon([(0, 0), (4, 0), (4, 0), (4, 3), (0, 3)])
+    segments = shore_segments(shore)
+    assert shapely.get_type_id(segments).tolist() == [
+        shapely.GeometryType.LINESTRING, shapely.GeometryType.POINT,
+        shapely.GeometryType.LINESTRING, shapely.GeometryType.LINESTRING,
+        shapely.GeometryType.LINESTRING]
+    near = shapely.STRtree(segments).query(shapely.Point(4.2, -0.1), predicate='dwithin',
+                                           distance=0.5)
+    assert sorted(near.tolist()) == [0, 1, 2]
 
 
 def test_the_swept_area_of_a_straight_lane_is_its_rectangle():
