@@ -90,6 +90,26 @@ def lake_and_truth(tmp_path, count=8):
     return lake, load_map(tmp_path / 'truth.yaml'), start
 
 
+def test_a_kinematic_boat_stopped_with_no_planner_says_once_that_no_path_came(graph, tmp_path):
+    lake_and_truth(tmp_path)
+    graph.start('map_server', '-p', f'yaml_filename:={tmp_path / "lake.yaml"}')
+    planner = graph.start('planner')
+    boat = graph.start('boat', '-p', 'steer:=true', '-p', 'time_scale:=60.0',
+                       '-p', 'rate_hz:=50.0', '-p', 'blocked_timeout_s:=1.0',
+                       '-p', f'truth_map_yaml:={tmp_path / "truth.yaml"}')
+    boat.wait_for_log(r'sailing a new path', timeout=120)
+    planner.stop(signal.SIGKILL)
+    boat.wait_for_log(r'path done: .*; stopped: the next step would bring its hull within',
+                      timeout=120)
+    said = r'no new path it could take came within blocked_timeout_s; still stopped at \('
+    boat.wait_for_log(said, timeout=30)
+    # Once: it waits on, saying where it is on /boat/stopped every 2 s, but not in the log.
+    time.sleep(3.0)
+    assert len(re.findall(said, boat.log())) == 1, boat.log()[-3000:]
+    assert boat.stop(signal.SIGINT) == 0
+    assert 'Traceback' not in boat.log()
+
+
 def test_a_planner_killed_while_the_boat_waits_is_waited_for_and_resumes_from_the_boat(
         graph, tmp_path):
     lake, truth, start = lake_and_truth(tmp_path)

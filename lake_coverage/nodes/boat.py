@@ -453,15 +453,8 @@ class Boat(LakeCoverageNode):
             self._observed_dirty |= self.sensing.sense(*simulation.pose())
         self._counts_dirty |= simulation.visits != visits_before
         self._publish(simulation)
-        if isinstance(simulation, SteeringBoat) and simulation.stopped is not None and (
-                self._stop_said_at is None
-                or now - self._stop_said_at >= ASK_AGAIN_WHILE_BLOCKED_S):
-            # Again while it waits: a planner that missed it (restarting, say) answers then.
-            # What it saw goes first, so that the rest is planned with it.
-            self._stop_said_at = now
-            self._publish_observed()
-            self.stopped_publisher.publish(pose_stamped(
-                *simulation.pose(), self.frame_id, self.get_clock().now().to_msg()))
+        if isinstance(simulation, SteeringBoat) and simulation.stopped is not None:
+            self._wait_stopped(simulation, now)
         if simulation.finished and not self.reported:
             self.reported = True
             count, metres = self._jumps
@@ -474,6 +467,29 @@ class Boat(LakeCoverageNode):
             if step > self._progress_logged:
                 self._progress_logged = step
                 self.get_logger().info(f'under way: {simulation.summary()}')
+
+    def _wait_stopped(self, simulation, now):
+        """
+        Say where the stopped kinematic boat is, every ``ASK_AGAIN_WHILE_BLOCKED_S``.
+
+        Again while it waits: a planner that missed it (restarting, say) answers then.  What it
+        saw goes first, so that the rest is planned with it.  Once ``blocked_timeout_s`` has
+        passed with no path it could take, it says so, once, as the sliding boat does.
+        """
+        if self._blocked_since is None:
+            self._blocked_since = now
+        elif not self._timeout_reported and \
+                now - self._blocked_since > self.get_parameter('blocked_timeout_s').value:
+            self._timeout_reported = True
+            x, y, _ = simulation.pose()
+            self.get_logger().error(
+                f'no new path it could take came within blocked_timeout_s; still stopped at '
+                f'({x:.1f}, {y:.1f}) m, keeping the visit counts')
+        if self._stop_said_at is None or now - self._stop_said_at >= ASK_AGAIN_WHILE_BLOCKED_S:
+            self._stop_said_at = now
+            self._publish_observed()
+            self.stopped_publisher.publish(pose_stamped(
+                *simulation.pose(), self.frame_id, self.get_clock().now().to_msg()))
 
     def _unblocked_seconds(self, simulation, seconds, speed, now):
         """
