@@ -42,6 +42,25 @@ def feet_on_segments(point, starts, ends):
     return feet, np.hypot(*(feet - point).T)
 
 
+def distances_to_segments(points, starts, ends):
+    """
+    Return each point's distance to the nearest of the segments: (P,) for points (P, 2).
+
+    The segments run from ``starts`` to ``ends`` (K >= 1, 2); ``feet_on_segments`` for many
+    points at once, with the same arithmetic, so the distances are the same to the bit.  It
+    takes P x K x 2 floats: callers with many of both take the points a few at a time.
+    """
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 1, 2)
+    starts = np.asarray(starts, dtype=np.float64).reshape(1, -1, 2)
+    pieces = np.asarray(ends, dtype=np.float64).reshape(1, -1, 2) - starts
+    squared = (pieces * pieces).sum(axis=2)
+    along = np.divide(((points - starts) * pieces).sum(axis=2), squared,
+                      out=np.zeros((len(points), pieces.shape[1])), where=squared > 0)
+    feet = starts + np.clip(along, 0.0, 1.0)[:, :, None] * pieces
+    offsets = feet - points
+    return np.hypot(offsets[..., 0], offsets[..., 1]).min(axis=1)
+
+
 def map_point_to_grid(x, y, origin):
     """Return the grid metres (x, y) of one map-frame point: ``map_to_grid`` of one."""
     origin_x, origin_y, yaw = origin

@@ -10,7 +10,8 @@ exactly the route's visits, so the boat's repetition rate equals the planner's.
 import math
 
 from lake_coverage.arrays import ragged_ranges
-from lake_coverage.geometry import feet_on_segments, points_to_cells, travel_headings
+from lake_coverage.geometry import (
+    distances_to_segments, feet_on_segments, points_to_cells, travel_headings)
 from lake_coverage.preparation import reachable_from
 from lake_coverage.route import distinct_values, repetition_rate
 import numpy as np
@@ -23,6 +24,8 @@ LAND_SAMPLES_PER_CELL = 10
 RETRACE_CELLS = math.sqrt(0.5)
 #: How far apart, in cells, a new path's start is compared with the boat's way.
 RETRACE_SPACING_CELLS = 0.25
+#: Samples of a new path's start measured against the way at once (``retracing_start``).
+_RETRACE_SAMPLES_AT_ONCE = 64
 
 
 def retracing_start(points, way, reach_m, spacing_m, within_m):
@@ -48,10 +51,16 @@ def retracing_start(points, way, reach_m, spacing_m, within_m):
     fraction = np.divide(along - begins[pieces], lengths[pieces], out=np.zeros(len(along)),
                          where=lengths[pieces] > 0)
     samples = points[pieces] + fraction[:, None] * (points[pieces + 1] - points[pieces])
-    off_way = np.array([feet_on_segments(sample, way[:-1], way[1:])[1].min()
-                        for sample in samples])
-    departs = np.flatnonzero(off_way > within_m)
-    retracing = departs[0] if len(departs) else len(samples)
+    # A few samples at a time, up to the first off the way: a rest retraces metres of a reach
+    # that can be kilometres (10 km of way took 1.2 s with every sample measured).
+    retracing = len(samples)
+    for first in range(0, len(samples), _RETRACE_SAMPLES_AT_ONCE):
+        off_way = distances_to_segments(samples[first:first + _RETRACE_SAMPLES_AT_ONCE],
+                                        way[:-1], way[1:])
+        departs = np.flatnonzero(off_way > within_m)
+        if len(departs):
+            retracing = first + int(departs[0])
+            break
     return samples[:retracing], pieces[:retracing], along[:retracing]
 
 

@@ -2,7 +2,9 @@
 
 import math
 
-from lake_coverage.geometry import cell_centres, line_cells, points_to_cells, travel_headings
+from lake_coverage.geometry import (
+    cell_centres, distances_to_segments, feet_on_segments, line_cells, points_to_cells,
+    travel_headings)
 from lake_coverage.maps import lake_map_from_matrix, LakeMap
 from lake_coverage.planning import plan_coverage
 from lake_coverage.simulation import BoatSimulation, first_land_along, retracing_start
@@ -190,6 +192,20 @@ def test_the_start_of_a_path_that_retraces_a_way_is_sampled_up_to_where_it_leave
     assert along.tolist() == [0.0, 1.0, 1.5] and samples[-1].tolist() == [1.5, 0.0]
     # A path that starts off the way retraces none of it.
     assert len(retracing_start([[0.0, 1.0], [3.0, 0.0]], way, 10.0, 1.0, 0.5)[0]) == 0
+    # Past the first samples measured at once: 101 on a way 100 m long, then off it at 101 m.
+    samples, _, along = retracing_start([[0.0, 0.0], [100.0, 0.0], [100.0, 5.0]],
+                                        [[0.0, 0.0], [100.0, 0.0]], 1000.0, 1.0, 0.5)
+    assert along.tolist() == [float(metres) for metres in range(101)]
+    assert samples[-1].tolist() == [100.0, 0.0]
+
+
+def test_distances_to_segments_are_those_of_the_nearest_foot():
+    starts, ends = [[0.0, 0.0], [4.0, 0.0]], [[4.0, 0.0], [4.0, 0.0]]
+    points = [[0.0, 1.0], [5.0, 0.0], [-3.0, 4.0], [2.5, -0.5]]
+    assert distances_to_segments(points, starts, ends).tolist() == [1.0, 1.0, 5.0, 0.5]
+    # The same arithmetic as feet_on_segments, point by point.
+    assert distances_to_segments(points, starts, ends).tolist() == [
+        feet_on_segments(point, starts, ends)[1].min() for point in points]
 
 
 @pytest.mark.parametrize('points, message', [
