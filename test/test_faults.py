@@ -14,7 +14,7 @@ from conftest import PAPER_LAKE_YAML, record_reliability
 from lake_coverage.geometry import points_to_cells
 from lake_coverage.maps import LakeMap
 from lake_coverage.messages import lake_map_to_occupancy_grid, path_to_points, route_to_path
-from lake_coverage.nodes.common import decimal_point_hint, LATCHED_QOS
+from lake_coverage.nodes.common import decimal_point_hint, LATCHED_QOS, nan_for_auto_hint
 from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
 from lake_coverage.route import cells_between_waypoints
@@ -196,9 +196,10 @@ BAD_PARAMETERS = [
 
 
 def test_a_bad_parameter_given_at_start_is_one_error_and_exit_1(graph):
-    # The first three once ended in a traceback of rclpy's InvalidParameterValueException or
-    # InvalidParameterTypeException, raised where the node declares the parameter; the next
-    # three started and refused only later changes; the last ended in rcl's RCLError.
+    # Those rclpy refuses (out of range, of the wrong type) once ended in a traceback of its
+    # InvalidParameterValueException or InvalidParameterTypeException, raised where the node
+    # declares the parameter; the nodes' own checks started and refused only later changes;
+    # the last ended in rcl's RCLError.
     cases = (('planner', 'tool_width_m:=1e9',
               'cannot start: Invalid parameter value (1000000000.0) for parameter. Reason: '
               'Parameter tool_width_m out of range Min: 0.0, Max: 1000000.0, value: '
@@ -211,6 +212,11 @@ def test_a_bad_parameter_given_at_start_is_one_error_and_exit_1(graph):
               "cannot start: Trying to set parameter 'speed_mps' to '2' of type 'INTEGER', "
               "expecting type 'DOUBLE': speed_mps; a double is written with a decimal point: "
               '-p speed_mps:=2.0'),
+             # auto, as the CLI's --lane-angle takes it: a node's automatic value is NaN.
+             ('planner', 'lane_angle_deg:=auto',
+              "cannot start: Trying to set parameter 'lane_angle_deg' to 'auto' of type "
+              "'STRING', expecting type 'DOUBLE': lane_angle_deg; a double parameter's "
+              'automatic value is nan: -p lane_angle_deg:=nan'),
              ('map_server', 'max_map_cells:=0',
               'cannot start: Invalid parameter value (0) for parameter. Reason: Parameter '
               'max_map_cells out of range. Min: 1, Max: 1099511627776, value: 0: max_map_cells'),
@@ -245,6 +251,17 @@ def test_a_bad_parameter_given_at_start_is_one_error_and_exit_1(graph):
 def test_a_whole_number_for_a_double_is_told_how_to_write_it(value, expected, hint):
     error = InvalidParameterTypeException(Parameter('x', value=value), expected)
     assert decimal_point_hint(str(error)) == hint
+
+
+@pytest.mark.parametrize('value, hint', [
+    ('auto', "; a double parameter's automatic value is nan: -p x:=nan"),
+    ('AUTO', "; a double parameter's automatic value is nan: -p x:=nan"),
+    ('fast', ''),
+    (60, ''),
+])
+def test_auto_for_a_double_is_told_to_write_nan(value, hint):
+    error = InvalidParameterTypeException(Parameter('x', value=value), Parameter.Type.DOUBLE)
+    assert nan_for_auto_hint(str(error)) == hint
 
 
 def test_bad_parameter_values_are_rejected_and_the_old_value_stays(graph, paper_lake):

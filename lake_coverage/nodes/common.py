@@ -121,6 +121,21 @@ def decimal_point_hint(message):
     return f'; a double is written with a decimal point: -p {name}:={value}'
 
 
+def nan_for_auto_hint(message):
+    """
+    Return how to write a double parameter's automatic value, where rclpy says auto was given.
+
+    The CLI's ``--lane-angle auto`` is ``lane_angle_deg`` NaN on a node, and so are the other
+    automatic values (``turn_radius_m``, ``start_x``, ``sensor_range_m``): the hint is
+    ``; a double parameter's automatic value is nan: -p lane_angle_deg:=nan`` ('' otherwise).
+    """
+    given = re.match(r"Trying to set parameter '([^']+)' to 'auto' of type 'STRING', "
+                     r"expecting type '(?:Type\.)?DOUBLE'", message, re.IGNORECASE)
+    if given is None:
+        return ''
+    return f"; a double parameter's automatic value is nan: -p {given.group(1)}:=nan"
+
+
 def run_node(node_class, args=None):
     """
     Start rclpy, spin one node until Ctrl-C or SIGTERM, shut down cleanly (exit status 0).
@@ -159,7 +174,8 @@ def run_node(node_class, args=None):
         # A --ros-args -p override of the wrong type or out of its range: rclpy names the
         # parameter, the value and what it expects.
         rclpy.logging.get_logger(node_class.NODE_NAME).error(
-            f'cannot start: {error}{decimal_point_hint(str(error))}')
+            f'cannot start: {error}{decimal_point_hint(str(error))}'
+            f'{nan_for_auto_hint(str(error))}')
         status = 1
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
