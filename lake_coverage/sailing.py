@@ -57,7 +57,7 @@ from lake_coverage.geometry import feet_on_segments, wrap_angle
 from lake_coverage.lanes import map_water, water_polygon
 from lake_coverage.preparation import reachable_from
 from lake_coverage.route import measure_route, merge_consecutive_duplicates, waypoints_of
-from lake_coverage.shore import shore_segments
+from lake_coverage.shore import segment_geometries, shore_segments
 from lake_coverage.shore_pass import merged_in_line, pulled_points, shore_loops
 from lake_coverage.simulation import BoatSimulation
 import numpy as np
@@ -302,7 +302,7 @@ class LandClearance:
         """
         points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
         pieces = shapely.points(points) if len(points) == 1 else \
-            _segments(points[:-1], points[1:])
+            segment_geometries(points[:-1], points[1:])
         if within_m is None:
             return self._nearest(pieces)
         near, land = self.tree.query(pieces, predicate='dwithin', distance=within_m)
@@ -326,7 +326,7 @@ class LandClearance:
 
     def segment_distances(self, starts, ends):
         """Return the distance to land of each segment from ``starts`` to ``ends`` (K, 2)."""
-        return self._nearest(_segments(starts, ends))
+        return self._nearest(segment_geometries(starts, ends))
 
     def segments_within(self, starts, ends, clearance_m):
         """
@@ -334,7 +334,7 @@ class LandClearance:
 
         A segment exactly ``clearance_m`` away (a lane along the shore) keeps it.
         """
-        segments = _segments(starts, ends)
+        segments = segment_geometries(starts, ends)
         found = np.zeros(len(segments), dtype=bool)
         pairs = self.tree.query(segments, predicate='dwithin', distance=clearance_m - _SLACK_M)
         found[pairs[0]] = True
@@ -373,24 +373,6 @@ class LandClearance:
         if len(points) == 1:
             points = np.vstack([points, points])
         return not self.segments_within(points[:-1], points[1:], clearance_m).any()
-
-
-def _segments(starts, ends):
-    """
-    Return shapely geometries from each of ``starts`` to each of ``ends`` (K, 2).
-
-    Each is a LineString, or a Point where its two ends are the same (a pivot's piece).  GEOS
-    takes a line of no length to be invalid (libgeos/geos#710): the tree's ``dwithin`` query,
-    a prepared predicate, finds nothing near one (shapely 2.2.0, GEOS 3.14.1), though
-    ``shapely.distance`` measures it.
-    """
-    starts = np.asarray(starts, dtype=np.float64).reshape(-1, 2)
-    ends = np.asarray(ends, dtype=np.float64).reshape(-1, 2)
-    pieces = shapely.linestrings(np.stack([starts, ends], axis=1))
-    same = (starts == ends).all(axis=1)
-    if same.any():
-        pieces[same] = shapely.points(starts[same])
-    return pieces
 
 
 def sail_route(route, lake_map, model, shore_pass=False, visited=None):

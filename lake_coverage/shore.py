@@ -19,12 +19,30 @@ import shapely
 DILATED_MAX_RADIUS = 4 * math.sqrt(2.0)
 
 
+def segment_geometries(starts, ends):
+    """
+    Return shapely geometries from each of ``starts`` to each of ``ends`` (K, 2).
+
+    Each is a LineString, or a Point where its two ends are the same (a pivot's piece, a
+    shoreline's repeated vertex).  GEOS takes a line of no length to be invalid
+    (libgeos/geos#710): an STRtree's ``dwithin`` query, a prepared predicate, finds nothing
+    near one, nor one near what it is given (shapely 2.2.0, GEOS 3.14.1), though
+    ``shapely.distance`` measures it.
+    """
+    starts = np.asarray(starts, dtype=np.float64).reshape(-1, 2)
+    ends = np.asarray(ends, dtype=np.float64).reshape(-1, 2)
+    pieces = shapely.linestrings(np.stack([starts, ends], axis=1))
+    same = (starts == ends).all(axis=1)
+    if same.any():
+        pieces[same] = shapely.points(starts[same])
+    return pieces
+
+
 def shore_segments(shore):
     """
     Return the shoreline's segments (exteriors and holes) as an array of shapely geometries.
 
-    Each is a LineString, or a Point where a ring repeats a vertex: the tree's ``dwithin``
-    query finds nothing near a line of no length (``sailing._segments``).
+    Each is a LineString, or a Point where a ring repeats a vertex (``segment_geometries``).
     """
     pieces = []
     for polygon in getattr(shore, 'geoms', [shore]):
@@ -34,10 +52,7 @@ def shore_segments(shore):
     if not pieces:
         return np.array([], dtype=object)
     pieces = np.concatenate(pieces)
-    segments = shapely.linestrings(pieces)
-    repeated = (pieces[:, 0] == pieces[:, 1]).all(axis=1)
-    segments[repeated] = shapely.points(pieces[repeated, 0])
-    return segments
+    return segment_geometries(pieces[:, 0], pieces[:, 1])
 
 
 def shore_safe(safe, shore, clearance_m, resolution):
