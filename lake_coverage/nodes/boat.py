@@ -478,9 +478,7 @@ class Boat(LakeCoverageNode):
         """
         if self._blocked_since is None:
             self._blocked_since = now
-        elif not self._timeout_reported and \
-                now - self._blocked_since > self.get_parameter('blocked_timeout_s').value:
-            self._timeout_reported = True
+        elif self._waited_too_long(now):
             x, y, _ = simulation.pose()
             self.get_logger().error(
                 f'no new path it could take came within blocked_timeout_s; still stopped at '
@@ -490,6 +488,14 @@ class Boat(LakeCoverageNode):
             self._publish_observed()
             self.stopped_publisher.publish(pose_stamped(
                 *simulation.pose(), self.frame_id, self.get_clock().now().to_msg()))
+
+    def _waited_too_long(self, now):
+        """Tell, once a stop, that ``blocked_timeout_s`` has passed since the boat stopped."""
+        if self._timeout_reported or \
+                now - self._blocked_since <= self.get_parameter('blocked_timeout_s').value:
+            return False
+        self._timeout_reported = True
+        return True
 
     def _unblocked_seconds(self, simulation, seconds, speed, now):
         """
@@ -521,9 +527,7 @@ class Boat(LakeCoverageNode):
                 f'{self._land_along - simulation.along_m:.1f} m ahead; stopped at '
                 f'({x:.1f}, {y:.1f}) m, waiting for a new path (at most '
                 f'{self.get_parameter("blocked_timeout_s").value:g} s)')
-        elif not self._timeout_reported and \
-                now - self._blocked_since > self.get_parameter('blocked_timeout_s').value:
-            self._timeout_reported = True
+        elif self._waited_too_long(now):
             self.get_logger().error('no new path came within blocked_timeout_s; still '
                                     'stopped before the land, keeping the visit counts')
         return max(0.0, room) / speed
