@@ -32,6 +32,7 @@ centre.
 
 from dataclasses import asdict, dataclass
 import math
+import time
 
 from lake_coverage.boat_model import path_turn_radius_in_m, turn_radii_m
 from lake_coverage.errors import PlanningInputError
@@ -130,6 +131,8 @@ class SteeringBoat(VisitCounts):
         self._piece_speeds = np.zeros(0)
         #: Boat time handed to ``advance`` and not yet sailed: less than one step.
         self._owed_s = 0.0
+        #: Boat time the last ``advance`` left unsailed at its deadline, seconds.
+        self.unsailed_s = 0.0
 
     def start_path(self, poses, join_within_m=0.0):
         """
@@ -492,7 +495,7 @@ class SteeringBoat(VisitCounts):
         """Return the root mean square of the cross-track error over the steps so far."""
         return math.sqrt(self._square_sum / self._samples) if self._samples else 0.0
 
-    def advance(self, seconds):
+    def advance(self, seconds, deadline=None, clock=time.monotonic):
         """
         Sail for ``seconds`` of boat time; return True when the path is done or stopped.
 
@@ -500,11 +503,20 @@ class SteeringBoat(VisitCounts):
         speed); time short of a step is owed to the next call, until the path is done.  So a
         run is the same, step for step, however its time is handed out: in one call, or in a
         node's wall-clock ticks.
+
+        ``deadline``: a time of ``clock()`` (seconds) after which no step begins.  The boat
+        time then left is not owed to the next call: ``unsailed_s`` says how much it was (0.0
+        when every step was made).  A node that sails faster than its machine steps the boat
+        so keeps its ticks short, and the boat's clock runs slower than asked.
         """
         step_s = STEP_TOOL_WIDTHS * self.tool_width_m / (
             self.model.speed_mps + math.hypot(*self.current))
         self._owed_s += float(seconds)
+        self.unsailed_s = 0.0
         while self._owed_s >= step_s and not self.finished:
+            if deadline is not None and clock() >= deadline:
+                self.unsailed_s, self._owed_s = self._owed_s, 0.0
+                break
             self._owed_s -= self._step(step_s)
         if self.finished:
             # Time left over when the path is done, or handed out while it is, is not owed to

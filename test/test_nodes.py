@@ -4,6 +4,7 @@ import math
 import re
 import signal
 import subprocess
+import time
 
 from builtin_interfaces.msg import Time
 from conftest import PAPER_LAKE_YAML, record_reliability, REPOSITORY
@@ -579,3 +580,32 @@ def test_the_planner_sails_lanes_at_the_angle_asked_and_keeps_off_land(graph):
     assert land.distances(path).min() >= 1.0 - 1e-6
     assert not graph.set_parameters('planner', [Parameter('lane_angle_deg',
                                                           value=math.inf)])[0].successful
+
+
+def test_a_kinematic_boat_asked_to_sail_faster_than_it_steps_keeps_publishing_and_says_so(graph):
+    # A step of the kinematic boat takes a fraction of a millisecond: at 100000 boat seconds
+    # per second each tick once asked more steps than the last, and the boat went silent (one
+    # pose in 46 s, deaf to a pause) until its path was done.
+    graph.start('map_server', '-p', f'yaml_filename:={DEMO_LAKE_YAML}')
+    graph.start('planner')
+    boat = graph.start('boat', '-p', 'steer:=true', '-p', 'time_scale:=100000.0')
+    rate = float(boat.wait_for_log(
+        re.escape('[WARN]') + r'.*time_scale 100000 is faster than this machine steps the '
+        r'kinematic boat: it sails about ([\d,]+) boat seconds per wall-clock second '
+        r'\(stepping 80% of each tick\), so its clock runs slower than asked',
+        timeout=120).replace(',', ''))
+    assert 0.0 < rate < 100000.0
+    heard = []
+    graph.node.create_subscription(PoseStamped, '/boat/pose',
+                                   lambda message: heard.append(time.monotonic()), 100)
+    graph.spin_until(lambda: False, 5.0)
+    gaps = np.diff(heard)
+    # It publishes at its rate_hz of 10, give or take a busy machine.
+    assert len(heard) >= 10 and gaps.max() < 2.0, gaps
+    # And it answers: a pause takes hold at once.
+    assert graph.set_parameters('boat', [Parameter('paused', value=True)],
+                                timeout=10.0)[0].successful
+    boat.wait_for_log(r'paused: holding \(', timeout=5.0)
+    assert 'path done' not in boat.log()
+    assert boat.stop(signal.SIGINT) == 0
+    assert 'Traceback' not in boat.log()

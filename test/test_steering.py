@@ -528,6 +528,33 @@ def test_time_handed_to_a_boat_that_is_done_is_not_sailed_on_its_next_path():
     assert boat.time_s - done_at == pytest.approx(1.0, abs=0.1 / 1.5)
 
 
+def test_a_deadline_stops_the_steps_and_the_rest_of_the_time_is_not_sailed():
+    # The boat node's tick gives the boat a deadline: a time_scale faster than the machine
+    # steps it must not make each tick longer than the last.
+    boats = [boat_on(open_lake(20, 5)) for _ in range(2)]
+    for boat in boats:
+        boat.start_path([[2.5, 2.5, 0.0], [17.5, 2.5, 0.0]])
+    calls = []
+
+    def clock():
+        calls.append(None)
+        return float(len(calls))
+
+    # The clock reads 1, 2, 3 before the first three steps, and 4 >= 4 before the fourth.
+    assert not boats[0].advance(1000.0, deadline=4.0, clock=clock)
+    step_s = 0.1 / 1.5
+    assert len(calls) == 4
+    assert boats[0].time_s == pytest.approx(3 * step_s)
+    assert boats[0].unsailed_s == pytest.approx(1000.0 - 3 * step_s)
+    # What was not sailed is not owed: the next second is one second, give or take a step.
+    assert not boats[0].advance(1.0)
+    assert boats[0].unsailed_s == 0.0
+    assert boats[0].time_s == pytest.approx(3 * step_s + 1.0, abs=step_s)
+    # The run stays the one an undeadlined boat sails, step for step.
+    assert boats[0].advance(1000.0) and boats[1].advance(1000.0)
+    assert boats[0].track == boats[1].track and boats[0].time_s == boats[1].time_s
+
+
 def test_a_step_past_a_land_corner_is_measured_along_its_whole_length():
     # One land cell, the square [5, 6] x [5, 6]; the hull keeps 0.5 m.  A step across the
     # corner's diagonal, 0.45 m from the corner at its middle: both ends are 0.718 m off.

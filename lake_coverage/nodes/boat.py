@@ -56,6 +56,12 @@ ASK_AGAIN_WHILE_BLOCKED_S = 2.0
 #: The boat logs its figures each time its coverage passes another this share of the reachable
 #: water: a user with no RViz or Foxglove sees it is under way, and how well.
 PROGRESS_LOG_STEP = 0.1
+#: The kinematic boat steps for at most this share of a tick's period, so that a time_scale
+#: faster than the machine steps it leaves the node time to publish and to answer (a pause,
+#: a new path, a signal); its clock then runs slower than time_scale asks, and it says so.
+STEERING_SHARE_OF_TICK = 0.8
+#: ... and says how fast it sails once it has kept behind for this many wall seconds.
+BEHIND_SAID_AFTER_S = 5.0
 #: Logged when the boat is paused before it has anything to sail.
 PAUSED_BEFORE_SAILING = ('paused: the boat will hold where it is, and no boat time will pass, '
                          'until paused is false')
@@ -155,6 +161,10 @@ class Boat(LakeCoverageNode):
         # When the kinematic boat last said where it stopped (time.monotonic()), or None.
         self._stop_said_at = None
         self._timeout_reported = False
+        # Whether the kinematic boat said that it cannot keep to this time_scale, and since
+        # when (time.monotonic(), boat seconds) it has not, or None.
+        self._behind_said = False
+        self._behind_since = None
         self._observed_dirty = False
         self.recording = None
         if self.get_parameter('record_path').value:
@@ -241,6 +251,8 @@ class Boat(LakeCoverageNode):
                 state = 'paused: holding' if parameter.value else 'resumed: sailing on from'
                 self.get_logger().info(f'{state} ({x:.1f}, {y:.1f}) after '
                                        f'{self.simulation.time_s:.1f} s of boat time')
+        if any(parameter.name == 'time_scale' for parameter in parameters):
+            self._behind_said = False
         if any(parameter.name == 'rate_hz' for parameter in parameters):
             self.timer.cancel()
             self.timer = self.create_timer(1.0 / self.get_parameter('rate_hz').value,
@@ -439,7 +451,7 @@ class Boat(LakeCoverageNode):
             seconds = elapsed * self.get_parameter('time_scale').value
             if isinstance(simulation, SteeringBoat):
                 unable_before = len(simulation.pivots_it_cannot_make)
-                simulation.advance(seconds)
+                self._steer_for(simulation, seconds, now)
                 for x, y in simulation.pivots_it_cannot_make[unable_before:]:
                     self.get_logger().warning(
                         f'turned on the spot at ({x:.1f}, {y:.1f}), a pivot of the path where '
@@ -467,6 +479,35 @@ class Boat(LakeCoverageNode):
             if step > self._progress_logged:
                 self._progress_logged = step
                 self.get_logger().info(f'under way: {simulation.summary()}')
+
+    def _steer_for(self, simulation, seconds, now):
+        """
+        Sail the kinematic boat ``seconds`` of boat time, or what it sails by the tick's budget.
+
+        A step of the kinematic boat is Python arithmetic (about 0.15 ms on our machines), so a
+        time_scale of a few thousand asks more boat time per tick than a tick can step.  Asked
+        it all, each tick took longer than the last and asked more: the boat went silent for
+        minutes.  Here it steps for at most ``STEERING_SHARE_OF_TICK`` of the tick's period,
+        and the rest of that boat time is not sailed.  Once it has fallen behind for
+        ``BEHIND_SAID_AFTER_S``, it says how fast it sails, once per time_scale.
+        """
+        period_s = 1.0 / self.get_parameter('rate_hz').value
+        simulation.advance(seconds, deadline=now + STEERING_SHARE_OF_TICK * period_s)
+        if simulation.unsailed_s <= 0.0:
+            self._behind_since = None
+            return
+        if self._behind_since is None:
+            self._behind_since = (now, simulation.time_s)
+        since_wall_s, since_boat_s = self._behind_since
+        if self._behind_said or now - since_wall_s < BEHIND_SAID_AFTER_S:
+            return
+        self._behind_said = True
+        boat_s_per_wall_s = (simulation.time_s - since_boat_s) / (now - since_wall_s)
+        self.get_logger().warning(
+            f'time_scale {self.get_parameter("time_scale").value:g} is faster than this machine '
+            f'steps the kinematic boat: it sails about {boat_s_per_wall_s:,.0f} boat seconds '
+            f'per wall-clock second (stepping {STEERING_SHARE_OF_TICK:.0%} of each tick), so '
+            'its clock runs slower than asked; every figure is of the boat time it sailed')
 
     def _wait_stopped(self, simulation, now):
         """
