@@ -165,19 +165,48 @@ class VisitCounts:
     the whole grid.
     """
 
-    def __init__(self, shape):
+    def __init__(self, shape, sweepable=None):
         self.visit_counts = np.zeros(shape, dtype=np.int64)
         self.reachable = np.zeros(shape, dtype=bool)
+        #: The water progress counts (bool [y, x]), or None for all the water: the cells of
+        #: the real lake when the map shows water that is land in it.
+        self.sweepable = sweepable
         self.visits = 0
         self._distinct_cells = 0
         self._reachable_cells = 0
         self._covered_reachable_cells = 0
+        # The (water, cell) of the current path's start that progress was counted from.
+        self._progress_from = None
 
     def _count_reachable(self, reachable):
         """Take the water reachable from a new path's start, which progress is a share of."""
         self.reachable = reachable
         self._reachable_cells = int(reachable.sum())
         self._covered_reachable_cells = int(((self.visit_counts > 0) & reachable).sum())
+
+    def _count_reachable_from(self, water, cell):
+        """
+        Count progress on the water reachable from a path's first ``cell`` (x, y), and sweepable.
+
+        ``water`` is bool [y, x] on the counting grid.  A first cell that is not sweepable (the
+        boat set off beside a rock the map does not show) counts the sweepable cells of the
+        water reachable from it.
+        """
+        self._progress_from = (water, cell)
+        x, y = cell
+        if self.sweepable is None:
+            reachable = reachable_from(water, (x, y))
+        elif self.sweepable[y, x]:
+            reachable = reachable_from(water & self.sweepable, (x, y))
+        else:
+            reachable = reachable_from(water, (x, y)) & self.sweepable
+        self._count_reachable(reachable)
+
+    def set_sweepable(self, sweepable):
+        """Count progress on ``sweepable`` water (bool [y, x], None: all) from now on."""
+        self.sweepable = sweepable
+        if self._progress_from is not None:
+            self._count_reachable_from(*self._progress_from)
 
     def _enter(self, x, y):
         self.visit_counts[y, x] += 1
@@ -225,13 +254,12 @@ class BoatSimulation(VisitCounts):
     Visit counts persist across paths (they are what the boat really did); a new path starts
     from its first pose, or from where the boat is when ``start_path`` may join it.
     ``sweepable`` (bool [y, x], or None for all the water) is the water progress counts: the
-    cells of the real lake when the map shows land it does not have.
+    cells of the real lake when the map shows water that is land in it.
     """
 
     def __init__(self, lake_map, sweepable=None):
-        super().__init__(lake_map.occupancy.shape)
+        super().__init__(lake_map.occupancy.shape, sweepable)
         self.lake_map = lake_map
-        self.sweepable = sweepable
         self.distance_m = 0.0
         self.time_s = 0.0
         self._points = np.zeros((0, 2))
@@ -391,24 +419,9 @@ class BoatSimulation(VisitCounts):
         self._along = 0.0
         self.finished = False
         self._first_cell = (int(cells[0, 0]), int(cells[0, 1]))
-        self._count_reachable(self._reachable_water())
+        self._count_reachable_from(self.lake_map.water, self._first_cell)
         if self._first_cell != self._current_cell:
             self._enter(*self._first_cell)
-
-    def _reachable_water(self):
-        """Return the water progress counts: reachable from the path's start, and sweepable."""
-        water, (x, y) = self.lake_map.water, self._first_cell
-        if self.sweepable is None:
-            return reachable_from(water, (x, y))
-        if self.sweepable[y, x]:
-            return reachable_from(water & self.sweepable, (x, y))
-        return reachable_from(water, (x, y)) & self.sweepable
-
-    def set_sweepable(self, sweepable):
-        """Count progress on ``sweepable`` water (bool [y, x], None: all) from now on."""
-        self.sweepable = sweepable
-        if len(self._points):
-            self._count_reachable(self._reachable_water())
 
     @property
     def along_m(self):

@@ -38,7 +38,6 @@ from lake_coverage.boat_model import path_turn_radius_in_m, turn_radii_m
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.geometry import (
     cell_centre, map_point_to_grid, map_to_grid, points_to_cells, wrap_angle)
-from lake_coverage.preparation import reachable_from
 from lake_coverage.simulation import (
     jump_reason, last_piece_near, retraced_behind, VisitCounts)
 import numpy as np
@@ -83,10 +82,12 @@ class SteeringBoat(VisitCounts):
     :param current: (cx, cy), the steady current over the ground, m/s.
     :param keep_track: keep every pose sailed in ``track`` (for measuring the track); a node
         that sails for hours passes False.
+    :param sweepable: bool [y, x] on ``grid``: the water progress counts, or None for all of
+        it (``VisitCounts``): the real lake's, when ``grid`` shows water that is land in it.
     """
 
     def __init__(self, grid, land_map, model, tool_width_m, hull_width_m,
-                 current=(0.0, 0.0), keep_track=True):
+                 current=(0.0, 0.0), keep_track=True, sweepable=None):
         self.grid = grid
         self.land_map = land_map
         self.model = model
@@ -94,7 +95,7 @@ class SteeringBoat(VisitCounts):
         self.half_hull_m = float(hull_width_m) / 2.0
         self.current = (float(current[0]), float(current[1]))
         self.lookahead_m = max(0.25 * self.tool_width_m, 0.25 * model.turn_radius_m)
-        super().__init__(grid.occupancy.shape)
+        super().__init__(grid.occupancy.shape, sweepable)
         #: The grid's water as nested lists, read a few cells a step.
         self._water = grid.water.tolist()
         self._points = np.zeros((0, 2))
@@ -204,9 +205,11 @@ class SteeringBoat(VisitCounts):
         self.track = [(self.x, self.y, self.yaw)]
         (column, row), = points_to_cells(self._points[:1], self.grid).tolist()
         height, width = self.grid.occupancy.shape
-        self._count_reachable(reachable_from(self.grid.water, (column, row))
-                              if 0 <= column < width and 0 <= row < height
-                              else np.zeros_like(self.reachable))
+        if 0 <= column < width and 0 <= row < height:
+            self._count_reachable_from(self.grid.water, (column, row))
+        else:
+            self._progress_from = None
+            self._count_reachable(np.zeros_like(self.reachable))
         self._sweep(self.x, self.y, self.yaw)
 
     def _join(self, poses, join_within_m):

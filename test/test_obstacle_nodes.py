@@ -30,7 +30,12 @@ from rclpy.parameter import Parameter
 DEMO_LAKE_YAML = REPOSITORY / 'config' / 'maps' / 'demo_lake.yaml'
 
 
-def test_the_boat_finds_obstacles_the_planner_replans_and_the_truth_is_covered(graph, tmp_path):
+# The kinematic boat too: it counted the rocks the map shows as water as water left unswept,
+# and ended its sails at 98.1 % or 98.2 % of the reachable water.  It counts a cell when its
+# tool sweeps over the cell's centre, and can leave a cell in a shore's corner, by a hair.
+@pytest.mark.parametrize('steer', [False, True])
+def test_the_boat_finds_obstacles_the_planner_replans_and_the_truth_is_covered(graph, tmp_path,
+                                                                               steer):
     lake = generate_lake(60, 44, 5)
     save_map(lake, tmp_path / 'lake.yaml')
     start = default_start(lake.water)
@@ -40,10 +45,13 @@ def test_the_boat_finds_obstacles_the_planner_replans_and_the_truth_is_covered(g
     graph.start('map_server', '-p', f'yaml_filename:={tmp_path / "lake.yaml"}')
     planner = graph.start('planner')
     boat = graph.start('boat', '-p', 'time_scale:=60.0', '-p', 'rate_hz:=50.0',
-                       '-p', f'truth_map_yaml:={tmp_path / "truth.yaml"}')
+                       '-p', f'truth_map_yaml:={tmp_path / "truth.yaml"}',
+                       '-p', f'steer:={str(steer).lower()}')
     poses = []
     graph.node.create_subscription(PoseStamped, '/boat/pose', poses.append, 100)
-    assert graph.spin_until(lambda: 'path done: coverage 100.0%' in boat.log(), 240), \
+    done_at = r'path done: coverage (?:100\.0|99\.[5-9])%(?!.*stopped)' if steer else \
+        r'path done: coverage 100\.0%'
+    assert graph.spin_until(lambda: re.search(done_at, boat.log()), 240), \
         boat.log()[-3000:] + planner.log()[-3000:]
     assert 'replanned the rest (land on the route: ' in planner.log()
     assert 'the path runs into land' not in boat.log() or 'stopped at' in boat.log()
@@ -70,7 +78,15 @@ def test_the_boat_finds_obstacles_the_planner_replans_and_the_truth_is_covered(g
     visited = counts > 0
     assert not (visited & ~truth.water).any()
     missed = reachable_from(truth.water, start) & ~visited
-    assert not missed.any(), (np.argwhere(missed), boat.log()[-3000:])
+    if steer:
+        # At most a few cells, each beside the truth's land.
+        beside_land = ~np.pad(truth.water, 1)
+        beside_land = np.lib.stride_tricks.sliding_window_view(beside_land, (3, 3)).any(
+            axis=(2, 3))
+        assert missed.sum() <= 3 and not (missed & ~beside_land).any(), (
+            np.argwhere(missed), boat.log()[-3000:])
+    else:
+        assert not missed.any(), (np.argwhere(missed), boat.log()[-3000:])
     observed = occupancy_grid_to_lake_map(graph.receive(
         OccupancyGrid, '/coverage/observed_map', LATCHED_QOS)).occupancy
     found = (observed == 100) & lake.water

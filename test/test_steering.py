@@ -555,6 +555,23 @@ def test_a_deadline_stops_the_steps_and_the_rest_of_the_time_is_not_sailed():
     assert boats[0].track == boats[1].track and boats[0].time_s == boats[1].time_s
 
 
+def test_progress_counts_only_the_water_of_the_real_lake_when_one_is_given():
+    # The boat node with a truth map: a rock the map shows as water is no water left unswept.
+    lake = open_lake(20, 5)
+    real_water = lake.water.copy()
+    real_water[4, 10] = False
+    boat = SteeringBoat(lake, lake, BoatModel(1.5, 0.0, 30.0), 1.0, 1.0, sweepable=real_water)
+    boat.start_path([[2.5, 2.5, 0.0], [17.5, 2.5, 0.0]])
+    assert boat.advance(1000.0)
+    visited = int((boat.visit_counts > 0).sum())
+    assert visited == 16 and boat.visit_counts[2, 2:18].all()
+    assert int(boat.reachable.sum()) == 99 and not boat.reachable[4, 10]
+    assert boat.progress() == visited / 99
+    # Without it (the truth not yet read, say), all of the map's water counts.
+    boat.set_sweepable(None)
+    assert int(boat.reachable.sum()) == 100 and boat.progress() == visited / 100
+
+
 def test_a_step_past_a_land_corner_is_measured_along_its_whole_length():
     # One land cell, the square [5, 6] x [5, 6]; the hull keeps 0.5 m.  A step across the
     # corner's diagonal, 0.45 m from the corner at its middle: both ends are 0.718 m off.

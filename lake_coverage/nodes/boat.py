@@ -239,7 +239,8 @@ class Boat(LakeCoverageNode):
         hull = self.get_parameter('hull_width_m').value or lake_map.resolution
         return SteeringBoat(lake_map, land, model, lake_map.resolution, hull,
                             (self.get_parameter('current_x_mps').value,
-                             self.get_parameter('current_y_mps').value), keep_track=False)
+                             self.get_parameter('current_y_mps').value), keep_track=False,
+                            sweepable=self._sweepable(lake_map))
 
     def _parameters_set(self, parameters):
         for parameter in parameters:
@@ -326,7 +327,7 @@ class Boat(LakeCoverageNode):
         self._observed_dirty = True
         # The path being sailed may have come first: check it against this truth now.
         self._land_along = None
-        if isinstance(self.simulation, BoatSimulation) and \
+        if self.simulation is not None and \
                 self.simulation.lake_map.occupancy.shape == lake_map.occupancy.shape:
             self.simulation.set_sweepable(self._sweepable(self.simulation.lake_map))
         if self.truth is not None and self.sensing.truth is self.truth:
