@@ -254,6 +254,9 @@ class Boat(LakeCoverageNode):
                                        f'{self.simulation.time_s:.1f} s of boat time')
         if any(parameter.name == 'time_scale' for parameter in parameters):
             self._behind_said = False
+        if any(parameter.name in ('time_scale', 'paused') for parameter in parameters):
+            # The rate it keeps is measured afresh: a pause's wall time sails no boat time.
+            self._behind_since = None
         if any(parameter.name == 'rate_hz' for parameter in parameters):
             self.timer.cancel()
             self.timer = self.create_timer(1.0 / self.get_parameter('rate_hz').value,
