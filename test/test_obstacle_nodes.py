@@ -59,7 +59,8 @@ def test_the_boat_finds_obstacles_the_planner_replans_and_the_truth_is_covered(g
     # boat is put there, says so each time, and its summary counts what it did not sail.
     jumps = re.findall(r'put the boat on the first pose of the new path, ([0-9.]+) m',
                        boat.log())
-    done = re.search(r'path done: .*', boat.log()).group()
+    # The line waited for: a kinematic boat's first can be of a stop, before any jump.
+    done = re.search(done_at + '.*', boat.log()).group()
     total = re.search(r'put on the first pose of ([0-9]+) new paths?, ([0-9.]+) m in all', done)
     assert (total is not None) == bool(jumps), done
     if jumps:
