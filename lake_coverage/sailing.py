@@ -310,14 +310,17 @@ class LandClearance:
         np.minimum.at(distance, near, shapely.distance(pieces[near], self.land[land]))
         return distance
 
-    def lowest_distance(self, points, near_m):
+    def lowest_distance(self, points, near_m, near_distances=None):
         """
         Return the least distance to land of the polyline ``points`` (M, 2), exactly.
 
         ``near_m`` is a guess at it (the clearance the path keeps): only the land within it of
         the path is measured (``distances``), and all of it when none is that near.
+        ``near_distances``: ``distances(points, within_m=near_m)``, when the caller has them.
         """
-        nearest = self.distances(points, within_m=near_m).min()
+        if near_distances is None:
+            near_distances = self.distances(points, within_m=near_m)
+        nearest = near_distances.min()
         return float(nearest if np.isfinite(nearest) else self.distances(points).min())
 
     def point_distances(self, points):
@@ -467,9 +470,9 @@ class SmoothedPath:
         boat.advance(math.inf, 1.0)
         # Exact within the clearance and a tenth of a cell, which the lanes along a shore
         # keep; a piece further away is neither too close nor, unless all are, the lowest.
-        distances = land.distances(local[:, :2], within_m=clearance_m + 0.1 * land.resolution)
-        lowest = distances.min() if np.isfinite(distances.min()) else \
-            land.distances(local[:, :2]).min()
+        near_m = clearance_m + 0.1 * land.resolution
+        distances = land.distances(local[:, :2], within_m=near_m)
+        lowest = land.lowest_distance(local[:, :2], near_m, distances)
         radii = turn_radii_m(local)
         return SailedPath(
             poses=poses,
@@ -480,7 +483,7 @@ class SmoothedPath:
             turning_deg=float(np.degrees(turns.sum())),
             estimated_time_s=float(times.sum()),
             time_floor_s=time_floor_s(route.sweep.sweepable_m2, tool_width, model),
-            lowest_clearance_m=float(lowest),
+            lowest_clearance_m=lowest,
             too_close_m=land.too_close_m(local[:, :2], clearance_m, distances),
             fillets=builder.fillets,
             dubins_turns=builder.dubins_turns,
