@@ -180,6 +180,7 @@ class VisitCounts:
 
     def _count_reachable(self, reachable):
         """Take the water reachable from a new path's start, which progress is a share of."""
+        self._progress_from = None
         self.reachable = reachable
         self._reachable_cells = int(reachable.sum())
         self._covered_reachable_cells = int(((self.visit_counts > 0) & reachable).sum())
@@ -192,7 +193,6 @@ class VisitCounts:
         boat set off beside a rock the map does not show) counts the sweepable cells of the
         water reachable from it.
         """
-        self._progress_from = (water, cell)
         x, y = cell
         if self.sweepable is None:
             reachable = reachable_from(water, (x, y))
@@ -201,6 +201,7 @@ class VisitCounts:
         else:
             reachable = reachable_from(water, (x, y)) & self.sweepable
         self._count_reachable(reachable)
+        self._progress_from = (water, cell)
 
     def set_sweepable(self, sweepable):
         """Count progress on ``sweepable`` water (bool [y, x], None: all) from now on."""

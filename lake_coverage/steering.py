@@ -208,7 +208,6 @@ class SteeringBoat(VisitCounts):
         if 0 <= column < width and 0 <= row < height:
             self._count_reachable_from(self.grid.water, (column, row))
         else:
-            self._progress_from = None
             self._count_reachable(np.zeros_like(self.reachable))
         self._sweep(self.x, self.y, self.yaw)
 
