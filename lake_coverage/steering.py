@@ -151,25 +151,36 @@ class SteeringBoat(VisitCounts):
         where its hull would touch land (the path is refused, and the boat keeps the one it
         has).
 
-        :raises ValueError: when the path is empty or has poses that are not finite, or when
-            the boat would be put on a first pose within half its hull of land.
+        :raises ValueError: when the path is empty, has poses that are not finite or are off
+            the land map, or when the boat would be put on a first pose within half its hull of
+            land (its first path's too).
         """
         poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
         if len(poses) == 0:
             raise ValueError('the path has no poses')
         if not np.isfinite(poses).all():
             raise ValueError('the path has poses that are not finite numbers')
+        local = map_to_grid(poses[:, :2], self.land_map.origin)
+        height, width = self.land_map.occupancy.shape
+        outside = ((local < 0.0) | (local > self.land_map.resolution * np.array(
+            [width, height]))).any(axis=1)
+        if outside.any():
+            index = int(np.flatnonzero(outside)[0])
+            raise ValueError(f'pose {index} at ({poses[index, 0]:.2f}, {poses[index, 1]:.2f}) m '
+                             'is outside the map')
         sailed_before = len(self._points) > 0
         was = (self.x, self.y)
         self._sailing_back, self._jump_reason = False, ''
         joined = self._join(poses, join_within_m) if sailed_before else None
-        if sailed_before and joined is None:
+        if joined is None:
             clearance = self.polyline_clearance_m(poses[:1, :2])
             if clearance < self.half_hull_m - 1e-9:
+                way = 'no clear way reaches its first pose' if sailed_before else \
+                    'it starts at its first pose'
                 raise ValueError(
-                    f'no clear way reaches its first pose ({poses[0, 0]:.1f}, '
-                    f'{poses[0, 1]:.1f}), and the boat put there would have its hull on land '
-                    f'({clearance:.2f} m from it, under half the hull, {self.half_hull_m:g} m)')
+                    f'{way} ({poses[0, 0]:.1f}, {poses[0, 1]:.1f}), and the boat put there '
+                    f'would have its hull on land ({clearance:.2f} m from it, under half the '
+                    f'hull, {self.half_hull_m:g} m)')
         self._given = poses[:, :2].copy()
         #: The length of the way it joins this path by, metres (0: it only turns on the spot
         #: to the first heading), or None: it starts on the first pose.
@@ -486,8 +497,8 @@ class SteeringBoat(VisitCounts):
             state = (f'; turned on the spot at {unable} pivot{"s" * (unable != 1)} of its '
                      'paths, which a boat that cannot pivot (can_pivot false) must turn some '
                      'other way') + state
-        return (f'coverage {self.progress():.1%} of the reachable cells of '
-                f'{self.grid.resolution:g} m (from the tool footprint), repetition rate '
+        return (f'coverage {self.progress():.1%} of {self._reachable_cells} reachable water '
+                f'cells of {self.grid.resolution:g} m (from the tool footprint), repetition rate '
                 f'{self.repetition_rate():.1%}, sailed {self.distance_m:.1f} m in '
                 f'{self.time_s:.1f} s of boat time, cross-track error max '
                 f'{self.max_cross_track_m:.3f} m, RMS {self.rms_cross_track_m:.3f} m{state}')

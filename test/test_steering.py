@@ -104,6 +104,28 @@ def test_a_new_path_behind_land_or_too_far_starts_on_its_first_pose():
     assert boat.track[0] == (10.5, 5.5, math.pi) and boat.jump_m == pytest.approx(4.0, abs=1e-3)
 
 
+def test_a_first_path_off_the_map_or_starting_on_land_is_refused_and_nothing_is_sailed():
+    # The node's default boat: a path it cannot start is refused with where and why, as the
+    # sliding boat refuses one, not sailed until the hull meets the land.
+    lake = open_lake(20, 8)
+    lake.occupancy[3, 5:15] = 100
+    boat = boat_on(lake)
+    with pytest.raises(ValueError, match=re.escape(
+            'pose 1 at (10.50, 8.01) m is outside the map')):
+        boat.start_path([[10.5, 1.5, 0.0], [10.5, 8.01, 0.0]])
+    with pytest.raises(ValueError, match=re.escape(
+            'pose 0 at (-0.01, 1.50) m is outside the map')):
+        boat.start_path([[-0.01, 1.5, 0.0], [10.5, 1.5, 0.0]])
+    with pytest.raises(ValueError, match=re.escape(
+            'it starts at its first pose (10.5, 4.2), and the boat put there would have its '
+            'hull on land (0.20 m from it, under half the hull, 0.5 m)')):
+        boat.start_path([[10.5, 4.2, 0.0], [15.5, 4.2, 0.0]])
+    assert (boat.track, boat.time_s, boat.visits) == ([], 0.0, 0)
+    # On the map's edge is on the map, and half the hull from land is clear of it.
+    boat.start_path([[10.5, 4.5, 0.0], [19.5, 4.5, 0.0], [20.0, 4.5, 0.0]])
+    assert boat.track[0] == (10.5, 4.5, 0.0)
+
+
 def test_a_rest_that_starts_behind_the_boat_is_joined_on_the_way_it_came():
     # At 60 times real time the boat sails metres on while the planner plans the rest from
     # where it was: the rest's first pose is then behind it, on the way it came.
