@@ -58,8 +58,9 @@ boat:
     # true: the boat holds where it is and no boat time passes; false: it sails on.
     paused: false
     # true: the kinematic boat (lake_coverage.steering), with the limits and current below;
-    # steer the planner's path_mode: sailed.  Read at start-up.
-    steer: false
+    # steer the planner's path_mode: sailed.  false: the seed paper's point robot, sliding
+    # along the path (with path_mode: waypoints, the route's own counts).  Read at start-up.
+    steer: true
     # Minimum turning radius (m; .nan: half the tool width) and highest turn rate (deg/s).
     turn_radius_m: .nan
     yaw_rate_dps: 30.0

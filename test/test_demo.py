@@ -9,8 +9,10 @@ import subprocess
 import sys
 
 from conftest import REPOSITORY
+from lake_coverage.boat_model import BoatModel
 from lake_coverage.maps import LakeMap
-from lake_coverage.simulation import BoatSimulation
+from lake_coverage.messages import path_to_poses
+from lake_coverage.steering import SteeringBoat
 from mcap_ros2.reader import read_ros2_messages
 import numpy as np
 from PIL import Image
@@ -32,7 +34,8 @@ def lake_map_of(grid):
 
 def test_the_demo_covers_the_lake_records_the_run_and_replays_its_picture(tmp_path):
     domain_id, domain_lock = claim_domain_id()
-    # The boat sails the path in 5 s of wall clock, not the 20 s a user watches.
+    # The boat is asked to sail the path in 5 s of wall clock, not the 30 s a user watches
+    # (faster than this machine steps the kinematic boat: it says so and takes longer).
     environment = dict(os.environ, OUT=str(tmp_path), FOXGLOVE_PORT='0',
                        DEMO_ROS_DOMAIN_ID=str(domain_id), DEMO_SAIL_SECONDS='5',
                        ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', PYTHONUNBUFFERED='1')
@@ -64,17 +67,21 @@ def test_the_demo_covers_the_lake_records_the_run_and_replays_its_picture(tmp_pa
             '/coverage/repetition_rate', '/coverage/visit_counts'} <= set(offered)
     assert int(said.group(1)) == len(messages) and int(said.group(2)) == len(offered)
 
-    # The last visit counts are the boat's final counts: those of sailing the recorded path
-    # to its end on the recorded grid.
+    # The last visit counts are the boat's final counts: those of the default (kinematic) boat
+    # steering the recorded path to its end on the recorded grid, off the recorded map's land.
     last = {m.channel.topic: m.ros_msg for m in messages}
     grid = lake_map_of(last['/coverage_grid'])
-    boat = BoatSimulation(grid)
-    boat.start_path([[p.pose.position.x, p.pose.position.y] for p in last['/coverage_path'].poses])
-    boat.advance(float('inf'), 1.0)
+    boat = SteeringBoat(grid, lake_map_of(last['/map']), BoatModel(1.5).resolved(grid.resolution),
+                        grid.resolution, grid.resolution, (0.0, 0.0), keep_track=False)
+    boat.start_path(path_to_poses(last['/coverage_path']))
+    assert boat.advance(math.inf) and boat.stopped is None
     counts = np.array(last['/coverage/visit_counts'].data, dtype=np.int64).reshape(
         grid.height, grid.width)
     assert np.array_equal(counts, np.where(grid.water, np.minimum(boat.visit_counts, 100), -1))
-    assert last['/coverage/progress'].data == 1.0
+    assert last['/coverage/progress'].data == pytest.approx(boat.progress(), abs=1e-6)
+    assert boat.progress() >= 0.995
+    done = re.search(r'path done: coverage (\d+\.\d)% .* in ([\d.]+) s of boat time', boat_log)
+    assert done.groups() == (f'{100 * boat.progress():.1f}', f'{boat.time_s:.1f}'), done
 
     replayed = tmp_path / 'replayed.png'
     replay = subprocess.run([str(COMMAND), 'replay', str(bag), '--png', str(replayed)],
@@ -92,8 +99,8 @@ def demo_module():
     return module
 
 
-@pytest.mark.parametrize('text, seconds', [(None, 20.0), ('', 20.0), ('5', 5.0), ('0.5', 0.5)])
-def test_the_sail_time_is_20_s_unless_set(monkeypatch, text, seconds):
+@pytest.mark.parametrize('text, seconds', [(None, 30.0), ('', 30.0), ('5', 5.0), ('0.5', 0.5)])
+def test_the_sail_time_is_30_s_unless_set(monkeypatch, text, seconds):
     if text is None:
         monkeypatch.delenv('DEMO_SAIL_SECONDS', raising=False)
     else:

@@ -166,14 +166,14 @@ def test_a_boat_says_how_far_it_got_on_the_way_and_when_stopped_short(graph):
     boat = graph.start('boat', '-p', 'speed_mps:=0.05', '-p', 'time_scale:=20.0')
     boat.wait_for_log(r'sailing a new path of \d+ poses', timeout=60)
     # Each time its coverage passes another tenth of the water, it logs its figures.
-    boat.wait_for_log(r'under way: coverage (1\d|20)\.\d% of 33 reachable water cells of 1 m, '
-                      r'repetition rate \d+\.\d%, sailed \d+\.\d m in \d+\.\d s of boat time',
-                      timeout=60)
+    boat.wait_for_log(r'under way: coverage (1\d|20)\.\d% of 33 reachable water cells of 1 m '
+                      r'\(from the tool footprint\), repetition rate \d+\.\d%, sailed \d+\.\d m '
+                      r'in \d+\.\d s of boat time, cross-track error max', timeout=60)
     last = graph.receive(Float32, '/coverage/progress', 10).data
     assert last < 0.5 and boat.stop(signal.SIGINT) == 0
     stopped = re.search(r'stopped before the end of its path: coverage (\d+\.\d)% of 33 '
-                        r'reachable water cells of 1 m, repetition rate \d+\.\d%, sailed '
-                        r'\d+\.\d m in \d+\.\d s of boat time', boat.log())
+                        r'reachable water cells of 1 m \(from the tool footprint\), repetition '
+                        r'rate \d+\.\d%, sailed \d+\.\d m in \d+\.\d s of boat time', boat.log())
     assert stopped, boat.log()
     assert float(stopped.group(1)) >= round(100 * last, 1)
     assert 'path done' not in boat.log() and 'Traceback' not in boat.log()

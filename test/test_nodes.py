@@ -47,7 +47,10 @@ def assert_plan_refused_and_path_kept(graph, planner, parameter, error_pattern, 
 def test_three_nodes_cover_the_lake_and_stop_cleanly(graph):
     map_server = graph.start('map_server', '-p', f'yaml_filename:={DEMO_LAKE_YAML}')
     planner = graph.start('planner')
-    boat = graph.start('boat', '-p', 'time_scale:=20000.0', '-p', 'speed_mps:=5.0')
+    # The sliding boat (steer false), whose counts are the sailing stage's; the default
+    # kinematic boat is the one below that sails the paper lake.
+    boat = graph.start('boat', '-p', 'steer:=false', '-p', 'time_scale:=20000.0',
+                       '-p', 'speed_mps:=5.0')
     planner.wait_for_log(rf'planned {DEFAULT_PLANNER}', timeout=120)
 
     # An independent subscriber that joins late still gets the map and the path.
@@ -98,10 +101,11 @@ def test_three_nodes_cover_the_lake_and_stop_cleanly(graph):
 
 def test_a_boat_with_a_size_is_planned_and_sailed_on_the_tool_width_grid(graph):
     graph.start('map_server', '-p', f'yaml_filename:={DEMO_LAKE_YAML}')
-    # The route's waypoints: the boat's counts are then the route's own.
+    # The route's waypoints, sailed by the sliding boat: its counts are then the route's own.
     planner = graph.start('planner', '-p', 'tool_width_m:=6.0', '-p', 'hull_width_m:=3.0',
                           '-p', 'safety_margin_m:=1.5', '-p', 'path_mode:=waypoints')
-    boat = graph.start('boat', '-p', 'time_scale:=20000.0', '-p', 'speed_mps:=5.0')
+    boat = graph.start('boat', '-p', 'steer:=false', '-p', 'time_scale:=20000.0',
+                       '-p', 'speed_mps:=5.0')
     planner.wait_for_log(r'planned .* of a 107 x 74 coverage grid of 6 m cells \(tool 6 m, '
                          r'hull 3 m, margin 1\.5 m\).* unsweepable water \d', timeout=120)
     lake_map = load_map(DEMO_LAKE_YAML)
@@ -262,11 +266,13 @@ def test_a_paused_boat_holds_where_it_is_and_sails_on_when_resumed(graph):
                                 f'{boat_s:.1f} s of boat time'))
     done = boat.wait_for_log(r'path done: .*', timeout=120)
     assert 'coverage 100.0%' in done, done
-    # The pause took no boat time: the path's length at 1.5 m/s, as without it.
-    sailed_m, sailed_s, wall_s = (float(value) for value in re.search(
-        r'sailed ([0-9.]+) m in ([0-9.]+) s of boat time \(([0-9.]+) s wall clock\)',
-        done).groups())
-    assert sailed_s == pytest.approx(sailed_m / 1.5, abs=0.1)
+    # The pause took no boat time: the default (kinematic) boat sails the path in the time
+    # the core takes without one, step for step.
+    sailed_s, wall_s = (float(value) for value in re.search(
+        r'in ([0-9.]+) s of boat time.* \(([0-9.]+) s wall clock\)', done).groups())
+    lake_map = load_map(PAPER_LAKE_YAML)
+    plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, lambda grid_map: None)
+    assert f'{sailed_s:.1f}' == f'{steer(plan.route, lake_map, plan.sailed).time_s:.1f}', done
     assert wall_s > sailed_s / 4.0 + 3.0
     record_reliability('boat: paused at start, and paused and resumed with ros2 param set', 1,
                        'said so, held its pose and counts, sailed on from there; a bad value '
@@ -278,7 +284,7 @@ def test_the_default_kinematic_boat_sails_its_path_exactly_half_the_hull_from_la
     # pursuit cuts inside its corners.  The boat sails the path itself there, and turns on
     # the spot to it where no step keeps clear, and says how often.
     graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}')
-    boat = graph.start('boat', '-p', 'steer:=true', '-p', 'time_scale:=25.0')
+    boat = graph.start('boat', '-p', 'time_scale:=25.0')
     poses = []
     odometry = graph.node.create_subscription(Odometry, '/boat/odom', poses.append, 100)
     # The sail takes a few seconds: the planner starts once this subscription has matched.

@@ -132,8 +132,10 @@ def test_a_planner_killed_while_the_boat_waits_is_waited_for_and_resumes_from_th
     lake, truth, start = lake_and_truth(tmp_path)
     graph.start('map_server', '-p', f'yaml_filename:={tmp_path / "lake.yaml"}')
     planner = graph.start('planner')
-    boat = graph.start('boat', '-p', 'time_scale:=60.0', '-p', 'rate_hz:=50.0',
-                       '-p', 'blocked_timeout_s:=1.0',
+    # The sliding boat, which stops half a cell before the truth's land; the kinematic boat
+    # stopped with no planner is the test above.
+    boat = graph.start('boat', '-p', 'steer:=false', '-p', 'time_scale:=60.0',
+                       '-p', 'rate_hz:=50.0', '-p', 'blocked_timeout_s:=1.0',
                        '-p', f'truth_map_yaml:={tmp_path / "truth.yaml"}')
     boat.wait_for_log(r'sailing a new path', timeout=120)
     planner.stop(signal.SIGKILL)
@@ -242,22 +244,29 @@ def test_a_truth_with_land_on_the_start_is_one_clear_refusal_and_no_move(graph, 
     assert 'Traceback' not in boat.log()
 
 
-def test_a_path_that_comes_before_the_map_waits_for_the_truth_and_is_refused(graph, tmp_path):
+@pytest.mark.parametrize('steer', [False, True])
+def test_a_path_that_comes_before_the_map_waits_for_the_truth_and_is_refused(graph, tmp_path,
+                                                                             steer):
     # Discovery may bring /coverage_grid and /coverage_path before /map; the truth is sensed
-    # beside /map, so the path waits for it and its start on the truth's land is refused.
+    # beside /map, so the path waits for it and its start on the truth's land is refused.  The
+    # sliding boat counts on the grid at once and holds the path; the kinematic boat, which
+    # keeps its hull off /map's land, waits for /map before it counts.
     lake, _, start = lake_and_truth(tmp_path, count=0)
     truth = load_map(tmp_path / 'truth.yaml')
     truth.occupancy[start[1], start[0]] = 100
     save_map(truth, tmp_path / 'start_on_land.yaml')
-    boat = graph.start('boat', '-p', f'truth_map_yaml:={tmp_path / "start_on_land.yaml"}')
+    boat = graph.start('boat', '-p', f'truth_map_yaml:={tmp_path / "start_on_land.yaml"}',
+                       '-p', f'steer:={str(steer).lower()}')
     stamp = graph.node.get_clock().now().to_msg()
     grid = graph.node.create_publisher(OccupancyGrid, '/coverage_grid', LATCHED_QOS)
     grid.publish(lake_map_to_occupancy_grid(lake, 'map', stamp))
-    boat.wait_for_log(r'counting visits on /coverage_grid', timeout=60)
+    boat.wait_for_log(r'got /coverage_grid before /map; waiting for /map to steer' if steer
+                      else r'counting visits on /coverage_grid', timeout=60)
     path = graph.node.create_publisher(Path, '/coverage_path', LATCHED_QOS)
     path.publish(route_to_path(plan_coverage(lake, start=start).cells, lake, 'map', stamp,
                                'waypoints'))
-    boat.wait_for_log(r'got a path before /map; it starts when /map arrives', timeout=60)
+    boat.wait_for_log(r'got a path before the map; it will start when /map arrives' if steer
+                      else r'got a path before /map; it starts when /map arrives', timeout=60)
     lake_map = graph.node.create_publisher(OccupancyGrid, '/map', LATCHED_QOS)
     lake_map.publish(lake_map_to_occupancy_grid(lake, 'map', stamp))
     boat.wait_for_log(r'ignored path: its first pose is on land the map does not show',

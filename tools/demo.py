@@ -3,14 +3,15 @@
 
 Starts ``ros2 run lake_coverage foxglove`` (the live view: its address is printed, to open in
 Foxglove), ``map_server``, ``planner`` and, once the path is planned, ``boat`` (sped up so that it
-sails the whole path in about 20 s, recording the run into out/demo_bag), shows the coverage
+sails the whole path in about 30 s, recording the run into out/demo_bag), shows the coverage
 progress, prints the boat's summary, draws what the boat sailed and stops the nodes.  It runs on
 a random ROS_DOMAIN_ID, printed first, so that other terminals can watch with the same id.
 
 out/demo_bag is the demo's own output, like its pictures: a previous demo's is removed first.
 FOXGLOVE_PORT sets the live view's port (8765 by default; 0: any free port), DEMO_ROS_DOMAIN_ID
-the domain, DEMO_SAIL_SECONDS the wall-clock seconds the boat takes to sail the path (20 by
-default; the tests take 5).
+the domain, DEMO_SAIL_SECONDS the wall-clock seconds the boat takes to sail the path (30 by
+default; the tests take 5).  A machine too slow to step the kinematic boat that fast gets a
+warning in out/demo_boat.log, and the sail takes longer.
 """
 
 import math
@@ -40,8 +41,8 @@ BOAT_SPEED_MPS = 1.5
 
 
 def sail_seconds():
-    """Return DEMO_SAIL_SECONDS (20 when unset), or exit with what was wrong with it."""
-    text = os.environ.get('DEMO_SAIL_SECONDS') or '20'
+    """Return DEMO_SAIL_SECONDS (30 when unset), or exit with what was wrong with it."""
+    text = os.environ.get('DEMO_SAIL_SECONDS') or '30'
     try:
         seconds = float(text)
     except ValueError:
@@ -120,9 +121,15 @@ def main():
         path = latest['/coverage_path']
         planned = (OUT / 'demo_planner.log').read_text()
         print('planner: ' + re.findall(r'planned .*', planned)[-1])
-        points = path_to_points(path)
-        length = float(np.hypot(*np.diff(points, axis=0).T).sum())
-        time_scale = max(1.0, length / (BOAT_SPEED_MPS * sail_s))
+        # The boat's time is the planner's estimate under the boat model, which the kinematic
+        # boat sails within a few per cent of; the path's length at cruise speed without one.
+        estimate = re.findall(r'sailed path: estimated time ([\d,]+\.\d) s', planned)
+        if estimate:
+            boat_s = float(estimate[-1].replace(',', ''))
+        else:
+            points = path_to_points(path)
+            boat_s = float(np.hypot(*np.diff(points, axis=0).T).sum()) / BOAT_SPEED_MPS
+        time_scale = max(1.0, boat_s / sail_s)
         processes['boat'] = start('boat', 'demo_boat.log', '-p', f'speed_mps:={BOAT_SPEED_MPS}',
                                   '-p', f'time_scale:={time_scale:.1f}',
                                   '-p', f'record_path:={bag}')
@@ -132,8 +139,9 @@ def main():
         while not done:
             rclpy.spin_once(node, timeout_sec=0.1)
             progress = latest.get('/coverage/progress')
-            done = progress is not None and progress.data >= 1.0 and \
-                'path done' in (OUT / 'demo_boat.log').read_text()
+            # Done when the boat says so: the kinematic boat's footprint may leave a cell of a
+            # shore corner, so its progress need not reach 1.0.
+            done = progress is not None and 'path done' in (OUT / 'demo_boat.log').read_text()
             if time.monotonic() >= next_report or done:
                 next_report += 1.0
                 value = progress.data if progress else 0.0

@@ -8,12 +8,14 @@ one summary line when the path is done.  A new path replaces the old one at once
 its first pose); visit counts carry on, since they are what the boat really did.  They start
 afresh only when the grid changes, and the current path is then sailed again on the new grid.
 
-With ``steer: true`` the boat is the kinematic boat of ``lake_coverage.steering``: limited by
-``speed_mps``, ``turn_radius_m`` and ``yaw_rate_dps``, in a steady current (``current_x_mps``,
-``current_y_mps``), keeping its hull (``hull_width_m``) off the land of ``/map``, counting visits
-from its tool's footprint.  It then also publishes ``/boat/odom`` and its cross-track error.
-Steer the sailed path (the planner's ``path_mode: sailed``): its poses carry the headings and
-pivots the boat follows.
+By default (``steer: true``) the boat is the kinematic boat of ``lake_coverage.steering``:
+limited by ``speed_mps``, ``turn_radius_m`` and ``yaw_rate_dps``, in a steady current
+(``current_x_mps``, ``current_y_mps``), keeping its hull (``hull_width_m``) off the land of
+``/map``, counting visits from its tool's footprint.  It also publishes ``/boat/odom`` and its
+cross-track error.  Steer the sailed path (the planner's ``path_mode: sailed``): its poses carry
+the headings and pivots the boat follows.  With ``steer: false`` it is the seed paper's point
+robot, which slides along the path at ``speed_mps`` and counts the cells the polyline enters:
+with the planner's ``path_mode: waypoints`` its counts are the route's own.
 
 With ``record_path``, the boat writes a rosbag2 directory in MCAP storage: every message it
 publishes, and the latched map, grid and path topics it hears (``lake_coverage.nodes.recording``).
@@ -93,9 +95,9 @@ class Boat(LakeCoverageNode):
         self.declare_parameter('paused', False, describe(
             'true: the boat holds where it is and no boat time passes (its pose and counts are '
             'still published); false: it sails on from there'))
-        self.declare_parameter('steer', False, describe(
-            'sail as the kinematic boat (turning radius, yaw rate, current) instead of sliding '
-            'along the path; read at start-up', read_only=True))
+        self.declare_parameter('steer', True, describe(
+            'true: sail as the kinematic boat (turning radius, yaw rate, current); false: slide '
+            "along the path as the seed paper's point robot; read at start-up", read_only=True))
         self.declare_parameter('turn_radius_m', math.nan, describe(
             'kinematic boat: minimum turning radius, metres; NaN: half the tool width'))
         self.declare_parameter('yaw_rate_dps', 30.0, describe(
@@ -294,7 +296,7 @@ class Boat(LakeCoverageNode):
         except (ValueError, LakeCoverageError) as error:
             self.get_logger().error(f'cannot steer on this grid: {error}; sliding along the '
                                     'path instead')
-            self.simulation = BoatSimulation(lake_map)
+            self.simulation = BoatSimulation(lake_map, self._sweepable(lake_map))
         self._sailing_since_wall = None
         self._jumps = (0, 0.0)
         self.frame_id = frame_id
@@ -382,8 +384,7 @@ class Boat(LakeCoverageNode):
             self.get_logger().info('got a path before /map; it starts when /map arrives, '
                                    'checked against the truth map')
             return
-        if isinstance(self.simulation, BoatSimulation) and self._has_truth and \
-                first_land_along(points[:1], self.sensing.truth) == 0.0:
+        if self._has_truth and first_land_along(points[:1], self.sensing.truth) == 0.0:
             self.get_logger().error('ignored path: its first pose is on land the map does not '
                                     'show; keeping the current path')
             return
