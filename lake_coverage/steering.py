@@ -541,7 +541,11 @@ class SteeringBoat(VisitCounts):
 
     def _step(self, dt):
         """Make one step of at most ``dt`` seconds; return the seconds it took."""
-        self._pass_pieces()
+        # The hair onto a pose it arrived at takes time of its own (``_arrive``).
+        return self._pass_pieces() + self._step_on(dt)
+
+    def _step_on(self, dt):
+        """Make the step of ``_step`` past the pieces sailed; return the seconds it took."""
         if self.finished:
             return dt
         if self._stalled():
@@ -821,23 +825,49 @@ class SteeringBoat(VisitCounts):
     # The path.
 
     def _pass_pieces(self):
-        """Move on past pieces the boat has sailed, and pivots it has turned; end the path."""
+        """
+        Move on past pieces the boat has sailed, and pivots it has turned; end the path.
+
+        Returns the seconds it took to sail onto a pose it stops at (``_arrive``), or 0.0.
+        """
         last = len(self._points) - 1
+        arrived_s = 0.0
         while self._piece < last:
             start, end = self._points[self._piece], self._points[self._piece + 1]
             length = self._lengths[self._piece]
             if length < 1e-9:
                 # A pivot: passed once the heading is the one that sails the piece after it.
                 if abs(wrap_angle(self._pivot_heading(self._piece) - self.yaw)) > 1e-9:
-                    return
+                    return arrived_s
             else:
                 along = ((self.x - start[0]) * (end[0] - start[0])
                          + (self.y - start[1]) * (end[1] - start[1])) / length
                 near_end = math.hypot(end[0] - self.x, end[1] - self.y) < ARRIVED_M
                 if not (near_end or along >= length - ARRIVED_M):
-                    return
+                    return arrived_s
+                stops_there = self._piece + 1 == last or self._lengths[self._piece + 1] < 1e-9
+                if near_end and stops_there:
+                    arrived_s += self._arrive(end)
             self._piece += 1
         self.finished = True
+        return arrived_s
+
+    def _arrive(self, pose):
+        """
+        Sail the hair left onto a pose the boat stops at (a pivot, the path's end).
+
+        Arrived within ``ARRIVED_M``, the boat braking onto it would otherwise stop that far
+        short, and the tool would not reach the centre of a lane's last cell.  The hair takes
+        the time of braking to rest over it, which is returned (seconds); a hair that would
+        bring the hull onto land is not sailed (0.0).
+        """
+        gap = math.hypot(pose[0] - self.x, pose[1] - self.y)
+        if gap == 0.0 or not self._keeps_clear(float(pose[0]), float(pose[1])):
+            return 0.0
+        self.speed = 0.0
+        seconds = math.sqrt(2.0 * gap * STOPPING_S / self.model.speed_mps)
+        self._go(float(pose[0]), float(pose[1]), self.yaw, seconds)
+        return seconds
 
     def _pivot_here(self):
         """Return the heading to turn to when the boat stands on a pivot of the path."""

@@ -40,6 +40,19 @@ def test_a_straight_run_is_followed_exactly_and_ends_on_its_last_pose():
     assert boat.visit_counts.sum() == 16
 
 
+def test_a_boat_braking_onto_a_lane_end_ends_on_it_and_sweeps_its_last_cell():
+    # Braking at a constant deceleration, the boat's last step once ended up to ARRIVED_M
+    # short of the pose, and the tool did not reach the centre of the lane's last cell.
+    short = []
+    for start_x in np.arange(0.5, 1.5, 0.01):
+        boat = boat_on(open_lake(20, 5))
+        boat.start_path([[start_x, 2.5, 0.0], [17.5, 2.5, 0.0]])
+        assert boat.advance(1000.0) and boat.stopped is None
+        assert (boat.x, boat.y) == (17.5, 2.5)
+        short += [start_x] if boat.visit_counts[2, 17] != 1 else []
+    assert short == []
+
+
 def test_a_pivot_stops_the_boat_and_turns_it_on_the_spot():
     boat = boat_on(open_lake(10, 6))
     boat.start_path([[1.5, 1.5, 0.0], [6.5, 1.5, 0.0], [6.5, 1.5, math.pi / 2],
