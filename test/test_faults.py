@@ -241,6 +241,28 @@ def test_a_bad_parameter_given_at_start_is_one_error_and_exit_1(graph):
                            1, 'one error naming the parameter and why, exit code 1')
 
 
+def test_a_boat_that_can_neither_pivot_nor_turn_is_refused_at_start_and_when_set(graph):
+    # It once logged an error on its first grid and slid along the path instead: another
+    # boat than the one asked for.
+    refused = ('pivoting (can_pivot) is false, but the turning radius (turn_radius_m) is 0: a '
+               'boat with no turning radius turns only on the spot')
+    at_start = graph.start('boat', '-p', 'can_pivot:=false', '-p', 'turn_radius_m:=0.0')
+    assert at_start.process.wait(30) == 1
+    assert f'cannot start: {refused}' in at_start.log() and 'Traceback' not in at_start.log()
+    boat = graph.start('boat', '-p', 'can_pivot:=false')
+    boat.wait_for_log(r'waiting for /map and /coverage_path')
+    results = graph.set_parameters('boat', [Parameter('turn_radius_m', value=0.0)])
+    assert not results[0].successful and refused in results[0].reason, results
+    assert math.isnan(graph.get_parameters('boat', ['turn_radius_m'])[0])
+    # The sliding boat has no turning radius to keep.
+    sliding = graph.start('boat', '-p', 'steer:=false', '-p', 'can_pivot:=false',
+                          '-p', 'turn_radius_m:=0.0')
+    sliding.wait_for_log(r'waiting for /map and /coverage_path')
+    assert boat.alive() and sliding.alive()
+    record_reliability('boat: a kinematic boat that can neither pivot nor turn', 2,
+                       'refused at start (exit 1) and when set (old value kept)')
+
+
 @pytest.mark.parametrize('value, expected, hint', [
     (60, Parameter.Type.DOUBLE, '; a double is written with a decimal point: -p x:=60.0'),
     ([1, -2], Parameter.Type.DOUBLE_ARRAY,

@@ -227,6 +227,19 @@ class Boat(LakeCoverageNode):
             refused = turn_radius_refused(parameter)
             if refused is not None:
                 return refused
+        # The kinematic boat's model as it would be with these values: one that can neither
+        # pivot nor turn is no boat, and is refused here rather than on the next grid.
+        given = {parameter.name: parameter.value for parameter in parameters}
+
+        def value(name):
+            return given[name] if name in given else self.get_parameter(name).value
+
+        if value('steer'):
+            try:
+                boat_model(value('speed_mps'), value('turn_radius_m'), value('yaw_rate_dps'),
+                           can_pivot=value('can_pivot')).resolved(1.0)
+            except LakeCoverageError as error:
+                return SetParametersResult(successful=False, reason=str(error))
         return SetParametersResult(successful=True)
 
     def _new_simulation(self, lake_map):
@@ -291,12 +304,8 @@ class Boat(LakeCoverageNode):
             f'counting visits on /{source}: {lake_map.width} x {lake_map.height} cells of '
             f'{lake_map.resolution:g} m' + ('; visit counts start afresh'
                                             if self.simulation is not None else ''))
-        try:
-            self.simulation = self._new_simulation(lake_map)
-        except (ValueError, LakeCoverageError) as error:
-            self.get_logger().error(f'cannot steer on this grid: {error}; sliding along the '
-                                    'path instead')
-            self.simulation = BoatSimulation(lake_map, self._sweepable(lake_map))
+        # The boat model was checked as its parameters were set (_check_parameters).
+        self.simulation = self._new_simulation(lake_map)
         self._sailing_since_wall = None
         self._jumps = (0, 0.0)
         self.frame_id = frame_id
