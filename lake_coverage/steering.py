@@ -1164,6 +1164,21 @@ class SteeringReport:
         return asdict(self)
 
 
+def legs_nearer_land(poses, lake_map, land_clearance, distance_m):
+    """
+    Return the indices of the path's legs that come nearer ``lake_map``'s land than ``distance_m``.
+
+    :param poses: float (N, 2 or 3), map-frame metres; leg ``i`` runs from pose ``i`` to
+        ``i + 1`` (a pivot's leg has no length).
+    :param land_clearance: ``sailing.LandClearance`` of ``lake_map``'s water (grid metres).
+    :param distance_m: half the hull: a leg exactly that far from land keeps clear.
+    """
+    points = map_to_grid(np.asarray(poses, dtype=np.float64)[:, :2], lake_map.origin)
+    if len(points) < 2:
+        points = np.vstack([points, points])
+    return np.flatnonzero(land_clearance.segments_within(points[:-1], points[1:], distance_m))
+
+
 def checked_current(current):
     """
     Return a current (cx, cy) as two floats, m/s.

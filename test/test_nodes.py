@@ -14,14 +14,15 @@ from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.geometry import cell_centres, points_to_cells
 from lake_coverage.maps import LakeMap, load_map
 from lake_coverage.messages import (
-    lake_map_to_occupancy_grid, occupancy_grid_to_lake_map, path_to_points, route_to_path)
+    lake_map_to_occupancy_grid, occupancy_grid_to_lake_map, path_to_points, path_to_poses,
+    route_to_path)
 from lake_coverage.nodes.common import LATCHED_QOS
 from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
 from lake_coverage.route import waypoints_of
 from lake_coverage.sailed_plan import plan_and_sail
 from lake_coverage.sailing import LandClearance, sail_route
-from lake_coverage.steering import steer
+from lake_coverage.steering import legs_nearer_land, steer
 from nav_msgs.msg import OccupancyGrid, Odometry, Path
 import numpy as np
 import pytest
@@ -295,6 +296,8 @@ def test_the_default_kinematic_boat_sails_its_path_exactly_half_the_hull_from_la
     done = re.search(r'path done: .*', boat.log()).group(0)
     assert 'coverage 100.0%' in done and 'stopped' not in done, done
     assert re.search(r'turned on the spot [1-9]\d* times off the pivots of its paths', done), done
+    # The sailed path keeps half the hull from land along every leg.
+    assert 'comes nearer the land of /map' not in boat.log()
     lake_map = load_map(PAPER_LAKE_YAML)
     # Its steps do not follow the node's wall-clock ticks: it sails as the core does in one go.
     plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, lambda grid_map: None)
@@ -308,6 +311,30 @@ def test_the_default_kinematic_boat_sails_its_path_exactly_half_the_hull_from_la
     # Each pose heard keeps half the hull from land (not the chords between them: not every
     # pose is heard).
     assert land.point_distances(points).min() >= 0.5 - 1e-9
+
+
+def test_the_default_boat_given_a_cell_route_says_where_it_comes_nearer_land_than_its_hull(
+        graph):
+    # The seed paper's cell route keeps the clearance at cell centres only: its diagonals pass
+    # land corners, where the kinematic boat would turn off the path or stop.
+    graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}')
+    # Paused, it does not stop short and get a rest: the path heard is the one it warned of.
+    boat = graph.start('boat', '-p', 'paused:=true')
+    graph.start('planner', '-p', 'path_mode:=waypoints')
+    warned = boat.wait_for_log(r'\[WARN\].*this path comes nearer the land of /map than half '
+                               r'the hull .*', timeout=120)
+    path = path_to_poses(graph.receive(Path, '/coverage_path', LATCHED_QOS))
+    lake_map = load_map(PAPER_LAKE_YAML)
+    near = legs_nearer_land(path, lake_map, LandClearance(lake_map.water, 1.0), 0.5)
+    assert len(near) > 0
+    assert warned.endswith(
+        f'(0.5 m) on {len(near)} of its {len(path) - 1} legs, the first from '
+        f'({path[near[0], 0]:.1f}, {path[near[0], 1]:.1f}) m: the boat will turn off the path '
+        'there, or stop. A cell route (path_mode waypoints or cells) keeps the clearance at '
+        "cell centres only: plan with path_mode sailed and this boat's hull_width_m, or sail "
+        'it with steer false'), warned
+    assert boat.alive() and boat.stop(signal.SIGINT) == 0
+    assert 'Traceback' not in boat.log()
 
 
 def test_the_kinematic_boat_sails_a_lake_in_a_current_off_land_and_reports_its_error(graph):

@@ -10,9 +10,9 @@ from lake_coverage.errors import PlanningInputError
 from lake_coverage.maps import LakeMap, load_map
 from lake_coverage.nodes.boat import how_it_joined
 from lake_coverage.planning import plan_coverage
-from lake_coverage.sailing import sail_route
+from lake_coverage.sailing import LandClearance, sail_route
 from lake_coverage.simulation import BoatSimulation
-from lake_coverage.steering import steer, SteeringBoat
+from lake_coverage.steering import legs_nearer_land, steer, SteeringBoat
 import numpy as np
 import pytest
 
@@ -137,6 +137,23 @@ def test_a_first_path_off_the_map_or_starting_on_land_is_refused_and_nothing_is_
     # On the map's edge is on the map, and half the hull from land is clear of it.
     boat.start_path([[10.5, 4.5, 0.0], [19.5, 4.5, 0.0], [20.0, 4.5, 0.0]])
     assert boat.track[0] == (10.5, 4.5, 0.0)
+
+
+def test_the_legs_of_a_path_nearer_land_than_half_the_hull_are_found():
+    # A cell route's diagonal past a land corner touches it; a lane half the hull off the
+    # shore keeps clear.  The map's origin is not its first cell's corner.
+    lake = LakeMap(np.zeros((6, 10), dtype=np.int8), 1.0, (100.0, 50.0, 0.0))
+    lake.occupancy[3, 5] = 100  # the square x 105..106, y 53..54
+    clearance = LandClearance(lake.water, lake.resolution)
+    poses = [[101.5, 52.5, 0.0], [104.5, 52.5, 0.0],   # 0: 0.707 m from its corner
+             [105.5, 52.5, 0.0],                       # 1: along its side, 0.5 m
+             [106.5, 53.5, 0.0],                       # 2: the diagonal through its corner
+             [106.5, 53.5, 1.0],                       # 3: a pivot 0.5 m from its side
+             [106.4, 53.9, 1.0]]                       # 4: from 0.5 m to 0.4 m
+    assert legs_nearer_land(poses, lake, clearance, 0.5).tolist() == [2, 4]
+    assert legs_nearer_land(poses, lake, clearance, 0.6).tolist() == [1, 2, 3, 4]
+    assert legs_nearer_land(poses, lake, clearance, 0.75).tolist() == [0, 1, 2, 3, 4]
+    assert legs_nearer_land(poses[:1], lake, clearance, 0.5).tolist() == []
 
 
 def test_a_rest_that_starts_behind_the_boat_is_joined_on_the_way_it_came():

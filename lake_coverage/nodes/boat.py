@@ -42,10 +42,11 @@ from lake_coverage.nodes.common import (
 from lake_coverage.nodes.recording import NodeRecording
 from lake_coverage.recording import RecordingError
 from lake_coverage.replanning import START_SEARCH_CELLS
+from lake_coverage.sailing import LandClearance
 from lake_coverage.sensing import check_same_grid, LakeSensing, longest_sensor_range_m, \
     SensorRangeError
 from lake_coverage.simulation import BoatSimulation, first_land_along
-from lake_coverage.steering import SteeringBoat
+from lake_coverage.steering import legs_nearer_land, SteeringBoat
 from nav_msgs.msg import GridCells, OccupancyGrid, Odometry, Path
 import numpy as np
 from rcl_interfaces.msg import FloatingPointRange, SetParametersResult
@@ -158,6 +159,9 @@ class Boat(LakeCoverageNode):
         # A path that came before /map while a truth map is to be sensed beside it.
         self._held_path = None
         self._land_along = math.inf
+        # /map's LandClearance, built once per map for the check of each path's legs, as
+        # (LakeMap, LandClearance), or None.
+        self._map_clearance = None
         self._blocked_since = None
         self._asked_at = None
         # When the kinematic boat last said where it stopped (time.monotonic()), or None.
@@ -407,6 +411,7 @@ class Boat(LakeCoverageNode):
                 poses = path_to_poses(message)
                 self.simulation.start_path(poses, join_within_m)
                 self._warn_of_tight_turns(poses)
+                self._warn_of_legs_near_land(poses)
             else:
                 self.simulation.start_path(
                     points, join_within_m=join_within_m,
@@ -436,6 +441,23 @@ class Boat(LakeCoverageNode):
             self.get_logger().warning(
                 f'put the boat on the first pose of the new path, {self.simulation.jump_m:.2f} '
                 f'm from where it was: {self.simulation.jump_reason}')
+
+    def _warn_of_legs_near_land(self, poses):
+        """Say so when the path itself comes nearer /map's land than the hull keeps off it."""
+        lake_map = self.grids['map'][0]
+        if self._map_clearance is None or self._map_clearance[0] is not lake_map:
+            self._map_clearance = (lake_map, LandClearance(lake_map.water, lake_map.resolution))
+        half_hull_m = self.simulation.half_hull_m
+        near = legs_nearer_land(poses, lake_map, self._map_clearance[1], half_hull_m)
+        if len(near) == 0:
+            return
+        x, y = poses[near[0], :2]
+        self.get_logger().warning(
+            f'this path comes nearer the land of /map than half the hull ({half_hull_m:g} m) '
+            f'on {len(near)} of its {max(len(poses) - 1, 1)} legs, the first from ({x:.1f}, '
+            f'{y:.1f}) m: the boat will turn off the path there, or stop. A cell route '
+            '(path_mode waypoints or cells) keeps the clearance at cell centres only: plan '
+            "with path_mode sailed and this boat's hull_width_m, or sail it with steer false")
 
     def _warn_of_tight_turns(self, poses):
         """Say so when the path turns tighter than this boat holds in its current."""
