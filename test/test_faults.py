@@ -234,7 +234,8 @@ def test_a_bad_parameter_given_at_start_is_one_error_and_exit_1(graph):
               "'-p frame_id:='"))
     started = [(graph.start(node, '-p', override), line) for node, override, line in cases]
     for process, line in started:
-        assert process.process.wait(30) == 1
+        # A bound, not a timing: a dozen starts at once share the machine with other tests.
+        assert process.process.wait(90) == 1
         assert '[ERROR]' in process.log() and line in process.log(), process.log()
         assert 'Traceback' not in process.log()
         record_reliability('parameters at start: out of range, wrong type, refused, unparsed',

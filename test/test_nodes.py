@@ -218,7 +218,7 @@ def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(g
 
 
 def test_a_paused_boat_holds_where_it_is_and_sails_on_when_resumed(graph):
-    boat = graph.start('boat', '-p', 'time_scale:=4.0', '-p', 'paused:=true')
+    boat = graph.start('boat', '-p', 'time_scale:=10.0', '-p', 'paused:=true')
     boat.wait_for_log(r'paused: the boat will hold where it is, and no boat time will pass, '
                       r'until paused is false')
     graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}')
@@ -274,7 +274,7 @@ def test_a_paused_boat_holds_where_it_is_and_sails_on_when_resumed(graph):
     lake_map = load_map(PAPER_LAKE_YAML)
     plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, lambda grid_map: None)
     assert f'{sailed_s:.1f}' == f'{steer(plan.route, lake_map, plan.sailed).time_s:.1f}', done
-    assert wall_s > sailed_s / 4.0 + 3.0
+    assert wall_s > sailed_s / 10.0 + 3.0
     record_reliability('boat: paused at start, and paused and resumed with ros2 param set', 1,
                        'said so, held its pose and counts, sailed on from there; a bad value '
                        'refused')

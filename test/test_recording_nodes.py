@@ -11,7 +11,9 @@ from ros_harness import NodeProcess, ROS2
 from std_msgs.msg import Float32
 from test_nodes import DEMO_LAKE_YAML
 
-FAST_BOAT = ('-p', 'time_scale:=20000.0', '-p', 'speed_mps:=5.0')
+# The sliding boat: these tests are of the recording, and it sails the demo lake in a second,
+# where the kinematic boat steps for half a minute of a loaded machine's time or more.
+FAST_BOAT = ('-p', 'steer:=false', '-p', 'time_scale:=20000.0', '-p', 'speed_mps:=5.0')
 
 
 def test_a_record_path_that_exists_is_refused_and_left_as_it_was(graph, tmp_path):
