@@ -1112,8 +1112,11 @@ class SteeringBoat(VisitCounts):
                         (_in_triangle(centre, corners[0], corners[1], corners[2])
                          or _in_triangle(centre, corners[0], corners[2], corners[3])):
                     under.add((column, row))
-        entered = np.array(sorted(under - self._under_tool), dtype=np.int64).reshape(-1, 2)
-        self._enter_all(entered[:, 0], entered[:, 1])
+        entered = under - self._under_tool
+        if entered:
+            # Most steps enter no cell: no array for them.
+            entered = np.array(sorted(entered), dtype=np.int64).reshape(-1, 2)
+            self._enter_all(entered[:, 0], entered[:, 1])
         self._under_tool = under
 
 
