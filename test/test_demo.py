@@ -10,6 +10,7 @@ import sys
 
 from conftest import REPOSITORY
 from lake_coverage.boat_model import BoatModel
+from lake_coverage.geometry import points_to_cells
 from lake_coverage.maps import LakeMap
 from lake_coverage.messages import path_to_poses
 from lake_coverage.steering import SteeringBoat
@@ -80,8 +81,17 @@ def test_the_demo_covers_the_lake_records_the_run_and_replays_its_picture(tmp_pa
     assert np.array_equal(counts, np.where(grid.water, np.minimum(boat.visit_counts, 100), -1))
     assert last['/coverage/progress'].data == pytest.approx(boat.progress(), abs=1e-6)
     assert boat.progress() >= 0.995
-    done = re.search(r'path done: coverage (\d+\.\d)% .* in ([\d.]+) s of boat time', boat_log)
-    assert done.groups() == (f'{100 * boat.progress():.1f}', f'{boat.time_s:.1f}'), done
+    done = re.search(r'path done: coverage (\d+\.\d)% .* in ([\d.]+) s of boat time.* '
+                     r'\(([\d.]+) s wall clock\)', boat_log)
+    assert done.groups()[:2] == (f'{100 * boat.progress():.1f}', f'{boat.time_s:.1f}'), done
+    # The visited cells go out at most once a second while it sails (each is tens of
+    # milliseconds of work on this lake), once for the empty grid, and the last are all it
+    # visited, as the counts say.
+    assert 2 <= offered['/coverage/visited_cells'] <= float(done.group(3)) + 3
+    visited = points_to_cells(np.array([[cell.x, cell.y] for cell in
+                                        last['/coverage/visited_cells'].cells]), grid)
+    assert sorted(map(tuple, visited.tolist())) == sorted(
+        (int(x), int(y)) for y, x in np.argwhere(counts > 0))
 
     replayed = tmp_path / 'replayed.png'
     replay = subprocess.run([str(COMMAND), 'replay', str(bag), '--png', str(replayed)],

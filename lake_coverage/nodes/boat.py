@@ -65,6 +65,10 @@ PROGRESS_LOG_STEP = 0.1
 STEERING_SHARE_OF_TICK = 0.8
 #: ... and says how fast it sails once it has kept behind for this many wall seconds.
 BEHIND_SAID_AFTER_S = 5.0
+#: While the boat sails, it publishes /coverage/visited_cells at most this often, wall
+#: seconds: a GridCells of the demo lake's 33,707 cells takes some 80 ms to build and as long
+#: to serialise, more than a tick at 10 Hz.  The latched visit counts go out every tick.
+VISITED_CELLS_PERIOD_S = 1.0
 #: Logged when the boat is paused before it has anything to sail.
 PAUSED_BEFORE_SAILING = ('paused: the boat will hold where it is, and no boat time will pass, '
                          'until paused is false')
@@ -209,6 +213,9 @@ class Boat(LakeCoverageNode):
         self._sailing_since_wall = None
         self._jumps = (0, 0.0)
         self._counts_dirty = False
+        # Whether the cells visited changed since they were last published, and when that was.
+        self._cells_dirty = False
+        self._cells_at = None
         self.timer = self.create_timer(1.0 / self.get_parameter('rate_hz').value, self._tick)
         self.observed_timer = self.create_timer(
             1.0 / self.get_parameter('observed_map_rate_hz').value, self._publish_observed)
@@ -627,16 +634,36 @@ class Boat(LakeCoverageNode):
             self.cross_track_publisher.publish(Float32(data=float(simulation.cross_track_m)))
         if self._counts_dirty:
             self._publish_counts(simulation)
+        else:
+            # Cells held back by their period, sent once it has passed.
+            self._publish_cells(simulation)
 
     def _publish_counts(self, simulation):
-        """Publish the cells visited and the visit counts, latched, on the counting grid."""
+        """
+        Publish the visit counts, latched, and the cells visited, on the counting grid.
+
+        The cells go out at most every ``VISITED_CELLS_PERIOD_S`` while the boat sails, and at
+        once on a new grid and when its path is done or stopped.
+        """
         self._counts_dirty = False
         stamp = self.get_clock().now().to_msg()
         lake_map = simulation.lake_map
-        self.cells_publisher.publish(visited_grid_cells(
-            simulation.visited_cells(), lake_map, self.frame_id, stamp))
         self.counts_publisher.publish(visit_count_grid(
             simulation.visit_counts, lake_map, self.frame_id, stamp))
+        self._cells_dirty = True
+        self._publish_cells(simulation)
+
+    def _publish_cells(self, simulation, now=None):
+        """Publish the cells visited, if any changed, when their period has passed."""
+        now = time.monotonic() if now is None else now
+        sailing = not (simulation.finished or self._last_tick is None)
+        if not self._cells_dirty or (sailing and self._cells_at is not None
+                                     and now - self._cells_at < VISITED_CELLS_PERIOD_S):
+            return
+        self._cells_dirty, self._cells_at = False, now
+        self.cells_publisher.publish(visited_grid_cells(
+            simulation.visited_cells(), simulation.lake_map, self.frame_id,
+            self.get_clock().now().to_msg()))
 
 
 def how_it_joined(boat):
