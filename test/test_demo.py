@@ -85,9 +85,9 @@ def test_the_demo_covers_the_lake_records_the_run_and_replays_its_picture(tmp_pa
                      r'\(([\d.]+) s wall clock\)', boat_log)
     assert done.groups()[:2] == (f'{100 * boat.progress():.1f}', f'{boat.time_s:.1f}'), done
     # The visited cells go out at most once a second while it sails (each is tens of
-    # milliseconds of work on this lake), once for the empty grid, and the last are all it
-    # visited, as the counts say.
-    assert 2 <= offered['/coverage/visited_cells'] <= float(done.group(3)) + 3
+    # milliseconds of work on this lake), and at once for each empty grid (/map's, then
+    # /coverage_grid's) and at the end; the last are all it visited, as the counts say.
+    assert 2 <= offered['/coverage/visited_cells'] <= float(done.group(3)) + 4
     visited = points_to_cells(np.array([[cell.x, cell.y] for cell in
                                         last['/coverage/visited_cells'].cells]), grid)
     assert sorted(map(tuple, visited.tolist())) == sorted(
