@@ -370,12 +370,21 @@ class LandClearance:
             total += shapely.length(shapely.intersection(piece, zone))
         return float(total)
 
-    def clear(self, points, clearance_m):
-        """Tell whether the whole polyline ``points`` keeps ``clearance_m`` from land."""
+    def pieces_within(self, points, clearance_m):
+        """
+        Tell which pieces of the polyline ``points`` come closer to land than the clearance.
+
+        Bool, one per piece from ``points[i]`` to ``points[i + 1]``; a single point is one
+        piece of no length.
+        """
         points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
         if len(points) == 1:
             points = np.vstack([points, points])
-        return not self.segments_within(points[:-1], points[1:], clearance_m).any()
+        return self.segments_within(points[:-1], points[1:], clearance_m)
+
+    def clear(self, points, clearance_m):
+        """Tell whether the whole polyline ``points`` keeps ``clearance_m`` from land."""
+        return not self.pieces_within(points, clearance_m).any()
 
 
 def sail_route(route, lake_map, model, shore_pass=False, visited=None):

@@ -1177,9 +1177,7 @@ def legs_nearer_land(poses, lake_map, land_clearance, distance_m):
     :param distance_m: half the hull: a leg exactly that far from land keeps clear.
     """
     points = map_to_grid(np.asarray(poses, dtype=np.float64)[:, :2], lake_map.origin)
-    if len(points) < 2:
-        points = np.vstack([points, points])
-    return np.flatnonzero(land_clearance.segments_within(points[:-1], points[1:], distance_m))
+    return np.flatnonzero(land_clearance.pieces_within(points, distance_m))
 
 
 def checked_current(current):

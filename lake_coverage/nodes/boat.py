@@ -653,9 +653,9 @@ class Boat(LakeCoverageNode):
         self._cells_dirty = True
         self._publish_cells(simulation)
 
-    def _publish_cells(self, simulation, now=None):
+    def _publish_cells(self, simulation):
         """Publish the cells visited, if any changed, when their period has passed."""
-        now = time.monotonic() if now is None else now
+        now = time.monotonic()
         sailing = not (simulation.finished or self._last_tick is None)
         if not self._cells_dirty or (sailing and self._cells_at is not None
                                      and now - self._cells_at < VISITED_CELLS_PERIOD_S):
