@@ -121,7 +121,10 @@ def test_echo_names_an_unknown_message_type(graph):
 
 
 def test_param_dump_load_and_describe_as_ros2cli_does(graph, tmp_path):
-    graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}')
+    # Once the node is up, as the listing test below waits: in a fresh-clone run the dump got
+    # no answer in the 5 s it waits, asked of a map_server still starting on a busy machine.
+    graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}').wait_for_log(
+        'serving ')
     dumped = ros2(graph, 'param', 'dump', '/map_server')
     assert dumped.returncode == 0, dumped.stderr
     document = yaml.safe_load(dumped.stdout)
