@@ -213,9 +213,16 @@ def command_plan(arguments):
     print(format_lanes(plan))
     print(format_metrics(route))
     print(format_sailing(sailed))
-    steered = None
-    if arguments.steer:
+    steered = recorder = None
+    if arguments.steer and arguments.bag:
+        # The recording is of the boat whose figures are printed: steered once, recorded as
+        # it sails.
+        from lake_coverage.run_bags import record_steered_run
+        recorder, steered = record_steered_run(arguments.bag, map_frame_map, route, sailed,
+                                               current)
+    elif arguments.steer:
         steered = steer(route, map_frame_map, sailed, current)
+    if steered is not None:
         print(format_steering(steered, sailed, boat.resolved(lake_map.resolution)
                               .safety_margin_m))
     if arguments.json:
@@ -241,7 +248,9 @@ def command_plan(arguments):
                    sailed=sailed.poses)
     if arguments.export:
         export_route(arguments, lake_map, route, sailed, model, reference, map_frame_map)
-    if arguments.bag:
+    if recorder is not None:
+        _report_recording(recorder, arguments.bag)
+    elif arguments.bag:
         record_run(arguments.bag, map_frame_map, route, model.speed_mps, sailed.poses)
     return 0
 
@@ -878,7 +887,8 @@ def build_parser():
     plan.add_argument('--bag', type=Path, metavar='DIR',
                       help='write the run as a rosbag2 recording (MCAP) into this new '
                            'directory: the map, grid and path the nodes publish, and the boat '
-                           'sailing the path at --speed')
+                           'sailing the path at --speed (with --steer, the kinematic boat '
+                           'steering it, with its odometry and cross-track error)')
     plan.set_defaults(handler=command_plan)
 
     obstacles = commands.add_parser(

@@ -3,8 +3,9 @@ Recordings of a run as rosbag2 directories: written by ``plan --bag``, read back
 
 A run is what the three nodes publish: the map, the coverage grid and the path, then the boat's
 pose, progress, repetition rate and visit counts as it sails.  ``record_planned_run`` writes the
-same topics for a run without nodes, from the route and a simulated boat; ``record_sail`` for
-a ``lake-coverage sail``.  ``sailed_picture``
+same topics for a run without nodes, from the route and a simulated boat (the sliding one),
+``record_steered_run`` with the kinematic boat and its odometry; ``record_sail`` for a
+``lake-coverage sail``.  ``sailed_picture``
 draws what a boat sailed from a run's last messages; ``make demo`` draws it live and
 ``replay_picture`` draws it from a recording, so that the two pictures are the same.
 
@@ -18,7 +19,7 @@ from builtin_interfaces.msg import Time
 from lake_coverage.geometry import points_to_cells
 from lake_coverage.messages import (
     lake_map_to_occupancy_grid, message_class, message_type_name, occupancy_grid_to_lake_map,
-    path_to_points, pose_stamped, poses_to_path, route_to_path, visit_count_grid)
+    odometry, path_to_points, pose_stamped, poses_to_path, route_to_path, visit_count_grid)
 from lake_coverage.recording import BagRecorder, read_bag, RecordingError
 from lake_coverage.render import draw_route
 from lake_coverage.simulation import BoatSimulation
@@ -51,6 +52,26 @@ def _message_writer(recorder):
     return write
 
 
+def _begin_run(path, lake_map, grid_map, path_at, frame_id, on_failure):
+    """
+    Start a recording of a run with its ``/map``, ``/coverage_grid`` and ``/coverage_path``.
+
+    :param path_at: ``path_at(stamp)``: the run's nav_msgs/Path, stamped.
+    :returns: ``(recorder, write, start_ns, path_message)``: the BagRecorder, its
+        ``_message_writer``, the run's start time (ns since the epoch) and the Path written.
+    :raises RecordingError: when ``path`` exists.
+    """
+    recorder = BagRecorder(path, on_failure)
+    start_ns = time.time_ns()
+    write = _message_writer(recorder)
+    stamp = _stamp(start_ns)
+    write('/map', lake_map_to_occupancy_grid(lake_map, frame_id, stamp), start_ns)
+    write('/coverage_grid', lake_map_to_occupancy_grid(grid_map, frame_id, stamp), start_ns)
+    path_message = path_at(stamp)
+    write('/coverage_path', path_message, start_ns)
+    return recorder, write, start_ns, path_message
+
+
 def record_planned_run(path, map_frame_map, route, speed_mps, frame_id='map', on_failure=None,
                        poses=None):
     """
@@ -66,17 +87,15 @@ def record_planned_run(path, map_frame_map, route, speed_mps, frame_id='map', on
         the route's waypoints (``path_mode: waypoints``).
     :raises RecordingError: when ``path`` exists.
     """
-    recorder = BagRecorder(path, on_failure)
-    start_ns = time.time_ns()
-
-    write = _message_writer(recorder)
     grid_map = route.grid.lake_map
-    stamp = _stamp(start_ns)
-    write('/map', lake_map_to_occupancy_grid(map_frame_map, frame_id, stamp), start_ns)
-    write('/coverage_grid', lake_map_to_occupancy_grid(grid_map, frame_id, stamp), start_ns)
-    path_message = route_to_path(route.cells, grid_map, frame_id, stamp, 'waypoints') \
-        if poses is None else poses_to_path(np.asarray(poses), frame_id, stamp)
-    write('/coverage_path', path_message, start_ns)
+
+    def path_at(stamp):
+        if poses is None:
+            return route_to_path(route.cells, grid_map, frame_id, stamp, 'waypoints')
+        return poses_to_path(np.asarray(poses), frame_id, stamp)
+
+    recorder, write, start_ns, path_message = _begin_run(path, map_frame_map, grid_map, path_at,
+                                                         frame_id, on_failure)
     boat = BoatSimulation(grid_map)
     points = path_to_points(path_message)
     boat.start_path(points)
@@ -101,6 +120,62 @@ def record_planned_run(path, map_frame_map, route, speed_mps, frame_id='map', on
         boat_seconds += step
     recorder.close()
     return recorder
+
+
+def record_steered_run(path, map_frame_map, route, sailed, current=(0.0, 0.0), frame_id='map',
+                       on_failure=None):
+    """
+    Steer a sailed path with the kinematic boat into a new rosbag2 directory; return its report.
+
+    The run the nodes make by default (``path_mode: sailed``, ``steer: true``) without them:
+    ``/map``, ``/coverage_grid`` and ``/coverage_path`` (the sailed path), then the boat of
+    ``steering.steer`` as it sails.  Its ``/boat/pose``, ``/boat/odom``,
+    ``/boat/cross_track_error``, ``/coverage/progress`` and ``/coverage/repetition_rate`` go
+    out every ``1 / POSE_RATE_HZ`` boat seconds, or less often on a path whose estimated time
+    is more than ``MAX_POSES / 2`` such samples; its visit counts ``VISIT_COUNT_SNAPSHOTS``
+    times over the estimated time; and all of them once more when it is done.  Stamps are the
+    time of the recording's start plus boat time.
+
+    :param map_frame_map: the LakeMap as loaded: the land the hull keeps clear of.
+    :param sailed: the ``sailing.SailedPath`` of ``route``.
+    :param current: (cx, cy), m/s over the ground.
+    :returns: ``(recorder, report)``: the closed BagRecorder, and the ``SteeringReport`` of
+        the run recorded, as ``steering.steer`` returns it.
+    :raises RecordingError: when ``path`` exists.
+    :raises PlanningInputError: for a current that is not two finite numbers (before
+        anything is written).
+    """
+    from lake_coverage.steering import checked_current, steer
+    current = checked_current(current)
+    grid_map = route.grid.lake_map
+    recorder, write, start_ns, _ = _begin_run(
+        path, map_frame_map, grid_map, lambda stamp: poses_to_path(sailed.poses, frame_id, stamp),
+        frame_id, on_failure)
+    estimate_s = sailed.estimated_time_s
+    every_s = max(1.0 / POSE_RATE_HZ, 2.0 * estimate_s / MAX_POSES)
+    snapshot_every_s = max(every_s, estimate_s / VISIT_COUNT_SNAPSHOTS)
+    next_snapshot_s = [0.0]
+
+    def observe(boat):
+        time_ns = start_ns + int(round(boat.time_s * 1e9))
+        stamp = _stamp(time_ns)
+        x, y, yaw = boat.pose()
+        moving = not boat.finished
+        write('/boat/pose', pose_stamped(x, y, yaw, frame_id, stamp), time_ns)
+        write('/boat/odom', odometry(x, y, yaw, boat.velocity if moving else (0.0, 0.0),
+                                     boat.yaw_rate if moving else 0.0, frame_id, stamp),
+              time_ns)
+        write('/boat/cross_track_error', Float32(data=float(boat.cross_track_m)), time_ns)
+        write('/coverage/progress', Float32(data=boat.progress()), time_ns)
+        write('/coverage/repetition_rate', Float32(data=boat.repetition_rate()), time_ns)
+        if boat.finished or boat.time_s >= next_snapshot_s[0]:
+            next_snapshot_s[0] += snapshot_every_s
+            write('/coverage/visit_counts',
+                  visit_count_grid(boat.visit_counts, grid_map, frame_id, stamp), time_ns)
+
+    report = steer(route, map_frame_map, sailed, current, observe, every_s)
+    recorder.close()
+    return recorder, report
 
 
 def last_messages(path, topics=PICTURE_TOPICS):
@@ -186,16 +261,11 @@ def record_sail(path, lake_map, result, speed_mps, frame_id='map', on_failure=No
 
     :raises RecordingError: when ``path`` exists.
     """
-    recorder = BagRecorder(path, on_failure)
-    start_ns = time.time_ns()
-
-    write = _message_writer(recorder)
-    stamp = _stamp(start_ns)
     grid_map = result.grid.lake_map
     track = result.track
-    write('/map', lake_map_to_occupancy_grid(lake_map, frame_id, stamp), start_ns)
-    write('/coverage_grid', lake_map_to_occupancy_grid(grid_map, frame_id, stamp), start_ns)
-    write('/coverage_path', poses_to_path(track, frame_id, stamp), start_ns)
+    recorder, write, start_ns, _ = _begin_run(
+        path, lake_map, grid_map, lambda stamp: poses_to_path(track, frame_id, stamp), frame_id,
+        on_failure)
     lengths = np.hypot(*np.diff(track[:, :2], axis=0).T) if len(track) > 1 else np.zeros(0)
     seconds = np.concatenate([[0.0], np.cumsum(lengths)]) / speed_mps
     step = max(1.0 / POSE_RATE_HZ, float(seconds[-1]) / MAX_POSES)

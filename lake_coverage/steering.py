@@ -1192,7 +1192,7 @@ def checked_current(current):
     return float(current[0]), float(current[1])
 
 
-def steer(route, lake_map, sailed, current=(0.0, 0.0)):
+def steer(route, lake_map, sailed, current=(0.0, 0.0), observe=None, every_s=1.0):
     """
     Sail a SailedPath with the kinematic boat and measure what it did.
 
@@ -1201,6 +1201,10 @@ def steer(route, lake_map, sailed, current=(0.0, 0.0)):
         when the route was planned on a grid turned to the lanes.
     :param sailed: the ``sailing.SailedPath``.
     :param current: (cx, cy), m/s over the ground.
+    :param observe: None, or ``observe(boat)``, called with the SteeringBoat on the path's
+        first pose, then after each ``every_s`` seconds of boat time it sails, the last time
+        once it is done or stopped (a recording's samples).  The run is the same step for
+        step with or without it (``SteeringBoat.advance``).
     :raises PlanningInputError: for a current that is not two finite numbers.
     """
     current = checked_current(current)
@@ -1210,7 +1214,17 @@ def steer(route, lake_map, sailed, current=(0.0, 0.0)):
     steering.start_path(sailed.poses)
     # Bounded: a boat that cannot make progress stops on its own, but never sail for more
     # than ten times the estimate.
-    steering.advance(10.0 * sailed.estimated_time_s + 60.0)
+    bound_s = 10.0 * sailed.estimated_time_s + 60.0
+    if observe is None:
+        steering.advance(bound_s)
+    else:
+        observe(steering)
+        sailed_s = 0.0
+        while sailed_s < bound_s and not steering.finished:
+            chunk_s = min(every_s, bound_s - sailed_s)
+            steering.advance(chunk_s)
+            sailed_s += chunk_s
+            observe(steering)
     if not steering.finished:
         steering.stopped = 'it did not reach the end in ten times the estimated time'
     swept, sweepable, lowest = track_figures(np.array(steering.track), route.grid, route.start,

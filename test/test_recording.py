@@ -1,5 +1,6 @@
 """Recordings as rosbag2 directories, read back by readers that are not the writer's code."""
 
+import math
 from pathlib import Path
 import signal
 import subprocess
@@ -7,11 +8,13 @@ import sys
 import textwrap
 
 from conftest import PAPER_LAKE_YAML
+from lake_coverage.boat_model import BoatModel
 from lake_coverage.maps import load_map
 from lake_coverage.messages import path_to_poses
 from lake_coverage.recording import BagRecorder, message_definition, read_bag, RecordingError
 from lake_coverage.sailed_plan import plan_and_sail
 from lake_coverage.simulation import BoatSimulation
+from lake_coverage.steering import steer, SteeringBoat
 from mcap_ros2.reader import read_ros2_messages
 import numpy as np
 from PIL import Image
@@ -193,6 +196,63 @@ def test_plan_bag_records_the_run_and_replay_redraws_it(tmp_path):
     assert again.returncode == 2
     assert 'already exists; a recording never overwrites' in again.stderr
     assert topics == [m.channel.topic for m in mcap_messages(bag)]
+
+
+def test_plan_steer_bag_records_the_kinematic_boat_whose_figures_it_prints(tmp_path):
+    bag = tmp_path / 'steered'
+    result = subprocess.run([str(COMMAND), 'plan', str(PAPER_LAKE_YAML), '--steer', '--current',
+                             '0.2', '0', '--bag', str(bag)],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    messages = mcap_messages(bag)
+    by_topic = {}
+    for message in messages:
+        by_topic.setdefault(message.channel.topic, []).append(message)
+    assert f'recorded {len(messages)} messages on 9 topics to {bag}' in result.stdout
+
+    # The run recorded is the one steered in-process with the same plan, and printed.
+    lake_map = load_map(PAPER_LAKE_YAML)
+    model = BoatModel(current_mps=0.2)
+    plan = plan_and_sail(lake_map, None, 'cell_boustrophedon', lambda grid_map: None,
+                         model=model)
+    path, = [m.ros_msg for m in by_topic['/coverage_path']]
+    assert np.allclose(path_to_poses(path), plan.sailed.poses)
+    report = steer(plan.route, lake_map, plan.sailed, (0.2, 0.0))
+    assert report.finished and report.coverage == 1.0
+    assert f'steered time       {report.time_s:,.1f} s' in result.stdout
+    assert f'max {report.max_cross_track_m:.3f} m, RMS {report.rms_cross_track_m:.3f} m' in \
+        result.stdout
+    grid = plan.route.grid.lake_map
+    counts = np.array(by_topic['/coverage/visit_counts'][-1].ros_msg.data,
+                      dtype=np.int64).reshape(grid.height, grid.width)
+    boat = SteeringBoat(grid, lake_map, plan.sailed.model, 1.0, 1.0, (0.2, 0.0))
+    boat.start_path(plan.sailed.poses)
+    assert boat.advance(math.inf) and boat.time_s == report.time_s
+    assert np.array_equal(counts, np.where(grid.water, boat.visit_counts, -1))
+    assert by_topic['/coverage/progress'][-1].ros_msg.data == 1.0
+    assert by_topic['/coverage/repetition_rate'][-1].ros_msg.data == \
+        pytest.approx(report.repetition_rate, abs=1e-6)
+
+    # One sample a second of boat time, stamped with it: pose, odometry and cross-track error
+    # together, from the first pose to where the boat ended, at rest.
+    samples = [by_topic[topic] for topic in ('/boat/pose', '/boat/odom',
+                                             '/boat/cross_track_error', '/coverage/progress')]
+    assert len({len(sample) for sample in samples}) == 1
+    assert len(samples[0]) == math.ceil(report.time_s) + 1
+    stamps = np.array([m.log_time_ns for m in samples[0]])
+    assert all(np.array_equal(stamps, [m.log_time_ns for m in sample]) for sample in samples)
+    assert (stamps[-1] - stamps[0]) / 1e9 == pytest.approx(report.time_s, abs=1e-6)
+    first, last = samples[1][0].ros_msg, samples[1][-1].ros_msg
+    assert (first.pose.pose.position.x, first.pose.pose.position.y) == \
+        pytest.approx(tuple(plan.sailed.poses[0, :2]))
+    assert (last.pose.pose.position.x, last.pose.pose.position.y) == pytest.approx(boat.pose()[:2])
+    assert (last.twist.twist.linear.x, last.twist.twist.angular.z) == (0.0, 0.0)
+    speeds = [math.hypot(m.ros_msg.twist.twist.linear.x, m.ros_msg.twist.twist.linear.y)
+              for m in samples[1]]
+    # Over the ground: at most cruise speed through the water plus the current.
+    assert 0.0 < max(speeds) <= 1.5 + 0.2 + 1e-9
+    errors = [abs(m.ros_msg.data) for m in samples[2]]
+    assert max(errors) <= report.max_cross_track_m + 1e-6
 
 
 def test_replay_of_what_is_not_a_recording_is_one_line_and_exit_2(tmp_path):

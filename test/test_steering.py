@@ -567,6 +567,30 @@ def test_a_run_is_the_same_however_its_time_is_handed_out():
     assert np.array_equal(boats[1].visit_counts, boats[0].visit_counts)
 
 
+def test_a_steer_observed_as_it_sails_is_the_same_run_sampled_every_interval():
+    paper_lake = load_map(PAPER_LAKE_YAML)
+    route = plan_coverage(paper_lake)
+    sailed = sail_route(route, paper_lake, BoatModel(current_mps=0.3))
+    samples = []
+
+    def observe(boat):
+        samples.append((boat.time_s, boat.pose(), boat.finished, len(boat.track)))
+
+    observed = steer(route, paper_lake, sailed, (0.3, 0.0), observe, 2.5)
+    assert observed == steer(route, paper_lake, sailed, (0.3, 0.0))
+    assert observed.finished and observed.recovery_turns > 0
+    times = [time_s for time_s, _, _, _ in samples]
+    # First on the path's first pose; then every 2.5 s, less at most one step's time (0.0667
+    # s) owed to the next call; last on the step it ended on.
+    assert times[0] == 0.0 and samples[0][1] == tuple(sailed.poses[0])
+    assert times[-1] == observed.time_s and samples[-1][2]
+    assert [finished for _, _, finished, _ in samples[:-1]] == [False] * (len(samples) - 1)
+    gaps = np.diff(times[:-1])
+    assert np.all((gaps > 2.5 - 0.07) & (gaps < 2.5 + 0.07)), gaps
+    assert len(samples) == math.ceil(observed.time_s / 2.5) + 1
+    assert [length for *_, length in samples] == sorted(length for *_, length in samples)
+
+
 def test_time_handed_to_a_boat_that_is_done_is_not_sailed_on_its_next_path():
     boat = boat_on(open_lake(20, 5))
     boat.start_path([[2.5, 2.5, 0.0], [17.5, 2.5, 0.0]])
