@@ -68,6 +68,12 @@ JOIN_ALONG_RADII = 4.0
 JOIN_TRIES = 16
 #: How many ground speeds, from cruise speed down, a curve's speed in a current is chosen from.
 CURVE_SPEED_TRIES = 24
+#: A cell centre on the edge of the area the tool sweeps in a step is under the tool: within
+#: this many square metres over the edge's length (nanometres for a tool of a metre).  A boat
+#: that pivots on a cell's centre holds the tool across it all the turn, but rounding put the
+#: centre a hair off one side of the turn's triangles or the other, step by step, and each
+#: return counted a visit.
+ON_EDGE_M2 = 1e-9
 
 
 class SteeringBoat(VisitCounts):
@@ -1121,12 +1127,16 @@ class SteeringBoat(VisitCounts):
 
 
 def _in_triangle(point, a, b, c):
-    """Tell whether ``point`` lies in the triangle ``a``, ``b``, ``c`` (either winding)."""
+    """
+    Tell whether ``point`` lies in the triangle ``a``, ``b``, ``c`` (either winding), or on it.
+
+    A point within ``ON_EDGE_M2`` / (edge length) of an edge's line counts as on it.
+    """
     def side(p, q):
         return (q[0] - p[0]) * (point[1] - p[1]) - (q[1] - p[1]) * (point[0] - p[0])
     first, second, third = side(a, b), side(b, c), side(c, a)
-    return (first >= 0 and second >= 0 and third >= 0) or \
-        (first <= 0 and second <= 0 and third <= 0)
+    return (first >= -ON_EDGE_M2 and second >= -ON_EDGE_M2 and third >= -ON_EDGE_M2) or \
+        (first <= ON_EDGE_M2 and second <= ON_EDGE_M2 and third <= ON_EDGE_M2)
 
 
 @dataclass(frozen=True)

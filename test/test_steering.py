@@ -66,6 +66,24 @@ def test_a_pivot_stops_the_boat_and_turns_it_on_the_spot():
     assert on_legs.all()
 
 
+def test_a_pivot_on_a_cell_centre_visits_that_cell_once_whatever_the_turn():
+    # The tool lies across the centre all the turn.  Rounding put the centre a hair off one
+    # side of a step's triangles or the other (1 in 5 of these turns was counted as two or
+    # more visits), so a centre on an edge is under the tool (ON_EDGE_M2).
+    lake_map = open_lake(15, 15)
+    counted = []
+    for column, row in ((0, 0), (3, 7), (7, 7), (12, 2)):
+        for start in np.linspace(-math.pi, math.pi, 60, endpoint=False) + 0.013:
+            for turn in (-2.0, -1.0, 1.0, 2.0):
+                boat = boat_on(lake_map)
+                boat.start_path([[column + 0.5, row + 0.5, start],
+                                 [column + 0.5, row + 0.5, start + turn]])
+                assert boat.advance(1000.0) and boat.stopped is None
+                counted.append(int(boat.visit_counts[row, column]))
+                assert boat.visit_counts.sum() == counted[-1]
+    assert counted == [1] * 960
+
+
 def test_a_new_path_near_the_boat_is_joined_by_a_leg_from_where_it_is():
     boat = boat_on(open_lake(20, 8))
     boat.start_path([[2.5, 2.5, 0.0], [10.5, 2.5, 0.0]])
