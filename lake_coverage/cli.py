@@ -273,12 +273,16 @@ def _report_recording(recorder, path):
 
 def steered_sail(arguments, lake_map, truth, boat, model, sensor_range, current):
     """``sail --steer``: the sail loop with sailed paths and the kinematic boat."""
-    from lake_coverage.steered_sail import steer_with_replanning
+    from lake_coverage.steered_sail import LOOK_EVERY_S, steer_with_replanning
+    recording = None
+    if arguments.bag:
+        from lake_coverage.run_bags import SteeredSailRecording
+        recording = SteeredSailRecording(arguments.bag, lake_map, LOOK_EVERY_S)
     result = steer_with_replanning(
         lake_map, truth, sensor_range, arguments.planner,
         tuple(arguments.start) if arguments.start else None, arguments.connectivity, boat,
         model, parse_lane_angle(arguments.lane_angle), arguments.sensor_fov,
-        current, arguments.shore_pass)
+        current, arguments.shore_pass, observer=recording)
     report = result.report()
     jumps = report['jumps_m']
     rows = [
@@ -316,6 +320,8 @@ def steered_sail(arguments, lake_map, truth, boat, model, sensor_range, current)
                  f"{report['swept_coverage']:.1%}, {report['replans']} replans\n"
                  f"{report['length_m']:,.0f} m, {report['obstacle_cells_found']} obstacle "
                  'cells found')
+    if recording is not None:
+        _report_recording(recording.close(), arguments.bag)
     return 0
 
 
@@ -388,9 +394,6 @@ def command_sail(arguments):
             if given:
                 raise LakeCoverageError(f'{option} does nothing with sail: it sails the '
                                         "route's cells, not a sailed path (add --steer)")
-    elif arguments.bag:
-        raise LakeCoverageError('sail --steer cannot write --bag: record a steered run with '
-                                "the boat node's record_path instead")
     boat = BoatGeometry(arguments.tool_width, arguments.hull_width, arguments.safety_margin)
     from lake_coverage.steering import checked_current
     # As plan: the paths' turns are planned for the current they are to be sailed in.
@@ -935,7 +938,8 @@ def build_parser():
     sail.add_argument('--bag', type=Path, metavar='DIR',
                       help='write the sail as a rosbag2 recording (MCAP) into this new '
                            'directory: the map, the track as the path, the boat along it, its '
-                           'visit counts and what it observed')
+                           'visit counts and what it observed (with --steer: recorded as it '
+                           'sails, each rest as the path, with the odometry)')
     sail.set_defaults(handler=command_sail)
 
     replay = commands.add_parser(

@@ -5,7 +5,8 @@ A run is what the three nodes publish: the map, the coverage grid and the path, 
 pose, progress, repetition rate and visit counts as it sails.  ``record_planned_run`` writes the
 same topics for a run without nodes, from the route and a simulated boat (the sliding one),
 ``record_steered_run`` with the kinematic boat and its odometry; ``record_sail`` for a
-``lake-coverage sail``.  ``sailed_picture``
+``lake-coverage sail``, and ``SteeredSailRecording`` for a ``sail --steer`` as it
+sails.  ``sailed_picture``
 draws what a boat sailed from a run's last messages; ``make demo`` draws it live and
 ``replay_picture`` draws it from a recording, so that the two pictures are the same.
 
@@ -122,6 +123,56 @@ def record_planned_run(path, map_frame_map, route, speed_mps, frame_id='map', on
     return recorder
 
 
+class _BoatSamples:
+    """
+    The kinematic boat's messages in a recording, stamped with the run's start plus boat time.
+
+    A sample is its ``/boat/pose``, ``/boat/odom``, ``/boat/cross_track_error``,
+    ``/coverage/progress`` and ``/coverage/repetition_rate``, and its visit counts when
+    ``snapshot_every_s`` of boat time has passed since the last (and once it is done).  The
+    caller takes one every ``every_s``: one per ``1 / POSE_RATE_HZ`` boat seconds, or fewer on
+    a run whose estimated time holds more than ``MAX_POSES / 2`` of them.
+    """
+
+    def __init__(self, write, start_ns, grid_map, frame_id, estimate_s):
+        self.write, self.start_ns = write, start_ns
+        self.grid_map, self.frame_id = grid_map, frame_id
+        self.every_s = max(1.0 / POSE_RATE_HZ, 2.0 * estimate_s / MAX_POSES)
+        self.snapshot_every_s = max(self.every_s, estimate_s / VISIT_COUNT_SNAPSHOTS)
+        self._next_snapshot_s = 0.0
+        #: The boat time of the last sample, seconds (None before the first).
+        self.sampled_s = None
+
+    def time_of(self, boat):
+        """Return ``(time_ns, stamp)`` of the boat's present."""
+        time_ns = self.start_ns + int(round(boat.time_s * 1e9))
+        return time_ns, _stamp(time_ns)
+
+    def sample(self, boat):
+        """Write one sample of ``boat`` (a steering.SteeringBoat)."""
+        write, frame_id = self.write, self.frame_id
+        time_ns, stamp = self.time_of(boat)
+        self.sampled_s = boat.time_s
+        x, y, yaw = boat.pose()
+        moving = not boat.finished
+        write('/boat/pose', pose_stamped(x, y, yaw, frame_id, stamp), time_ns)
+        write('/boat/odom', odometry(x, y, yaw, boat.velocity if moving else (0.0, 0.0),
+                                     boat.yaw_rate if moving else 0.0, frame_id, stamp),
+              time_ns)
+        write('/boat/cross_track_error', Float32(data=float(boat.cross_track_m)), time_ns)
+        write('/coverage/progress', Float32(data=boat.progress()), time_ns)
+        write('/coverage/repetition_rate', Float32(data=boat.repetition_rate()), time_ns)
+        if boat.finished or boat.time_s >= self._next_snapshot_s:
+            self._next_snapshot_s = boat.time_s + self.snapshot_every_s
+            self.counts(boat)
+
+    def counts(self, boat):
+        """Write the boat's visit counts."""
+        time_ns, stamp = self.time_of(boat)
+        self.write('/coverage/visit_counts', visit_count_grid(
+            boat.visit_counts, self.grid_map, self.frame_id, stamp), time_ns)
+
+
 def record_steered_run(path, map_frame_map, route, sailed, current=(0.0, 0.0), frame_id='map',
                        on_failure=None):
     """
@@ -129,12 +180,10 @@ def record_steered_run(path, map_frame_map, route, sailed, current=(0.0, 0.0), f
 
     The run the nodes make by default (``path_mode: sailed``, ``steer: true``) without them:
     ``/map``, ``/coverage_grid`` and ``/coverage_path`` (the sailed path), then the boat of
-    ``steering.steer`` as it sails.  Its ``/boat/pose``, ``/boat/odom``,
-    ``/boat/cross_track_error``, ``/coverage/progress`` and ``/coverage/repetition_rate`` go
-    out every ``1 / POSE_RATE_HZ`` boat seconds, or less often on a path whose estimated time
-    is more than ``MAX_POSES / 2`` such samples; its visit counts ``VISIT_COUNT_SNAPSHOTS``
-    times over the estimated time; and all of them once more when it is done.  Stamps are the
-    time of the recording's start plus boat time.
+    ``steering.steer`` as it sails: a sample (``_BoatSamples``) every ``1 / POSE_RATE_HZ``
+    boat seconds, or less often on a path whose estimated time is more than
+    ``MAX_POSES / 2`` of them; its visit counts ``VISIT_COUNT_SNAPSHOTS`` times over the
+    estimated time; and a sample when it is done.
 
     :param map_frame_map: the LakeMap as loaded: the land the hull keeps clear of.
     :param sailed: the ``sailing.SailedPath`` of ``route``.
@@ -151,31 +200,93 @@ def record_steered_run(path, map_frame_map, route, sailed, current=(0.0, 0.0), f
     recorder, write, start_ns, _ = _begin_run(
         path, map_frame_map, grid_map, lambda stamp: poses_to_path(sailed.poses, frame_id, stamp),
         frame_id, on_failure)
-    estimate_s = sailed.estimated_time_s
-    every_s = max(1.0 / POSE_RATE_HZ, 2.0 * estimate_s / MAX_POSES)
-    snapshot_every_s = max(every_s, estimate_s / VISIT_COUNT_SNAPSHOTS)
-    next_snapshot_s = [0.0]
-
-    def observe(boat):
-        time_ns = start_ns + int(round(boat.time_s * 1e9))
-        stamp = _stamp(time_ns)
-        x, y, yaw = boat.pose()
-        moving = not boat.finished
-        write('/boat/pose', pose_stamped(x, y, yaw, frame_id, stamp), time_ns)
-        write('/boat/odom', odometry(x, y, yaw, boat.velocity if moving else (0.0, 0.0),
-                                     boat.yaw_rate if moving else 0.0, frame_id, stamp),
-              time_ns)
-        write('/boat/cross_track_error', Float32(data=float(boat.cross_track_m)), time_ns)
-        write('/coverage/progress', Float32(data=boat.progress()), time_ns)
-        write('/coverage/repetition_rate', Float32(data=boat.repetition_rate()), time_ns)
-        if boat.finished or boat.time_s >= next_snapshot_s[0]:
-            next_snapshot_s[0] += snapshot_every_s
-            write('/coverage/visit_counts',
-                  visit_count_grid(boat.visit_counts, grid_map, frame_id, stamp), time_ns)
-
-    report = steer(route, map_frame_map, sailed, current, observe, every_s)
+    samples = _BoatSamples(write, start_ns, grid_map, frame_id, sailed.estimated_time_s)
+    report = steer(route, map_frame_map, sailed, current, samples.sample, samples.every_s)
     recorder.close()
     return recorder, report
+
+
+class SteeredSailRecording:
+    """
+    A ``lake-coverage sail --steer`` recorded into a new rosbag2 directory as it sails.
+
+    The ``observer`` of ``steered_sail.steer_with_replanning``.
+
+    What the nodes publish on such a run: ``/map`` (the map the boat was given),
+    ``/coverage_grid``, and ``/coverage_path`` for the first path and each rest as the planner
+    publishes it; the boat's samples (``_BoatSamples``: every ``1 / POSE_RATE_HZ`` boat
+    seconds, or less often on a long sail); ``/boat/stopped`` where it stopped short of its
+    path; and ``/coverage/observed_map`` with each rest (a rest follows something seen) and
+    at the end, with the last sample and visit counts.  Call ``close`` after the sail.
+
+    The directory is made when the boat takes its first path, so that a sail refused before
+    it (a start on the truth's land, say) leaves nothing behind.
+
+    :param sample_every_s: how often ``sailed`` is called, boat seconds (the loop's
+        ``LOOK_EVERY_S``).
+    """
+
+    def __init__(self, path, lake_map, sample_every_s, frame_id='map', on_failure=None):
+        self.directory, self.on_failure = path, on_failure
+        self.lake_map, self.frame_id = lake_map, frame_id
+        self._sample_every_s = sample_every_s
+        self.recorder = self._write = self._start_ns = None
+        self._samples, self._calls, self._was_stopped = None, 0, None
+
+    def begin(self, boat, poses, estimate_s):
+        """
+        Write the map, the counting grid and the first path, at the sail's start.
+
+        :raises RecordingError: when the directory exists.
+        """
+        self.recorder = BagRecorder(self.directory, self.on_failure)
+        self._write = _message_writer(self.recorder)
+        self._start_ns = time.time_ns()
+        stamp = _stamp(self._start_ns)
+        write, frame_id = self._write, self.frame_id
+        write('/map', lake_map_to_occupancy_grid(self.lake_map, frame_id, stamp), self._start_ns)
+        write('/coverage_grid', lake_map_to_occupancy_grid(boat.grid, frame_id, stamp),
+              self._start_ns)
+        self._samples = _BoatSamples(write, self._start_ns, boat.grid, frame_id, estimate_s)
+        write('/coverage_path', poses_to_path(poses, frame_id, stamp), self._start_ns)
+
+    def path(self, boat, poses, sensing):
+        """Write a rest the boat takes, and what it had seen that the rest was planned on."""
+        time_ns, stamp = self._samples.time_of(boat)
+        self._observed(sensing, stamp, time_ns)
+        self._write('/coverage_path', poses_to_path(poses, self.frame_id, stamp), time_ns)
+
+    def sailed(self, boat):
+        """Write a sample of the boat, after a look's interval of boat time, when one is due."""
+        if boat.stopped is not None and boat.stopped != self._was_stopped:
+            time_ns, stamp = self._samples.time_of(boat)
+            self._write('/boat/stopped', pose_stamped(*boat.pose(), self.frame_id, stamp),
+                        time_ns)
+        self._was_stopped = boat.stopped
+        every = max(1, round(self._samples.every_s / self._sample_every_s))
+        if self._calls % every == 0:
+            self._samples.sample(boat)
+        self._calls += 1
+
+    def end(self, boat, sensing):
+        """Write the last sample and visit counts, and what was seen, once the sail ends."""
+        if self._samples.sampled_s != boat.time_s:
+            self._samples.sample(boat)
+        if not boat.finished:
+            # Out of time: a sample of a boat not done writes no counts of its own.
+            self._samples.counts(boat)
+        time_ns, stamp = self._samples.time_of(boat)
+        self._observed(sensing, stamp, time_ns)
+
+    def close(self):
+        """Finish the recording; return its BagRecorder (None if no path was taken)."""
+        if self.recorder is not None:
+            self.recorder.close()
+        return self.recorder
+
+    def _observed(self, sensing, stamp, time_ns):
+        self._write('/coverage/observed_map', lake_map_to_occupancy_grid(
+            sensing.observed_map(), self.frame_id, stamp), time_ns)
 
 
 def last_messages(path, topics=PICTURE_TOPICS):

@@ -139,7 +139,7 @@ class SteeredSailResult:
 def steer_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_boustrophedon',
                           start=None, connectivity=None, boat=None, model=None,
                           lane_angle_deg=None, sensor_fov_deg=360.0, current=(0.0, 0.0),
-                          shore_pass=False):
+                          shore_pass=False, observer=None):
     """
     Sail ``lake_map``, whose real lake is ``truth``, with the kinematic boat; see the module.
 
@@ -149,6 +149,13 @@ def steer_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bo
         default boat model.
     :param lane_angle_deg: degrees, or None for auto on the map (then kept for every replan).
     :param current: (cx, cy) m/s over the ground.
+    :param observer: None, or what watches the sail as it goes (a recording,
+        ``run_bags.SteeredSailRecording``): ``observer.begin(boat, poses, estimate_s)`` when
+        the boat takes the first path (``estimate_s`` its estimated time),
+        ``observer.path(boat, poses, sensing)`` when it takes a rest, ``observer.sailed(boat)``
+        on the first path's first pose and after every ``LOOK_EVERY_S`` of boat time, and
+        ``observer.end(boat, sensing)`` once the sail has ended.  ``boat`` is the
+        SteeringBoat, ``sensing`` the LakeSensing.  The sail is the same with or without it.
     :raises PlanningInputError: for a truth on another grid, a start on the truth's land or
         within its clearance, a bad sensor or current, and whatever planning refuses.
     """
@@ -168,10 +175,15 @@ def steer_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bo
             f'the start, coverage cell {start_cell}, is on land or within the clearance of land '
             'in the truth map: the boat cannot set off there')
     smoothed = smooth_route(route, first.lanes_map, model, shore_pass)
+    # Its progress counts the real lake's water, as the boat node's with a truth does.
     steering = SteeringBoat(grid.lake_map, truth, smoothed.model, grid.boat.tool_width_m,
-                            grid.boat.hull_width_m, current)
+                            grid.boat.hull_width_m, current,
+                            sweepable=sensing.sweepable_on(grid.lake_map))
     steering.start_path(smoothed.poses)
     estimate = estimated_time_s(smoothed.local, smoothed.model)
+    if observer is not None:
+        observer.begin(steering, smoothed.poses, estimate)
+        observer.sailed(steering)
     limit_s = TIME_LIMIT_ESTIMATES * estimate + 60.0
     connectivity = get_planner(planner_name).default_connectivity if connectivity is None \
         else connectivity
@@ -183,6 +195,8 @@ def steer_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bo
     sensing.sense(*steering.pose())
     while ended is None:
         steering.advance(LOOK_EVERY_S)
+        if observer is not None:
+            observer.sailed(steering)
         seen = sensing.sense(*steering.pose())
         stopped = steering.stopped
         if stopped is not None:
@@ -225,6 +239,8 @@ def steer_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bo
                 continue
             # A new path starts a new track: keep the one sailed so far.
             sailed.extend(track)
+            if observer is not None:
+                observer.path(steering, rest.poses, sensing)
             if steering.jump_m > 0:
                 # Not joined (too far, or no clear way): the boat was put on the first pose.
                 jumps.append(steering.jump_m)
@@ -239,6 +255,8 @@ def steer_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bo
         elif steering.finished:
             ended = 'the path is done'
     track = np.array(sailed + steering.track)
+    if observer is not None:
+        observer.end(steering, sensing)
     return _measured(steering, track, truth, truth_grid, start_cell, sensing, replans, stops,
                      jumps, ended, estimate, first)
 

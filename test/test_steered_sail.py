@@ -17,6 +17,7 @@ from lake_coverage.obstacles import add_obstacles
 from lake_coverage.sailing import LandClearance
 from lake_coverage.steered_sail import steer_with_replanning
 from lake_coverage.synthetic import generate_lake
+from mcap_ros2.reader import read_ros2_messages
 import numpy as np
 import pytest
 
@@ -118,14 +119,77 @@ def test_a_steered_sail_never_brings_the_hull_onto_the_truths_land(
     assert 0.0 <= result.swept_m2 <= result.sweepable_m2 + 1e-6
 
 
-def test_sail_steer_on_the_command_line(tmp_path):
+def pond_sail_arguments(tmp_path):
+    """Write the pond with a rock and its truth into ``tmp_path``; return a ``sail`` of them."""
     lake, truth = pond_with_a_rock()
     save_map(lake, tmp_path / 'lake.yaml')
     save_map(truth, tmp_path / 'truth.yaml')
-    arguments = [str(COMMAND), 'sail', str(tmp_path / 'lake.yaml'), '--truth',
-                 str(tmp_path / 'truth.yaml'), '--lane-angle', '0', '--tool-width', '2',
-                 '--hull-width', '1', '--safety-margin', '0.5', '--turn-radius', '1',
-                 '--sensor-range', '4']
+    return lake, [str(COMMAND), 'sail', str(tmp_path / 'lake.yaml'), '--truth',
+                  str(tmp_path / 'truth.yaml'), '--lane-angle', '0', '--tool-width', '2',
+                  '--hull-width', '1', '--safety-margin', '0.5', '--turn-radius', '1',
+                  '--sensor-range', '4']
+
+
+def test_sail_steer_bag_records_the_sail_as_the_nodes_publish_it(tmp_path):
+    lake, arguments = pond_sail_arguments(tmp_path)
+    arguments.append('--steer')
+    bag = tmp_path / 'bag'
+    sailed = subprocess.run(arguments + ['--json', str(tmp_path / 'sail.json'), '--bag',
+                                         str(bag)], capture_output=True, text=True, timeout=300)
+    assert sailed.returncode == 0, sailed.stderr
+    document = json.loads((tmp_path / 'sail.json').read_text())
+    metrics = document['metrics']
+    assert metrics['ended'] == 'the path is done' and metrics['replans'] >= 1
+    messages = list(read_ros2_messages(str(bag / 'bag.mcap')))
+    by_topic = {}
+    for message in messages:
+        by_topic.setdefault(message.channel.topic, []).append(message)
+    assert f'recorded {len(messages)} messages on {len(by_topic)} topics to {bag}' in \
+        sailed.stdout
+    assert set(by_topic) == {'/map', '/coverage_grid', '/coverage_path', '/boat/pose',
+                             '/boat/odom', '/boat/cross_track_error', '/coverage/progress',
+                             '/coverage/repetition_rate', '/coverage/visit_counts',
+                             '/coverage/observed_map'}
+    # The first path and each rest, as the planner publishes them; what was seen with each
+    # rest and at the end.
+    assert len(by_topic['/coverage_path']) == metrics['replans'] + 1
+    assert len(by_topic['/coverage/observed_map']) == metrics['replans'] + 1
+    observed = np.array(by_topic['/coverage/observed_map'][-1].ros_msg.data).reshape(18, 32)
+    assert ((observed == OCCUPIED) & lake.water).sum() == metrics['obstacle_cells_found'] == 4
+    # The boat's samples: one a second of boat time, from the first pose to the track's end.
+    samples = [by_topic[topic] for topic in ('/boat/pose', '/boat/odom',
+                                             '/boat/cross_track_error', '/coverage/progress',
+                                             '/coverage/repetition_rate')]
+    assert len({len(sample) for sample in samples}) == 1
+    stamps = np.array([m.log_time_ns for m in samples[0]]) / 1e9
+    assert all(np.array_equal(stamps * 1e9, [m.log_time_ns for m in sample])
+               for sample in samples)
+    # Each a look's two half seconds apart, less the part of a step (0.133 s) owed to the next.
+    gaps = np.diff(stamps[:-1])
+    assert np.all((gaps > 1.0 - 0.14) & (gaps < 1.0 + 0.14)), gaps
+    assert stamps[-1] - stamps[0] == pytest.approx(metrics['time_s'], abs=1e-3)
+    track = np.array(document['track']['points'])
+    first, last = samples[0][0].ros_msg.pose.position, samples[0][-1].ros_msg.pose.position
+    assert (first.x, first.y) == pytest.approx(tuple(track[0, :2]))
+    assert (last.x, last.y) == pytest.approx(tuple(track[-1, :2]))
+    assert samples[4][-1].ros_msg.data == pytest.approx(metrics['repetition_rate'], abs=1e-6)
+    assert max(abs(m.ros_msg.data) for m in samples[2]) <= metrics['max_cross_track_m'] + 1e-4
+    # The last visit counts are the sail's (-1 off the water of the counting grid).
+    recorded = np.array(by_topic['/coverage/visit_counts'][-1].ros_msg.data)
+    reported = np.array(document['visit_counts']['data'])
+    water = recorded >= 0
+    assert water.sum() > 50 and np.array_equal(recorded[water], reported[water])
+    assert not reported[~water].any() and (recorded[~water] == -1).all()
+
+    # A sail refused before the boat sets off leaves no recording behind.
+    refused = subprocess.run(arguments + ['--start', '14', '8', '--bag', str(tmp_path / 'no')],
+                             capture_output=True, text=True, timeout=120)
+    assert refused.returncode == 2 and 'in the truth map' in refused.stderr, refused.stderr
+    assert not (tmp_path / 'no').exists()
+
+
+def test_sail_steer_on_the_command_line(tmp_path):
+    _, arguments = pond_sail_arguments(tmp_path)
     sailed = subprocess.run(arguments + ['--steer', '--json', str(tmp_path / 'sail.json'),
                                          '--png', str(tmp_path / 'sail.png')],
                             capture_output=True, text=True, timeout=300)
@@ -145,10 +209,7 @@ def test_sail_steer_on_the_command_line(tmp_path):
     assert (counts.sum() - distinct) / distinct == \
         pytest.approx(document['metrics']['repetition_rate'], abs=1e-6)
     assert (tmp_path / 'sail.png').stat().st_size > 10000
-    # What the steered sail cannot do is refused, not dropped.
-    refused = subprocess.run(arguments + ['--steer', '--bag', str(tmp_path / 'bag')],
-                             capture_output=True, text=True, timeout=120)
-    assert refused.returncode == 2 and '--steer cannot write --bag' in refused.stderr
+    # What the sail of the route's cells cannot do is refused, not dropped.
     refused = subprocess.run(arguments + ['--current', '0', '0.3'], capture_output=True,
                              text=True, timeout=120)
     assert refused.returncode == 2
