@@ -69,6 +69,10 @@ boat:
     can_pivot: true
     # Hull width kept off land, metres; 0.0: the coverage grid's cell.
     hull_width_m: 0.0
+    # With truth_map_yaml: the planner's safety_margin_m.  With hull_width_m (both as the
+    # planner's) it says which cells of the real lake the planner can reach: progress counts
+    # those.
+    safety_margin_m: 0.0
     # Steady water current over the ground, m/s, along the map's x and y axes.
     current_x_mps: 0.0
     current_y_mps: 0.0

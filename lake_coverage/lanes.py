@@ -76,6 +76,35 @@ def _turned_axes(shape, resolution, angle_deg):
     return u, v, corners @ u, corners @ v
 
 
+def _turned_grid(lake_map, angle_deg, shift_cells):
+    """
+    Return ``(u, v, along, across, shift, corner)`` of ``aligned_map``'s turned grid.
+
+    ``_turned_axes``, on whole cells for a quarter turn (its corner a corner of the map); the
+    shift in cells (0 for a quarter turn); and the turned grid's corner in the map's grid metres.
+    """
+    resolution = lake_map.resolution
+    u, v, along, across = _turned_axes(lake_map.occupancy.shape, resolution, angle_deg)
+    quarter_turns = _axis_quarter_turns(angle_deg)
+    if quarter_turns is not None:
+        # Whole cells: the turned grid's corner is a corner of the map, its size the map's.
+        along, across = np.round(along / resolution) * resolution, \
+            np.round(across / resolution) * resolution
+    shift = 0 if quarter_turns is not None else int(shift_cells)
+    corner = along.min() * u + (across.min() - shift * resolution) * v
+    return u, v, along, across, shift, corner
+
+
+def _aligned_origin(lake_map, angle_deg, shift_cells):
+    """Return the origin (x, y, yaw) of ``aligned_map(lake_map, angle_deg, shift_cells)``."""
+    if _axis_quarter_turns(angle_deg) == 0:
+        return tuple(float(value) for value in lake_map.origin)
+    *_, corner = _turned_grid(lake_map, angle_deg, shift_cells)
+    origin_x, origin_y = grid_to_map(corner[None, :], lake_map.origin)[0]
+    return (float(origin_x), float(origin_y),
+            float(lake_map.origin[2] + math.radians(_turn_deg(angle_deg))))
+
+
 def aligned_map(lake_map, angle_deg, shift_cells=0):
     """
     Return the LakeMap of ``lake_map`` on a grid whose x axis runs at ``angle_deg`` in the map.
@@ -94,16 +123,9 @@ def aligned_map(lake_map, angle_deg, shift_cells=0):
         return lake_map
     resolution = lake_map.resolution
     height, width = lake_map.occupancy.shape
-    theta = math.radians(_turn_deg(angle_deg))
-    u, v, along, across = _turned_axes(lake_map.occupancy.shape, resolution, angle_deg)
-    if quarter_turns is not None:
-        # Whole cells: the turned grid's corner is a corner of the map, its size the map's.
-        along, across = np.round(along / resolution) * resolution, \
-            np.round(across / resolution) * resolution
-    shift = 0 if quarter_turns is not None else int(shift_cells)
+    u, v, along, across, shift, corner = _turned_grid(lake_map, angle_deg, shift_cells)
     new_width = int(math.ceil((along.max() - along.min()) / resolution - 1e-9))
     new_height = int(math.ceil((across.max() - across.min()) / resolution - 1e-9)) + shift
-    corner = along.min() * u + (across.min() - shift * resolution) * v
     if quarter_turns is not None:
         # The turned grid's cells are the map's, turned: sampling them would find the same.
         occupancy = np.ascontiguousarray(np.rot90(lake_map.occupancy, quarter_turns))
@@ -118,8 +140,7 @@ def aligned_map(lake_map, angle_deg, shift_cells=0):
         occupancy = np.full((new_height, new_width), OCCUPIED, dtype=np.int8)
         occupancy[inside] = lake_map.occupancy[ys[inside].astype(np.int64),
                                                xs[inside].astype(np.int64)]
-    origin_x, origin_y = grid_to_map(corner[None, :], lake_map.origin)[0]
-    origin = (float(origin_x), float(origin_y), float(lake_map.origin[2] + theta))
+    origin = _aligned_origin(lake_map, angle_deg, shift_cells)
     if quarter_turns is not None and lake_map.shore is None:
         return LakeMap(occupancy, resolution, origin)
     water = map_water(lake_map)
@@ -128,6 +149,55 @@ def aligned_map(lake_map, angle_deg, shift_cells=0):
         grid_to_map(xy, lake_map.origin), origin))
     return LakeMap(np.where(occupancy == FREE, FREE, OCCUPIED).astype(np.int8), resolution,
                    origin, turned)
+
+
+def lane_grid_of(lake_map, origin):
+    """
+    Return ``(angle_deg, shift_cells)``: what ``aligned_map`` of ``lake_map`` has ``origin``.
+
+    ``origin`` (x, y, yaw) is that of a grid laid over ``lake_map`` on lanes: a coverage grid
+    the planner published, say.  The angle is the yaw between the two, in degrees; the shift is
+    the whole number of cells that puts ``aligned_map``'s origin there.  None when no shift of
+    at most the map's size does, to a micrometre.
+    """
+    angle_deg = math.degrees(float(origin[2]) - float(lake_map.origin[2]))
+    resolution = lake_map.resolution
+    shape = lake_map.occupancy.shape
+    (corner_x, corner_y), = map_to_grid([origin[:2]], lake_map.origin)
+    shift = 0
+    if _axis_quarter_turns(angle_deg) is None:
+        _, v, _, across = _turned_axes(shape, resolution, angle_deg)
+        shift = int(round((across.min() - (corner_x * v[0] + corner_y * v[1])) / resolution))
+    if not 0 <= shift <= max(shape):
+        return None
+    aligned = _aligned_origin(lake_map, angle_deg, shift)
+    if math.hypot(aligned[0] - origin[0], aligned[1] - origin[1]) > 1e-6:
+        return None
+    return angle_deg, shift
+
+
+def navigable_on_grid_of(grid_map, lake_map, other_map, boat):
+    """
+    Return bool [y, x] over ``grid_map``: the cells navigable on ``other_map`` for ``boat``.
+
+    ``grid_map`` is a coverage grid laid over ``lake_map`` on lanes for ``boat`` (a
+    BoatGeometry), as the planner publishes it; ``other_map`` is a map on ``lake_map``'s grid
+    (the real lake, say).  The result is the navigable cells of ``other_map``'s coverage grid
+    on the same lanes.  None when ``lake_map``'s own coverage grid for ``boat`` on those lanes
+    is not ``grid_map`` (another boat, a map with a shoreline ``grid_map`` was not laid over,
+    lanes ``lane_grid_of`` cannot recover): then the answer is not known.
+    """
+    lanes = lane_grid_of(lake_map, grid_map.origin)
+    if lanes is None or other_map.occupancy.shape != lake_map.occupancy.shape:
+        return None
+    try:
+        planned = build_coverage_grid(aligned_map(lake_map, *lanes), boat)
+        if planned.navigable.shape != grid_map.occupancy.shape or \
+                not np.array_equal(planned.navigable, grid_map.water):
+            return None
+        return build_coverage_grid(aligned_map(other_map, *lanes), boat).navigable
+    except PlanningInputError:
+        return None
 
 
 def water_polygon(water, resolution):

@@ -175,10 +175,10 @@ def steer_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bo
             f'the start, coverage cell {start_cell}, is on land or within the clearance of land '
             'in the truth map: the boat cannot set off there')
     smoothed = smooth_route(route, first.lanes_map, model, shore_pass)
-    # Its progress counts the real lake's water, as the boat node's with a truth does.
+    # Its progress counts the real lake's cells it can reach, as the boat node's with a truth
+    # does (given the planner's hull and margin).
     steering = SteeringBoat(grid.lake_map, truth, smoothed.model, grid.boat.tool_width_m,
-                            grid.boat.hull_width_m, current,
-                            sweepable=sensing.sweepable_on(grid.lake_map))
+                            grid.boat.hull_width_m, current, sweepable=truth_grid.navigable)
     steering.start_path(smoothed.poses)
     estimate = estimated_time_s(smoothed.local, smoothed.model)
     if observer is not None:

@@ -1,6 +1,7 @@
 """Lanes at any angle (lake_coverage.lanes): the turned grid, the clearance kept, the angle."""
 
 import json
+import math
 
 from conftest import example_count, PAPER_LAKE_YAML, record_reliability
 from hypothesis import given, settings, strategies as st
@@ -85,6 +86,42 @@ def test_an_angle_of_many_turns_is_the_same_turn_less_the_whole_turns(angle, sam
     turned, alike = lanes.aligned_map(lake_map, angle), lanes.aligned_map(lake_map, same)
     np.testing.assert_array_equal(turned.occupancy, alike.occupancy)
     assert turned.origin == alike.origin
+
+
+@pytest.mark.parametrize('angle', [0.0, 90.0, 180.0, 270.0, 5.0, 37.5, -20.0, 135.0])
+@pytest.mark.parametrize('shift', [0, 2])
+def test_the_lanes_of_a_published_grid_are_found_and_give_the_real_lakes_navigable_cells(
+        angle, shift):
+    # A map turned and moved in the map frame, and its real lake with a rock it does not show.
+    lake_map = long_lake(30.0, 2.0)
+    lake_map = LakeMap(lake_map.occupancy, 2.0, (10.0, -5.0, 0.3))
+    truth = LakeMap(lake_map.occupancy.copy(), 2.0, lake_map.origin)
+    # A rock of 3 x 3 cells amid the water.
+    deep = np.argwhere(np.lib.stride_tricks.sliding_window_view(
+        np.pad(lake_map.water, 3), (7, 7)).all(axis=(2, 3)))
+    row, column = deep[len(deep) // 2]
+    truth.occupancy[row - 1:row + 2, column - 1:column + 2] = OCCUPIED
+    boat = BoatGeometry(6.0, 4.0, 2.0)
+    grid = lanes.build_coverage_grid(lanes.aligned_map(lake_map, angle, shift), boat)
+    # The yaw as an OccupancyGrid's quaternion gives it back: a hair off, at times.
+    yaw = 2.0 * math.atan2(math.sin(grid.lake_map.origin[2] / 2.0),
+                           math.cos(grid.lake_map.origin[2] / 2.0))
+    published = LakeMap(grid.lake_map.occupancy, 6.0, (*grid.lake_map.origin[:2], yaw))
+    found_angle, found_shift = lanes.lane_grid_of(lake_map, published.origin)
+    turn = math.radians(found_angle - angle)
+    assert (math.cos(turn), math.sin(turn)) == pytest.approx((1.0, 0.0), abs=1e-12)
+    assert found_shift == (0 if angle % 90.0 == 0.0 else shift)
+    assert lanes.aligned_map(lake_map, found_angle, found_shift).origin == pytest.approx(
+        published.origin, abs=1e-9)
+    expected = lanes.build_coverage_grid(lanes.aligned_map(truth, angle, shift), boat).navigable
+    navigable = lanes.navigable_on_grid_of(published, lake_map, truth, boat)
+    assert np.array_equal(navigable, expected)
+    assert (grid.navigable & ~navigable).any()
+    # Another boat's grid, or another map's, is not this one: no answer.
+    assert lanes.navigable_on_grid_of(published, lake_map, truth,
+                                      BoatGeometry(6.0, 4.0, 0.0)) is None
+    moved = LakeMap(lake_map.occupancy, 2.0, (11.0, -5.0, 0.3))
+    assert lanes.navigable_on_grid_of(published, moved, truth, boat) is None
 
 
 def test_water_polygon_is_the_union_of_the_water_squares():

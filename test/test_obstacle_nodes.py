@@ -55,6 +55,8 @@ def test_the_boat_finds_obstacles_the_planner_replans_and_the_truth_is_covered(g
         boat.log()[-3000:] + planner.log()[-3000:]
     assert 'replanned the rest (land on the route: ' in planner.log()
     assert 'the path runs into land' not in boat.log() or 'stopped at' in boat.log()
+    # The default planner's grid is the default boat's: progress counts what it can reach.
+    assert 'progress counts the cells of the real lake whose centre' not in boat.log()
     # A rest planned from where the boat was may start behind it at 60 times real time: the
     # boat is put there, says so each time, and its summary counts what it did not sail.
     jumps = re.findall(r'put the boat on the first pose of the new path, ([0-9.]+) m',
@@ -105,6 +107,19 @@ def lake_and_truth(tmp_path, count=8):
     truth, _ = add_obstacles(lake, count, 3.0, 4, start)
     save_map(truth, tmp_path / 'truth.yaml')
     return lake, load_map(tmp_path / 'truth.yaml'), start
+
+
+def test_a_boat_not_told_the_planners_margin_says_what_its_progress_counts(graph, tmp_path):
+    lake_and_truth(tmp_path)
+    graph.start('map_server', '-p', f'yaml_filename:={tmp_path / "lake.yaml"}')
+    graph.start('planner', '-p', 'safety_margin_m:=1.0')
+    boat = graph.start('boat', '-p', 'time_scale:=60.0',
+                       '-p', f'truth_map_yaml:={tmp_path / "truth.yaml"}')
+    boat.wait_for_log(r'\[WARN\].*progress counts the cells of the real lake whose centre is '
+                      r'water, some of which the planner cannot reach: the coverage grid is '
+                      r'not the one a hull of 1 m and a safety margin of 0 m make of /map; give '
+                      r"the boat the planner's hull_width_m and safety_margin_m", timeout=120)
+    assert boat.log().count('progress counts the cells of the real lake') == 1
 
 
 def test_a_kinematic_boat_stopped_with_no_planner_says_once_that_no_path_came(graph, tmp_path):
@@ -583,7 +598,8 @@ def test_the_kinematic_boat_keeps_its_hull_off_the_truths_land_and_finishes(grap
                           '-p', 'lane_angle_deg:=0.0', '-p', 'path_mode:=sailed',
                           '-p', 'shore_pass:=true')
     boat = graph.start('boat', '-p', 'steer:=true', '-p', 'hull_width_m:=4.0',
-                       '-p', 'turn_radius_m:=6.0', '-p', 'time_scale:=1000.0',
+                       '-p', 'safety_margin_m:=2.0', '-p', 'turn_radius_m:=6.0',
+                       '-p', 'time_scale:=1000.0',
                        '-p', f'truth_map_yaml:={tmp_path / "truth.yaml"}')
     poses = []
     graph.node.create_subscription(Odometry, '/boat/odom', poses.append, 100)
@@ -607,8 +623,13 @@ def test_the_kinematic_boat_keeps_its_hull_off_the_truths_land_and_finishes(grap
     # The rests start at a cell near the boat: it sails there by a straight leg, as it says.
     assert re.search(r'sailing a new path of \d+ poses, joined by a straight leg of [\d.]+ m '
                      'from where the boat is', boat.log()), boat.log()[-3000:]
+    # Of the real lake's cells the planner can reach: the boat is given the planner's hull and
+    # margin (100.0 % of 3,126 cells in two runs).  Without the margin it counted the cells the
+    # clearance of what it found closes too: 99.0 % and 99.1 % of 3,187, and the test asked
+    # for 95 %.
     coverage = float(re.search(r'coverage ([\d.]+)%', done[-1]).group(1))
-    assert coverage >= 95.0, done[-1]
+    assert coverage >= 99.0, done[-1]
+    assert 'progress counts the cells of the real lake whose centre' not in boat.log()
     # Every pose heard keeps the hull, 2 m either side, off the truth's land (the boat stops
     # at 2 m exactly, to rounding).
     land = LandClearance(truth.water, truth.resolution)

@@ -30,8 +30,10 @@ import math
 import time
 
 from geometry_msgs.msg import PoseStamped
+from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.errors import LakeCoverageError
 from lake_coverage.geo import parse_geo_message
+from lake_coverage.lanes import navigable_on_grid_of
 from lake_coverage.maps import load_map
 from lake_coverage.messages import (
     lake_map_to_occupancy_grid, navsat_fix, occupancy_grid_to_lake_map, odometry,
@@ -114,6 +116,11 @@ class Boat(LakeCoverageNode):
         self.declare_parameter('hull_width_m', 0.0, describe(
             "kinematic boat: hull width, metres, kept off land; 0: the grid's cell",
             floating_point_range=[FloatingPointRange(from_value=0.0, to_value=1.0e6)]))
+        self.declare_parameter('safety_margin_m', 0.0, describe(
+            "with truth_map_yaml: the planner's safety_margin_m, metres; with hull_width_m it "
+            'says which cells of the real lake the planner can reach, which progress counts; '
+            'taken up on the next grid',
+            floating_point_range=[FloatingPointRange(from_value=0.0, to_value=1.0e6)]))
         for axis in ('x', 'y'):
             self.declare_parameter(f'current_{axis}_mps', 0.0, describe(
                 f'kinematic boat: steady current along the map {axis} axis, m/s',
@@ -160,6 +167,8 @@ class Boat(LakeCoverageNode):
             raise StartupError(f'sensor_range_m must be a positive number of metres, or NaN '
                                f"(10 of the map's cells), got {range_m}")
         self.sensing = None
+        #: (counting grid, sensing, what progress counts on it): _sweepable of the last grid.
+        self._sweepable_of = None
         # A path that came before /map while a truth map is to be sensed beside it.
         self._held_path = None
         self._land_along = math.inf
@@ -366,8 +375,38 @@ class Boat(LakeCoverageNode):
         return self.sensing is not None and self.sensing.truth is not self.sensing.lake_map
 
     def _sweepable(self, grid_map):
-        """Return the truth's water on a counting grid, or None without a truth."""
-        return self.sensing.sweepable_on(grid_map) if self._has_truth else None
+        """
+        Return the cells of the real lake progress counts on a counting grid, or None.
+
+        None without a truth.  With one, on the planner's ``/coverage_grid``: the truth's
+        navigable cells on the planner's lanes, for this boat's hull and margin
+        (``lanes.navigable_on_grid_of``); where the grid is not the one those make of /map,
+        the cells whose centre is the truth's water, said once per grid.  On /map: the cells
+        whose centre is the truth's water.
+        """
+        if not self._has_truth:
+            return None
+        planned = self.grids['coverage_grid']
+        if planned is None or planned[0] is not grid_map:
+            # Counting on /map, before the planner's grid: its cells are the map's.
+            return self.sensing.sweepable_on(grid_map)
+        if self._sweepable_of is not None and self._sweepable_of[0] is grid_map and \
+                self._sweepable_of[1] is self.sensing:
+            return self._sweepable_of[2]
+        hull = self.get_parameter('hull_width_m').value or grid_map.resolution
+        margin = self.get_parameter('safety_margin_m').value
+        sweepable = navigable_on_grid_of(
+            grid_map, self.sensing.lake_map, self.sensing.truth,
+            BoatGeometry(grid_map.resolution, hull, margin))
+        if sweepable is None:
+            sweepable = self.sensing.sweepable_on(grid_map)
+            self.get_logger().warning(
+                f'progress counts the cells of the real lake whose centre is water, some of '
+                f'which the planner cannot reach: the coverage grid is not the one a hull of '
+                f'{hull:g} m and a safety margin of {margin:g} m make of /map; give the boat '
+                "the planner's hull_width_m and safety_margin_m")
+        self._sweepable_of = (grid_map, self.sensing, sweepable)
+        return sweepable
 
     def _publish_observed(self):
         if not self._observed_dirty or self.sensing is None:
