@@ -118,14 +118,24 @@ class NodeProcess:
         return self.process.poll() is None
 
     def stop(self, signal_number=signal.SIGINT, timeout=20.0):
-        """Send ``signal_number`` and return the exit code."""
-        if self.process.poll() is None:
+        """
+        Send ``signal_number`` and return the exit code.
+
+        A code other than 0 puts the end of the process's output on stderr, which pytest shows
+        with a failed test: an ``assert ....stop() == 0`` says only the code.
+        """
+        running = self.process.poll() is None
+        if running:
             self.process.send_signal(signal_number)
             try:
                 self.process.wait(timeout)
             except subprocess.TimeoutExpired:
                 self.process.kill()
                 self.process.wait()
+        if self.process.returncode != 0:
+            sys.stderr.write(f'{self.arguments[3]} exited {self.process.returncode} '
+                             f'({"after the signal" if running else "before the signal"}); '
+                             f'its output ends:\n{self.log()[-4000:]}\n')
         return self.process.returncode
 
 
