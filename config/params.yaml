@@ -67,7 +67,7 @@ boat:
     # false: the kinematic boat cannot turn on the spot: it joins a new path on a Dubins curve,
     # and warns where the path's own pivots make it turn on the spot all the same.
     can_pivot: true
-    # Hull width kept off land, metres; 0.0: the coverage grid's cell.
+    # Hull width kept off land, metres; 0.0: /map's resolution, as the planner's.
     hull_width_m: 0.0
     # With truth_map_yaml: the planner's safety_margin_m.  With hull_width_m (both as the
     # planner's) it says which cells of the real lake the planner can reach: progress counts

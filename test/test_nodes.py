@@ -143,6 +143,21 @@ def test_a_boat_with_a_size_is_planned_and_sailed_on_the_tool_width_grid(graph):
                        'one error line, last good path kept')
 
 
+def test_the_boats_hull_is_the_planners_by_default_the_maps_resolution(graph):
+    # A tool of 6 m on 2 m map cells, both hulls left at 0: the planner's path keeps 1 m from
+    # land.  The boat's hull was the coverage grid's cell, 6 m, whose 3 m the path does not
+    # keep: it refused the path ("the boat put there would have its hull on land (1.00 m from
+    # it, under half the hull, 3 m)") and sailed nothing.
+    graph.start('map_server', '-p', f'yaml_filename:={DEMO_LAKE_YAML}')
+    planner = graph.start('planner', '-p', 'tool_width_m:=6.0')
+    boat = graph.start('boat', '-p', 'time_scale:=20000.0')
+    planner.wait_for_log(r'lowest clearance 1\.000 m of 1 m', timeout=120)
+    done = boat.wait_for_log(r'path done: .*', timeout=120)
+    assert 'stopped' not in done and 'nearer the land of /map' not in boat.log(), done
+    for process in (boat, planner):
+        assert process.stop(signal.SIGINT) == 0
+
+
 def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(graph):
     graph.start('map_server', '-p', f'yaml_filename:={DEMO_LAKE_YAML}')
     planner = graph.start('planner', '-p', 'tool_width_m:=6.0', '-p', 'hull_width_m:=3.0',

@@ -114,7 +114,8 @@ class Boat(LakeCoverageNode):
             'kinematic boat: whether it can turn on the spot; false: it joins a new path on a '
             "Dubins curve, and says so where the path's pivots make it turn on the spot"))
         self.declare_parameter('hull_width_m', 0.0, describe(
-            "kinematic boat: hull width, metres, kept off land; 0: the grid's cell",
+            "kinematic boat: hull width, metres, kept off land; 0: /map's resolution, as the "
+            "planner's",
             floating_point_range=[FloatingPointRange(from_value=0.0, to_value=1.0e6)]))
         self.declare_parameter('safety_margin_m', 0.0, describe(
             "with truth_map_yaml: the planner's safety_margin_m, metres; with hull_width_m it "
@@ -271,7 +272,7 @@ class Boat(LakeCoverageNode):
             'speed_mps', 'turn_radius_m', 'yaw_rate_dps', 'can_pivot'))
         model = boat_model(speed, radius, yaw_rate, can_pivot=can_pivot).resolved(
             lake_map.resolution)
-        hull = self.get_parameter('hull_width_m').value or lake_map.resolution
+        hull = self._hull_width_m()
         return SteeringBoat(lake_map, land, model, lake_map.resolution, hull,
                             (self.get_parameter('current_x_mps').value,
                              self.get_parameter('current_y_mps').value), keep_track=False,
@@ -374,6 +375,10 @@ class Boat(LakeCoverageNode):
         """Tell whether the boat senses a truth map other than /map."""
         return self.sensing is not None and self.sensing.truth is not self.sensing.lake_map
 
+    def _hull_width_m(self):
+        """Return the hull width, metres: ``hull_width_m``, or 0 for /map's resolution."""
+        return self.get_parameter('hull_width_m').value or self.grids['map'][0].resolution
+
     def _sweepable(self, grid_map):
         """
         Return the cells of the real lake progress counts on a counting grid, or None.
@@ -393,7 +398,7 @@ class Boat(LakeCoverageNode):
         if self._sweepable_of is not None and self._sweepable_of[0] is grid_map and \
                 self._sweepable_of[1] is self.sensing:
             return self._sweepable_of[2]
-        hull = self.get_parameter('hull_width_m').value or grid_map.resolution
+        hull = self._hull_width_m()
         margin = self.get_parameter('safety_margin_m').value
         sweepable = navigable_on_grid_of(
             grid_map, self.sensing.lake_map, self.sensing.truth,
