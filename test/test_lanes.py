@@ -124,6 +124,25 @@ def test_the_lanes_of_a_published_grid_are_found_and_give_the_real_lakes_navigab
     assert lanes.navigable_on_grid_of(published, moved, truth, boat) is None
 
 
+@pytest.mark.parametrize('angle', [0.0, 37.5])
+def test_a_grid_laid_with_a_surveyed_shoreline_is_found_only_with_it(angle):
+    plain = long_lake(30.0, 2.0)
+    # The surveyed water, half a metre inside the cells' squares all round.
+    shore = lanes.water_polygon(plain.water, 2.0).buffer(-0.5)
+    lake_map = LakeMap(plain.occupancy, 2.0, plain.origin, shore)
+    truth = LakeMap(plain.occupancy.copy(), 2.0, plain.origin, shore)
+    truth.occupancy[70:73, 95:98] = OCCUPIED
+    boat = BoatGeometry(6.0, 4.0, 2.0)
+    grid = lanes.build_coverage_grid(lanes.aligned_map(lake_map, angle, 1), boat)
+    assert not np.array_equal(
+        grid.navigable, lanes.build_coverage_grid(lanes.aligned_map(plain, angle, 1),
+                                                  boat).navigable)
+    assert lanes.navigable_on_grid_of(grid.lake_map, plain, truth, boat) is None
+    assert np.array_equal(
+        lanes.navigable_on_grid_of(grid.lake_map, lake_map, truth, boat),
+        lanes.build_coverage_grid(lanes.aligned_map(truth, angle, 1), boat).navigable)
+
+
 def test_water_polygon_is_the_union_of_the_water_squares():
     water = np.array([[1, 1, 0, 1], [0, 1, 1, 1], [0, 0, 0, 1]], dtype=bool)
     polygon = lanes.water_polygon(water, 2.0)

@@ -168,7 +168,8 @@ class Boat(LakeCoverageNode):
             raise StartupError(f'sensor_range_m must be a positive number of metres, or NaN '
                                f"(10 of the map's cells), got {range_m}")
         self.sensing = None
-        #: (counting grid, sensing, what progress counts on it): _sweepable of the last grid.
+        #: (counting grid, sensing, geo reference, what progress counts on it): _sweepable
+        #: of the last grid.
         self._sweepable_of = None
         # A path that came before /map while a truth map is to be sensed beside it.
         self._held_path = None
@@ -384,10 +385,10 @@ class Boat(LakeCoverageNode):
         Return the cells of the real lake progress counts on a counting grid, or None.
 
         None without a truth.  With one, on the planner's ``/coverage_grid``: the truth's
-        navigable cells on the planner's lanes, for this boat's hull and margin
-        (``lanes.navigable_on_grid_of``); where the grid is not the one those make of /map,
-        the cells whose centre is the truth's water, said once per grid.  On /map: the cells
-        whose centre is the truth's water.
+        navigable cells on the planner's lanes, for this boat's hull and margin and the
+        shoreline of ``/map_geo_reference`` (``lanes.navigable_on_grid_of``); where the grid
+        is not the one those make of /map, the cells whose centre is the truth's water, said
+        once per grid.  On /map: the cells whose centre is the truth's water.
         """
         if not self._has_truth:
             return None
@@ -395,14 +396,20 @@ class Boat(LakeCoverageNode):
         if planned is None or planned[0] is not grid_map:
             # Counting on /map, before the planner's grid: its cells are the map's.
             return self.sensing.sweepable_on(grid_map)
-        if self._sweepable_of is not None and self._sweepable_of[0] is grid_map and \
-                self._sweepable_of[1] is self.sensing:
-            return self._sweepable_of[2]
+        lake_map, truth = self.sensing.lake_map, self.sensing.truth
+        geo = self.geo if self.geo is not None and self.geo.matches(lake_map) else None
+        cached = self._sweepable_of
+        if cached is not None and all(kept is now for kept, now in zip(
+                cached, (grid_map, self.sensing, geo))):
+            return cached[3]
+        if geo is not None:
+            # The planner keeps the clearance from the surveyed shoreline too: so must the
+            # grids laid here to match its own.
+            lake_map, truth = geo.attach_shore(lake_map), geo.attach_shore(truth)
         hull = self._hull_width_m()
         margin = self.get_parameter('safety_margin_m').value
-        sweepable = navigable_on_grid_of(
-            grid_map, self.sensing.lake_map, self.sensing.truth,
-            BoatGeometry(grid_map.resolution, hull, margin))
+        sweepable = navigable_on_grid_of(grid_map, lake_map, truth,
+                                         BoatGeometry(grid_map.resolution, hull, margin))
         if sweepable is None:
             sweepable = self.sensing.sweepable_on(grid_map)
             self.get_logger().warning(
@@ -410,7 +417,7 @@ class Boat(LakeCoverageNode):
                 f'which the planner cannot reach: the coverage grid is not the one a hull of '
                 f'{hull:g} m and a safety margin of {margin:g} m make of /map; give the boat '
                 "the planner's hull_width_m and safety_margin_m")
-        self._sweepable_of = (grid_map, self.sensing, sweepable)
+        self._sweepable_of = (grid_map, self.sensing, geo, sweepable)
         return sweepable
 
     def _publish_observed(self):
@@ -425,6 +432,10 @@ class Boat(LakeCoverageNode):
             self.geo = parse_geo_message(message.data)
         except LakeCoverageError as error:
             self.get_logger().error(f'ignored /map_geo_reference: {error}')
+            return
+        if self.simulation is not None and self._has_truth:
+            # Its shoreline is part of what the planner's grid keeps clear of.
+            self.simulation.set_sweepable(self._sweepable(self.simulation.lake_map))
 
     def _on_path(self, message):
         if self.simulation is None:
