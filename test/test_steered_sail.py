@@ -173,6 +173,8 @@ def test_sail_steer_bag_records_the_sail_as_the_nodes_publish_it(tmp_path):
     assert (first.x, first.y) == pytest.approx(tuple(track[0, :2]))
     assert (last.x, last.y) == pytest.approx(tuple(track[-1, :2]))
     assert samples[4][-1].ros_msg.data == pytest.approx(metrics['repetition_rate'], abs=1e-6)
+    # Progress counts the truth's cells the boat can reach, as the report's coverage does.
+    assert samples[3][-1].ros_msg.data == pytest.approx(metrics['coverage'], abs=1e-6) == 1.0
     assert max(abs(m.ros_msg.data) for m in samples[2]) <= metrics['max_cross_track_m'] + 1e-4
     # The last visit counts are the sail's (-1 off the water of the counting grid).
     recorded = np.array(by_topic['/coverage/visit_counts'][-1].ros_msg.data)
