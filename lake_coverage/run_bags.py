@@ -230,7 +230,7 @@ class SteeredSailRecording:
         self.directory, self.on_failure = path, on_failure
         self.lake_map, self.frame_id = lake_map, frame_id
         self._sample_every_s = sample_every_s
-        self.recorder = self._write = self._start_ns = None
+        self.recorder = self._write = None
         self._samples, self._calls, self._was_stopped = None, 0, None
 
     def begin(self, boat, poses, estimate_s):
@@ -239,16 +239,11 @@ class SteeredSailRecording:
 
         :raises RecordingError: when the directory exists.
         """
-        self.recorder = BagRecorder(self.directory, self.on_failure)
-        self._write = _message_writer(self.recorder)
-        self._start_ns = time.time_ns()
-        stamp = _stamp(self._start_ns)
-        write, frame_id = self._write, self.frame_id
-        write('/map', lake_map_to_occupancy_grid(self.lake_map, frame_id, stamp), self._start_ns)
-        write('/coverage_grid', lake_map_to_occupancy_grid(boat.grid, frame_id, stamp),
-              self._start_ns)
-        self._samples = _BoatSamples(write, self._start_ns, boat.grid, frame_id, estimate_s)
-        write('/coverage_path', poses_to_path(poses, frame_id, stamp), self._start_ns)
+        frame_id = self.frame_id
+        self.recorder, self._write, start_ns, _ = _begin_run(
+            self.directory, self.lake_map, boat.grid,
+            lambda stamp: poses_to_path(poses, frame_id, stamp), frame_id, self.on_failure)
+        self._samples = _BoatSamples(self._write, start_ns, boat.grid, frame_id, estimate_s)
 
     def path(self, boat, poses, sensing):
         """Write a rest the boat takes, and what it had seen that the rest was planned on."""
