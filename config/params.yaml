@@ -1,5 +1,29 @@
-# Every parameter of the three nodes, with its default.  Use with any of them:
+# Every parameter of the nodes, with its default.  Use with any of them:
 #   ros2 run lake_coverage planner --ros-args --params-file config/params.yaml
+# The boat is described once, under /** (every node reads it; a node's own section wins): the
+# planner plans for that boat and the boat node sails it, so the two cannot disagree.  The
+# map server and the live view declare none of it.
+/**:
+  ros__parameters:
+    # The hull kept off land, metres: the planner inflates land by hull_width_m / 2 +
+    # safety_margin_m, and the boat node keeps its hull off land.  0.0 for the width: the
+    # map's resolution.  With truth_map_yaml the boat counts the cells of the real lake these
+    # two let the planner reach.
+    hull_width_m: 0.0
+    safety_margin_m: 0.0
+    # The boat model every route is sailed and timed with, and the kinematic boat's limits:
+    # cruise speed (m/s), minimum turning radius (m; 0: the boat pivots; .nan: half the tool
+    # width), highest turn rate (deg/s).
+    speed_mps: 1.5
+    turn_radius_m: .nan
+    yaw_rate_dps: 30.0
+    # true: the boat pivots where no curve fits, and where a Dubins turn would take longer.
+    # false: the boat cannot turn on the spot, so where no turn from a corner fits the sailed
+    # path cuts the lane end short on a curve, and pivots only where no curve fits at all; the
+    # kinematic boat joins a new path on a Dubins curve, and warns where the path's own pivots
+    # make it turn on the spot all the same.
+    can_pivot: true
+
 map_server:
   ros__parameters:
     # Nav2 map YAML to serve; empty: the packaged demo lake (share/lake_coverage/config/maps).
@@ -18,21 +42,14 @@ planner:
     # Start in the map frame, metres; .nan: the top-left cell of the largest body of water.
     start_x: .nan
     start_y: .nan
-    # sailed: the curve of the boat model below (turns within turn_radius_m, poses with
+    # sailed: the curve of the boat model of /** (turns within turn_radius_m, poses with
     # headings, the clearance kept along the whole path); waypoints: the route points where the
     # heading changes; cells: one pose per route cell (those two keep the clearance at cell
     # centres only: the seed paper's route).
     path_mode: sailed
-    # The boat, metres.  tool_width_m is the lane spacing and the coverage grid's cell; land is
-    # inflated by hull_width_m / 2 + safety_margin_m.  0.0 for a width: the map's resolution.
+    # The tool's width, metres: the lane spacing and the coverage grid's cell (the boat node
+    # reads it from /coverage_grid).  0.0: the map's resolution.
     tool_width_m: 0.0
-    hull_width_m: 0.0
-    safety_margin_m: 0.0
-    # The boat model every route is sailed and timed with: cruise speed (m/s), minimum turning
-    # radius (m; 0: the boat pivots; .nan: half the tool width), highest turn rate (deg/s).
-    speed_mps: 1.5
-    turn_radius_m: .nan
-    yaw_rate_dps: 30.0
     # The strongest steady current the sailed path must be held in, m/s (below speed_mps): its
     # turns are as wide as the boat holds in it at its speed, yaw rate and radius
     # (lake_coverage.boat_model).  0: still water.
@@ -44,35 +61,19 @@ planner:
     # route first meets it (lake_coverage.shore_pass): the tool sweeps what lane ends leave.
     # A boat that can pivot (can_pivot) pivots on the pass's convex corners to sweep them.
     shore_pass: false
-    # true: the boat pivots where no curve fits, and where a Dubins turn would take longer.
-    # false: the boat cannot turn on the spot, so where no turn from a corner fits the sailed
-    # path cuts the lane end short on a curve, and pivots only where no curve fits at all.
-    can_pivot: true
 
 boat:
   ros__parameters:
-    speed_mps: 1.5
     rate_hz: 10.0
     # Boat seconds per wall-clock second.
     time_scale: 1.0
     # true: the boat holds where it is and no boat time passes; false: it sails on.
     paused: false
-    # true: the kinematic boat (lake_coverage.steering), with the limits and current below;
-    # steer the planner's path_mode: sailed.  false: the seed paper's point robot, sliding
-    # along the path (with path_mode: waypoints, the route's own counts).  Read at start-up.
+    # true: the kinematic boat (lake_coverage.steering), with the limits of /** and the
+    # current below; steer the planner's path_mode: sailed.  false: the seed paper's point
+    # robot, sliding along the path (with path_mode: waypoints, the route's own counts).  Read
+    # at start-up.
     steer: true
-    # Minimum turning radius (m; .nan: half the tool width) and highest turn rate (deg/s).
-    turn_radius_m: .nan
-    yaw_rate_dps: 30.0
-    # false: the kinematic boat cannot turn on the spot: it joins a new path on a Dubins curve,
-    # and warns where the path's own pivots make it turn on the spot all the same.
-    can_pivot: true
-    # Hull width kept off land, metres; 0.0: /map's resolution, as the planner's.
-    hull_width_m: 0.0
-    # With truth_map_yaml: the planner's safety_margin_m.  With hull_width_m (both as the
-    # planner's) it says which cells of the real lake the planner can reach: progress counts
-    # those.
-    safety_margin_m: 0.0
     # Steady water current over the ground, m/s, along the map's x and y axes.
     current_x_mps: 0.0
     current_y_mps: 0.0

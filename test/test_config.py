@@ -1,6 +1,7 @@
 """The packaged parameter file and RViz config name every parameter and topic there is."""
 
 import json
+import math
 import random
 
 from conftest import REPOSITORY
@@ -13,30 +14,69 @@ CONFIG = REPOSITORY / 'config'
 
 
 def declared_parameters(node_class, *parameters):
+    """Return the parameters ``node_class`` declares, each with the default it declares."""
     import rclpy
+    from rclpy.node import Node
+    defaults = {}
+    declare = Node.declare_parameter
+
+    def recording_declare(node, name, value=None, *rest, **options):
+        defaults[name] = value
+        return declare(node, name, value, *rest, **options)
+
     arguments = ['--ros-args'] + [item for p in parameters for item in ('-p', p)]
     rclpy.init(args=arguments, domain_id=random.SystemRandom().randint(101, 160))
     try:
-        node = node_class()
-        names = set(node._parameters) - {'use_sim_time', 'start_type_description_service'}
+        with pytest.MonkeyPatch.context() as patch:
+            patch.setattr(Node, 'declare_parameter', recording_declare)
+            node = node_class()
         node.destroy_node()
-        return names
+        # rclpy's own, declared by every node.
+        return {name: value for name, value in defaults.items()
+                if name not in {'use_sim_time', 'start_type_description_service'}}
     finally:
         rclpy.try_shutdown()
 
 
-def test_params_file_holds_every_parameter_of_every_node():
+def same_value(listed, declared):
+    """Tell whether a value of the file is a node's own (.nan is .nan, a list a sequence)."""
+    if isinstance(listed, float) and math.isnan(listed):
+        return isinstance(declared, float) and math.isnan(declared)
+    if isinstance(listed, list):
+        return list(declared) == listed
+    return type(listed) is type(declared) and listed == declared
+
+
+def test_params_file_holds_every_parameter_of_every_node_with_its_default_and_the_boat_once():
     from lake_coverage.nodes.boat import Boat
     from lake_coverage.nodes.foxglove import FoxgloveView
-    from lake_coverage.nodes.map_server import MapServer
+    from lake_coverage.nodes.map_server import default_map_path, MapServer
     from lake_coverage.nodes.planner import Planner
     document = yaml.safe_load((CONFIG / 'params.yaml').read_text())
-    assert set(document) == {'map_server', 'planner', 'boat', 'foxglove'}
+    assert set(document) == {'/**', 'map_server', 'planner', 'boat', 'foxglove'}
+    # The boat the planner plans for and the boat node sails, given once for both.
+    shared = document['/**']['ros__parameters']
+    assert set(shared) == {'hull_width_m', 'safety_margin_m', 'speed_mps', 'turn_radius_m',
+                           'yaw_rate_dps', 'can_pivot'}
     # The live view serves on any free port here: 8765 may be taken by a demo.
     for node_class, parameters in ((MapServer, ()), (Planner, ()), (Boat, ()),
                                    (FoxgloveView, ('port:=0',))):
-        listed = set(document[node_class.NODE_NAME]['ros__parameters'])
-        assert listed == declared_parameters(node_class, *parameters), node_class.NODE_NAME
+        own = document[node_class.NODE_NAME]['ros__parameters']
+        declared = declared_parameters(node_class, *parameters)
+        assert not set(own) & set(shared), node_class.NODE_NAME
+        reads = set(shared) & set(declared)
+        assert reads == (set(shared) if node_class in (Planner, Boat) else set()), \
+            node_class.NODE_NAME
+        listed = {**{name: shared[name] for name in reads}, **own}
+        assert set(listed) == set(declared), node_class.NODE_NAME
+        given = {parameter.split(':=')[0] for parameter in parameters}
+        for name, value in listed.items():
+            if (node_class, name, value) == (MapServer, 'yaml_filename', ''):
+                # The file's "" is the packaged demo lake, the path the node declares.
+                assert declared[name] == default_map_path()
+            elif name not in given:
+                assert same_value(value, declared[name]), (node_class.NODE_NAME, name, value,
+                                                           declared[name])
 
 
 def test_rviz_config_shows_map_path_visit_counts_and_boat():

@@ -29,6 +29,7 @@ import pytest
 from rclpy.parameter import Parameter
 from ros_harness import ROS2
 from std_msgs.msg import Float32
+import yaml
 
 pytestmark = pytest.mark.ros
 
@@ -155,6 +156,32 @@ def test_the_boats_hull_is_the_planners_by_default_the_maps_resolution(graph):
     done = boat.wait_for_log(r'path done: .*', timeout=120)
     assert 'stopped' not in done and 'nearer the land of /map' not in boat.log(), done
     for process in (boat, planner):
+        assert process.stop(signal.SIGINT) == 0
+
+
+def test_every_node_starts_with_the_packaged_parameter_file_whose_boat_both_nodes_take(
+        graph, tmp_path):
+    # The packaged file, its boat edited once under /** as a user would: the planner plans
+    # for that hull and the boat keeps it off land.  The live view serves on any free port.
+    document = yaml.safe_load((REPOSITORY / 'config' / 'params.yaml').read_text())
+    document['/**']['ros__parameters'].update(hull_width_m=4.0, speed_mps=2.0)
+    document['map_server']['ros__parameters']['yaml_filename'] = str(DEMO_LAKE_YAML)
+    (tmp_path / 'params.yaml').write_text(yaml.safe_dump(document))
+    given = ('--params-file', str(tmp_path / 'params.yaml'))
+    graph.start('map_server', *given).wait_for_log(r'serving .*demo_lake\.yaml')
+    view = graph.start('foxglove', *given, '-p', 'port:=0')
+    planner = graph.start('planner', *given)
+    boat = graph.start('boat', *given, '-p', 'time_scale:=20000.0')
+    view.wait_for_log(r'serving Foxglove on ws://', timeout=60)
+    # Speed 2 m/s: 127,804 m2 of sweepable water over a 2 m tool at 2 m/s.
+    planner.wait_for_log(r'its floor of 31,951\.0 s; .* lowest clearance [\d.]+ m of 2 m, 0\.0 m '
+                         'of path closer', timeout=120)
+    boat.wait_for_log(r'sailing a new path of \d+ poses', timeout=60)
+    shared = ['hull_width_m', 'speed_mps', 'yaw_rate_dps', 'can_pivot']
+    assert graph.get_parameters('planner', shared) == [4.0, 2.0, 30.0, True]
+    assert graph.get_parameters('boat', shared) == graph.get_parameters('planner', shared)
+    assert 'nearer the land of /map' not in boat.log()
+    for process in graph.processes:
         assert process.stop(signal.SIGINT) == 0
 
 

@@ -26,6 +26,7 @@ from nav_msgs.msg import GridCells, OccupancyGrid, Odometry, Path
 import numpy as np
 import pytest
 from rclpy.parameter import Parameter
+import yaml
 
 DEMO_LAKE_YAML = REPOSITORY / 'config' / 'maps' / 'demo_lake.yaml'
 
@@ -592,14 +593,15 @@ def test_the_kinematic_boat_keeps_its_hull_off_the_truths_land_and_finishes(grap
     truth, _ = add_obstacles(lake, 12, 10.0, 3, tuple(start))
     save_map(truth, tmp_path / 'truth.yaml')
     truth = load_map(tmp_path / 'truth.yaml')
+    # The boat is given once, to both nodes, as config/params.yaml gives it: under /**.
+    (tmp_path / 'boat.yaml').write_text(yaml.safe_dump({'/**': {'ros__parameters': {
+        'hull_width_m': 4.0, 'safety_margin_m': 2.0, 'turn_radius_m': 6.0}}}))
     graph.start('map_server', '-p', f'yaml_filename:={DEMO_LAKE_YAML}')
-    planner = graph.start('planner', '-p', 'tool_width_m:=6.0', '-p', 'hull_width_m:=4.0',
-                          '-p', 'safety_margin_m:=2.0', '-p', 'turn_radius_m:=6.0',
-                          '-p', 'lane_angle_deg:=0.0', '-p', 'path_mode:=sailed',
-                          '-p', 'shore_pass:=true')
-    boat = graph.start('boat', '-p', 'steer:=true', '-p', 'hull_width_m:=4.0',
-                       '-p', 'safety_margin_m:=2.0', '-p', 'turn_radius_m:=6.0',
-                       '-p', 'time_scale:=1000.0',
+    planner = graph.start('planner', '--params-file', str(tmp_path / 'boat.yaml'),
+                          '-p', 'tool_width_m:=6.0', '-p', 'lane_angle_deg:=0.0',
+                          '-p', 'path_mode:=sailed', '-p', 'shore_pass:=true')
+    boat = graph.start('boat', '--params-file', str(tmp_path / 'boat.yaml'),
+                       '-p', 'steer:=true', '-p', 'time_scale:=1000.0',
                        '-p', f'truth_map_yaml:={tmp_path / "truth.yaml"}')
     poses = []
     graph.node.create_subscription(Odometry, '/boat/odom', poses.append, 100)

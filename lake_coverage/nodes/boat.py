@@ -416,7 +416,8 @@ class Boat(LakeCoverageNode):
                 f'progress counts the cells of the real lake whose centre is water, some of '
                 f'which the planner cannot reach: the coverage grid is not the one a hull of '
                 f'{hull:g} m and a safety margin of {margin:g} m make of /map; give the boat '
-                "the planner's hull_width_m and safety_margin_m")
+                "the planner's hull_width_m and safety_margin_m (a parameter file's /** "
+                'section gives both nodes the same, as config/params.yaml does)')
         self._sweepable_of = (grid_map, self.sensing, geo, sweepable)
         return sweepable
 
