@@ -216,8 +216,14 @@ class Boat(LakeCoverageNode):
                                  LATCHED_QOS)
         self.create_subscription(Path, 'coverage_path', self._on_path, LATCHED_QOS)
         self.geo = None
+        # Whether /map_geo_reference has said anything yet ('{}' too): till then a grid laid
+        # with its shoreline is not known to be another boat's.
+        self._geo_heard = False
+        # The coverage grid whose centres progress counts till the reference comes, or None.
+        self._centres_counted_on = None
         self.fix_publisher = create_publisher(NavSatFix, 'boat/fix', 10)
-        self.create_subscription(String, 'map_geo_reference', self._on_geo, LATCHED_QOS)
+        self.geo_subscription = self.create_subscription(String, 'map_geo_reference',
+                                                         self._on_geo, LATCHED_QOS)
         self._last_tick = None
         # Since when (time.monotonic()) this grid's boat has sailed, and how often, and how
         # far in all, it was put on a new path's first pose: its summary's totals, not a path's.
@@ -388,7 +394,9 @@ class Boat(LakeCoverageNode):
         navigable cells on the planner's lanes, for this boat's hull and margin and the
         shoreline of ``/map_geo_reference`` (``lanes.navigable_on_grid_of``); where the grid
         is not the one those make of /map, the cells whose centre is the truth's water, said
-        once per grid.  On /map: the cells whose centre is the truth's water.
+        once per grid (and, while a node publishes ``/map_geo_reference`` but nothing has come
+        from it yet, said as counted till it comes: the planner may have laid the grid with
+        its shoreline).  On /map: the cells whose centre is the truth's water.
         """
         if not self._has_truth:
             return None
@@ -400,8 +408,8 @@ class Boat(LakeCoverageNode):
         geo = self.geo if self.geo is not None and self.geo.matches(lake_map) else None
         cached = self._sweepable_of
         if cached is not None and all(kept is now for kept, now in zip(
-                cached, (grid_map, self.sensing, geo))):
-            return cached[3]
+                cached, (grid_map, self.sensing, geo, self._geo_heard))):
+            return cached[4]
         if geo is not None:
             # The planner keeps the clearance from the surveyed shoreline too: so must the
             # grids laid here to match its own.
@@ -410,7 +418,15 @@ class Boat(LakeCoverageNode):
         margin = self.get_parameter('safety_margin_m').value
         sweepable = navigable_on_grid_of(grid_map, lake_map, truth,
                                          BoatGeometry(grid_map.resolution, hull, margin))
-        if sweepable is None:
+        if sweepable is None and not self._geo_heard and \
+                self.count_publishers(self.geo_subscription.topic_name) > 0:
+            # The planner may have laid its grid with the shoreline yet to come here.
+            sweepable = self.sensing.sweepable_on(grid_map)
+            self._centres_counted_on = grid_map
+            self.get_logger().info(
+                'progress counts the cells of the real lake whose centre is water until '
+                "/map_geo_reference comes: the coverage grid is not this boat's without it")
+        elif sweepable is None:
             sweepable = self.sensing.sweepable_on(grid_map)
             self.get_logger().warning(
                 f'progress counts the cells of the real lake whose centre is water, some of '
@@ -418,7 +434,13 @@ class Boat(LakeCoverageNode):
                 f'{hull:g} m and a safety margin of {margin:g} m make of /map; give the boat '
                 "the planner's hull_width_m and safety_margin_m (a parameter file's /** "
                 'section gives both nodes the same, as config/params.yaml does)')
-        self._sweepable_of = (grid_map, self.sensing, geo, sweepable)
+        elif self._centres_counted_on is grid_map:
+            # It counted the centres while the reference was on its way: say what it counts now.
+            self.get_logger().info('progress counts the cells of the real lake the planner can '
+                                   'reach, now that /map_geo_reference has come')
+        if self._geo_heard:
+            self._centres_counted_on = None
+        self._sweepable_of = (grid_map, self.sensing, geo, self._geo_heard, sweepable)
         return sweepable
 
     def _publish_observed(self):
@@ -429,11 +451,14 @@ class Boat(LakeCoverageNode):
             self.sensing.observed_map(), self.frame_id, self.get_clock().now().to_msg()))
 
     def _on_geo(self, message):
+        # A grid counted while waiting for the reference is checked again now, even with none.
+        first, self._geo_heard = not self._geo_heard, True
         try:
             self.geo = parse_geo_message(message.data)
         except LakeCoverageError as error:
             self.get_logger().error(f'ignored /map_geo_reference: {error}')
-            return
+            if not first:
+                return
         if self.simulation is not None and self._has_truth:
             # Its shoreline is part of what the planner's grid keeps clear of.
             self.simulation.set_sweepable(self._sweepable(self.simulation.lake_map))

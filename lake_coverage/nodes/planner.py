@@ -72,6 +72,11 @@ BOAT_DISCOVERY_WAIT_S = 1.5
 #: How long an early observation waits, once the boat's pose is in, for the visit counts of a
 #: boat that publishes them; ours sends them in the tick after its pose.
 COUNTS_WAIT_S = 5.0
+#: How long a new /map waits for its /map_geo_reference while a node publishes that topic.
+#: map_server sends the reference just before the map, but topics are not ordered across each
+#: other; planned without the reference, the path would not keep clear of the surveyed shoreline,
+#: and a boat would set off on it.
+GEO_WAIT_S = 2.0
 PLAN_PARAMETERS = ('planner', 'connectivity', 'start_x', 'start_y', 'path_mode', 'tool_width_m',
                    'hull_width_m', 'safety_margin_m', 'speed_mps', 'turn_radius_m',
                    'yaw_rate_dps', 'current_mps', 'lane_angle_deg', 'shore_pass', 'can_pivot')
@@ -173,6 +178,10 @@ class Planner(LakeCoverageNode):
         self.add_post_set_parameters_callback(self._parameters_set)
         self.lake_map = None
         self.geo = None
+        # A reference heard that no /map has planned with yet: the next map's, sent before it.
+        self._unclaimed_geo = False
+        # While a new /map waits for its reference: the timer that gives up (GEO_WAIT_S).
+        self._geo_timer = None
         self._geo_published = False
         self.frame_id = 'map'
         self.path_publisher = self.create_publisher(Path, 'coverage_path', LATCHED_QOS)
@@ -181,7 +190,8 @@ class Planner(LakeCoverageNode):
         self.geo_path_publisher = self.create_publisher(String, 'coverage_path_geo',
                                                         LATCHED_QOS)
         self.create_subscription(OccupancyGrid, 'map', self._on_map, LATCHED_QOS)
-        self.create_subscription(String, 'map_geo_reference', self._on_geo, LATCHED_QOS)
+        self.geo_subscription = self.create_subscription(String, 'map_geo_reference',
+                                                         self._on_geo, LATCHED_QOS)
         self.create_subscription(PoseWithCovarianceStamped, 'initialpose',
                                  self._on_initial_pose, 10)
         # What the boat saw and did, for replanning what is left of the path.
@@ -235,7 +245,9 @@ class Planner(LakeCoverageNode):
         return SetParametersResult(successful=True)
 
     def _parameters_set(self, parameters):
-        if self.lake_map is not None and any(p.name in PLAN_PARAMETERS for p in parameters):
+        # A map waiting for its reference is planned with the parameters of when it comes.
+        if self.lake_map is not None and self._geo_timer is None and any(
+                p.name in PLAN_PARAMETERS for p in parameters):
             self._schedule()
 
     def _on_map(self, message):
@@ -246,7 +258,16 @@ class Planner(LakeCoverageNode):
             return
         self.lake_map = lake_map
         self.frame_id = message.header.frame_id or 'map'
-        self._schedule()
+        self._stop_waiting_for_geo()
+        if self._unclaimed_geo or (self.geo is not None and self.geo.matches(lake_map)) \
+                or self.count_publishers(self.geo_subscription.topic_name) == 0:
+            # Its reference came first, as map_server sends it, or no node sends one.
+            self._unclaimed_geo = False
+            self._schedule()
+            return
+        self.get_logger().info(f'got /map before its /map_geo_reference: waiting up to '
+                               f'{GEO_WAIT_S:g} s for it, to plan with its shoreline')
+        self._geo_timer = self.create_timer(GEO_WAIT_S, self._geo_not_heard)
 
     def _on_geo(self, message):
         try:
@@ -256,10 +277,29 @@ class Planner(LakeCoverageNode):
             return
         changed = geo != self.geo
         self.geo = geo
-        if changed and self.lake_map is not None and geo is not None and geo.matches(
-                self.lake_map):
-            # The map came first and was planned without its shoreline: plan it again.
+        if self._geo_timer is not None:
+            # The map that came first was waiting for this reference (or for '{}': none).
+            self._stop_waiting_for_geo()
             self._schedule()
+        elif changed and self.lake_map is not None and geo is not None and geo.matches(
+                self.lake_map):
+            # The reference of the map planned came late, or anew: plan with its shoreline.
+            self._schedule()
+        else:
+            # Sent before its map: the next /map plans with it at once.
+            self._unclaimed_geo = True
+
+    def _geo_not_heard(self):
+        self._stop_waiting_for_geo()
+        self.get_logger().warning(
+            f'no /map_geo_reference came within {GEO_WAIT_S:g} s of /map, though a node '
+            'publishes that topic: planning without it (one that comes later is planned with)')
+        self._schedule()
+
+    def _stop_waiting_for_geo(self):
+        if self._geo_timer is not None:
+            self.destroy_timer(self._geo_timer)
+            self._geo_timer = None
 
     def _on_initial_pose(self, message):
         frame = message.header.frame_id
