@@ -189,6 +189,7 @@ def _no_margin_hint(stopped, safety_margin_m):
 
 def command_plan(arguments):
     """Plan one route, sail it and print its metrics; write JSON and PNG when asked."""
+    check_outputs(arguments.json, arguments.png, arguments.export or ())
     lake_map = load_map(arguments.map, arguments.max_map_cells)
     boat = BoatGeometry(arguments.tool_width, arguments.hull_width, arguments.safety_margin)
     from lake_coverage.steering import checked_current, steer
@@ -356,6 +357,11 @@ def command_obstacles(arguments):
     """Write a truth map: the map with seeded obstacles the boat will have to find."""
     from lake_coverage.maps import save_map
     from lake_coverage.obstacles import add_obstacles
+    # As import: the YAML's own name, beside which its image is named (a name ending in .pgm
+    # was the image's too, and the YAML overwrote it).
+    if arguments.output.suffix != '.yaml':
+        raise LakeCoverageError(f'{arguments.output}: the map to write must end in .yaml')
+    _ensure_folder(arguments.output)
     lake_map = load_map(arguments.map, arguments.max_map_cells)
     if arguments.output.exists() or arguments.output.with_suffix('.pgm').exists():
         raise PlanningInputError(f'{arguments.output} or its image exists; choose a new '
@@ -363,7 +369,6 @@ def command_obstacles(arguments):
     start = tuple(arguments.start) if arguments.start else None
     truth, obstacles = add_obstacles(lake_map, arguments.count, arguments.size, arguments.seed,
                                      start)
-    _ensure_folder(arguments.output)
     save_map(truth, arguments.output)
     kinds = {}
     for obstacle in obstacles:
@@ -382,6 +387,7 @@ def command_obstacles(arguments):
 def command_sail(arguments):
     """Sail a map whose real lake is a truth map: sense, replan, and report what it did."""
     from lake_coverage.replanning import sail_with_replanning
+    check_outputs(arguments.json, arguments.png)
     lake_map = load_map(arguments.map, arguments.max_map_cells)
     truth = load_map(arguments.truth, arguments.max_map_cells)
     if arguments.bag:
@@ -439,7 +445,7 @@ def command_sail(arguments):
 def command_replay(arguments):
     """Draw the picture of a recorded run and print what the recording holds."""
     from lake_coverage.run_bags import replay_picture
-    _ensure_folder(arguments.png)
+    check_outputs(png_path=arguments.png)
     title, counts = replay_picture(arguments.recording, arguments.png)
     for topic, count in sorted(counts.items()):
         print(f'{topic:<32} {count:>7} messages')
@@ -775,6 +781,25 @@ def _ensure_folder(path):
     folder = Path(path).parent
     if not folder.is_dir():
         raise LakeCoverageError(f'{path}: folder {folder} does not exist')
+
+
+def check_outputs(json_path=None, png_path=None, others=()):
+    """
+    Refuse, before any work is done, an output file the command could not write as named.
+
+    Each must be in a folder that exists and must not be a folder itself; the picture's name
+    must end in ``.png``, the format it is written in (matplotlib would otherwise write another
+    format, or add ``.png`` to a name without a suffix).
+    """
+    if png_path is not None and Path(png_path).suffix.lower() != '.png':
+        raise LakeCoverageError(f'{png_path}: --png writes a PNG picture; give a name ending '
+                                'in .png')
+    for path in (json_path, png_path, *others):
+        if path is None:
+            continue
+        _ensure_folder(path)
+        if Path(path).is_dir():
+            raise LakeCoverageError(f'{path}: is a folder, not a file to write')
 
 
 def _write(path, text):

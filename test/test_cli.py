@@ -348,3 +348,46 @@ def test_unwritable_output_is_reported(tmp_path):
     result = run('plan', PAPER_LAKE_YAML, '--json', tmp_path / 'missing' / 'r.json')
     assert result.returncode == 2
     assert 'does not exist' in result.stderr
+
+
+UNWRITABLE_OUTPUTS = [
+    # matplotlib added .png to a name without a suffix and wrote other formats by theirs.
+    ('--png', 'picture', 'picture: --png writes a PNG picture; give a name ending in .png'),
+    ('--png', 'picture.svg',
+     'picture.svg: --png writes a PNG picture; give a name ending in .png'),
+    ('--png', 'folder.png', 'folder.png: is a folder, not a file to write'),
+    ('--png', 'missing/p.png', 'missing/p.png: folder missing does not exist'),
+    ('--json', 'folder.png', 'folder.png: is a folder, not a file to write'),
+    ('--json', 'missing/r.json', 'missing/r.json: folder missing does not exist'),
+]
+
+
+@pytest.mark.parametrize('command, option, name, message', [
+    (command, *output) for command in (
+        ['plan', PAPER_LAKE_YAML], ['sail', PAPER_LAKE_YAML, '--truth', PAPER_LAKE_YAML],
+        ['replay', 'no-recording'])
+    for output in UNWRITABLE_OUTPUTS if command[0] != 'replay' or output[0] == '--png'])
+def test_an_output_that_cannot_be_written_as_named_is_refused_before_any_work(
+        tmp_path, command, option, name, message):
+    (tmp_path / 'folder.png').mkdir()
+    result = subprocess.run([str(COMMAND), *map(str, command), option, name],
+                            capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    # Refused before the map is planned (or the recording read): nothing is printed.
+    assert (result.returncode, result.stdout) == (2, ''), result.stdout
+    assert result.stderr == f'lake-coverage: error: {message}\n'
+    assert sorted(path.name for path in tmp_path.iterdir()) == ['folder.png']
+
+
+def test_obstacles_writes_a_map_named_as_nav2_names_one_or_refuses_it(tmp_path):
+    # -o x.pgm wrote the image to x.pgm, and then the YAML over it.
+    for name in ('truth.pgm', 'truth'):
+        result = run('obstacles', PAPER_LAKE_YAML, '-o', tmp_path / name, '--count', '1',
+                     '--size', '1')
+        assert (result.returncode, result.stdout) == (2, '')
+        assert result.stderr == (f'lake-coverage: error: {tmp_path / name}: the map to write '
+                                 'must end in .yaml\n')
+    assert list(tmp_path.iterdir()) == []
+    result = run('obstacles', PAPER_LAKE_YAML, '-o', tmp_path / 'truth.yaml', '--count', '1',
+                 '--size', '1')
+    assert result.returncode == 0, result.stderr
+    assert load_map(tmp_path / 'truth.yaml').water.shape == load_map(PAPER_LAKE_YAML).water.shape
