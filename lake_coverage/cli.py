@@ -589,6 +589,8 @@ def default_paper_map():
 def command_bench(arguments):
     """Run the benchmark suite and print (and optionally write) its tables."""
     from lake_coverage import benchmark
+    # Before a run of minutes, not after it.
+    check_outputs(others=[arguments.markdown] if arguments.markdown else [])
     planners = arguments.planners or sorted(PLANNERS)
     unknown = [name for name in planners if name not in PLANNERS]
     if unknown:

@@ -378,6 +378,13 @@ def test_an_output_that_cannot_be_written_as_named_is_refused_before_any_work(
     assert sorted(path.name for path in tmp_path.iterdir()) == ['folder.png']
 
 
+def test_bench_refuses_a_markdown_file_it_cannot_write_before_it_runs(tmp_path):
+    result = run('bench', '--quick', '--markdown', tmp_path / 'missing' / 'bench.md')
+    assert (result.returncode, result.stdout) == (2, '')
+    assert result.stderr == (f'lake-coverage: error: {tmp_path / "missing" / "bench.md"}: '
+                             f'folder {tmp_path / "missing"} does not exist\n')
+
+
 def test_obstacles_writes_a_map_named_as_nav2_names_one_or_refuses_it(tmp_path):
     # -o x.pgm wrote the image to x.pgm, and then the YAML over it.
     for name in ('truth.pgm', 'truth'):
