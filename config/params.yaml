@@ -90,6 +90,10 @@ boat:
     # A new directory for a rosbag2 recording (MCAP) of the run; "": no recording.  Read at
     # start-up; a directory that exists is refused.
     record_path: ""
+    # true: the boat is the clock, as a simulator is: boat time on /clock, from the wall-clock
+    # time it started, stamping all it publishes and records; start the other nodes with
+    # use_sim_time:=true to follow it (not the boat itself).  Read at start-up.
+    publish_clock: false
 
 foxglove:
   ros__parameters:

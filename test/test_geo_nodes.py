@@ -104,7 +104,9 @@ def test_a_map_whose_reference_does_not_come_is_planned_without_it_and_says_so(g
     lake_map = load_map(LAKE_YAML)
     geo_publisher = graph.node.create_publisher(String, '/map_geo_reference', LATCHED_QOS)
     map_publisher = graph.node.create_publisher(OccupancyGrid, '/map', LATCHED_QOS)
-    planner = graph.start('planner', '-p', 'tool_width_m:=30.0', '-p', 'hull_width_m:=20.0')
+    # Under sim time with no /clock yet, too: the wait is on the steady clock.
+    planner = graph.start('planner', '-p', 'tool_width_m:=30.0', '-p', 'hull_width_m:=20.0',
+                          '-p', 'use_sim_time:=true')
     assert graph.spin_until(lambda: map_publisher.get_subscription_count() > 0
                             and geo_publisher.get_subscription_count() > 0, 30)
     map_publisher.publish(lake_map_to_occupancy_grid(lake_map, 'map',

@@ -684,3 +684,60 @@ def test_a_kinematic_boat_asked_to_sail_faster_than_it_steps_keeps_publishing_an
     assert 'path done' not in boat.log()
     assert boat.stop(signal.SIGINT) == 0
     assert 'Traceback' not in boat.log()
+
+
+def stamp_s(stamp):
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+def test_a_boat_that_publishes_the_clock_stamps_its_run_with_boat_time(graph, tmp_path):
+    # At 50 times real time its stamps were the wall clock's: its odometry moved 75 m a second.
+    from lake_coverage.recording import read_bag
+    from rclpy.qos import qos_profile_sensor_data
+    from rclpy.serialization import deserialize_message
+    from rosgraph_msgs.msg import Clock
+    graph.start('map_server', '-p', f'yaml_filename:={DEMO_LAKE_YAML}')
+    graph.start('planner')
+    started = time.time()
+    boat = graph.start('boat', '-p', 'publish_clock:=true', '-p', 'time_scale:=50.0',
+                       '-p', f'record_path:={tmp_path / "run"}')
+    clocks, odometry = [], []
+    # As rclpy's own clock subscription: best effort.
+    graph.node.create_subscription(Clock, '/clock', clocks.append, qos_profile_sensor_data)
+    graph.node.create_subscription(Odometry, '/boat/odom', odometry.append, 100)
+    boat.wait_for_log(r'sailing a new path', timeout=120)
+    assert graph.spin_until(lambda: len(odometry) >= 40, 60)
+    stamps = np.array([stamp_s(message.header.stamp) for message in odometry])
+    points = np.array([[m.pose.pose.position.x, m.pose.pose.position.y] for m in odometry])
+    sailed_m = np.hypot(*np.diff(points, axis=0).T).sum()
+    assert np.all(np.diff(stamps) >= 0)
+    # Boat time: the track over its stamps is at most the cruise speed, 1.5 m/s, and the boat
+    # time ran about 50 times the wall clock's (from the boat's start, not the epoch).
+    assert 0.5 < sailed_m / (stamps[-1] - stamps[0]) <= 1.5 * 1.001, (sailed_m, stamps)
+    assert started - 60 < stamps[0] and stamps[-1] - stamps[0] > 10 * (len(stamps) - 1) * 0.1
+    ticks = [stamp_s(message.clock) for message in clocks]
+    assert ticks == sorted(ticks) and ticks[-1] >= stamps[-1] - 1e-9
+    # Paused, boat time stops.
+    assert graph.set_parameters('boat', [Parameter('paused', value=True)])[0].successful
+    boat.wait_for_log(r'paused: holding')
+    graph.spin_until(lambda: False, 0.5)
+    held = len(clocks)
+    graph.spin_until(lambda: False, 1.0)
+    assert len(clocks) > held + 3
+    assert {stamp_s(message.clock) for message in clocks[held:]} == {stamp_s(clocks[-1].clock)}
+    assert boat.stop(signal.SIGINT) == 0
+    # Its recording is in boat time too: each message at its stamp, and the clock with them.
+    recorded = list(read_bag(tmp_path / 'run'))
+    odometry = [(deserialize_message(data, Odometry), time_ns)
+                for topic, _, data, time_ns in recorded if topic == '/boat/odom']
+    assert len(odometry) >= 40
+    for message, time_ns in odometry:
+        stamp = message.header.stamp
+        assert time_ns == stamp.sec * 10 ** 9 + stamp.nanosec
+    assert sum(topic == '/clock' for topic, *_ in recorded) >= len(odometry)
+
+
+def test_a_boat_that_publishes_the_clock_refuses_to_follow_one(graph):
+    boat = graph.start('boat', '-p', 'publish_clock:=true', '-p', 'use_sim_time:=true')
+    assert boat.process.wait(60) == 1
+    assert 'publish_clock: the boat is the clock; start it without use_sim_time' in boat.log()

@@ -24,6 +24,13 @@ reported once and the boat sails on.
 
 When ``/map_geo_reference`` places ``/map`` on the Earth, the boat also reports its position as
 a GPS would, on ``/boat/fix`` (sensor_msgs/NavSatFix), with every pose.
+
+With ``publish_clock``, the boat is the simulation's clock, as Gazebo is: it publishes boat
+time on ``/clock`` (rosgraph_msgs/Clock) every tick, from the wall-clock time it started, and
+stamps every message it publishes (and records) with it.  Boat time runs at ``time_scale``
+while the boat is not paused, at the pace the kinematic boat really sails when the machine
+cannot keep up, and stops while it is paused.  Nodes started with ``use_sim_time:=true``
+follow it.
 """
 
 import math
@@ -52,6 +59,8 @@ from lake_coverage.steering import legs_nearer_land, SteeringBoat
 from nav_msgs.msg import GridCells, OccupancyGrid, Odometry, Path
 import numpy as np
 from rcl_interfaces.msg import FloatingPointRange, SetParametersResult
+from rclpy.time import Time
+from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import NavSatFix
 from std_msgs.msg import Float32, String
 
@@ -146,10 +155,22 @@ class Boat(LakeCoverageNode):
         self.declare_parameter('record_path', '', describe(
             'write a rosbag2 recording (MCAP) of the run into this new directory; empty: none; '
             'read at start-up', read_only=True))
+        self.declare_parameter('publish_clock', False, describe(
+            'publish boat time on /clock (rosgraph_msgs/Clock), from the wall-clock time the '
+            'boat started, and stamp every message with it; nodes with use_sim_time follow it; '
+            'read at start-up', read_only=True))
         self.add_on_set_parameters_callback(self._check_parameters)
         self.check_parameters_at_start(self._check_parameters)
         self.add_post_set_parameters_callback(self._parameters_set)
         self.steer = self.get_parameter('steer').value
+        self.publishes_clock = self.get_parameter('publish_clock').value
+        if self.publishes_clock and self.get_parameter('use_sim_time').value:
+            # Its ticks would wait for the clock that only its ticks publish.
+            raise StartupError('publish_clock: the boat is the clock; start it without '
+                               'use_sim_time (the other nodes follow it with use_sim_time)')
+        # Boat time, ns since the epoch, and when (time.monotonic()) it was last advanced.
+        self._boat_clock_ns = time.time_ns()
+        self._clock_ticked = time.monotonic()
         self.simulation = None
         self.frame_id = 'map'
         # The newest good grid from each topic, as (LakeMap, frame id).
@@ -190,7 +211,8 @@ class Boat(LakeCoverageNode):
         self.recording = None
         if self.get_parameter('record_path').value:
             try:
-                self.recording = NodeRecording(self, self.get_parameter('record_path').value)
+                self.recording = NodeRecording(self, self.get_parameter('record_path').value,
+                                               self._now_ns)
             except RecordingError as error:
                 raise StartupError(str(error)) from None
         # Every message the boat publishes is recorded as it is published.
@@ -222,6 +244,9 @@ class Boat(LakeCoverageNode):
         # The coverage grid whose centres progress counts till the reference comes, or None.
         self._centres_counted_on = None
         self.fix_publisher = create_publisher(NavSatFix, 'boat/fix', 10)
+        if self.publishes_clock:
+            # Reliable: rclpy's clock subscription, best effort, takes it as well.
+            self.clock_publisher = create_publisher(Clock, '/clock', 10)
         self.geo_subscription = self.create_subscription(String, 'map_geo_reference',
                                                          self._on_geo, LATCHED_QOS)
         self._last_tick = None
@@ -448,7 +473,7 @@ class Boat(LakeCoverageNode):
             return
         self._observed_dirty = False
         self.observed_publisher.publish(lake_map_to_occupancy_grid(
-            self.sensing.observed_map(), self.frame_id, self.get_clock().now().to_msg()))
+            self.sensing.observed_map(), self.frame_id, self._stamp()))
 
     def _on_geo(self, message):
         # A grid counted while waiting for the reference is checked again now, even with none.
@@ -564,18 +589,48 @@ class Boat(LakeCoverageNode):
             'wide of those turns, and stop where its hull would touch land. Plan with '
             f'path_mode sailed, the same turn_radius_m and current_mps {current:g}')
 
+    def _now_ns(self):
+        """Return the time the boat stamps with, ns: boat time with publish_clock, else ROS's."""
+        if self.publishes_clock:
+            return self._boat_clock_ns
+        return self.get_clock().now().nanoseconds
+
+    def _stamp(self):
+        """Return a header stamp of ``_now_ns``."""
+        return Time(nanoseconds=self._now_ns()).to_msg()
+
+    def _advance_clock(self, now, sailed_s):
+        """
+        With publish_clock, advance boat time and publish it on /clock.
+
+        ``sailed_s``: the boat seconds the boat sailed this tick, or None where it did not
+        sail (no path, done or stopped): then boat time runs at time_scale.  Paused, it stops.
+        """
+        if not self.publishes_clock:
+            return
+        elapsed, self._clock_ticked = now - self._clock_ticked, now
+        if not self.get_parameter('paused').value:
+            if sailed_s is None:
+                sailed_s = elapsed * self.get_parameter('time_scale').value
+            self._boat_clock_ns += int(round(sailed_s * 1e9))
+        self.clock_publisher.publish(Clock(clock=self._stamp()))
+
     def _tick(self):
         simulation = self.simulation
-        if simulation is None or self._last_tick is None:
-            return
         now = time.monotonic()
+        if simulation is None or self._last_tick is None:
+            self._advance_clock(now, None)
+            return
         elapsed, self._last_tick = now - self._last_tick, now
         visits_before = simulation.visits
+        sailed_s = None
         if not (simulation.finished or self.get_parameter('paused').value):
-            seconds = elapsed * self.get_parameter('time_scale').value
+            seconds = sailed_s = elapsed * self.get_parameter('time_scale').value
             if isinstance(simulation, SteeringBoat):
                 unable_before = len(simulation.pivots_it_cannot_make)
                 self._steer_for(simulation, seconds, now)
+                # What the machine could not step is not boat time either.
+                sailed_s = seconds - simulation.unsailed_s
                 for x, y in simulation.pivots_it_cannot_make[unable_before:]:
                     self.get_logger().warning(
                         f'turned on the spot at ({x:.1f}, {y:.1f}), a pivot of the path where '
@@ -585,6 +640,7 @@ class Boat(LakeCoverageNode):
                 speed = self.get_parameter('speed_mps').value
                 simulation.advance(self._unblocked_seconds(simulation, seconds, speed, now),
                                    speed)
+        self._advance_clock(now, sailed_s)
         if self.sensing is not None:
             self._observed_dirty |= self.sensing.sense(*simulation.pose())
         self._counts_dirty |= simulation.visits != visits_before
@@ -652,7 +708,7 @@ class Boat(LakeCoverageNode):
             self._stop_said_at = now
             self._publish_observed()
             self.stopped_publisher.publish(pose_stamped(
-                *simulation.pose(), self.frame_id, self.get_clock().now().to_msg()))
+                *simulation.pose(), self.frame_id, self._stamp()))
 
     def _waited_too_long(self, now):
         """Tell, once a stop, that ``blocked_timeout_s`` has passed since the boat stopped."""
@@ -698,7 +754,7 @@ class Boat(LakeCoverageNode):
         return max(0.0, room) / speed
 
     def _publish(self, simulation):
-        stamp = self.get_clock().now().to_msg()
+        stamp = self._stamp()
         x, y, yaw = simulation.pose()
         self.pose_publisher.publish(pose_stamped(x, y, yaw, self.frame_id, stamp))
         geo, land = self.geo, self.grids['map']
@@ -727,7 +783,7 @@ class Boat(LakeCoverageNode):
         once on a new grid and when its path is done or stopped.
         """
         self._counts_dirty = False
-        stamp = self.get_clock().now().to_msg()
+        stamp = self._stamp()
         lake_map = simulation.lake_map
         self.counts_publisher.publish(visit_count_grid(
             simulation.visit_counts, lake_map, self.frame_id, stamp))
@@ -744,7 +800,7 @@ class Boat(LakeCoverageNode):
         self._cells_dirty, self._cells_at = False, now
         self.cells_publisher.publish(visited_grid_cells(
             simulation.visited_cells(), simulation.lake_map, self.frame_id,
-            self.get_clock().now().to_msg()))
+            self._stamp()))
 
 
 def how_it_joined(boat):

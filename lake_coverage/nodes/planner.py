@@ -58,6 +58,7 @@ from lake_coverage.sensing import check_same_grid
 from nav_msgs.msg import GridCells, OccupancyGrid, Path
 import numpy as np
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, SetParametersResult
+from rclpy.clock import Clock, ClockType
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import NavSatFix
 from std_msgs.msg import String
@@ -267,7 +268,9 @@ class Planner(LakeCoverageNode):
             return
         self.get_logger().info(f'got /map before its /map_geo_reference: waiting up to '
                                f'{GEO_WAIT_S:g} s for it, to plan with its shoreline')
-        self._geo_timer = self.create_timer(GEO_WAIT_S, self._geo_not_heard)
+        # On the steady clock: under use_sim_time, ROS time stands still until a /clock comes.
+        self._geo_timer = self.create_timer(GEO_WAIT_S, self._geo_not_heard,
+                                            clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     def _on_geo(self, message):
         try:

@@ -39,13 +39,15 @@ class RecordedPublisher:
 class NodeRecording:
     """The recording of one node into ``path``; failures are logged once, never raised."""
 
-    def __init__(self, node, path):
+    def __init__(self, node, path, now_ns=None):
         """
-        Start recording into ``path``.
+        Start recording into ``path``, each message stamped with ``now_ns()`` (ns).
 
+        ``now_ns``: by default the node's clock.
         :raises RecordingError: when ``path`` exists: nothing is overwritten.
         """
         self.node = node
+        self.now_ns = now_ns or (lambda: node.get_clock().now().nanoseconds)
         # Messages published or heard on each topic, recorded or not: the log compares them.
         self.offered = {}
         self.recorder = BagRecorder(path, on_failure=node.get_logger().error)
@@ -74,11 +76,10 @@ class NodeRecording:
         self.write(topic, message_type, data, latched=True)
 
     def write(self, topic, message_type, data, latched=False):
-        """Record serialized message ``data`` on ``topic``, stamped with the node's clock."""
+        """Record serialized message ``data`` on ``topic``, stamped with ``now_ns()``."""
         # Ctrl-C in the middle of a write would leave half a record in the MCAP chunk.
         with interrupts_deferred():
-            self.recorder.write(topic, message_type, data,
-                                self.node.get_clock().now().nanoseconds, latched)
+            self.recorder.write(topic, message_type, data, self.now_ns(), latched)
 
     def close(self):
         """Finish the recording; log, per topic, the messages recorded of those offered."""
