@@ -402,6 +402,28 @@ def test_a_stop_is_answered_once_where_it_was_and_never_when_a_path_came_after_i
     assert planner.stop(signal.SIGINT) == 0 and 'Traceback' not in planner.log()
 
 
+def test_a_planner_on_the_wall_clock_beside_a_boats_clock_answers_every_stop_and_says_why(
+        graph, tmp_path):
+    # A boat with publish_clock stamps in boat time: after a pause it lags the wall clock, and
+    # its stops looked older than the newest path, so none was answered.
+    from rosgraph_msgs.msg import Clock
+    clock = graph.node.create_publisher(Clock, '/clock', 10)
+    lake = generate_lake(60, 44, 5)
+    planner, paths = planner_of(graph, lake, tmp_path, 'sailed', 120)
+    # It does not follow that clock: it has no use_sim_time.
+    assert clock.get_subscription_count() == 0
+    here = (paths[0].poses[30].pose.position.x, paths[0].poses[30].pose.position.y)
+    stopped = graph.node.create_publisher(PoseStamped, '/boat/stopped', 10)
+    assert graph.spin_until(lambda: stopped.get_subscription_count() > 0, 30)
+    stopped.publish(pose_stamped(*here, 0.0, 'map', Time(sec=1)))
+    planner.wait_for_log(r'\[WARN\].*a node publishes /clock \(a boat with publish_clock\), but '
+                         'this planner runs on the wall clock: it cannot tell a stop said '
+                         'before its newest path from one after, and answers every stop; start '
+                         'it with use_sim_time:=true')
+    planner.wait_for_log(r'replanned the rest \(what is left\) from cell', timeout=60)
+    assert planner.stop(signal.SIGINT) == 0 and 'Traceback' not in planner.log()
+
+
 def test_an_observation_that_arrives_while_a_plan_runs_is_merged_before_it_is_published(
         graph, tmp_path):
     # A lake large enough that a plan of it takes seconds; the test node is the boat.

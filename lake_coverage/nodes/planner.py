@@ -218,6 +218,7 @@ class Planner(LakeCoverageNode):
         # When the newest path was published (ROS time, ns), and the last stop answered.
         self._published_ns = None
         self._stop_answered = None
+        self._said_clocks_differ = False
         self._wake = threading.Condition()
         self._cancel = threading.Event()
         self._pending = None
@@ -362,6 +363,24 @@ class Planner(LakeCoverageNode):
         self._counts_wait_began = None
         self._ask_for_the_rest(*self.observed)
 
+    def _on_the_boats_clock(self):
+        """
+        Tell whether the boat's stamps and this node's clock are of one time.
+
+        Not when a node publishes /clock (a boat with publish_clock) and this one does not use
+        sim time: boat time runs ahead at time_scale, or behind after a pause, so no stamp of
+        the boat's can be compared with this node's.  Said once, with what to do.
+        """
+        if self.get_parameter('use_sim_time').value or self.count_publishers('/clock') == 0:
+            return True
+        if not self._said_clocks_differ:
+            self._said_clocks_differ = True
+            self.get_logger().warning(
+                'a node publishes /clock (a boat with publish_clock), but this planner runs on '
+                'the wall clock: it cannot tell a stop said before its newest path from one '
+                'after, and answers every stop; start it with use_sim_time:=true')
+        return False
+
     def _on_boat_stopped(self, message):
         """
         Plan the rest from where the kinematic boat stopped short of its path's end.
@@ -378,7 +397,7 @@ class Planner(LakeCoverageNode):
                                         math.isfinite(position.y)):
             return
         stamp = message.header.stamp
-        if self._published_ns is not None and \
+        if self._published_ns is not None and self._on_the_boats_clock() and \
                 stamp.sec * 10**9 + stamp.nanosec < self._published_ns:
             return
         here = (float(position.x), float(position.y))
