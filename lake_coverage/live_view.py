@@ -83,9 +83,13 @@ class LiveView:
     """A Foxglove WebSocket server with one channel per ROS 2 topic."""
 
     def __init__(self, host=DEFAULT_HOST, port=DEFAULT_PORT, name='lake_coverage',
-                 parameters=None):
+                 parameters=None, server_time=False):
         """
         Start serving on ``host:port``; port 0 takes a free port (see ``port``).
+
+        ``server_time``: the server has the protocol's time capability, and says what time it
+        is with ``broadcast_time``: Foxglove then plays the live data on that clock (a
+        simulation's), not on the wall clock.
 
         ``parameters``, if given, serves clients' parameter requests, from the server's thread:
         its ``get_parameters(names)`` returns ``(name, value)`` pairs of those names (all it
@@ -101,6 +105,8 @@ class LiveView:
         self.host = host
         self.parameters = parameters
         capabilities = [Capability.Parameters] if parameters is not None else []
+        if server_time:
+            capabilities.append(Capability.Time)
         try:
             self._server = foxglove.start_server(name=name, host=host, port=port,
                                                  capabilities=capabilities,
@@ -156,6 +162,10 @@ class LiveView:
             if latched:
                 self._latched[topic] = (data, time_ns)
         channel.log(data, log_time=time_ns)
+
+    def broadcast_time(self, time_ns):
+        """Tell every client the server's time, ns since the epoch (with ``server_time``)."""
+        self._server.broadcast_time(time_ns)
 
     def _send_latched(self, client_id, topic):
         with self._lock:

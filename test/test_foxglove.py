@@ -211,3 +211,30 @@ def test_a_bad_topic_pattern_is_one_clear_error_and_exit_1(graph):
     assert view.process.wait(30) == 1
     assert "topics: bad regular expression '(unclosed'" in view.log()
     assert 'Traceback' not in view.log()
+
+
+def test_under_sim_time_foxglove_plays_the_live_data_on_the_boats_clock(graph):
+    # A boat with publish_clock at 100 times real time; the node with use_sim_time, as
+    # foxglove_bridge with it: the time capability, the time of /clock, messages logged at it.
+    boat = graph.start('boat', '-p', 'publish_clock:=true', '-p', 'time_scale:=100.0')
+    view, url = start_view(graph, '-p', 'use_sim_time:=true', '-p', 'topics:=["/clock"]')
+    view.wait_for_log(r'serving /clock \(rosgraph_msgs/msg/Clock\)', timeout=30)
+    seen = events(start_client(url, 3))
+    info, = [event['info'] for event in seen if event['event'] == 'serverInfo']
+    assert 'time' in info['capabilities'], info
+    times = [int(event['timestamp']) for event in seen if event['event'] == 'time']
+    assert len(times) >= 10 and times == sorted(times)
+    # Boat time runs 100 times the wall clock's: the client heard at most 3 s of it.
+    assert (times[-1] - times[0]) * 1e-9 > 20 * (len(times) - 1) / 10.0
+    from rosgraph_msgs.msg import Clock
+    clocks = [(received_message, int(event['timestamp'])) for received_message, event in zip(
+        received(seen, '/clock', Clock),
+        [event for event in seen if event['event'] == 'message' and event['topic'] == '/clock'])]
+    assert len(clocks) >= 10
+    # Each message is logged at the node's time, that of the clock it has heard: within a
+    # tick of boat time (0.1 s of wall clock) of the message's own.
+    for message, logged_ns in clocks:
+        stamp_ns = message.clock.sec * 10 ** 9 + message.clock.nanosec
+        assert abs(logged_ns - stamp_ns) <= 100 * 0.1 * 1e9 * 1.5
+    for process in (view, boat):
+        assert process.stop(signal.SIGINT) == 0

@@ -14,6 +14,10 @@ Foxglove's Parameters panel lists and sets every node's parameters, named ``/NOD
 as foxglove_bridge names them: ``/boat.paused`` pauses the boat.  The node forwards each
 request to that node's parameter services, as ``ros2 param`` does, and logs what it set and
 what a node refused, with the node's reason.
+
+With ``use_sim_time:=true`` (beside a boat with ``publish_clock``), as foxglove_bridge does, the
+server has the protocol's time capability and broadcasts the time of ``/clock``: Foxglove plays
+the live data on the simulation's clock, and every message is logged at that time.
 """
 
 import re
@@ -28,6 +32,9 @@ from rcl_interfaces.msg import IntegerRange, ParameterType
 from rclpy.parameter import Parameter, parameter_value_to_python
 from rclpy.parameter_client import AsyncParameterClient
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import qos_profile_sensor_data
+from rclpy.time import Time
+from rosgraph_msgs.msg import Clock
 
 #: How often the graph is searched for new topics and nodes, seconds.
 DISCOVERY_PERIOD_S = 0.5
@@ -200,10 +207,18 @@ class FoxgloveView(LakeCoverageNode):
             raise StartupError(f'topics: bad regular expression {error.pattern!r}: {error}')
         host, port = self.get_parameter('host').value, self.get_parameter('port').value
         self.parameters = GraphParameters(self)
+        # Under sim time (a boat with publish_clock), Foxglove's timeline is the /clock's.
+        sim_time = self.get_parameter('use_sim_time').value
         try:
-            self.view = LiveView(host, port, parameters=self.parameters)
+            self.view = LiveView(host, port, parameters=self.parameters, server_time=sim_time)
         except LakeCoverageError as error:
             raise StartupError(str(error)) from None
+        if sim_time:
+            self.create_subscription(
+                Clock, '/clock', lambda message: self.view.broadcast_time(
+                    Time.from_msg(message.clock).nanoseconds), qos_profile_sensor_data)
+            self.get_logger().info('use_sim_time: the messages are stamped with, and Foxglove '
+                                   'plays them on, the time of /clock')
         # Topics served, and topics that cannot be (each reported once).
         self.served = {}
         self.refused = set()

@@ -1,7 +1,7 @@
 // A Foxglove WebSocket client for the tests: Foxglove's own FoxgloveClient (@foxglove/ws-protocol)
 // over the ws package.  It connects to URL, subscribes to every channel advertised, and prints
-// one JSON object per line: the server info, each advertisement, and each message with its data
-// in base64.  It closes the connection after SECONDS, or exits without closing it (a client
+// one JSON object per line: the server info, each advertisement, each message with its data
+// in base64, and each time the server broadcasts.  It closes the connection after SECONDS, or exits without closing it (a client
 // that vanishes mid-stream) after MESSAGES messages when a third argument is given.
 //
 // FOXGLOVE_PARAMETER_REQUESTS, if set, is a JSON list of parameter requests made one after
@@ -54,6 +54,7 @@ client.on("parameterValues", ({ parameters, id }) => {
   print({ event: "parameterValues", id, parameters });
   requestNext();
 });
+client.on("time", ({ timestamp }) => print({ event: "time", timestamp: String(timestamp) }));
 client.on("advertise", (channels) => {
   for (const channel of channels) {
     print({ event: "advertise", channel });
