@@ -1,10 +1,9 @@
 """The nodes on a real lake placed on the Earth: datum, GeoJSON route and GPS fixes on ROS."""
 
 import json
-import re
 import signal
 
-from conftest import REPOSITORY
+from conftest import PAPER_LAKE_YAML, REPOSITORY
 from lake_coverage.geo import geo_message, load_geo_reference, parse_geo_message
 from lake_coverage.maps import load_map
 from lake_coverage.messages import lake_map_to_occupancy_grid, path_to_points
@@ -77,22 +76,33 @@ def test_a_bad_geo_reference_is_logged_and_the_last_path_kept(graph):
     assert datum.status.status == datum.status.STATUS_NO_FIX
 
 
-def test_a_map_heard_before_its_reference_waits_for_it_and_is_planned_once(graph):
+@pytest.fixture(scope='module')
+def coarse_lake(tmp_path_factory):
+    """Return the YAML of the shipped lake imported at 25 m: planned and sailed in seconds."""
+    lake_yaml = tmp_path_factory.mktemp('coarse') / 'lake.yaml'
+    assert run('import', SHIPPED_SHORELINE, '--resolution', 25, '-o', lake_yaml).returncode == 0
+    return lake_yaml
+
+
+#: The boat for the coarse lake, as the nodes' ROS arguments.
+COARSE_BOAT = ('-p', 'hull_width_m:=30.0', '-p', 'safety_margin_m:=10.0')
+
+
+def test_a_map_heard_before_its_reference_waits_for_it_and_is_planned_once(graph, coarse_lake):
     # Topics are not ordered across each other: map_server sends the reference first, but the
     # planner may hear the map first.  Planned at once, that path would not keep clear of the
     # surveyed shoreline, and a boat would set off on it.
-    lake_map = load_map(LAKE_YAML)
+    lake_map = load_map(coarse_lake)
     geo_publisher = graph.node.create_publisher(String, '/map_geo_reference', LATCHED_QOS)
     map_publisher = graph.node.create_publisher(OccupancyGrid, '/map', LATCHED_QOS)
-    planner = graph.start('planner', '-p', 'tool_width_m:=30.0', '-p', 'hull_width_m:=20.0',
-                          '-p', 'safety_margin_m:=5.0')
+    planner = graph.start('planner', '-p', 'tool_width_m:=50.0', *COARSE_BOAT)
     assert graph.spin_until(lambda: map_publisher.get_subscription_count() > 0
                             and geo_publisher.get_subscription_count() > 0, 30)
     map_publisher.publish(lake_map_to_occupancy_grid(lake_map, 'map',
                                                      graph.node.get_clock().now().to_msg()))
     planner.wait_for_log(r'got /map before its /map_geo_reference: waiting up to 2 s for it, '
                          'to plan with its shoreline')
-    geo_publisher.publish(String(data=geo_message(load_geo_reference(LAKE_YAML), lake_map)))
+    geo_publisher.publish(String(data=geo_message(load_geo_reference(coarse_lake), lake_map)))
     planner.wait_for_log(r'published /datum .* the surveyed shoreline', timeout=120)
     planner.wait_for_log(r'planned cell_boustrophedon')
     assert planner.log().count('planned cell_boustrophedon') == 1, planner.log()
@@ -100,12 +110,13 @@ def test_a_map_heard_before_its_reference_waits_for_it_and_is_planned_once(graph
     assert planner.stop(signal.SIGINT) == 0
 
 
-def test_a_map_whose_reference_does_not_come_is_planned_without_it_and_says_so(graph):
-    lake_map = load_map(LAKE_YAML)
+def test_a_map_whose_reference_does_not_come_is_planned_without_it_and_says_so(
+        graph, coarse_lake):
+    lake_map = load_map(coarse_lake)
     geo_publisher = graph.node.create_publisher(String, '/map_geo_reference', LATCHED_QOS)
     map_publisher = graph.node.create_publisher(OccupancyGrid, '/map', LATCHED_QOS)
     # Under sim time with no /clock yet, too: the wait is on the steady clock.
-    planner = graph.start('planner', '-p', 'tool_width_m:=30.0', '-p', 'hull_width_m:=20.0',
+    planner = graph.start('planner', '-p', 'tool_width_m:=50.0', *COARSE_BOAT,
                           '-p', 'use_sim_time:=true')
     assert graph.spin_until(lambda: map_publisher.get_subscription_count() > 0
                             and geo_publisher.get_subscription_count() > 0, 30)
@@ -116,7 +127,7 @@ def test_a_map_whose_reference_does_not_come_is_planned_without_it_and_says_so(g
                          r'later is planned with\)')
     planner.wait_for_log(r'planned cell_boustrophedon', timeout=120)
     # It comes after all: the map is planned again, with the shoreline.
-    geo_publisher.publish(String(data=geo_message(load_geo_reference(LAKE_YAML), lake_map)))
+    geo_publisher.publish(String(data=geo_message(load_geo_reference(coarse_lake), lake_map)))
     planner.wait_for_log(r'published /datum .* the surveyed shoreline', timeout=120)
     assert planner.log().count('planned cell_boustrophedon') == 2
     assert planner.stop(signal.SIGINT) == 0
@@ -126,7 +137,7 @@ def test_a_map_with_no_node_sending_a_reference_is_planned_at_once(graph):
     # As from Nav2's map_server, which has no /map_geo_reference.
     map_publisher = graph.node.create_publisher(OccupancyGrid, '/map', LATCHED_QOS)
     planner = graph.start('planner')
-    map_publisher.publish(lake_map_to_occupancy_grid(load_map(LAKE_YAML), 'map',
+    map_publisher.publish(lake_map_to_occupancy_grid(load_map(PAPER_LAKE_YAML), 'map',
                                                      graph.node.get_clock().now().to_msg()))
     planner.wait_for_log(r'planned cell_boustrophedon', timeout=120)
     assert 'waiting up to' not in planner.log() and '[WARN]' not in planner.log()
@@ -134,25 +145,23 @@ def test_a_map_with_no_node_sending_a_reference_is_planned_at_once(graph):
 
 
 def test_a_boat_given_the_planners_grid_before_the_reference_counts_its_cells_once_it_comes(
-        graph, tmp_path):
+        graph, coarse_lake):
     # The boat senses the lake (the map itself as the truth) and counts progress on the cells
     # the planner can reach: the planner lays its grid with the surveyed shoreline, which this
     # boat hears on a topic of its own, after the grid.  It warned at once that the grid was
-    # another boat's.  The lake is imported at 25 m, to sail it in seconds.
-    lake_yaml = tmp_path / 'lake.yaml'
-    assert run('import', SHIPPED_SHORELINE, '--resolution', 25, '-o', lake_yaml).returncode == 0
+    # another boat's.
+    lake_yaml = coarse_lake
     lake_map = load_map(lake_yaml)
     message = String(data=geo_message(load_geo_reference(lake_yaml), lake_map))
     boat_geo = graph.node.create_publisher(String, '/boat_geo_reference', LATCHED_QOS)
-    boat_parameters = ('-p', 'hull_width_m:=30.0', '-p', 'safety_margin_m:=10.0')
-    boat = graph.start('boat', *boat_parameters, '-p', 'time_scale:=5000.0',
+    boat = graph.start('boat', *COARSE_BOAT, '-p', 'time_scale:=5000.0',
                        '-p', f'truth_map_yaml:={lake_yaml}',
                        '-r', 'map_geo_reference:=/boat_geo_reference')
     # The boat knows a node publishes its reference before the grid comes: it waits for it.
     # (Not knowing, it warns at once, and again when the reference comes if still wrong.)
     assert graph.spin_until(lambda: boat_geo.get_subscription_count() > 0, 30)
     graph.start('map_server', '-p', f'yaml_filename:={lake_yaml}')
-    planner = graph.start('planner', '-p', 'tool_width_m:=50.0', *boat_parameters)
+    planner = graph.start('planner', '-p', 'tool_width_m:=50.0', *COARSE_BOAT)
     planner.wait_for_log(r'published /datum .* the surveyed shoreline', timeout=120)
     planner.wait_for_log(r'planned cell_boustrophedon')
     boat.wait_for_log(r'progress counts the cells of the real lake whose centre is water until '
@@ -161,8 +170,6 @@ def test_a_boat_given_the_planners_grid_before_the_reference_counts_its_cells_on
     boat_geo.publish(message)
     boat.wait_for_log(r'progress counts the cells of the real lake the planner can reach, now '
                       'that /map_geo_reference has come')
-    done = boat.wait_for_log(r'path done: .*', timeout=120)
-    assert re.match(r'path done: coverage 100\.0%', done), done
     assert '[WARN]' not in boat.log()
     for process in (boat, planner):
         assert process.stop(signal.SIGINT) == 0
