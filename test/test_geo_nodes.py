@@ -56,9 +56,21 @@ def test_a_geo_map_gives_the_datum_a_geojson_route_and_gps_fixes(graph):
     assert fix.status.status == fix.status.STATUS_FIX
 
 
-def test_a_bad_geo_reference_is_logged_and_the_last_path_kept(graph):
-    graph.start('map_server', '-p', f'yaml_filename:={LAKE_YAML}')
-    planner = graph.start('planner', '-p', 'tool_width_m:=40.0', '-p', 'hull_width_m:=20.0')
+@pytest.fixture(scope='module')
+def coarse_lake(tmp_path_factory):
+    """Return the YAML of the shipped lake imported at 25 m: planned and sailed in seconds."""
+    lake_yaml = tmp_path_factory.mktemp('coarse') / 'lake.yaml'
+    assert run('import', SHIPPED_SHORELINE, '--resolution', 25, '-o', lake_yaml).returncode == 0
+    return lake_yaml
+
+
+#: The boat for the coarse lake, as the nodes' ROS arguments.
+COARSE_BOAT = ('-p', 'hull_width_m:=30.0', '-p', 'safety_margin_m:=10.0')
+
+
+def test_a_bad_geo_reference_is_logged_and_the_last_path_kept(graph, coarse_lake):
+    graph.start('map_server', '-p', f'yaml_filename:={coarse_lake}')
+    planner = graph.start('planner', '-p', 'tool_width_m:=50.0', *COARSE_BOAT)
     planner.wait_for_log(r'published /datum', timeout=120)
     publisher = graph.node.create_publisher(String, '/map_geo_reference', LATCHED_QOS)
     publisher.publish(String(data='{"format": "lake_coverage geo reference 1", "crs": 5}'))
@@ -74,18 +86,6 @@ def test_a_bad_geo_reference_is_logged_and_the_last_path_kept(graph):
                          condition=lambda message: message.data == '{}').data == '{}'
     datum = graph.receive(NavSatFix, '/datum', LATCHED_QOS)
     assert datum.status.status == datum.status.STATUS_NO_FIX
-
-
-@pytest.fixture(scope='module')
-def coarse_lake(tmp_path_factory):
-    """Return the YAML of the shipped lake imported at 25 m: planned and sailed in seconds."""
-    lake_yaml = tmp_path_factory.mktemp('coarse') / 'lake.yaml'
-    assert run('import', SHIPPED_SHORELINE, '--resolution', 25, '-o', lake_yaml).returncode == 0
-    return lake_yaml
-
-
-#: The boat for the coarse lake, as the nodes' ROS arguments.
-COARSE_BOAT = ('-p', 'hull_width_m:=30.0', '-p', 'safety_margin_m:=10.0')
 
 
 def test_a_map_heard_before_its_reference_waits_for_it_and_is_planned_once(graph, coarse_lake):
