@@ -189,8 +189,8 @@ class Boat(LakeCoverageNode):
             raise StartupError(f'sensor_range_m must be a positive number of metres, or NaN '
                                f"(10 of the map's cells), got {range_m}")
         self.sensing = None
-        #: (counting grid, sensing, geo reference, what progress counts on it): _sweepable
-        #: of the last grid.
+        #: (counting grid, sensing, geo reference, whether /map_geo_reference was heard, what
+        #: progress counts on it): _sweepable of the last grid.
         self._sweepable_of = None
         # A path that came before /map while a truth map is to be sensed beside it.
         self._held_path = None
