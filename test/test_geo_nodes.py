@@ -35,6 +35,9 @@ def test_a_geo_map_gives_the_datum_a_geojson_route_and_gps_fixes(graph):
     assert geo.reference.crs == 'EPSG:32620'
     assert geo.matches(load_map(LAKE_YAML)) and geo.shoreline is not None
     planner.wait_for_log(r'published /datum .* the surveyed shoreline', timeout=120)
+    # Once, with the shoreline, whichever of the map and its reference the planner heard first.
+    planner.wait_for_log(r'planned cell_boustrophedon')
+    assert planner.log().count('planned cell_boustrophedon') == 1, planner.log()
     datum = graph.receive(NavSatFix, '/datum', LATCHED_QOS)
     assert (datum.latitude, datum.longitude) == pytest.approx(geo.reference.datum, abs=1e-9)
     assert datum.header.frame_id == 'map'
