@@ -260,16 +260,18 @@ def record_run(path, map_frame_map, route, speed_mps, poses):
     """Write the run of ``route``, along ``poses``, as a rosbag2 recording; failing is an error."""
     from lake_coverage.run_bags import record_planned_run
     _report_recording(record_planned_run(path, map_frame_map, route, speed_mps, poses=poses),
-                      path)
+                      path, ': the sliding boat along the path (--steer records the kinematic '
+                      'boat, as the boat node sails by default)')
 
 
-def _report_recording(recorder, path):
-    """Print what a finished recording holds; a recording that failed is an error."""
+def _report_recording(recorder, path, of_what=''):
+    """Print what a finished recording holds, and ``of_what``; a failed one is an error."""
     from lake_coverage.recording import RecordingError
     if recorder.failure is not None:
         raise RecordingError(recorder.failure)
     counts = recorder.counts
-    print(f'recorded {sum(counts.values())} messages on {len(counts)} topics to {path}')
+    print(f'recorded {sum(counts.values())} messages on {len(counts)} topics to {path}'
+          f'{of_what}')
 
 
 def steered_sail(arguments, lake_map, truth, boat, model, sensor_range, current):

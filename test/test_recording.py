@@ -162,7 +162,10 @@ def test_plan_bag_records_the_run_and_replay_redraws_it(tmp_path):
     assert result.returncode == 0, result.stderr
     messages = mcap_messages(bag)
     topics = [m.channel.topic for m in messages]
-    assert f'recorded {len(messages)} messages on 7 topics to {bag}' in result.stdout
+    # It says which boat it recorded: not the one the nodes sail by default.
+    assert (f'recorded {len(messages)} messages on 7 topics to {bag}: the sliding boat along '
+            'the path (--steer records the kinematic boat, as the boat node sails by '
+            'default)\n') in result.stdout
     assert {topic: topics.count(topic) for topic in ('/map', '/coverage_grid',
                                                      '/coverage_path')} == \
         {'/map': 1, '/coverage_grid': 1, '/coverage_path': 1}
