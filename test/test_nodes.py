@@ -691,7 +691,8 @@ def stamp_s(stamp):
 
 
 def test_a_boat_that_publishes_the_clock_stamps_its_run_with_boat_time(graph, tmp_path):
-    # At 50 times real time its stamps were the wall clock's: its odometry moved 75 m a second.
+    # At 50 times real time its stamps were the wall clock's: its odometry moved 52 m per second
+    # of stamp on the demo lake (1.04 m/s with the clock; a script over this harness).
     from lake_coverage.recording import read_bag
     from rclpy.qos import qos_profile_sensor_data
     from rclpy.serialization import deserialize_message
