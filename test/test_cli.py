@@ -368,13 +368,15 @@ UNWRITABLE_OUTPUTS = [
         ['replay', 'no-recording'])
     for output in UNWRITABLE_OUTPUTS if command[0] != 'replay' or output[0] == '--png'])
 def test_an_output_that_cannot_be_written_as_named_is_refused_before_any_work(
-        tmp_path, command, option, name, message):
+        tmp_path, monkeypatch, capsys, command, option, name, message):
+    # In this process: the console script's own exit and one line are test_bad_input's.
+    from lake_coverage.cli import main
     (tmp_path / 'folder.png').mkdir()
-    result = subprocess.run([str(COMMAND), *map(str, command), option, name],
-                            capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    monkeypatch.chdir(tmp_path)
+    assert main([*map(str, command), option, name]) == 2
     # Refused before the map is planned (or the recording read): nothing is printed.
-    assert (result.returncode, result.stdout) == (2, ''), result.stdout
-    assert result.stderr == f'lake-coverage: error: {message}\n'
+    printed = capsys.readouterr()
+    assert (printed.out, printed.err) == ('', f'lake-coverage: error: {message}\n')
     assert sorted(path.name for path in tmp_path.iterdir()) == ['folder.png']
 
 
