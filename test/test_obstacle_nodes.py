@@ -57,7 +57,9 @@ def test_the_boat_finds_obstacles_the_planner_replans_and_the_truth_is_covered(g
     assert 'replanned the rest (land on the route: ' in planner.log()
     assert 'the path runs into land' not in boat.log() or 'stopped at' in boat.log()
     # The default planner's grid is the default boat's: progress counts what it can reach.
-    assert 'progress counts the cells of the real lake whose centre' not in boat.log()
+    # (An info line may say it counted them till the map server's reference, '{}', came.)
+    assert not re.search(r'\[WARN\].*progress counts the cells of the real lake whose '
+                         'centre', boat.log())
     # A rest planned from where the boat was may start behind it at 60 times real time: the
     # boat is put there, says so each time, and its summary counts what it did not sail.
     jumps = re.findall(r'put the boat on the first pose of the new path, ([0-9.]+) m',
@@ -120,7 +122,10 @@ def test_a_boat_not_told_the_planners_margin_says_what_its_progress_counts(graph
                       r'water, some of which the planner cannot reach: the coverage grid is '
                       r'not the one a hull of 1 m and a safety margin of 0 m make of /map; give '
                       r"the boat the planner's hull_width_m and safety_margin_m", timeout=120)
-    assert boat.log().count('progress counts the cells of the real lake') == 1
+    # Once per grid.  A grid heard before the map server's reference ('{}' here) is said first
+    # in an info line, as counted until the reference comes; the warning follows it.
+    assert len(re.findall(r'\[WARN\].*progress counts the cells of the real lake',
+                          boat.log())) == 1, boat.log()
 
 
 def test_a_kinematic_boat_stopped_with_no_planner_says_once_that_no_path_came(graph, tmp_path):
@@ -653,7 +658,9 @@ def test_the_kinematic_boat_keeps_its_hull_off_the_truths_land_and_finishes(grap
     # for 95 %.
     coverage = float(re.search(r'coverage ([\d.]+)%', done[-1]).group(1))
     assert coverage >= 99.0, done[-1]
-    assert 'progress counts the cells of the real lake whose centre' not in boat.log()
+    # (An info line may say it counted them till the map server's reference, '{}', came.)
+    assert not re.search(r'\[WARN\].*progress counts the cells of the real lake whose '
+                         'centre', boat.log())
     # Every pose heard keeps the hull, 2 m either side, off the truth's land (the boat stops
     # at 2 m exactly, to rounding).
     land = LandClearance(truth.water, truth.resolution)
