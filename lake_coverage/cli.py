@@ -359,10 +359,7 @@ def command_obstacles(arguments):
     """Write a truth map: the map with seeded obstacles the boat will have to find."""
     from lake_coverage.maps import save_map
     from lake_coverage.obstacles import add_obstacles
-    # As import: the YAML's own name, beside which its image is named (a name ending in .pgm
-    # was the image's too, and the YAML overwrote it).
-    if arguments.output.suffix != '.yaml':
-        raise LakeCoverageError(f'{arguments.output}: the map to write must end in .yaml')
+    check_map_output(arguments.output)
     _ensure_folder(arguments.output)
     lake_map = load_map(arguments.map, arguments.max_map_cells)
     if arguments.output.exists() or arguments.output.with_suffix('.pgm').exists():
@@ -531,8 +528,7 @@ def command_import(arguments):
             raise LakeCoverageError(f'--no-go-where must be KEY=VALUE, got '
                                     f'{arguments.no_go_where!r}')
         where = (key, value)
-    if arguments.output.suffix != '.yaml':
-        raise LakeCoverageError(f'{arguments.output}: the map to write must end in .yaml')
+    check_map_output(arguments.output)
     shoreline = geo.read_shoreline(arguments.shoreline, arguments.no_go, where,
                                    arguments.source_crs)
     result = geo.import_shoreline(shoreline, arguments.resolution, arguments.crs,
@@ -785,6 +781,17 @@ def _ensure_folder(path):
     folder = Path(path).parent
     if not folder.is_dir():
         raise LakeCoverageError(f'{path}: folder {folder} does not exist')
+
+
+def check_map_output(path):
+    """
+    Refuse a map to write (``import -o``, ``obstacles -o``) not named by its YAML.
+
+    Its image is named beside the YAML: a name ending in .pgm was the image's too, and the
+    YAML overwrote it.
+    """
+    if Path(path).suffix != '.yaml':
+        raise LakeCoverageError(f'{path}: the map to write must end in .yaml')
 
 
 def check_outputs(json_path=None, png_path=None, others=()):

@@ -232,6 +232,8 @@ class SteeredSailRecording:
         self._sample_every_s = sample_every_s
         self.recorder = self._write = None
         self._samples, self._calls, self._was_stopped = None, 0, None
+        # A sample every this many calls of ``sailed``: set by ``begin``.
+        self._sample_every_calls = None
 
     def begin(self, boat, poses, estimate_s):
         """
@@ -244,6 +246,7 @@ class SteeredSailRecording:
             self.directory, self.lake_map, boat.grid,
             lambda stamp: poses_to_path(poses, frame_id, stamp), frame_id, self.on_failure)
         self._samples = _BoatSamples(self._write, start_ns, boat.grid, frame_id, estimate_s)
+        self._sample_every_calls = max(1, round(self._samples.every_s / self._sample_every_s))
 
     def path(self, boat, poses, sensing):
         """Write a rest the boat takes, and what it had seen that the rest was planned on."""
@@ -258,8 +261,7 @@ class SteeredSailRecording:
             self._write('/boat/stopped', pose_stamped(*boat.pose(), self.frame_id, stamp),
                         time_ns)
         self._was_stopped = boat.stopped
-        every = max(1, round(self._samples.every_s / self._sample_every_s))
-        if self._calls % every == 0:
+        if self._calls % self._sample_every_calls == 0:
             self._samples.sample(boat)
         self._calls += 1
 
