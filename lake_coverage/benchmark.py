@@ -192,7 +192,8 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
     :param model: the ``boat_model.BoatModel`` to sail the routes of the planners in ``sail``
         with (``sailing.sail_route``); None for the default model.
     :param lane_angle_deg: the lanes' angle, degrees, or None for auto on each lake, as the
-        first planner of ``sail`` keeps it (``sailed_plan.plan_and_sail``); 0 is lanes along x.
+        first planner of ``sail`` keeps it (``sailed_plan.plan_and_sail``), with the price of a
+        lane it kept (``SailedPlan.lane_worth``); 0 is lanes along x.
         Every planner plans the lake on the lanes' grid.
     :param shore_pass: sail the routes of ``sail`` with the shore pass (``sailing.sail_route``),
         both boats, and choose an auto angle with it.
@@ -209,10 +210,10 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
                                        lambda grid_map: None, connectivity, boat, model,
                                        measure=False, shore_pass=shore_pass)
                 lake_map, angle = chosen.lanes_map, chosen.angle_deg
-                along_lanes = chosen.along_lanes
+                along_lanes, lane_worth = chosen.along_lanes, chosen.lane_worth
                 angle_s = chosen.angle_time_s
             else:
-                along_lanes = False
+                along_lanes, lane_worth = False, None
                 lake_map = build()
                 began = time.perf_counter()
                 lake_map, angle, _ = align_lanes(lake_map, lane_angle_deg, boat, model)
@@ -234,9 +235,9 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
                 continue
             smoothing = (model or BoatModel(), shore_pass) if planner in sail else None
             peak, smoothing_peak = peak_memory(lake_map, planner, connectivity, boat,
-                                               along_lanes, smoothing)
+                                               along_lanes, smoothing, lane_worth)
             routes = [plan_coverage(lake_map, planner, None, connectivity, boat=boat,
-                                    lanes_along_x=along_lanes)
+                                    lanes_along_x=along_lanes, lane_worth=lane_worth)
                       for _ in range(baseline_repeat if baseline else repeat)]
             times = [route.metrics.planning_time_s for route in routes]
             route = routes[0]
@@ -265,7 +266,7 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
 
 
 def peak_memory(lake_map, planner, connectivity, boat=None, lanes_along_x=False,
-                smoothing=None):
+                smoothing=None, lane_worth=None):
     """
     Return (planning, smoothing): peak resident memory, bytes, of a process that plans once.
 
@@ -279,7 +280,7 @@ def peak_memory(lake_map, planner, connectivity, boat=None, lanes_along_x=False,
     context = multiprocessing.get_context('fork')
     receive, send = context.Pipe(duplex=False)
     child = context.Process(target=_plan_and_report, args=(
-        send, lake_map, planner, connectivity, boat, lanes_along_x, smoothing))
+        send, lake_map, planner, connectivity, boat, lanes_along_x, smoothing, lane_worth))
     child.start()
     send.close()
     try:
@@ -292,9 +293,10 @@ def peak_memory(lake_map, planner, connectivity, boat=None, lanes_along_x=False,
     return peaks
 
 
-def _plan_and_report(send, lake_map, planner, connectivity, boat, lanes_along_x, smoothing):
+def _plan_and_report(send, lake_map, planner, connectivity, boat, lanes_along_x, smoothing,
+                     lane_worth):
     route = plan_coverage(lake_map, planner, None, connectivity, boat=boat,
-                          lanes_along_x=lanes_along_x)
+                          lanes_along_x=lanes_along_x, lane_worth=lane_worth)
     # ru_maxrss is in KiB on Linux.
     planning_peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
     smoothing_peak = None

@@ -215,3 +215,18 @@ def time_floor_s(sweepable_m2, tool_width_m, model):
     No route sweeps faster than the tool's width times the cruise speed, in m² per second.
     """
     return float(sweepable_m2) / (float(tool_width_m) * model.speed_mps)
+
+
+def lane_worth_cells(model, tool_width_m):
+    """
+    Return what one more lane costs ``model``'s boat, in cells of the tool's width sailed.
+
+    A lane ends in a come-about onto the next: half a turn, which takes at least pi / yaw rate
+    and at least a half circle of the path's turning radius at cruise speed.  Over a cell's
+    time at cruise speed (tool width / speed), less the one cell the come-about crosses to the
+    next lane (a route's length counts it already), that is the price of a lane in revisits:
+    8 for the default boat (6 s over 0.67 s, less one).  Call on a ``resolved`` model.
+    """
+    come_about_s = max(math.pi / model.yaw_rate_rps,
+                       math.pi * model.path_turn_radius_m / model.speed_mps)
+    return max(0.0, come_about_s * model.speed_mps / float(tool_width_m) - 1.0)

@@ -232,6 +232,8 @@ def command_plan(arguments):
         document['resolution'] = lake_map.resolution
         document['lane_angle_deg'] = angle
         document['route_lane_angle_deg'] = plan.route_lane_angle_deg
+        # The revisits a lane was priced at in planning (null: the planner's own price).
+        document['lane_worth'] = plan.lane_worth
         # A fixed turned angle's water against lanes along x's (null otherwise).
         document['lane_grid_sweepable_m2'] = plan.lane_grid_sweepable_m2
         document['axis_sweepable_m2'] = plan.axis_sweepable_m2

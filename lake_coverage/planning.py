@@ -11,7 +11,8 @@ import numpy as np
 
 
 def plan_coverage(lake_map, planner_name=DEFAULT_PLANNER, start=None, connectivity=None,
-                  should_stop=None, boat=None, refuse_isolated_start=False, lanes_along_x=False):
+                  should_stop=None, boat=None, refuse_isolated_start=False, lanes_along_x=False,
+                  lane_worth=None):
     """
     Plan a coverage route over a LakeMap and measure it.
 
@@ -31,6 +32,8 @@ def plan_coverage(lake_map, planner_name=DEFAULT_PLANNER, start=None, connectivi
         no navigable neighbour although other cells are navigable.
     :param lanes_along_x: sweep lanes along the grid's x axis, where the planner would choose
         (``preparation.CoverageProblem.lanes_along_x``).
+    :param lane_worth: revisits a lane sailed costs, for a planner that weighs lanes
+        (``preparation.CoverageProblem.lane_worth``); None for the planner's own.
     :raises ValueError: for an unknown planner name.
     :raises PlanningInputError: for a map without water, a start outside the map, on land or
         within the clearance of land, or a bad boat geometry.
@@ -42,7 +45,7 @@ def plan_coverage(lake_map, planner_name=DEFAULT_PLANNER, start=None, connectivi
     require_sweepable(grid, lake_map.water)
     coverage_start = None if start is None else _coverage_start(lake_map, grid, start)
     problem = prepare_problem(grid.navigable, coverage_start, connectivity, should_stop,
-                              lanes_along_x)
+                              lanes_along_x, lane_worth)
     preparation_time_s = time.perf_counter() - preparing
     if refuse_isolated_start and problem.reachable.sum() == 1 and grid.navigable.sum() > 1:
         raise PlanningInputError(

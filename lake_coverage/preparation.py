@@ -20,6 +20,9 @@ class CoverageProblem:
         raises PlanningCancelled.
     :ivar lanes_along_x: True: sweep lanes along the grid's x axis, for a planner that would
         otherwise choose the axis itself (``cell_boustrophedon``); the others sweep along x.
+    :ivar lane_worth: what a planner that weighs its tours by revisits and lanes
+        (``cell_boustrophedon``) charges per lane sailed, in revisits; None for its own
+        constant.  ``sailed_plan`` gives the boat model's price (``boat_model.lane_worth_cells``).
     """
 
     water: np.ndarray
@@ -28,6 +31,7 @@ class CoverageProblem:
     connectivity: int
     should_stop: object = None
     lanes_along_x: bool = False
+    lane_worth: object = None
 
     def check_stop(self):
         """Raise PlanningCancelled if the caller asked the planner to stop."""
@@ -90,7 +94,8 @@ def check_start(water, start):
     return x, y
 
 
-def prepare_problem(water, start=None, connectivity=4, should_stop=None, lanes_along_x=False):
+def prepare_problem(water, start=None, connectivity=4, should_stop=None, lanes_along_x=False,
+                    lane_worth=None):
     """Build the CoverageProblem for a water grid and an optional start cell."""
     water = np.asarray(water, dtype=bool)
     if connectivity not in (4, 8):
@@ -99,4 +104,4 @@ def prepare_problem(water, start=None, connectivity=4, should_stop=None, lanes_a
         raise PlanningInputError('the map has no water cells (occupancy 0) to cover')
     start = default_start(water) if start is None else check_start(water, start)
     return CoverageProblem(water, reachable_from(water, start), start, connectivity, should_stop,
-                           lanes_along_x)
+                           lanes_along_x, lane_worth)

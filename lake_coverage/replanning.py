@@ -56,12 +56,13 @@ STOPPED = 'stopped before an unseen obstacle'
 
 
 def plan_remainder(navigable, targets, start, planner_name, connectivity, should_stop=None,
-                   lanes_along_x=False):
+                   lanes_along_x=False, lane_worth=None):
     """
     Return int (N, 2) cells from ``start``, over ``navigable``, visiting every target it can.
 
     ``targets`` (bool [y, x]) not reachable from ``start`` are left out; the route's first
-    cell is ``start``.  ``lanes_along_x`` is the first plan's (``sailed_plan.SailedPlan``).
+    cell is ``start``.  ``lanes_along_x`` and ``lane_worth`` are the first plan's
+    (``sailed_plan.SailedPlan``).
     """
     planner = get_planner(planner_name)
     navigable = np.asarray(navigable, dtype=bool)
@@ -84,7 +85,8 @@ def plan_remainder(navigable, targets, start, planner_name, connectivity, should
         body[current[1], current[0]] = True
         body = reachable_from(body, current)
         cells = np.asarray(planner.plan(prepare_problem(body, current, connectivity,
-                                                        should_stop, lanes_along_x)),
+                                                        should_stop, lanes_along_x,
+                                                        lane_worth)),
                            dtype=np.int64)
         remaining[cells[:, 1], cells[:, 0]] = False
         pieces.append(cells[1:])
@@ -171,7 +173,8 @@ def _allowed_steps(cells, navigable, connectivity):
 
 
 def remainder_route(rest, navigable, counts, planner_name, connectivity,
-                    slack=FRESH_PLAN_SLACK, reachable=None, lanes_along_x=False):
+                    slack=FRESH_PLAN_SLACK, reachable=None, lanes_along_x=False,
+                    lane_worth=None):
     """
     Return (cells, how): a route on from ``rest[0]`` when land was found on the rest of a route.
 
@@ -198,7 +201,7 @@ def remainder_route(rest, navigable, counts, planner_name, connectivity,
         if route_length_cells(mended) <= (1.0 + slack) * needed:
             return mended, 'detour'
     fresh = plan_remainder(navigable, targets, start, planner_name, connectivity,
-                           lanes_along_x=lanes_along_x)
+                           lanes_along_x=lanes_along_x, lane_worth=lane_worth)
     if mended is not None and route_length_cells(mended) <= route_length_cells(fresh):
         return mended, 'detour'
     return fresh, 'planned anew'
@@ -373,12 +376,13 @@ def sail_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bou
         if reason in (ON_THE_ROUTE, STOPPED):
             # The rest of the route round what was found, or a fresh plan when that is shorter.
             path, how = remainder_route(path[index:], navigable, counts, planner_name,
-                                        connectivity, lanes_along_x=first.along_lanes)
+                                        connectivity, lanes_along_x=first.along_lanes,
+                                        lane_worth=first.lane_worth)
             reason = f'{reason}: {how}'
         else:
             targets = navigable & (counts == 0)
             path = plan_remainder(navigable, targets, current, planner_name, connectivity,
-                                  lanes_along_x=first.along_lanes)
+                                  lanes_along_x=first.along_lanes, lane_worth=first.lane_worth)
         index = 0
         sail.replans.append(Replan(sail.length_m / speed, time.perf_counter() - changed_at,
                                    reason, len(path)))
@@ -573,7 +577,7 @@ def path_ahead_nears_land(points, boat_xy, lanes_map, boat):
 
 def remainder_for_observation(lake_map, observed, lane_angle_deg, lane_shift, boat, route_cells,
                               visit_counts, boat_xy, planner_name, connectivity, always=False,
-                              lanes_along_x=False, path_points=None):
+                              lanes_along_x=False, path_points=None, lane_worth=None):
     """
     Plan the unswept water again when what the boat saw changes what is left to sail.
 
@@ -586,6 +590,8 @@ def remainder_for_observation(lake_map, observed, lane_angle_deg, lane_shift, bo
     :param lane_angle_deg, lane_shift: the lanes' grid of that plan (``lanes.align_lanes``).
     :param lanes_along_x: that plan's ``SailedPlan.along_lanes``: the remainder is swept the
         same way.
+    :param lane_worth: that plan's ``SailedPlan.lane_worth``: the remainder's lanes are priced
+        the same way.
     :param route_cells: int (N, 2): the coverage cells of the route being sailed.
     :param visit_counts: int [y, x] on the coverage grid, or None when none came yet.
     :param boat_xy: the boat's map-frame position, metres; the remainder starts at the
@@ -624,10 +630,11 @@ def remainder_for_observation(lake_map, observed, lane_angle_deg, lane_shift, bo
         # what was found, or a fresh plan when that is shorter.
         cells, how = remainder_route(np.concatenate([[start], route_cells[unswept]]),
                                      navigable, counts, planner_name, connectivity,
-                                     reachable=reachable, lanes_along_x=lanes_along_x)
+                                     reachable=reachable, lanes_along_x=lanes_along_x,
+                                     lane_worth=lane_worth)
         return Remainder(cells, f'{land}: {how}', unreachable, start, grid, known_lanes_map,
                          counts > 0)
     cells = plan_remainder(navigable, navigable & (counts == 0), start, planner_name,
-                           connectivity, lanes_along_x=lanes_along_x)
+                           connectivity, lanes_along_x=lanes_along_x, lane_worth=lane_worth)
     reason = land or ('new water' if freed else 'what is left')
     return Remainder(cells, reason, unreachable, start, grid, known_lanes_map, counts > 0)

@@ -15,10 +15,19 @@ lanes only a little).  So when ``auto``'s route runs across the lanes' grid, the
 planned along the estimate's lanes (``planning.plan_coverage`` with ``lanes_along_x``), and the
 faster path per square metre swept is kept, the same way.
 
-Comparing plans the lake twice or three times.  It runs where the first plan has at most
-``COMPARED_MAX_CELLS`` reachable cells; on larger lakes the estimate alone decides, so that
-planning stays within its time (the estimate's three wrong angles on the benchmark were on
-lakes of under 30,000 cells).
+With ``auto`` the planner prices each lane it sails by the boat's time (the problem's
+``lane_worth``: ``boat_model.lane_worth_cells``, a come-about in cells sailed), so that it
+chooses among its tours for the least time, not by its own constant (``cell_boustrophedon``'s
+``LANE_WORTH``).  That price is an estimate too, so for a planner that prices lanes
+(``prices_lanes``) each of the ways above is also planned by the planner's own constant, and
+kept the same way where its route differs.  A way whose route was planned already on the same
+grid is not sailed again.  A fixed angle is planned by the planner's own constant:
+``--lane-angle 0`` is today's route.
+
+Comparing plans the lake up to six times: three ways, at two prices of a lane.  It runs where
+the first plan has at most ``COMPARED_MAX_CELLS`` reachable cells; on larger lakes the estimate
+alone decides, with lanes priced by the boat's time, so that planning stays within its time
+(the estimate's three wrong angles on the benchmark were on lakes of under 30,000 cells).
 """
 
 from dataclasses import dataclass, field
@@ -26,12 +35,15 @@ from functools import cached_property
 import math
 import time
 
-from lake_coverage.boat_model import BoatModel, estimated_time_s
+from lake_coverage.boat_model import BoatModel, estimated_time_s, lane_worth_cells
+from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.lanes import align_lanes, aligned_map, AREA_KEPT, axis_sweepable_m2, \
     is_quarter_turn, route_lanes
+from lake_coverage.planners import get_planner
 from lake_coverage.planning import plan_coverage
 from lake_coverage.sailing import sail_route, smooth_route
+import numpy as np
 
 #: Lanes along x are planned as well only when the estimate's angle planned at most this many
 #: reachable cells: on the benchmark, planning and smoothing lakes of 300,000 to 530,000 cells
@@ -51,6 +63,8 @@ class Candidate:
     :ivar seconds: wall time of planning it and making its path.
     :ivar along_lanes: planned along the grid's lanes (``lanes_along_x``), not the way the
         planner chose.
+    :ivar lane_worth: the revisits each lane was priced at (``CoverageProblem.lane_worth``);
+        None for the planner's own constant.
     """
 
     angle_deg: float
@@ -59,12 +73,19 @@ class Candidate:
     refused: object = None
     seconds: float = 0.0
     along_lanes: bool = False
+    lane_worth: object = None
+
+    @property
+    def key(self):
+        """Return (angle, along_lanes, lane_worth): what tells one way planned from another."""
+        return self.angle_deg, self.along_lanes, self.lane_worth
 
     @property
     def label(self):
         """Return how the candidate is named in the report: its angle, and how it was planned."""
-        return f'{self.angle_deg:g} deg' + (" along the estimate's lanes" if self.along_lanes
-                                            else '')
+        return (f'{self.angle_deg:g} deg' + (" along the estimate's lanes" if self.along_lanes
+                                             else '')
+                + (" at the planner's lane price" if self.lane_worth is None else ''))
 
 
 @dataclass
@@ -82,6 +103,10 @@ class SailedPlan:
     :ivar aligning_s: wall seconds of ``lanes.align_lanes``: the estimate (with ``auto``) and
         the map resampled on the lanes' grid.
     :ivar along_lanes: the route was planned along the grid's lanes (``Candidate.along_lanes``).
+    :ivar lane_worth: the price of a lane the route was planned with (``Candidate.lane_worth``):
+        a replan of its rest plans the same way.
+    :ivar same_route_s: wall seconds of the ways planned whose route was one planned before on
+        the same grid (each is neither smoothed nor a candidate).
     :ivar axis_sweepable_m2: for a fixed angle off the map's axes, the water lanes along x
         could sweep (``lanes.axis_sweepable_m2``), to compare the turned grid's with; else
         None.
@@ -96,6 +121,8 @@ class SailedPlan:
     aligning_s: float = 0.0
     along_lanes: bool = False
     axis_sweepable_m2: object = None
+    lane_worth: object = None
+    same_route_s: float = 0.0
 
     @property
     def lane_grid_sweepable_m2(self):
@@ -135,13 +162,13 @@ class SailedPlan:
     @property
     def comparison_s(self):
         """
-        Return the wall seconds that comparing angles added: 0 when one angle was planned.
+        Return the wall seconds that comparing ways added: 0 when one way was planned.
 
-        That is the plan and the path of the angle not kept.
+        That is the plans and paths of the ways not kept, and the plans that gave a route
+        planned before (``same_route_s``).
         """
-        return sum(c.seconds for c in self.candidates
-                   if (c.angle_deg, c.along_lanes) != (self.angle_deg, self.along_lanes)) \
-            if len(self.candidates) > 1 else 0.0
+        kept = (self.angle_deg, self.along_lanes, self.lane_worth)
+        return self.same_route_s + sum(c.seconds for c in self.candidates if c.key != kept)
 
     @cached_property
     def route_lanes(self):
@@ -184,7 +211,11 @@ class SailedPlan:
     def describe_choice(self):
         """Return a line on how the angle was kept, or '' when it was not compared."""
         if len(self.candidates) < 2:
-            if self.chosen is None or (self.angle_deg == 0.0 and not self.route_lanes[0]):
+            if self.same_route_s > 0.0:
+                return (f'the other ways planned came to this route '
+                        f'({self.same_route_s:.2f} s)')
+            if self.chosen is None or (self.angle_deg == 0.0 and not self.route_lanes[0]
+                                       and not get_planner(self.route.planner).prices_lanes):
                 return ''
             return (f'no other way was planned to compare: '
                     f'{self.route.metrics.reachable_water_cells:,} reachable cells, over the '
@@ -199,9 +230,13 @@ class SailedPlan:
             compared.append("the planner's own route with one along the estimate's lanes")
         if any(c.angle_deg != self.chosen.angle_deg for c in self.candidates):
             compared.append("the estimate's angle with lanes along x")
-        kept = next(c for c in self.candidates if (c.angle_deg, c.along_lanes) == (
-            self.angle_deg, self.along_lanes))
-        return (f'compared {" and ".join(compared)} ({tried}); kept {kept.label}; comparing '
+        if any(c.lane_worth is None for c in self.candidates):
+            compared.append("the boat's time per lane with the planner's lane price")
+        kept = next(c for c in self.candidates
+                    if c.key == (self.angle_deg, self.along_lanes, self.lane_worth))
+        listed = ', '.join(compared[:-1]) + ' and ' + compared[-1] if len(compared) > 1 else \
+            compared[0]
+        return (f'compared {listed} ({tried}); kept {kept.label}; comparing '
                 f'took {self.comparison_s:.2f} s')
 
 
@@ -231,11 +266,11 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
     """
     model = model or BoatModel()
 
-    def planned(grid_map, along_lanes=False):
+    def planned(grid_map, along_lanes=False, lane_worth=None):
         return plan_coverage(grid_map, planner_name, start_for(grid_map), connectivity,
                              should_stop=should_stop, boat=boat,
                              refuse_isolated_start=refuse_isolated_start,
-                             lanes_along_x=along_lanes)
+                             lanes_along_x=along_lanes, lane_worth=lane_worth)
 
     began = time.perf_counter()
     lanes_map, angle, chosen = align_lanes(lake_map, lane_angle_deg, boat, model, should_stop)
@@ -244,12 +279,13 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
         not is_quarter_turn(angle) else None
     aligning_s = time.perf_counter() - began
 
-    def alone(route, began):
-        # The one angle planned: its path is made only to be measured.
+    def alone(route, began, lane_worth=None):
+        # The one way planned: its path is made only to be measured.
         sailed = sail_route(route, lanes_map, model, shore_pass) if measure else None
         return SailedPlan(lanes_map, angle, chosen, route, sailed, [Candidate(
             angle, sailed.estimated_time_s if measure else None, route.sweep.swept_m2,
-            seconds=time.perf_counter() - began)], aligning_s, axis_sweepable_m2=axis_m2)
+            seconds=time.perf_counter() - began, lane_worth=lane_worth)], aligning_s,
+            axis_sweepable_m2=axis_m2, lane_worth=lane_worth)
     if chosen is None:
         began = time.perf_counter()
         try:
@@ -261,43 +297,58 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
                 f'{error}, on the grid turned to the lane angle of {angle:g} deg; lanes along x '
                 f'(a lane angle of 0) have {axis_m2:,.1f} m2 of sweepable water') from error
         return alone(route, began)
-    candidates, paths = [], {}
-    refusal = None
+    tool_width_m = (boat or BoatGeometry()).resolved(lake_map.resolution).tool_width_m
+    worth = lane_worth_cells(model.resolved(tool_width_m), tool_width_m)
+    prices_lanes = get_planner(planner_name).prices_lanes
+    candidates, paths, routes = [], {}, {}
+    refusal, along_queued, same_route_s = None, False, 0.0
     # The estimate's angle the planner's way; along its lanes too if that way runs across
-    # them; and lanes along x (the planner's way) if the estimate turned them.
-    tries = [(angle, False)] + ([(0.0, False)] if angle != 0.0 else [])
+    # them; and lanes along x (the planner's way) if the estimate turned them.  Each with lanes
+    # priced by the boat's time and, for a planner that prices them, by its own constant.
+    tries = [(angle, False, worth)] + ([(0.0, False, worth)] if angle != 0.0 else [])
     while tries:
-        angle_deg, along_lanes = tries.pop(0)
+        angle_deg, along_lanes, lane_worth = tries.pop(0)
         began = time.perf_counter()
         grid_map = lanes_map if angle_deg == angle else aligned_map(lake_map, 0.0)
         try:
-            route = planned(grid_map, along_lanes)
-            first = (angle_deg, along_lanes) == (angle, False)
+            route = planned(grid_map, along_lanes, lane_worth)
+            first = not candidates and not routes
             if first and route.metrics.reachable_water_cells > COMPARED_MAX_CELLS:
-                return alone(route, began)
-            if first and route_lanes(route.cells)[0]:
-                tries.insert(0, (angle, True))
-            elif first and not tries:
+                return alone(route, began, worth)
+            after = [(angle_deg, along_lanes, None)] if prices_lanes and lane_worth is not None \
+                else []
+            if angle_deg == angle and not along_lanes and not along_queued and \
+                    route_lanes(route.cells)[0]:
+                along_queued = True
+                after.append((angle, True, worth))
+            tries[:0] = after
+            if first and not tries:
                 # One way only: its path is made only to be measured.
-                return alone(route, began)
+                return alone(route, began, worth)
+            if any(np.array_equal(route.cells, earlier.cells)
+                   for earlier in routes.get(angle_deg, ())):
+                # Another way came to a route planned already on this grid: nothing to compare.
+                same_route_s += time.perf_counter() - began
+                continue
+            routes.setdefault(angle_deg, []).append(route)
             path = smooth_route(route, grid_map, model, shore_pass)
         except PlanningInputError as error:
             refusal = refusal or error
             candidates.append(Candidate(angle_deg, refused=str(error),
                                         seconds=time.perf_counter() - began,
-                                        along_lanes=along_lanes))
+                                        along_lanes=along_lanes, lane_worth=lane_worth))
             continue
         candidates.append(Candidate(angle_deg, estimated_time_s(path.poses, path.model),
                                     route.sweep.swept_m2, seconds=time.perf_counter() - began,
-                                    along_lanes=along_lanes))
-        paths[angle_deg, along_lanes] = (grid_map, path)
+                                    along_lanes=along_lanes, lane_worth=lane_worth))
+        paths[candidates[-1].key] = (grid_map, path)
     kept = min((c for c in candidates if c.refused is None), key=_seconds_per_m2, default=None)
     if kept is None:
         raise refusal
-    grid_map, path = paths[kept.angle_deg, kept.along_lanes]
+    grid_map, path = paths[kept.key]
     return SailedPlan(grid_map, kept.angle_deg, chosen, path.route,
                       path.measured() if measure else None, candidates, aligning_s,
-                      kept.along_lanes)
+                      kept.along_lanes, lane_worth=kept.lane_worth, same_route_s=same_route_s)
 
 
 def _seconds_per_m2(candidate):

@@ -220,7 +220,8 @@ def steer_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bo
                 lake_map, sensing.observations.grid, first.angle_deg, first.shift_cells,
                 grid.boat, route_cells, steering.visit_counts, steering.pose()[:2],
                 planner_name, connectivity, always=stopped is not None,
-                lanes_along_x=first.along_lanes, path_points=path_points)
+                lanes_along_x=first.along_lanes, path_points=path_points,
+                lane_worth=first.lane_worth)
             rest = remainder.smoothed(smoothed.model, shore_pass) \
                 if remainder.cells is not None else None
         except LakeCoverageError as error:

@@ -3,7 +3,7 @@
 import math
 
 from lake_coverage.boat_model import (
-    BoatModel, estimated_time_s, piece_times, pivot_pieces, time_floor_s)
+    BoatModel, estimated_time_s, lane_worth_cells, piece_times, pivot_pieces, time_floor_s)
 from lake_coverage.errors import PlanningInputError
 import numpy as np
 import pytest
@@ -57,6 +57,20 @@ def test_piece_times_take_the_slower_limit_piece_by_piece():
 
 def test_the_floor_is_the_area_over_tool_width_times_speed():
     assert time_floor_s(3000.0, 2.0, MODEL) == pytest.approx(1000.0)
+
+
+def test_a_lane_is_worth_its_come_about_in_cells_sailed_less_the_cell_it_crosses():
+    # The default boat on 1 m lanes: pi / (pi / 6) = 6 s over 1 m / 1.5 m/s, less one.
+    assert lane_worth_cells(BoatModel().resolved(1.0), 1.0) == pytest.approx(8.0, abs=1e-12)
+    # A radius of 3 m at 1.5 m/s: the half circle's 2 pi s is longer than the 6 s of the yaw
+    # rate; over 3 m / 1.5 m/s, less one.
+    assert lane_worth_cells(BoatModel(turn_radius_m=3.0).resolved(3.0), 3.0) == \
+        pytest.approx(math.pi - 1.0, abs=1e-12)
+    # In 0.3 m/s the path turns at 8.64 m, not 6 m: 8.64 pi / 1.5 s over 6 m / 1.5 m/s, less one.
+    assert lane_worth_cells(BoatModel(1.5, 6.0, 30.0, 0.3).resolved(6.0), 6.0) == \
+        pytest.approx(8.64 * math.pi / 6.0 - 1.0, abs=1e-12)
+    # A come-about quicker than crossing the cell costs nothing more: 0.25 s against 2 s.
+    assert lane_worth_cells(BoatModel(5.0, 0.0, 720.0).resolved(10.0), 10.0) == 0.0
 
 
 def test_in_a_current_the_path_turns_wider_by_the_square_of_one_plus_current_over_speed():

@@ -1,5 +1,6 @@
 """The tour over boustrophedon cells: exact ways for an order, small tours, the lane trade."""
 
+from dataclasses import replace
 import itertools
 from types import SimpleNamespace
 
@@ -99,6 +100,30 @@ def test_the_lane_trade_takes_the_frugal_tour_where_lanes_cost_more_than_revisit
     theirs = plan_coverage(lake, 'zigzag_turn').metrics
     assert ours.turns < theirs.turns
     assert ours.repetition_rate < theirs.repetition_rate
+
+
+def test_a_problems_price_of_a_lane_chooses_among_the_four_tours():
+    # rocky-pond-50: at the planner's 0.3 a lane, the tour of revisits only along x; at 8 (the
+    # default boat's come-about), a frugal tour of fewer lanes and more revisits.
+    water = suite_lake('rocky-pond-50').water
+    ways = {}
+    for worth in (None, 8.0):
+        problem = replace(prepare_problem(water, None, 8), lane_worth=worth)
+        ways[worth] = CellBoustrophedonPlanner.choose_lanes(problem)
+        tours = []
+        for reachable, start, transposed in ((problem.reachable, problem.start, False),
+                                             (problem.reachable.T, problem.start[::-1], True)):
+            revisits_only = LanePlan(problem, reachable, start)
+            tours += [(revisits_only, transposed),
+                      (LanePlan(problem, reachable, start, revisits_only.sweeps,
+                                cell_boustrophedon.FRUGAL_LANE_COST), transposed)]
+        price = cell_boustrophedon.LANE_WORTH if worth is None else worth
+        best = min(tour.cost + price * tour.lanes for tour, _ in tours)
+        chosen, _ = ways[worth]
+        assert chosen.cost + price * chosen.lanes == best
+    (own, own_transposed), (timed, timed_transposed) = ways[None], ways[8.0]
+    assert (own.cost, own.lanes, own_transposed) != (timed.cost, timed.lanes, timed_transposed)
+    assert timed.lanes < own.lanes and timed.cost > own.cost
 
 
 @pytest.mark.parametrize('lane_cost', [0.0, 1.0])

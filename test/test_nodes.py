@@ -61,13 +61,17 @@ def test_three_nodes_cover_the_lake_and_stop_cleanly(graph):
     assert np.array_equal(lake_map.occupancy, load_map(DEMO_LAKE_YAML).occupancy)
     path = graph.receive(Path, '/coverage_path', LATCHED_QOS)
     assert path.header.frame_id == 'map'
-    # The planner's default lane angle is auto: the route plan_and_sail keeps (along x here).
+    # The planner's default lane angle is auto: the route plan_and_sail keeps (along x here,
+    # with lanes priced at the boat's come-about: 6 s over a 2 m cell's 1.33 s, less one).
     plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, lambda grid_map: None)
-    assert plan.angle_deg == 0.0 and plan.along_lanes
-    # The planner swept across the estimate's lanes on its own, so they were compared.
-    planner.wait_for_log(re.escape("compared the planner's own route with one along the "
-                                   "estimate's lanes (0 deg ") + '.*' + re.escape(
-        "; kept 0 deg along the estimate's lanes"), timeout=10)
+    assert (plan.angle_deg, plan.along_lanes) == (0.0, False)
+    assert plan.lane_worth == pytest.approx(3.5, abs=1e-12)
+    # At its own price the planner swept across the estimate's lanes, so they were compared,
+    # and so were the two prices.
+    planner.wait_for_log(re.escape(
+        "compared the planner's own route with one along the estimate's lanes and the boat's "
+        "time per lane with the planner's lane price (0 deg ") + '.*' + re.escape(
+        '; kept 0 deg; comparing took'), timeout=10)
     # The default path_mode publishes the sailed path, with its headings: it keeps the
     # clearance along the whole polyline, which the route's waypoints do not.
     sailed = plan.sailed
@@ -111,7 +115,12 @@ def test_a_boat_with_a_size_is_planned_and_sailed_on_the_tool_width_grid(graph):
     planner.wait_for_log(r'planned .* of a 107 x 74 coverage grid of 6 m cells \(tool 6 m, '
                          r'hull 3 m, margin 1\.5 m\).* unsweepable water \d', timeout=120)
     lake_map = load_map(DEMO_LAKE_YAML)
-    expected = plan_coverage(lake_map, boat=BoatGeometry(6.0, 3.0, 1.5))
+    # The route auto keeps: along x, with lanes at the boat's price (a half circle of its 3 m
+    # radius, 2 pi s, over a 6 m cell's 4 s, less one).
+    plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, lambda grid_map: None,
+                         boat=BoatGeometry(6.0, 3.0, 1.5), measure=False)
+    assert (plan.angle_deg, plan.lane_worth) == (0.0, pytest.approx(math.pi / 2 - 1, abs=1e-12))
+    expected = plan.route
     coverage_map = occupancy_grid_to_lake_map(
         graph.receive(OccupancyGrid, '/coverage_grid', LATCHED_QOS))
     assert coverage_map.resolution == 6.0 and coverage_map.origin == lake_map.origin
@@ -192,8 +201,15 @@ def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(g
                           '-p', 'path_mode:=sailed')
     boat = graph.start('boat', '-p', 'time_scale:=20000.0', '-p', 'speed_mps:=5.0')
     lake_map = load_map(DEMO_LAKE_YAML)
-    sailed = sail_route(plan_coverage(lake_map, boat=BoatGeometry(6.0, 3.0, 1.5)), lake_map,
-                        BoatModel(turn_radius_m=3.0))
+
+    def kept(shore_pass=False, **options):
+        # The path auto keeps for the boat of tool 6 m and radius 3 m.
+        return plan_and_sail(lake_map, None, DEFAULT_PLANNER, lambda grid_map: None,
+                             boat=BoatGeometry(6.0, 3.0, 1.5),
+                             model=BoatModel(turn_radius_m=3.0, **options),
+                             shore_pass=shore_pass).sailed
+
+    sailed = kept()
     planner.wait_for_log(re.escape(
         f'sailed path: estimated time {sailed.estimated_time_s:,.1f} s, '
         f'{sailed.time_over_floor:.3f} x its floor of {sailed.time_floor_s:,.1f} s') + '.*'
@@ -213,8 +229,7 @@ def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(g
     # With the shore pass the planner publishes that path, and says how many shores it sails.
     results = graph.set_parameters('planner', [Parameter('shore_pass', value=True)])
     assert results[0].successful
-    with_pass = sail_route(plan_coverage(lake_map, boat=BoatGeometry(6.0, 3.0, 1.5)), lake_map,
-                           BoatModel(turn_radius_m=3.0), shore_pass=True)
+    with_pass = kept(shore_pass=True)
     planner.wait_for_log(re.escape(
         f'sailed path: estimated time {with_pass.estimated_time_s:,.1f} s') + '.*'
         + re.escape(f'; {with_pass.shore_loops} shores sailed right round (shore_pass), '
@@ -228,8 +243,7 @@ def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(g
     results = graph.set_parameters('planner', [Parameter('shore_pass', value=False),
                                                Parameter('can_pivot', value=False)])
     assert all(result.successful for result in results)
-    cut = sail_route(plan_coverage(lake_map, boat=BoatGeometry(6.0, 3.0, 1.5)), lake_map,
-                     BoatModel(turn_radius_m=3.0, can_pivot=False))
+    cut = kept(can_pivot=False)
     assert cut.cut_turns > 0
     planner.wait_for_log(re.escape(
         f'sailed path: estimated time {cut.estimated_time_s:,.1f} s') + '.*' + re.escape(

@@ -5,7 +5,7 @@ import subprocess
 import sys
 
 from lake_coverage import benchmark, sailed_plan
-from lake_coverage.boat_model import BoatModel
+from lake_coverage.boat_model import BoatModel, lane_worth_cells
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.lanes import aligned_map, choose_angle, route_lanes
 from lake_coverage.maps import save_map
@@ -43,39 +43,61 @@ def test_a_fixed_angle_is_planned_once_and_sailed_as_the_stages_do():
     assert plan.angle_reason('as asked') == 'as asked'
 
 
-def test_auto_keeps_the_fastest_of_the_planners_way_the_estimates_lanes_and_lanes_along_x():
+def boat_price(lake_map):
+    """Return the price of a lane auto plans by: the default boat's come-about, in cells."""
+    return lane_worth_cells(BoatModel().resolved(lake_map.resolution), lake_map.resolution)
+
+
+def planned_way(grid_map, along_lanes=False, lane_worth=None):
+    """Plan and sail one way auto may plan, on its own: return (route, sailed path)."""
+    route = plan_coverage(grid_map, DEFAULT_PLANNER, None, lanes_along_x=along_lanes,
+                          lane_worth=lane_worth)
+    return route, sail_route(route, grid_map, BoatModel())
+
+
+def test_auto_keeps_the_fastest_of_every_way_and_price_of_a_lane_it_plans():
     lake_map = LAKES['tall-pond-40x90']()
     plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, default_start)
-    across = plan_and_sail(lake_map, 90.0, DEFAULT_PLANNER, default_start)
-    along_x = plan_and_sail(lake_map, 0.0, DEFAULT_PLANNER, default_start)
+    worth = boat_price(lake_map)
+    assert worth == pytest.approx(8.0, abs=1e-12)
     assert plan.chosen == choose_angle(lake_map)[0] and plan.chosen.angle_deg == 90.0
-    # At 90 degrees the planner sweeps across the estimate's lanes, so auto also plans the
-    # estimate's lanes, along the grid's x: the fastest of the three per m2 swept.
-    assert route_lanes(across.route.cells)[0] == 90
-    along_lanes = plan_coverage(across.lanes_map, DEFAULT_PLANNER,
-                                default_start(across.lanes_map), lanes_along_x=True)
-    along = sail_route(along_lanes, across.lanes_map, BoatModel())
-    assert route_lanes(along_lanes.cells)[0] == 0
-    assert (plan.angle_deg, plan.along_lanes) == (90.0, True) and plan.lanes_map is not lake_map
-    assert np.array_equal(plan.sailed.poses, along.poses)
-    assert [(c.angle_deg, c.along_lanes, c.estimated_time_s, c.swept_m2)
-            for c in plan.candidates] == [
-        (90.0, False, pytest.approx(across.sailed.estimated_time_s, rel=1e-12),
-         across.route.sweep.swept_m2),
-        (90.0, True, pytest.approx(along.estimated_time_s, rel=1e-12),
-         along_lanes.sweep.swept_m2),
-        (0.0, False, pytest.approx(along_x.sailed.estimated_time_s, rel=1e-12),
-         along_x.route.sweep.swept_m2)]
-    assert seconds_per_m2(plan) < min(seconds_per_m2(across), seconds_per_m2(along_x))
-    # Comparing cost the two ways not kept.
-    assert plan.comparison_s == pytest.approx(plan.candidates[0].seconds
-                                              + plan.candidates[2].seconds, rel=1e-12)
+    turned = aligned_map(lake_map, 90.0)
+    ways = {(90.0, along, price): planned_way(turned, along, price)
+            for along in (False, True) for price in (worth, None)}
+    ways.update({(0.0, False, price): planned_way(lake_map, False, price)
+                 for price in (worth, None)})
+    # At its own price the planner sweeps across the estimate's lanes at 90 degrees, so auto
+    # also plans along them.  There, at the boat's price, it comes to the route it planned its
+    # own way at that price: that one is not sailed twice.
+    assert route_lanes(ways[90.0, False, None][0].cells)[0] == 90
+    assert route_lanes(ways[90.0, False, worth][0].cells)[0] == 0
+    assert np.array_equal(ways[90.0, True, worth][0].cells, ways[90.0, False, worth][0].cells)
+    tried = [(90.0, False, worth), (90.0, False, None), (90.0, True, None), (0.0, False, worth),
+             (0.0, False, None)]
+    assert [c.key for c in plan.candidates] == tried
+    for candidate in plan.candidates:
+        route, sailed = ways[candidate.key]
+        assert candidate.estimated_time_s == pytest.approx(sailed.estimated_time_s, rel=1e-12)
+        assert candidate.swept_m2 == route.sweep.swept_m2
+    fastest = min(tried, key=lambda key: ways[key][1].estimated_time_s
+                  / ways[key][0].sweep.swept_m2)
+    assert (plan.angle_deg, plan.along_lanes, plan.lane_worth) == fastest == (90.0, True, None)
+    assert plan.lanes_map is not lake_map
+    assert np.array_equal(plan.sailed.poses, ways[fastest][1].poses)
+    # Comparing cost the ways not kept, and the plan that came to a route planned already.
+    assert plan.same_route_s > 0.0
+    assert plan.comparison_s == pytest.approx(
+        plan.same_route_s + sum(c.seconds for c in plan.candidates if c.key != fastest),
+        rel=1e-12)
     assert plan.angle_reason('x').startswith('auto: 44 lanes, the least estimated time')
+    times = ', '.join(f'{c.label} {c.estimated_time_s:,.1f} s' for c in plan.candidates)
+    assert times.startswith("90 deg 1,550.7 s, 90 deg at the planner's lane price 1,866.9 s, "
+                            "90 deg along the estimate's lanes at the planner's lane price "
+                            '1,549.4 s, 0 deg ')
     assert plan.describe_choice().startswith(
-        "compared the planner's own route with one along the estimate's lanes and the "
-        f"estimate's angle with lanes along x (90 deg {across.sailed.estimated_time_s:,.1f} s, "
-        f"90 deg along the estimate's lanes {along.estimated_time_s:,.1f} s, 0 deg "
-        f"{along_x.sailed.estimated_time_s:,.1f} s); kept 90 deg along the estimate's lanes")
+        "compared the planner's own route with one along the estimate's lanes, the estimate's "
+        "angle with lanes along x and the boat's time per lane with the planner's lane price "
+        f"({times}); kept 90 deg along the estimate's lanes at the planner's lane price")
     assert plan.describe_route_lanes() == ''
 
 
@@ -83,27 +105,56 @@ def test_auto_keeps_the_estimates_angle_where_it_sails_in_less_time_per_m2():
     lake_map = LAKES['bays-90']()
     plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, default_start)
     along_x = plan_and_sail(lake_map, 0.0, DEFAULT_PLANNER, default_start)
-    assert plan.angle_deg == plan.chosen.angle_deg == 90.0
+    worth = boat_price(lake_map)
+    assert plan.angle_deg == plan.chosen.angle_deg == 90.0 and plan.lane_worth == worth
+    assert [c.key for c in plan.candidates] == [(90.0, False, worth), (90.0, False, None),
+                                                (0.0, False, worth), (0.0, False, None)]
     assert seconds_per_m2(plan) < seconds_per_m2(along_x)
     assert plan.shift_cells == plan.chosen.shift_cells
-    assert plan.comparison_s == plan.candidates[1].seconds > 0.0
+    assert plan.same_route_s == 0.0
+    assert plan.comparison_s == pytest.approx(sum(c.seconds for c in plan.candidates[1:]),
+                                              rel=1e-12) and plan.comparison_s > 0.0
 
 
 def test_lanes_along_x_are_not_planned_to_compare_on_a_lake_over_the_limit(monkeypatch):
     lake_map = LAKES['tall-pond-40x90']()
-    along_y = plan_and_sail(lake_map, 90.0, DEFAULT_PLANNER, default_start)
+    _, priced = planned_way(aligned_map(lake_map, 90.0), False, boat_price(lake_map))
     monkeypatch.setattr(sailed_plan, 'COMPARED_MAX_CELLS', 1439)
     plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, default_start)
-    # The estimate's 90 degrees stand the planner's way, though its lanes sail faster.
-    assert plan.angle_deg == 90.0 and [c.angle_deg for c in plan.candidates] == [90.0]
-    assert plan.sailed.estimated_time_s == along_y.sailed.estimated_time_s
+    # The estimate's 90 degrees stand the planner's way, at the boat's price of a lane, though
+    # its lanes at the planner's own price sail faster.
+    assert plan.angle_deg == 90.0 and [c.key for c in plan.candidates] == [
+        (90.0, False, boat_price(lake_map))]
+    assert plan.lane_worth == boat_price(lake_map)
+    assert plan.sailed.estimated_time_s == priced.estimated_time_s
     assert plan.comparison_s == 0.0 and plan.angle_time_s == plan.aligning_s > 0.0
     assert plan.describe_choice() == (
         'no other way was planned to compare: 1,440 reachable cells, over the 1,439 that '
         'comparing is kept to (lake_coverage.sailed_plan.COMPARED_MAX_CELLS)')
     monkeypatch.setattr(sailed_plan, 'COMPARED_MAX_CELLS', 1440)
     compared = plan_and_sail(lake_map, None, DEFAULT_PLANNER, default_start, measure=False)
-    assert (compared.angle_deg, compared.along_lanes) == (90.0, True)
+    assert (compared.angle_deg, compared.along_lanes, compared.lane_worth) == (90.0, True, None)
+
+
+def test_a_fixed_angle_and_a_planner_that_prices_no_lanes_are_planned_at_its_own_price():
+    lake_map = LAKES['rocky-pond-50']()
+    fixed = plan_and_sail(lake_map, 0.0, DEFAULT_PLANNER, default_start)
+    auto = plan_and_sail(lake_map, None, DEFAULT_PLANNER, default_start)
+    assert auto.angle_deg == 0.0 and fixed.lane_worth is None
+    assert np.array_equal(fixed.route.cells, plan_coverage(lake_map, DEFAULT_PLANNER).cells)
+    # Priced by the boat's time the planner takes fewer lanes here, and sails faster.
+    assert auto.lane_worth == boat_price(lake_map)
+    assert [c.key for c in auto.candidates] == [(0.0, False, auto.lane_worth), (0.0, False, None)]
+    assert auto.sailed.estimated_time_s < fixed.sailed.estimated_time_s
+    # zigzag reads no price: it is planned once.
+    zigzag = plan_and_sail(lake_map, None, 'zigzag', default_start)
+    assert [c.key for c in zigzag.candidates] == [(0.0, False, auto.lane_worth)]
+    assert zigzag.same_route_s == 0.0 and zigzag.describe_choice() == ''
+    # bay-64: at both prices the planner takes one tour, so nothing is compared, and it says so.
+    bay = plan_and_sail(LAKES['bay-64'](), None, DEFAULT_PLANNER, default_start)
+    assert len(bay.candidates) == 1 and bay.same_route_s > 0.0
+    assert bay.describe_choice() == \
+        f'the other ways planned came to this route ({bay.same_route_s:.2f} s)'
 
 
 def test_an_angle_whose_grid_refuses_the_start_gives_way_to_the_other():
@@ -116,8 +167,11 @@ def test_an_angle_whose_grid_refuses_the_start_gives_way_to_the_other():
 
     plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, start_only_along_x)
     assert plan.angle_deg == 0.0
-    assert [(c.angle_deg, c.refused) for c in plan.candidates] == [
-        (90.0, 'start not on the turned grid'), (0.0, None)]
+    # Lanes along x are planned at both prices of a lane.
+    worth = boat_price(lake_map)
+    assert [(c.key, c.refused) for c in plan.candidates] == [
+        ((90.0, False, worth), 'start not on the turned grid'), ((0.0, False, worth), None),
+        ((0.0, False, None), None)]
     assert '90 deg refused: start not on the turned grid' in plan.describe_choice()
     assert plan.angle_reason('x') == 'auto: the estimate chose 90 deg, which was refused; ' \
         'lanes along x'
@@ -142,37 +196,44 @@ def test_plan_says_which_angle_auto_kept_and_both_times(tmp_path):
                             'least estimated time per m2 swept')
     times = ', '.join(f'{c.label} {c.estimated_time_s:,.1f} s' for c in expected.candidates)
     assert second.startswith(f"{'':<18} compared the planner's own route with one along the "
-                             f"estimate's lanes and the estimate's angle with lanes along x "
-                             f"({times}); kept 90 deg along the estimate's lanes; comparing "
-                             'took ')
+                             f"estimate's lanes, the estimate's angle with lanes along x and "
+                             f"the boat's time per lane with the planner's lane price "
+                             f"({times}); kept 90 deg along the estimate's lanes at the "
+                             "planner's lane price; comparing took ")
     assert f'estimated time     {expected.sailed.estimated_time_s:,.1f} s' in result.stdout
 
 
 def test_a_route_swept_across_the_lanes_grid_is_said_so_or_planned_along_them(
         monkeypatch, tmp_path):
-    # A long thin lake: auto keeps lanes along x (64 of them, the estimate), but the planner
-    # sweeps it along y, where it revisits less.  Planned along the estimate's lanes too, it
-    # sails in less time per m2 swept, and that route is kept.
+    # A long thin lake: auto keeps lanes along x (64 of them, the estimate).  At its own price
+    # of a lane the planner sweeps it along y, where it revisits less; priced by the boat's
+    # time it sweeps along the estimate's lanes, in less time per m2 swept, and that is kept.
     from lake_coverage.cli import format_lanes
     lake_map = LAKES['long-thin-400x40']()
+    worth = boat_price(lake_map)
     plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, default_start, measure=False)
-    assert (plan.angle_deg, plan.chosen.lanes, plan.along_lanes) == (0.0, 64, True)
-    across, along = plan.candidates
-    assert (across.along_lanes, along.along_lanes) == (False, True)
-    assert along.estimated_time_s / along.swept_m2 < across.estimated_time_s / across.swept_m2
+    assert (plan.angle_deg, plan.chosen.lanes, plan.along_lanes, plan.lane_worth) == (
+        0.0, 64, False, worth)
+    timed, own = plan.candidates
+    assert (timed.key, own.key) == ((0.0, False, worth), (0.0, False, None))
+    assert timed.estimated_time_s / timed.swept_m2 < own.estimated_time_s / own.swept_m2
     assert route_lanes(plan.route.cells)[0] == 0 and plan.describe_route_lanes() == ''
-    # Over the comparing limit the planner's own way stands, and is said to run across.
+    own_route = plan_coverage(lake_map, DEFAULT_PLANNER)
+    assert route_lanes(own_route.cells)[0] == 90
+    # The route across queues the estimate's lanes, at both prices; each comes to the route
+    # planned at the boat's price, so neither is sailed.
+    for price in (worth, None):
+        assert np.array_equal(plan_coverage(lake_map, DEFAULT_PLANNER, lanes_along_x=True,
+                                            lane_worth=price).cells, plan.route.cells)
+    assert plan.same_route_s > 0.0
+    # Over the comparing limit the boat's price stands alone.
     monkeypatch.setattr(sailed_plan, 'COMPARED_MAX_CELLS', 100)
     plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, default_start, measure=False)
-    axis, runs = route_lanes(plan.route.cells)
-    assert axis == 90 and runs > 64 and plan.route_lane_angle_deg == 90.0
-    lines = format_lanes(plan).splitlines()
-    assert lines[1:] == [
+    assert [c.key for c in plan.candidates] == [(0.0, False, worth)]
+    assert format_lanes(plan).splitlines()[1:] == [
         f"{'':<18} no other way was planned to compare: "
         f'{plan.route.metrics.reachable_water_cells:,} reachable cells, over the 100 that '
-        'comparing is kept to (lake_coverage.sailed_plan.COMPARED_MAX_CELLS)',
-        f"{'':<18} the route's lanes run across the lanes' grid, at 90 deg ({runs:,} runs "
-        'along it): the planner chose that way by its own cost, not by the estimate']
+        'comparing is kept to (lake_coverage.sailed_plan.COMPARED_MAX_CELLS)']
     monkeypatch.undo()
     save_map(lake_map, tmp_path / 'thin.yaml')
     result = subprocess.run([str(COMMAND), 'plan', str(tmp_path / 'thin.yaml'), '--lane-angle',

@@ -532,7 +532,8 @@ class Planner(LakeCoverageNode):
         self.grid_publisher.publish(grid)
         self.sailing = Sailing(request.lake_map, angle, plan.shift_cells,
                                request.boat, route.cells, route.grid.lake_map, request,
-                               plan.along_lanes, _sailed_points(request.path_mode, sailed))
+                               plan.along_lanes, _sailed_points(request.path_mode, sailed),
+                               plan.lane_worth)
         # A plan of the whole lake: a stop where the last answered one was is news again.
         self._stop_answered = None
         if not self._resume():
@@ -719,7 +720,7 @@ class Planner(LakeCoverageNode):
                 sailing.lake_map, request.observed, sailing.lane_angle_deg, sailing.lane_shift,
                 sailing.boat, sailing.cells, request.visit_counts, request.boat_xy,
                 plan.planner, plan.connectivity or get_planner(plan.planner).default_connectivity,
-                always, sailing.lanes_along_x, sailing.path_points)
+                always, sailing.lanes_along_x, sailing.path_points, sailing.lane_worth)
         except LakeCoverageError as error:
             self.get_logger().error(f'cannot replan the rest: {error}; keeping the path')
             return False
@@ -813,6 +814,8 @@ class Sailing(NamedTuple):
     #: (N, 2) map-frame metres of the path published, when it keeps the clearance along its
     #: whole length (path_mode sailed); each observation checks the part ahead of the boat.
     path_points: object = None
+    #: The price of a lane the plan was made with (``SailedPlan.lane_worth``): so is a replan's.
+    lane_worth: object = None
 
 
 def _sailed_points(path_mode, sailed):

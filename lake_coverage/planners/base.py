@@ -18,6 +18,9 @@ class CoveragePlanner(ABC):
     summary = ''
     #: Connectivity used when the user does not choose one.
     default_connectivity = 4
+    #: Whether the planner weighs its routes by a price per lane it reads from
+    #: ``problem.lane_worth``; a planner that does not ignores that price.
+    prices_lanes = False
 
     @abstractmethod
     def plan(self, problem):

@@ -12,7 +12,8 @@ cell_boustrophedon: boustrophedon cells in a tour that keeps transits short, lan
    local search, to keep the cells sailed twice few (``planners.cell_tour.CellTour``).
 5. Steps 1 to 4 are done with lanes along x and along y, each with a second tour that also
    charges for every lane sailed; the route is sailed (``planners.route_builder``) for the
-   one of the four tours with the fewest expected revisits plus ``LANE_WORTH`` per lane.
+   one of the four tours with the fewest expected revisits plus ``LANE_WORTH`` per lane
+   (or the problem's ``lane_worth``: ``sailed_plan`` prices a lane by the boat's time).
    A problem with ``lanes_along_x`` weighs only the two along x (``sailed_plan`` asks for it
    to sail along the lanes ``auto`` estimated).
 
@@ -125,6 +126,7 @@ class CellBoustrophedonPlanner(CoveragePlanner):
     summary = ('boustrophedon cells in a locally optimised tour, through or out and back, '
                'lanes along x or y (8-connected)')
     default_connectivity = 8
+    prices_lanes = True
 
     def plan(self, problem):
         lane_plan, transposed = self.choose_lanes(problem)
@@ -147,7 +149,8 @@ class CellBoustrophedonPlanner(CoveragePlanner):
         Lanes along x and lanes along y (on the transposed grid, then ``transposed`` is
         True), each with a tour of revisits only and one that also charges
         ``FRUGAL_LANE_COST`` per lane.  The cheapest in expected revisits plus
-        ``LANE_WORTH`` per lane sailed wins.  Only its route is ever built.  With
+        ``problem.lane_worth`` (``LANE_WORTH`` when None) per lane sailed wins.  Only its
+        route is ever built.  With
         ``problem.lanes_along_x`` only the two tours along x are weighed.
         """
         start = problem.start
@@ -160,8 +163,8 @@ class CellBoustrophedonPlanner(CoveragePlanner):
             frugal = LanePlan(problem, reachable, plan_start, revisits_only.sweeps,
                               FRUGAL_LANE_COST)
             plans += [(revisits_only, transposed), (frugal, transposed)]
-        return min(plans, key=lambda plan: (plan[0].cost + LANE_WORTH * plan[0].lanes,
-                                            plan[0].cost))
+        worth = LANE_WORTH if problem.lane_worth is None else problem.lane_worth
+        return min(plans, key=lambda plan: (plan[0].cost + worth * plan[0].lanes, plan[0].cost))
 
     def cell_grid(self, problem):
         """Return int [y, x]: the cell of each reachable cell in the chosen plan, -1 elsewhere."""
