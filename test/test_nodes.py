@@ -752,6 +752,52 @@ def test_a_boat_that_publishes_the_clock_stamps_its_run_with_boat_time(graph, tm
     assert sum(topic == '/clock' for topic, *_ in recorded) >= len(odometry)
 
 
+def test_a_boat_under_sim_time_sails_on_the_clock_it_follows(graph):
+    # Before, it stepped on the wall clock under any clock: at 10 times real time its track
+    # moved 0.15 m per second of its stamps.
+    from rosgraph_msgs.msg import Clock
+    graph.start('map_server', '-p', f'yaml_filename:={DEMO_LAKE_YAML}')
+    graph.start('planner')
+    boat = graph.start('boat', '-p', 'use_sim_time:=true')
+    # A simulator's clock at 10 times real time: 0.5 s every 0.05 s of wall clock, from 1000 s.
+    clock_publisher = graph.node.create_publisher(Clock, '/clock', 10)
+    clock = {'ns': 1000 * 10 ** 9, 'running': True}
+
+    def publish_clock():
+        if clock['running']:
+            clock['ns'] += 5 * 10 ** 8
+        clock_publisher.publish(Clock(clock=Time(sec=clock['ns'] // 10 ** 9,
+                                                 nanosec=clock['ns'] % 10 ** 9)))
+
+    graph.node.create_timer(0.05, publish_clock)
+    odometry = []
+    graph.node.create_subscription(Odometry, '/boat/odom', odometry.append, 100)
+    assert graph.spin_until(lambda: 'sailing a new path' in boat.log(), 120), boat.log()
+    assert 'use_sim_time: the boat sails on /clock time' in boat.log()
+    assert graph.spin_until(lambda: len(odometry) >= 40, 60)
+    stamps = np.array([stamp_s(message.header.stamp) for message in odometry])
+    points = np.array([[m.pose.pose.position.x, m.pose.pose.position.y] for m in odometry])
+    sailed_m = np.hypot(*np.diff(points, axis=0).T).sum()
+    # Stamped with the clock it follows, and sailing at most the cruise speed over it.
+    assert 1000.0 <= stamps[0] and np.all(np.diff(stamps) >= 0)
+    assert 0.5 < sailed_m / (stamps[-1] - stamps[0]) <= 1.5 * 1.001, (sailed_m, stamps)
+    # The clock stands still: so does the boat.
+    clock['running'] = False
+    graph.spin_until(lambda: False, 0.5)
+    held = len(odometry)
+    graph.spin_until(lambda: False, 1.0)
+    still = np.array([[m.pose.pose.position.x, m.pose.pose.position.y]
+                      for m in odometry[held - 1:]])
+    assert np.all(still == still[0])
+    assert boat.stop(signal.SIGINT) == 0
+
+
+def test_a_boat_under_sim_time_refuses_a_time_scale_of_its_own(graph):
+    boat = graph.start('boat', '-p', 'use_sim_time:=true', '-p', 'time_scale:=5.0')
+    assert boat.process.wait(60) == 1
+    assert 'time_scale 5 under use_sim_time: the boat sails on /clock time' in boat.log()
+
+
 def test_a_boat_that_publishes_the_clock_refuses_to_follow_one(graph):
     boat = graph.start('boat', '-p', 'publish_clock:=true', '-p', 'use_sim_time:=true')
     assert boat.process.wait(60) == 1

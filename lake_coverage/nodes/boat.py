@@ -31,6 +31,11 @@ stamps every message it publishes (and records) with it.  Boat time runs at ``ti
 while the boat is not paused, at the pace the kinematic boat really sails when the machine
 cannot keep up, and stops while it is paused.  Nodes started with ``use_sim_time:=true``
 follow it.
+
+With ``use_sim_time:=true`` the boat follows another node's ``/clock`` (a simulator's, or a
+recording played with its clock): each tick sails the boat time that clock advanced, so its
+track keeps pace with its stamps, and it holds while that clock stands still.  The clock sets
+the pace there, so ``time_scale`` must be 1.
 """
 
 import math
@@ -106,7 +111,8 @@ class Boat(LakeCoverageNode):
             'simulation and publishing rate, Hz',
             floating_point_range=[FloatingPointRange(from_value=0.5, to_value=200.0)]))
         self.declare_parameter('time_scale', 1.0, describe(
-            'boat seconds per wall-clock second (a faster-than-real-time simulation)',
+            'boat seconds per wall-clock second (a faster-than-real-time simulation); 1 under '
+            'use_sim_time, where the boat sails on /clock time',
             floating_point_range=[FloatingPointRange(from_value=0.01, to_value=100000.0)]))
         self.declare_parameter('paused', False, describe(
             'true: the boat holds where it is and no boat time passes (its pose and counts are '
@@ -171,6 +177,13 @@ class Boat(LakeCoverageNode):
         # Boat time, ns since the epoch, and when (time.monotonic()) it was last advanced.
         self._boat_clock_ns = time.time_ns()
         self._clock_ticked = time.monotonic()
+        # (use_sim_time, ROS time ns) at the last tick: under use_sim_time a tick sails what
+        # /clock advanced since (``_followed_clock_s``).
+        self._clock_seen = None
+        if self.get_parameter('use_sim_time').value:
+            self.get_logger().info(
+                'use_sim_time: the boat sails on /clock time, at the pace /clock sets, and holds '
+                'while it stands still (none has come yet if it does not move)')
         self.simulation = None
         self.frame_id = 'map'
         # The newest good grid from each topic, as (LakeMap, frame id).
@@ -287,6 +300,11 @@ class Boat(LakeCoverageNode):
         def value(name):
             return given[name] if name in given else self.get_parameter(name).value
 
+        if value('use_sim_time') and value('time_scale') != 1.0:
+            return SetParametersResult(successful=False, reason=(
+                f'time_scale {value("time_scale"):g} under use_sim_time: the boat sails on '
+                '/clock time, whose pace the clock sets; give time_scale 1 (to run faster, run '
+                'the clock faster, or start the boat with publish_clock:=true instead)'))
         if value('steer'):
             try:
                 boat_model(value('speed_mps'), value('turn_radius_m'), value('yaw_rate_dps'),
@@ -615,9 +633,26 @@ class Boat(LakeCoverageNode):
             self._boat_clock_ns += int(round(sailed_s * 1e9))
         self.clock_publisher.publish(Clock(clock=self._stamp()))
 
+    def _followed_clock_s(self):
+        """
+        Return the seconds ROS time advanced since the last tick under use_sim_time, else None.
+
+        Boat time is then /clock's.  A clock that went back (a recording played in a loop), or
+        that the node has only now switched to, gives 0 for that tick.
+        """
+        following = self.get_parameter('use_sim_time').value
+        now_ns = self.get_clock().now().nanoseconds
+        last, self._clock_seen = self._clock_seen, (following, now_ns)
+        if not following:
+            return None
+        if last is None or not last[0] or now_ns < last[1]:
+            return 0.0
+        return (now_ns - last[1]) / 1e9
+
     def _tick(self):
         simulation = self.simulation
         now = time.monotonic()
+        clock_s = self._followed_clock_s()
         if simulation is None or self._last_tick is None:
             self._advance_clock(now, None)
             return
@@ -625,7 +660,8 @@ class Boat(LakeCoverageNode):
         visits_before = simulation.visits
         sailed_s = None
         if not (simulation.finished or self.get_parameter('paused').value):
-            seconds = sailed_s = elapsed * self.get_parameter('time_scale').value
+            seconds = sailed_s = elapsed * self.get_parameter('time_scale').value \
+                if clock_s is None else clock_s
             if isinstance(simulation, SteeringBoat):
                 unable_before = len(simulation.pivots_it_cannot_make)
                 self._steer_for(simulation, seconds, now)
@@ -683,11 +719,16 @@ class Boat(LakeCoverageNode):
             return
         self._behind_said = True
         boat_s_per_wall_s = (simulation.time_s - since_boat_s) / (now - since_wall_s)
+        if self.get_parameter('use_sim_time').value:
+            pace, lag = '/clock (use_sim_time) runs', 'it sails less time than the clock passes'
+        else:
+            pace = f'time_scale {self.get_parameter("time_scale").value:g} is'
+            lag = 'its clock runs slower than asked'
         self.get_logger().warning(
-            f'time_scale {self.get_parameter("time_scale").value:g} is faster than this machine '
-            f'steps the kinematic boat: it sails about {boat_s_per_wall_s:,.0f} boat seconds '
-            f'per wall-clock second (stepping {STEERING_SHARE_OF_TICK:.0%} of each tick), so '
-            'its clock runs slower than asked; every figure is of the boat time it sailed')
+            f'{pace} faster than this machine steps the kinematic boat: it sails about '
+            f'{boat_s_per_wall_s:,.0f} boat seconds per wall-clock second (stepping '
+            f'{STEERING_SHARE_OF_TICK:.0%} of each tick), so {lag}; every figure is of the '
+            'boat time it sailed')
 
     def _wait_stopped(self, simulation, now):
         """
