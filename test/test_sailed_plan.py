@@ -1,9 +1,11 @@
-"""The lane angle auto keeps, of the estimate's angle and lanes along x, the faster sailed path."""
+"""The way auto keeps, of every angle and price of a lane it planned: the fastest sailed path."""
 
 from pathlib import Path
 import subprocess
 import sys
 
+from conftest import example_count
+from hypothesis import given, settings
 from lake_coverage import benchmark, sailed_plan
 from lake_coverage.boat_model import BoatModel, lane_worth_cells
 from lake_coverage.errors import PlanningInputError
@@ -16,6 +18,7 @@ from lake_coverage.sailed_plan import plan_and_sail
 from lake_coverage.sailing import sail_route
 import numpy as np
 import pytest
+from test_sailing import sailing_boats_on_lakes
 
 LAKES = dict(benchmark.suite())
 COMMAND = Path(sys.executable).parent / 'lake-coverage'
@@ -155,6 +158,30 @@ def test_a_fixed_angle_and_a_planner_that_prices_no_lanes_are_planned_at_its_own
     assert len(bay.candidates) == 1 and bay.same_route_s > 0.0
     assert bay.describe_choice() == \
         f'the other ways planned came to this route ({bay.same_route_s:.2f} s)'
+
+
+@settings(max_examples=example_count(40), deadline=None)
+@given(case=sailing_boats_on_lakes())
+def test_auto_keeps_the_fastest_way_it_planned_at_either_price_of_a_lane(case):
+    lake_map, boat, model, shore_pass = case
+    try:
+        plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, default_start, boat=boat,
+                             model=model, measure=False, shore_pass=shore_pass)
+    except PlanningInputError:
+        return  # no sweepable water for this boat: test_coverage_grid covers the refusal
+    tool_width = boat.resolved(lake_map.resolution).tool_width_m
+    worth = lane_worth_cells(model.resolved(tool_width), tool_width)
+    keys = [c.key for c in plan.candidates]
+    assert len(set(keys)) == len(keys) and plan.lane_worth in (worth, None)
+    kept = plan.candidates[keys.index((plan.angle_deg, plan.along_lanes, plan.lane_worth))]
+    rates = [sailed_plan._seconds_per_m2(c) for c in plan.candidates if c.refused is None]
+    assert sailed_plan._seconds_per_m2(kept) == min(rates)
+    # Every way planned at the boat's price was planned at the planner's own too; where that
+    # is not a candidate, its route was one planned already.
+    for angle_deg, along_lanes, price in keys:
+        assert price in (worth, None)
+        if (angle_deg, along_lanes, None) not in keys:
+            assert plan.same_route_s > 0.0
 
 
 def test_an_angle_whose_grid_refuses_the_start_gives_way_to_the_other():
