@@ -219,6 +219,26 @@ def test_the_remainder_starts_where_asked_and_visits_every_reachable_target(
     assert not (targets & reachable_from(water, start) & ~visited).any()
 
 
+def test_the_remainder_prices_its_lanes_as_the_first_plan_did(monkeypatch):
+    # pond-50 from its default start, all of it left: the planner is given the price,
+    # and at the default boat's (8) it plans another route than at its own.
+    from lake_coverage import replanning
+    from lake_coverage.preparation import default_start, prepare_problem
+    water = dict(suite())['pond-50']().water
+    given_prices = []
+
+    def recording(*arguments):
+        given_prices.append(arguments[5])
+        return prepare_problem(*arguments)
+
+    monkeypatch.setattr(replanning, 'prepare_problem', recording)
+    routes = {worth: plan_remainder(water, water.copy(), default_start(water),
+                                    'cell_boustrophedon', 8, lane_worth=worth)
+              for worth in (None, 8.0)}
+    assert given_prices == [None, 8.0]
+    assert not np.array_equal(routes[None], routes[8.0])
+
+
 def check_sail(lake, truth, result):
     """Check the invariants of every sail whose truth only adds land to the map."""
     truth_grid = build_coverage_grid(truth)
