@@ -196,20 +196,15 @@ def test_every_node_starts_with_the_packaged_parameter_file_whose_boat_both_node
 
 def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(graph):
     graph.start('map_server', '-p', f'yaml_filename:={DEMO_LAKE_YAML}')
+    # Lanes along x, as asked: the route is the planner's own (auto's ways are compared in
+    # test_sailed_plan), and each plan below is one plan.
     planner = graph.start('planner', '-p', 'tool_width_m:=6.0', '-p', 'hull_width_m:=3.0',
                           '-p', 'safety_margin_m:=1.5', '-p', 'turn_radius_m:=3.0',
-                          '-p', 'path_mode:=sailed')
+                          '-p', 'path_mode:=sailed', '-p', 'lane_angle_deg:=0.0')
     boat = graph.start('boat', '-p', 'time_scale:=20000.0', '-p', 'speed_mps:=5.0')
     lake_map = load_map(DEMO_LAKE_YAML)
-
-    def kept(shore_pass=False, **options):
-        # The path auto keeps for the boat of tool 6 m and radius 3 m.
-        return plan_and_sail(lake_map, None, DEFAULT_PLANNER, lambda grid_map: None,
-                             boat=BoatGeometry(6.0, 3.0, 1.5),
-                             model=BoatModel(turn_radius_m=3.0, **options),
-                             shore_pass=shore_pass).sailed
-
-    sailed = kept()
+    route = plan_coverage(lake_map, boat=BoatGeometry(6.0, 3.0, 1.5))
+    sailed = sail_route(route, lake_map, BoatModel(turn_radius_m=3.0))
     planner.wait_for_log(re.escape(
         f'sailed path: estimated time {sailed.estimated_time_s:,.1f} s, '
         f'{sailed.time_over_floor:.3f} x its floor of {sailed.time_floor_s:,.1f} s') + '.*'
@@ -229,7 +224,7 @@ def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(g
     # With the shore pass the planner publishes that path, and says how many shores it sails.
     results = graph.set_parameters('planner', [Parameter('shore_pass', value=True)])
     assert results[0].successful
-    with_pass = kept(shore_pass=True)
+    with_pass = sail_route(route, lake_map, BoatModel(turn_radius_m=3.0), shore_pass=True)
     planner.wait_for_log(re.escape(
         f'sailed path: estimated time {with_pass.estimated_time_s:,.1f} s') + '.*'
         + re.escape(f'; {with_pass.shore_loops} shores sailed right round (shore_pass), '
@@ -243,7 +238,7 @@ def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(g
     results = graph.set_parameters('planner', [Parameter('shore_pass', value=False),
                                                Parameter('can_pivot', value=False)])
     assert all(result.successful for result in results)
-    cut = kept(can_pivot=False)
+    cut = sail_route(route, lake_map, BoatModel(turn_radius_m=3.0, can_pivot=False))
     assert cut.cut_turns > 0
     planner.wait_for_log(re.escape(
         f'sailed path: estimated time {cut.estimated_time_s:,.1f} s') + '.*' + re.escape(

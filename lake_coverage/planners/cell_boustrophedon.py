@@ -150,8 +150,8 @@ class CellBoustrophedonPlanner(CoveragePlanner):
         True), each with a tour of revisits only and one that also charges
         ``FRUGAL_LANE_COST`` per lane.  The cheapest in expected revisits plus
         ``problem.lane_worth`` (``LANE_WORTH`` when None) per lane sailed wins.  Only its
-        route is ever built.  With
-        ``problem.lanes_along_x`` only the two tours along x are weighed.
+        route is ever built.  With ``problem.lanes_along_x`` only the two tours along x are
+        weighed.
         """
         start = problem.start
         plans = []
