@@ -776,14 +776,20 @@ def test_a_boat_under_sim_time_sails_on_the_clock_it_follows(graph):
     # Stamped with the clock it follows, and sailing at most the cruise speed over it.
     assert 1000.0 <= stamps[0] and np.all(np.diff(stamps) >= 0)
     assert 0.5 < sailed_m / (stamps[-1] - stamps[0]) <= 1.5 * 1.001, (sailed_m, stamps)
-    # The clock stands still: so does the boat.
+    # The clock stands still for 1.5 s of wall clock, and goes on: the boat sails on from
+    # where it was, at most the cruise speed over the stamps and one step of the kinematic
+    # boat (a tenth of the 2 m tool: time short of a step waits for the next tick).  The wall
+    # clock's 1.5 s would put it 2.25 m on in one tick of 0.5 s.
     clock['running'] = False
-    graph.spin_until(lambda: False, 0.5)
-    held = len(odometry)
-    graph.spin_until(lambda: False, 1.0)
-    still = np.array([[m.pose.pose.position.x, m.pose.pose.position.y]
-                      for m in odometry[held - 1:]])
-    assert np.all(still == still[0])
+    graph.spin_until(lambda: False, 1.5)
+    clock['running'] = True
+    resumed = len(odometry)
+    assert graph.spin_until(lambda: len(odometry) >= resumed + 5, 30)
+    for before, after in zip(odometry[resumed - 1:], odometry[resumed:]):
+        step_m = math.hypot(after.pose.pose.position.x - before.pose.pose.position.x,
+                            after.pose.pose.position.y - before.pose.pose.position.y)
+        assert step_m <= 1.5 * (stamp_s(after.header.stamp)
+                                - stamp_s(before.header.stamp)) + 0.2 + 1e-9
     assert boat.stop(signal.SIGINT) == 0
 
 
