@@ -12,6 +12,7 @@ import re
 import shutil
 import signal
 import subprocess
+import time
 
 from conftest import PAPER_LAKE_YAML, REPOSITORY
 from lake_coverage.maps import load_map
@@ -220,6 +221,7 @@ def test_under_sim_time_foxglove_plays_the_live_data_on_the_boats_clock(graph):
     view, url = start_view(graph, '-p', 'use_sim_time:=true', '-p', 'topics:=["/clock"]')
     view.wait_for_log(r'serving /clock \(rosgraph_msgs/msg/Clock\)', timeout=30)
     seen = events(start_client(url, 3))
+    wall_ns = time.time_ns()
     info, = [event['info'] for event in seen if event['event'] == 'serverInfo']
     assert 'time' in info['capabilities'], info
     times = [int(event['timestamp']) for event in seen if event['event'] == 'time']
@@ -231,10 +233,15 @@ def test_under_sim_time_foxglove_plays_the_live_data_on_the_boats_clock(graph):
         received(seen, '/clock', Clock),
         [event for event in seen if event['event'] == 'message' and event['topic'] == '/clock'])]
     assert len(clocks) >= 10
-    # Each message is logged at the node's time, that of the clock it has heard: within a
-    # tick of boat time (0.1 s of wall clock) of the message's own.
-    for message, logged_ns in clocks:
-        stamp_ns = message.clock.sec * 10 ** 9 + message.clock.nanosec
-        assert abs(logged_ns - stamp_ns) <= 100 * 0.1 * 1e9 * 1.5
+    # Each message is logged at the node's time, that of the clock it has heard: within 1 s
+    # of wall clock (100 s of boat time) of the message's own.  A loaded machine holds the
+    # node's clock behind the messages it forwards by a few ticks (0.3 s once, in a fresh
+    # clone's suite); a tick, the bound until then, was too tight.  Boat time is far ahead of
+    # the wall clock by now, so a node logging at the wall clock would still fail.
+    lag_ns = 100 * 1.0 * 10 ** 9
+    stamps_ns = [message.clock.sec * 10 ** 9 + message.clock.nanosec for message, _ in clocks]
+    assert max(stamps_ns) - wall_ns > 2 * lag_ns
+    for stamp_ns, (_, logged_ns) in zip(stamps_ns, clocks):
+        assert abs(logged_ns - stamp_ns) <= lag_ns
     for process in (view, boat):
         assert process.stop(signal.SIGINT) == 0
