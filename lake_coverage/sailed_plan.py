@@ -125,6 +125,11 @@ class SailedPlan:
     same_route_s: float = 0.0
 
     @property
+    def key(self):
+        """Return the kept way's ``Candidate.key``: (angle, along_lanes, lane_worth)."""
+        return self.angle_deg, self.along_lanes, self.lane_worth
+
+    @property
     def lane_grid_sweepable_m2(self):
         """Return the water, m2, of the lanes' coverage grid's navigable cells, every piece."""
         return self.route.grid.areas.navigable_m2
@@ -167,8 +172,7 @@ class SailedPlan:
         That is the plans and paths of the ways not kept, and the plans that gave a route
         planned before (``same_route_s``).
         """
-        kept = (self.angle_deg, self.along_lanes, self.lane_worth)
-        return self.same_route_s + sum(c.seconds for c in self.candidates if c.key != kept)
+        return self.same_route_s + sum(c.seconds for c in self.candidates if c.key != self.key)
 
     @cached_property
     def route_lanes(self):
@@ -232,8 +236,7 @@ class SailedPlan:
             compared.append("the estimate's angle with lanes along x")
         if any(c.lane_worth is None for c in self.candidates):
             compared.append("the boat's time per lane with the planner's lane price")
-        kept = next(c for c in self.candidates
-                    if c.key == (self.angle_deg, self.along_lanes, self.lane_worth))
+        kept = next(c for c in self.candidates if c.key == self.key)
         listed = ', '.join(compared[:-1]) + ' and ' + compared[-1] if len(compared) > 1 else \
             compared[0]
         return (f'compared {listed} ({tried}); kept {kept.label}; comparing '
