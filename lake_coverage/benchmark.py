@@ -18,7 +18,7 @@ import resource
 import statistics
 import time
 
-from lake_coverage.boat_model import BoatModel
+from lake_coverage.boat_model import BoatModel, estimated_time_s
 from lake_coverage.bounds import forced_revisits
 from lake_coverage.coverage_grid import BoatGeometry, build_coverage_grid, require_sweepable
 from lake_coverage.errors import PlanningInputError
@@ -154,6 +154,9 @@ class Result:
     #: Peak resident memory, bytes, of planning the lake and smoothing its route in one forked
     #: process (``peak_memory``); for the planners in ``run``'s ``sail``, else None.
     smoothing_peak_bytes: int = None
+    #: Today's route of the same planner and boat, issue 11's baseline (``TodaysRoute``); for
+    #: the planners in ``run``'s ``sail``, else None.
+    today: object = None
 
     @property
     def time_s(self):
@@ -165,6 +168,44 @@ class Result:
         """Repetition above the forced minimum: (revisits - forced) / distinct cells."""
         distinct = self.metrics.distinct_cells
         return (self.metrics.revisits - self.forced) / distinct if distinct else 0.0
+
+
+@dataclass(frozen=True)
+class TodaysRoute:
+    """
+    The figures of today's route on a lake, issue 11's baseline (``--lane-angle 0``, pivoting).
+
+    That is the planner's own route on the map's own grid (lanes along x or y, as the planner
+    chooses them, at its own price of a lane), sailed by a boat that pivots.
+
+    :ivar route_turning_deg: the route's total turning angle (``RouteMetrics``), degrees.
+    :ivar pivoting_time_s: the estimated time of its path sailed with radius 0, seconds.
+    """
+
+    route_turning_deg: float
+    pivoting_time_s: float
+
+
+#: The way today's routes are planned, as ``sailed_plan.Candidate.key``: (angle, along_lanes,
+#: lane_worth).
+TODAYS_WAY = (0.0, False, None)
+
+
+def pivoting_model(model):
+    """Return ``model`` for a boat that pivots on the spot: radius 0."""
+    return replace(model, turn_radius_m=0.0, can_pivot=True)
+
+
+def todays_route(lake_map, planner, connectivity, boat, model, shore_pass):
+    """
+    Return the TodaysRoute of a lake: planned on the map itself and sailed pivoting.
+
+    :param lake_map: the lake on its own grid (lane angle 0).
+    :param model: the ``boat_model.BoatModel`` of the run; it is sailed with radius 0.
+    """
+    route = plan_coverage(lake_map, planner, None, connectivity, boat=boat)
+    path = smooth_route(route, lake_map, pivoting_model(model), shore_pass)
+    return TodaysRoute(route.metrics.turning_angle_deg, estimated_time_s(path.poses, path.model))
 
 
 #: The paper's planners run only on grids of at most this many cells: at 2000 x 2000,
@@ -196,8 +237,9 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
         lane it kept (``SailedPlan.lane_worth``); 0 is lanes along x.
         Every planner plans the lake on the lanes' grid.
     :param shore_pass: sail the routes of ``sail`` with the shore pass (``sailing.sail_route``),
-        both boats, and choose an auto angle with it.
-    :returns: a list of Result.
+        both boats and today's route, and choose an auto angle with it.
+    :returns: a list of Result; those of the planners in ``sail`` with today's route
+        (``Result.today``), planned again unless the kept way is ``TODAYS_WAY``.
     """
     results = []
     for name, build in lakes:
@@ -206,7 +248,8 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
                 # The angle is that which auto keeps for the sailed planner: planned and
                 # sailed at the estimate's angle and, if that is turned, along x too.  The kept
                 # route is measured below with the others, so not here.
-                chosen = plan_and_sail(build(), None, sail[0] if sail else DEFAULT_PLANNER,
+                own_map = build()
+                chosen = plan_and_sail(own_map, None, sail[0] if sail else DEFAULT_PLANNER,
                                        lambda grid_map: None, connectivity, boat, model,
                                        measure=False, shore_pass=shore_pass)
                 lake_map, angle = chosen.lanes_map, chosen.angle_deg
@@ -214,9 +257,9 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
                 angle_s = chosen.angle_time_s
             else:
                 along_lanes, lane_worth = False, None
-                lake_map = build()
+                own_map = build()
                 began = time.perf_counter()
-                lake_map, angle, _ = align_lanes(lake_map, lane_angle_deg, boat, model)
+                lake_map, angle, _ = align_lanes(own_map, lane_angle_deg, boat, model)
                 angle_s = time.perf_counter() - began
             grid = build_coverage_grid(lake_map, boat)
             require_sweepable(grid, lake_map.water)
@@ -254,8 +297,13 @@ def run(lakes, planners, repeat=3, connectivity=8, progress=None, keep=(), basel
                     replace(sail_route(route, lake_map, sailing_model, shore_pass), poses=None,
                             cells=None)
                     for sailing_model in (model or BoatModel(),
-                                          replace(model or BoatModel(), turn_radius_m=0.0,
-                                                  can_pivot=True)))
+                                          pivoting_model(model or BoatModel())))
+                result.today = (
+                    TodaysRoute(route.metrics.turning_angle_deg,
+                                result.pivoting.estimated_time_s)
+                    if (angle, along_lanes, lane_worth) == TODAYS_WAY else
+                    todays_route(own_map, planner, connectivity, boat, model or BoatModel(),
+                                 shore_pass))
             if name in keep:
                 result.lake_map, result.route = lake_map, route
             results.append(result)
@@ -393,9 +441,11 @@ def sailing_table(results):
             continue
         rows.append([
             result.lake, result.planner, format_figure(sailed.estimated_time_s, 0),
-            format_figure(pivoting.estimated_time_s, 0), format_figure(sailed.time_floor_s, 0),
+            format_figure(pivoting.estimated_time_s, 0),
+            format_figure(result.today.pivoting_time_s, 0), format_figure(sailed.time_floor_s, 0),
             format_figure(sailed.time_over_floor, 3), f'{sailed.turning_time_s:,.0f}',
             f'{result.metrics.turning_angle_deg:,.0f}', f'{sailed.turning_deg:,.0f}',
+            f'{result.today.route_turning_deg:,.0f}',
             f'{sailed.fillets} / {sailed.dubins_turns} / {sailed.pivots}',
             f'{sailed.corners_cleared}', f'{sailed.repetition_rate:.2%}',
             f'{sailed.clearance_m:g}', f'{sailed.lowest_clearance_m:.3f}',
@@ -404,9 +454,10 @@ def sailing_table(results):
             f'{sailed.swept_twice_m2:,.0f}',
             f'{sailed.smoothing_time_s:.2f}', f'{sailed.measuring_time_s:.2f}',
             f'{result.lane_angle_deg:g}', f'{result.angle_time_s:.2f}'])
-    return _table(['lake', 'planner', 'time (s)', 'time pivoting (s)', 'floor (s)',
-                   'time / floor', 'of it turning (s)', 'route turning (deg)',
-                   'sailed turning (deg)', 'fillets / Dubins / pivots', 'corners cleared',
+    return _table(['lake', 'planner', 'time (s)', 'time pivoting (s)', "today's time (s)",
+                   'floor (s)', 'time / floor', 'of it turning (s)', 'route turning (deg)',
+                   'sailed turning (deg)', "today's turning (deg)", 'fillets / Dubins / pivots',
+                   'corners cleared',
                    'sailed repetition', 'clearance (m)', 'lowest clearance (m)',
                    'too close (m)', 'swept coverage', 'swept pivoting', 'tool reach',
                    'swept twice (m2)',
@@ -443,21 +494,27 @@ def sailing_targets(results, million=1_000_000):
     checks.append(Target('swept coverage at least 99.5 % on average',
                          f'{statistics.mean(coverage):.2%}; the tool can reach {bound:.2%}',
                          statistics.mean(coverage) >= 0.995))
-    route_turning = sum(result.metrics.turning_angle_deg for result in sailed)
+    todays_turning = sum(result.today.route_turning_deg for result in sailed)
+    own_turning = sum(result.metrics.turning_angle_deg for result in sailed)
     sailed_turning = sum(result.sailed.turning_deg for result in sailed)
     checks.append(Target(
         "total turning at most 60 % of today's routes'",
-        f'{sailed_turning:,.0f} deg against {route_turning:,.0f} '
-        f'({sailed_turning / route_turning:.0%})', sailed_turning <= 0.6 * route_turning))
+        f"{sailed_turning:,.0f} deg against today's {todays_turning:,.0f} "
+        f"({_share(sailed_turning, todays_turning)}; the routes' own "
+        f'{own_turning:,.0f}, {_share(sailed_turning, own_turning)})',
+        sailed_turning <= 0.6 * todays_turning))
     ratio = statistics.mean(result.sailed.time_over_floor for result in sailed)
     checks.append(Target('estimated time at most 1.05 x its floor on average',
                          format_figure(ratio, 3), ratio <= 1.05))
-    slower = [result.lake for result in sailed
-              if result.sailed.estimated_time_s > result.pivoting.estimated_time_s]
-    checks.append(Target(
-        'no lake slower than the same route sailed by a boat that pivots',
-        f'{len(slower)} slower' + (f' ({", ".join(slower[:3])})' if slower else ''),
-        not slower))
+    # The issue compares today's routes for the same boat, and they assume one that pivots:
+    # so both routes are sailed by it here.  The next row holds the curves to the same boat.
+    checks.append(_no_lake_slower(
+        "no lake slower than today's route, both sailed by a boat that pivots", sailed,
+        lambda result: result.today.pivoting_time_s,
+        lambda result: result.pivoting.estimated_time_s))
+    checks.append(_no_lake_slower(
+        'no lake slower than the same route sailed by a boat that pivots', sailed,
+        lambda result: result.pivoting.estimated_time_s))
     big = [result for result in sailed if result.reachable >= million]
     if big:
         def smoothed_s(result):
@@ -480,6 +537,25 @@ def sailing_targets(results, million=1_000_000):
             f'{heaviest.reachable:,} cells; planning alone {heaviest.peak_bytes / 1e9:.2f} GB)',
             heaviest.smoothing_peak_bytes <= 1.5e9))
     return checks
+
+
+def _share(part, whole):
+    """Return ``part`` over ``whole`` as a whole percentage, or '-' for a whole of 0."""
+    return f'{part / whole:.0%}' if whole else '-'
+
+
+def _no_lake_slower(name, sailed, baseline_time_s,
+                    time_s=lambda result: result.sailed.estimated_time_s):
+    """Return the Target that ``time_s`` of no lake is over its ``baseline_time_s``."""
+    slower = [result for result in sailed if time_s(result) > baseline_time_s(result)]
+    suite_s = sum(time_s(result) for result in sailed)
+    baseline_s = sum(baseline_time_s(result) for result in sailed)
+    return Target(
+        name, f'{len(slower)} slower'
+        + (' (' + ', '.join(f'{result.lake} by '
+                            f'{time_s(result) / baseline_time_s(result) - 1:.2%}'
+                            for result in slower[:3]) + ')' if slower else '')
+        + f'; the suite x{suite_s / baseline_s:.4f}', not slower)
 
 
 def _pairs(results, ours, baseline):

@@ -698,7 +698,10 @@ def command_bench(arguments):
             + (', a boat that cannot pivot (--no-pivot: lane ends cut short where no turn from '
                'a corner fits)' if not model.can_pivot else '')
             + ' (`sailing.sail_route`; times by `boat_model.estimated_time_s`).  "Time '
-            'pivoting" and "swept pivoting" are of the same route sailed with radius 0; "tool '
+            'pivoting" and "swept pivoting" are of the same route sailed with radius 0; '
+            + '"today\'s time" and "today\'s turning" are of today\'s route (issue 11\'s '
+            "baseline: `--lane-angle 0`, the planner's own way, sailed with radius 0; "
+            '`benchmark.todays_route`), with the same options otherwise; "tool '
             'reach" is the most any path that keeps the clearance can sweep '
             '(`sailing.tool_reach`).  Targets of issue 11:\n\n'
             + benchmark.targets_table(sailing) + '\n\n' + benchmark.sailing_table(results))

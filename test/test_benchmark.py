@@ -168,6 +168,15 @@ def test_bench_plans_every_lake_on_the_lanes_grid_of_its_lane_angle():
     assert np.array_equal(chosen.route.cells, kept.route.cells)
     assert chosen.sailed.estimated_time_s == kept.sailed.estimated_time_s < \
         along_x.sailed.estimated_time_s
+    # Today's route is lanes along x, the planner's way, sailed pivoting: the first run's
+    # own, and planned again for the other two.
+    assert along_x.today == benchmark.TodaysRoute(along_x.metrics.turning_angle_deg,
+                                                  along_x.pivoting.estimated_time_s)
+    for other in (along_y, chosen):
+        assert other.today.route_turning_deg == along_x.metrics.turning_angle_deg
+        assert other.today.pivoting_time_s == pytest.approx(along_x.pivoting.estimated_time_s,
+                                                            rel=1e-12)
+        assert other.today.route_turning_deg != other.metrics.turning_angle_deg
 
 
 @pytest.mark.parametrize('arguments, message', [
@@ -384,6 +393,34 @@ def test_bench_obstacles_steer_sails_a_boat_with_no_margin_to_the_end_and_says_h
     assert '| every sail ends with its path done | 1 of 1 | yes |' in completed.stdout
     assert "| the hull keeps off the truth's land along every track | +0.000 m beyond half " \
         'the hull at the least (pond-50 seed 0) | yes |' in completed.stdout
+
+
+def test_the_turning_and_time_targets_are_against_todays_routes():
+    lakes = [lake for lake in benchmark.suite() if lake[0] == 'pond-50']
+    sailed, = benchmark.run(lakes, [DEFAULT_PLANNER], repeat=1, sail=(DEFAULT_PLANNER,),
+                            lane_angle_deg=90.0)
+    turning, time_s = sailed.sailed.turning_deg, sailed.pivoting.estimated_time_s
+    own = sailed.metrics.turning_angle_deg
+
+    def checks(today):
+        return {target.name: target for target in
+                benchmark.sailing_targets([replace(sailed, today=today)])}
+
+    turning_name = "total turning at most 60 % of today's routes'"
+    today_name = "no lake slower than today's route, both sailed by a boat that pivots"
+    met = checks(benchmark.TodaysRoute(turning / 0.5, time_s * 1.25))
+    assert met[turning_name].met and met[turning_name].measured == (
+        f"{turning:,.0f} deg against today's {turning / 0.5:,.0f} (50%; the routes' own "
+        f'{own:,.0f}, {turning / own:.0%})')
+    assert met[today_name].met and met[today_name].measured == '0 slower; the suite x0.8000'
+    missed = checks(benchmark.TodaysRoute(turning / 0.7, time_s / 1.25))
+    assert not missed[turning_name].met and missed[turning_name].measured.startswith(
+        f"{turning:,.0f} deg against today's {turning / 0.7:,.0f} (70%;")
+    assert not missed[today_name].met
+    assert missed[today_name].measured == '1 slower (pond-50 by 25.00%); the suite x1.2500'
+    # The route's own pivoting is a target of its own, which today's route does not move.
+    own_name = 'no lake slower than the same route sailed by a boat that pivots'
+    assert met[own_name] == missed[own_name]
 
 
 def test_the_peak_memory_of_planning_and_smoothing_is_measured_and_checked():
