@@ -25,9 +25,13 @@ grid is not sailed again.  A fixed angle is planned by the planner's own constan
 ``--lane-angle 0`` is today's route.
 
 Comparing plans the lake up to six times: three ways, at two prices of a lane.  It runs where
-the first plan has at most ``COMPARED_MAX_CELLS`` reachable cells; on larger lakes the estimate
-alone decides, with lanes priced by the boat's time, so that planning stays within its time
-(the estimate's three wrong angles on the benchmark were on lakes of under 30,000 cells).
+the first plan has at most ``COMPARED_MAX_CELLS`` reachable cells.  On larger lakes, so that
+planning stays within its time, the estimate's way is planned with lanes priced by the boat's
+time, and where the estimate turned the lanes it is compared with today's way alone: lanes
+along x at the planner's own price, one plan more.  So ``auto`` never keeps a turned angle
+whose path sails slower per square metre than today's route's.  Along x on such a lake the
+boat's price is not checked against the planner's (on the benchmark's six lakes over the limit
+it lost on none).
 """
 
 from dataclasses import dataclass, field
@@ -110,6 +114,8 @@ class SailedPlan:
     :ivar axis_sweepable_m2: for a fixed angle off the map's axes, the water lanes along x
         could sweep (``lanes.axis_sweepable_m2``), to compare the turned grid's with; else
         None.
+    :ivar over_compare_limit: the estimate's route had more than ``COMPARED_MAX_CELLS``
+        reachable cells and turned lanes, so it was compared with today's way alone.
     """
 
     lanes_map: object
@@ -123,6 +129,7 @@ class SailedPlan:
     axis_sweepable_m2: object = None
     lane_worth: object = None
     same_route_s: float = 0.0
+    over_compare_limit: bool = False
 
     @property
     def key(self):
@@ -239,6 +246,11 @@ class SailedPlan:
         kept = next(c for c in self.candidates if c.key == self.key)
         listed = ', '.join(compared[:-1]) + ' and ' + compared[-1] if len(compared) > 1 else \
             compared[0]
+        if self.over_compare_limit:
+            listed = (f"the estimate's angle with today's way alone (lanes along x at the "
+                      f"planner's lane price: "
+                      f'{self.route.metrics.reachable_water_cells:,} reachable cells, over the '
+                      f'{COMPARED_MAX_CELLS:,} that comparing every way is kept to)')
         return (f'compared {listed} ({tried}); kept {kept.label}; comparing '
                 f'took {self.comparison_s:.2f} s')
 
@@ -261,8 +273,8 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
     :param shore_pass: sail the path with the shore pass (``sailing.sail_route``), each angle
         compared with its own.
     :param measure: False leaves ``sailed`` None, for a caller that needs only the route: one
-        angle is then only planned.  Lanes along x are compared only while the estimate's
-        route has at most ``COMPARED_MAX_CELLS`` reachable cells.
+        angle is then only planned.  Every way is compared only while the estimate's route
+        has at most ``COMPARED_MAX_CELLS`` reachable cells (the module's docstring).
     :raises PlanningInputError: as ``plan_coverage`` does; with ``auto``, that of the
         estimate's angle when lanes along x are refused as well.
     :raises PlanningCancelled: when ``should_stop`` returns True.
@@ -304,7 +316,7 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
     worth = lane_worth_cells(model.resolved(tool_width_m), tool_width_m)
     prices_lanes = get_planner(planner_name).prices_lanes
     candidates, paths, routes = [], {}, {}
-    refusal, along_queued, same_route_s = None, False, 0.0
+    refusal, along_queued, same_route_s, over_limit = None, False, 0.0, False
     # The estimate's angle the planner's way; along its lanes too if that way runs across
     # them; and lanes along x (the planner's way) if the estimate turned them.  Each with lanes
     # priced by the boat's time and, for a planner that prices them, by its own constant.
@@ -317,17 +329,24 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
             route = planned(grid_map, along_lanes, lane_worth)
             first = not candidates and not routes
             if first and route.metrics.reachable_water_cells > COMPARED_MAX_CELLS:
-                return alone(route, began, worth)
-            after = [(angle_deg, along_lanes, None)] if prices_lanes and lane_worth is not None \
-                else []
-            if angle_deg == angle and not along_lanes and not along_queued and \
-                    route_lanes(route.cells)[0]:
-                along_queued = True
-                after.append((angle, True, worth))
-            tries[:0] = after
-            if first and not tries:
-                # One way only: its path is made only to be measured.
-                return alone(route, began, worth)
+                if angle == 0.0:
+                    return alone(route, began, worth)
+                # A turned estimate is checked against today's way alone: lanes along x at
+                # the planner's own price.  So auto never keeps a turned angle that sails
+                # slower than today's route, for one more plan.
+                over_limit = True
+                tries[:] = [(0.0, False, None if prices_lanes else worth)]
+            else:
+                after = [(angle_deg, along_lanes, None)] \
+                    if prices_lanes and lane_worth is not None else []
+                if angle_deg == angle and not along_lanes and not along_queued and \
+                        route_lanes(route.cells)[0]:
+                    along_queued = True
+                    after.append((angle, True, worth))
+                tries[:0] = after
+                if first and not tries:
+                    # One way only: its path is made only to be measured.
+                    return alone(route, began, worth)
             if any(np.array_equal(route.cells, earlier.cells)
                    for earlier in routes.get(angle_deg, ())):
                 # Another way came to a route planned already on this grid: nothing to compare.
@@ -351,7 +370,8 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
     grid_map, path = paths[kept.key]
     return SailedPlan(grid_map, kept.angle_deg, chosen, path.route,
                       path.measured() if measure else None, candidates, aligning_s,
-                      kept.along_lanes, lane_worth=kept.lane_worth, same_route_s=same_route_s)
+                      kept.along_lanes, lane_worth=kept.lane_worth, same_route_s=same_route_s,
+                      over_compare_limit=over_limit)
 
 
 def _seconds_per_m2(candidate):

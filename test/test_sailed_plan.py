@@ -119,24 +119,40 @@ def test_auto_keeps_the_estimates_angle_where_it_sails_in_less_time_per_m2():
                                               rel=1e-12) and plan.comparison_s > 0.0
 
 
-def test_lanes_along_x_are_not_planned_to_compare_on_a_lake_over_the_limit(monkeypatch):
+def test_over_the_limit_a_turned_estimate_is_compared_with_todays_way_alone(monkeypatch):
     lake_map = LAKES['tall-pond-40x90']()
-    _, priced = planned_way(aligned_map(lake_map, 90.0), False, boat_price(lake_map))
+    worth = boat_price(lake_map)
+    _, priced = planned_way(aligned_map(lake_map, 90.0), False, worth)
+    today_route, today = planned_way(lake_map)
     monkeypatch.setattr(sailed_plan, 'COMPARED_MAX_CELLS', 1439)
     plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, default_start)
-    # The estimate's 90 degrees stand the planner's way, at the boat's price of a lane, though
-    # its lanes at the planner's own price sail faster.
-    assert plan.angle_deg == 90.0 and [c.key for c in plan.candidates] == [
-        (90.0, False, boat_price(lake_map))]
-    assert plan.lane_worth == boat_price(lake_map)
-    assert plan.sailed.estimated_time_s == priced.estimated_time_s
-    assert plan.comparison_s == 0.0 and plan.angle_time_s == plan.aligning_s > 0.0
+    # The estimate's 90 degrees the planner's way at the boat's price of a lane, and today's
+    # way: no lanes along the estimate's, and no second price at 90 degrees, though those
+    # sail faster (below).  The estimate's way is the faster of the two, and is kept.
+    assert [c.key for c in plan.candidates] == [(90.0, False, worth), (0.0, False, None)]
+    assert plan.over_compare_limit and plan.key == (90.0, False, worth)
+    assert plan.sailed.estimated_time_s == priced.estimated_time_s < today.estimated_time_s
+    assert plan.candidates[1].estimated_time_s == pytest.approx(today.estimated_time_s,
+                                                                rel=1e-12)
+    assert plan.comparison_s == plan.candidates[1].seconds > 0.0
     assert plan.describe_choice() == (
-        'no other way was planned to compare: 1,440 reachable cells, over the 1,439 that '
-        'comparing is kept to (lake_coverage.sailed_plan.COMPARED_MAX_CELLS)')
+        "compared the estimate's angle with today's way alone (lanes along x at the planner's "
+        'lane price: 1,440 reachable cells, over the 1,439 that comparing every way is kept '
+        f"to) (90 deg {priced.estimated_time_s:,.1f} s, 0 deg at the planner's lane price "
+        f'{plan.candidates[1].estimated_time_s:,.1f} s); kept 90 deg; comparing took '
+        f'{plan.comparison_s:.2f} s')
     monkeypatch.setattr(sailed_plan, 'COMPARED_MAX_CELLS', 1440)
     compared = plan_and_sail(lake_map, None, DEFAULT_PLANNER, default_start, measure=False)
-    assert (compared.angle_deg, compared.along_lanes, compared.lane_worth) == (90.0, True, None)
+    assert compared.key == (90.0, True, None) and not compared.over_compare_limit
+    # ragged-128: the estimate turns the lanes, and today's route sails faster per m2 swept.
+    ragged = LAKES['ragged-128']()
+    monkeypatch.setattr(sailed_plan, 'COMPARED_MAX_CELLS', 100)
+    plan = plan_and_sail(ragged, None, DEFAULT_PLANNER, default_start)
+    assert plan.chosen.angle_deg == 90.0 and plan.key == (0.0, False, None)
+    assert np.array_equal(plan.route.cells, plan_coverage(ragged, DEFAULT_PLANNER).cells)
+    turned = plan.candidates[0]
+    assert plan.sailed.estimated_time_s / plan.route.sweep.swept_m2 < \
+        turned.estimated_time_s / turned.swept_m2
 
 
 def test_a_fixed_angle_and_a_planner_that_prices_no_lanes_are_planned_at_its_own_price():
