@@ -1,5 +1,6 @@
 """Obstacles the map does not show, on real nodes: the boat senses, the planner replans."""
 
+import math
 import re
 import signal
 import time
@@ -85,12 +86,18 @@ def test_the_boat_finds_obstacles_the_planner_replans_and_the_truth_is_covered(g
     assert not (visited & ~truth.water).any()
     missed = reachable_from(truth.water, start) & ~visited
     if steer:
-        # At most a few cells, each beside the truth's land.
+        # At most a few cells, each beside the truth's land, and those of the stretches the
+        # boat said it left out: at 60 times real time a rest planned from where the boat
+        # was can start where no clear way reaches, and the boat joins it further along
+        # (``SteeringBoat.start_path``).  Its 1 m tool sweeps a cell a metre, and one more.
+        left_out = re.findall(r'([0-9.]+) m along it(?: \(|: )no clear way reaches its first '
+                              'pose', boat.log())
+        allowed = 3 + sum(math.ceil(float(metres)) + 1 for metres in left_out)
         beside_land = ~np.pad(truth.water, 1)
         beside_land = np.lib.stride_tricks.sliding_window_view(beside_land, (3, 3)).any(
             axis=(2, 3))
-        assert missed.sum() <= 3 and not (missed & ~beside_land).any(), (
-            np.argwhere(missed), boat.log()[-3000:])
+        assert missed.sum() <= allowed and not (missed & ~beside_land).any(), (
+            np.argwhere(missed), left_out, boat.log()[-3000:])
     else:
         assert not missed.any(), (np.argwhere(missed), boat.log()[-3000:])
     observed = occupancy_grid_to_lake_map(graph.receive(
