@@ -247,10 +247,10 @@ class SailedPlan:
         listed = ', '.join(compared[:-1]) + ' and ' + compared[-1] if len(compared) > 1 else \
             compared[0]
         if self.over_compare_limit:
-            listed = (f"the estimate's angle with today's way alone (lanes along x at the "
-                      f"planner's lane price: "
-                      f'{self.route.metrics.reachable_water_cells:,} reachable cells, over the '
-                      f'{COMPARED_MAX_CELLS:,} that comparing every way is kept to)')
+            listed = (f"the estimate's angle with today's way alone, lanes along x at the "
+                      f"planner's lane price, as the "
+                      f'{self.route.metrics.reachable_water_cells:,} reachable cells are over '
+                      f'the {COMPARED_MAX_CELLS:,} that comparing every way is kept to')
         return (f'compared {listed} ({tried}); kept {kept.label}; comparing '
                 f'took {self.comparison_s:.2f} s')
 

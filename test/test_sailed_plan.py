@@ -136,9 +136,9 @@ def test_over_the_limit_a_turned_estimate_is_compared_with_todays_way_alone(monk
                                                                 rel=1e-12)
     assert plan.comparison_s == plan.candidates[1].seconds > 0.0
     assert plan.describe_choice() == (
-        "compared the estimate's angle with today's way alone (lanes along x at the planner's "
-        'lane price: 1,440 reachable cells, over the 1,439 that comparing every way is kept '
-        f"to) (90 deg {priced.estimated_time_s:,.1f} s, 0 deg at the planner's lane price "
+        "compared the estimate's angle with today's way alone, lanes along x at the planner's "
+        'lane price, as the 1,440 reachable cells are over the 1,439 that comparing every way '
+        f"is kept to (90 deg {priced.estimated_time_s:,.1f} s, 0 deg at the planner's lane price "
         f'{plan.candidates[1].estimated_time_s:,.1f} s); kept 90 deg; comparing took '
         f'{plan.comparison_s:.2f} s')
     monkeypatch.setattr(sailed_plan, 'COMPARED_MAX_CELLS', 1440)
