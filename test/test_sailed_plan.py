@@ -123,7 +123,7 @@ def test_over_the_limit_a_turned_estimate_is_compared_with_todays_way_alone(monk
     lake_map = LAKES['tall-pond-40x90']()
     worth = boat_price(lake_map)
     _, priced = planned_way(aligned_map(lake_map, 90.0), False, worth)
-    today_route, today = planned_way(lake_map)
+    _, today = planned_way(lake_map)
     monkeypatch.setattr(sailed_plan, 'COMPARED_MAX_CELLS', 1439)
     plan = plan_and_sail(lake_map, None, DEFAULT_PLANNER, default_start)
     # The estimate's 90 degrees the planner's way at the boat's price of a lane, and today's
