@@ -14,6 +14,7 @@ from conftest import PAPER_LAKE_YAML, record_reliability
 from lake_coverage.geometry import points_to_cells
 from lake_coverage.maps import LakeMap
 from lake_coverage.messages import lake_map_to_occupancy_grid, path_to_points, route_to_path
+from lake_coverage.nodes import common
 from lake_coverage.nodes.common import decimal_point_hint, LATCHED_QOS, nan_for_auto_hint
 from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
@@ -285,6 +286,40 @@ def test_a_whole_number_for_a_double_is_told_how_to_write_it(value, expected, hi
 def test_auto_for_a_double_is_told_to_write_nan(value, hint):
     error = InvalidParameterTypeException(Parameter('x', value=value), Parameter.Type.DOUBLE)
     assert nan_for_auto_hint(str(error)) == hint
+
+
+class SpinsThenFails:
+    """An executor whose second spin fails as rclpy's C++ does when a signal cuts into it."""
+
+    def __init__(self, signal_first):
+        self.signal_first, self.spins = signal_first, 0
+
+    def spin_once(self, timeout_sec):
+        self.spins += 1
+        if self.spins == 2:
+            if self.signal_first:
+                # The handler's KeyboardInterrupt, raised inside pybind11's conversion.
+                with pytest.raises(KeyboardInterrupt):
+                    common._interrupt(signal.SIGINT, None)
+            raise RuntimeError("Unable to convert call argument '0' to Python object")
+
+
+def test_a_signal_that_cuts_into_a_spin_stops_the_node_as_ctrl_c_does(monkeypatch):
+    monkeypatch.setattr(common._Interrupts, 'received', False)
+    # No signal: the error is the node's, and it is raised as it is.
+    executor = SpinsThenFails(signal_first=False)
+    with pytest.raises(RuntimeError, match='Unable to convert'):
+        common.spin_until_stopped(executor, ok=lambda: True)
+    assert executor.spins == 2
+    # After a signal, the error the interrupt became is the interrupt (run_node exits 0).
+    executor = SpinsThenFails(signal_first=True)
+    with pytest.raises(KeyboardInterrupt):
+        common.spin_until_stopped(executor, ok=lambda: True)
+    assert executor.spins == 2 and common._Interrupts.received
+    # A context shut down ends the spinning without a spin.
+    executor = SpinsThenFails(signal_first=False)
+    common.spin_until_stopped(executor, ok=lambda: False)
+    assert executor.spins == 0
 
 
 def test_bad_parameter_values_are_rejected_and_the_old_value_stays(graph, paper_lake):

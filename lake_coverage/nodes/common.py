@@ -71,17 +71,43 @@ def package_share():
 
 
 class _Interrupts:
-    """Where Ctrl-C and SIGTERM may stop a node: anywhere but inside a deferred section."""
+    """
+    Where Ctrl-C and SIGTERM may stop a node: anywhere but inside a deferred section.
+
+    ``received`` says a signal came: the KeyboardInterrupt its handler raises can surface as
+    another error (``spin_until_stopped``).
+    """
 
     deferring = 0
     pending = False
+    received = False
 
 
 def _interrupt(_signal_number, _frame):
+    _Interrupts.received = True
     if _Interrupts.deferring:
         _Interrupts.pending = True
         return
     raise KeyboardInterrupt
+
+
+def spin_until_stopped(executor, ok=rclpy.ok):
+    """
+    Spin ``executor`` ``SIGNAL_POLL_SECONDS`` at a time while ``ok()``, until a signal stops it.
+
+    The signal's KeyboardInterrupt is raised wherever Python runs, and that can be inside
+    rclpy's own C++ taking a message: pybind11 then turns it into a RuntimeError ("Unable to
+    convert call argument '0' to Python object"), and the node exited 1 with a traceback on
+    Ctrl-C (seen in a node test under load).  After a signal any error of a spin is taken for
+    the interrupt; before one, it is raised.
+    """
+    while ok():
+        try:
+            executor.spin_once(timeout_sec=SIGNAL_POLL_SECONDS)
+        except Exception:
+            if _Interrupts.received:
+                raise KeyboardInterrupt from None
+            raise
 
 
 @contextlib.contextmanager
@@ -142,7 +168,8 @@ def run_node(node_class, args=None):
 
     Signals are handled in Python rather than by rclpy: under load rclpy's handler was seen
     not to wake a waiting executor (2 SIGTERMs in 15 lost), so the executor waits at most
-    ``SIGNAL_POLL_SECONDS`` at a time and the handlers raise KeyboardInterrupt.  A node whose
+    ``SIGNAL_POLL_SECONDS`` at a time and the handlers raise KeyboardInterrupt
+    (``spin_until_stopped``).  A node whose
     constructor raises ``StartupError``, or is given a parameter of the wrong type or out of
     its range, or ROS arguments rcl cannot parse, logs it in one line and the process exits
     with 1.
@@ -156,6 +183,7 @@ def run_node(node_class, args=None):
         # The ROS arguments do not parse (``-p frame_id:=``, say); rcl's text names the rule.
         rclpy.logging.get_logger(node_class.NODE_NAME).error(f'cannot start: {error}')
         return 1
+    _Interrupts.received = False
     signal.signal(signal.SIGINT, _interrupt)
     signal.signal(signal.SIGTERM, _interrupt)
     faulthandler.register(signal.SIGUSR1, all_threads=True)
@@ -165,8 +193,7 @@ def run_node(node_class, args=None):
         node = node_class()
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        while rclpy.ok():
-            executor.spin_once(timeout_sec=SIGNAL_POLL_SECONDS)
+        spin_until_stopped(executor)
     except StartupError as error:
         rclpy.logging.get_logger(node_class.NODE_NAME).error(str(error))
         status = 1
