@@ -236,21 +236,22 @@ class SailedPlan:
             f'{c.label} ' + (f'{c.estimated_time_s:,.1f} s' if c.refused is None
                              else f'refused: {c.refused}')
             for c in self.candidates)
-        compared = []
-        if any(c.along_lanes for c in self.candidates):
-            compared.append("the planner's own route with one along the estimate's lanes")
-        if any(c.angle_deg != self.chosen.angle_deg for c in self.candidates):
-            compared.append("the estimate's angle with lanes along x")
-        if any(c.lane_worth is None for c in self.candidates):
-            compared.append("the boat's time per lane with the planner's lane price")
         kept = next(c for c in self.candidates if c.key == self.key)
-        listed = ', '.join(compared[:-1]) + ' and ' + compared[-1] if len(compared) > 1 else \
-            compared[0]
         if self.over_compare_limit:
             listed = (f"the estimate's angle with today's way alone, lanes along x at the "
                       f"planner's lane price, as the "
                       f'{self.route.metrics.reachable_water_cells:,} reachable cells are over '
                       f'the {COMPARED_MAX_CELLS:,} that comparing every way is kept to')
+        else:
+            compared = []
+            if any(c.along_lanes for c in self.candidates):
+                compared.append("the planner's own route with one along the estimate's lanes")
+            if any(c.angle_deg != self.chosen.angle_deg for c in self.candidates):
+                compared.append("the estimate's angle with lanes along x")
+            if any(c.lane_worth is None for c in self.candidates):
+                compared.append("the boat's time per lane with the planner's lane price")
+            listed = ', '.join(compared[:-1]) + ' and ' + compared[-1] if len(compared) > 1 \
+                else compared[0]
         return (f'compared {listed} ({tried}); kept {kept.label}; comparing '
                 f'took {self.comparison_s:.2f} s')
 
