@@ -37,9 +37,10 @@ import time
 from lake_coverage.boat_model import path_turn_radius_in_m, turn_radii_m
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.geometry import (
-    cell_centre, map_point_to_grid, map_to_grid, points_to_cells, wrap_angle)
+    cell_centre, feet_on_segments, map_point_to_grid, map_to_grid, points_to_cells, wrap_angle)
+from lake_coverage.search import astar
 from lake_coverage.simulation import (
-    jump_reason, last_piece_near, retraced_behind, VisitCounts)
+    jump_reason, last_piece_near, RETRACE_CELLS, retraced_behind, VisitCounts)
 import numpy as np
 import shapely
 
@@ -66,6 +67,13 @@ STALL_S = 60.0
 JOIN_ALONG_RADII = 4.0
 #: ... this many of them at most.
 JOIN_TRIES = 16
+#: A boat that can pivot, with no straight leg to a new path's first pose, sails there round
+#: the land by a way through the cells at most this many times as long as the straight line
+#: and the join distance together (``SteeringBoat._way_round``) ...
+WAY_ROUND_LIMIT = 2.0
+#: ... searched among this many map cells at most (a search in Python, about 0.1 s for these:
+#: the boat node's callback waits for it).
+WAY_ROUND_MAX_CELLS = 40_000
 #: How many ground speeds, from cruise speed down, a curve's speed in a current is chosen from.
 CURVE_SPEED_TRIES = 24
 #: A cell centre on the edge of the area the tool sweeps in a step is under the tool: within
@@ -121,7 +129,7 @@ class SteeringBoat(VisitCounts):
         self.leg_m = None
         self.jump_m, self.jump_reason, self._jump_reason = 0.0, '', ''
         self.joined_along_m, self.joined_behind = 0.0, False
-        self._sailing_back = False
+        self._sailing_back = self._went_round = False
         self._pivot_counted = None
         #: Where (x, y, map frame) the boat turned on the spot at a pivot of its paths though
         #: its model cannot pivot (``can_pivot`` false): the path has no other manoeuvre there.
@@ -149,13 +157,14 @@ class SteeringBoat(VisitCounts):
         from the first pose, sails there from where it is (a planner starts the rest of a path
         at a cell near the boat, not at it), by a way that keeps its hull off land
         (``polyline_clearance_m``).  A boat that can pivot turns on the spot to a straight leg,
-        sails it, and turns to the first pose's heading.  One that cannot (``can_pivot``
-        false) sails the shortest Dubins curve of the radius it holds in its current.  Where
-        no such way reaches the first pose, it tries points a little further along the path
-        (``_join``), and leaves out the path before the one it joins at.  Where none is clear
-        either, it is put on the first pose, and ``jump_m`` says how far; but never on one
-        where its hull would touch land (the path is refused, and the boat keeps the one it
-        has).
+        sails it, and turns to the first pose's heading; where land is in the way, it sails
+        round it by straight legs through the water (``_way_round``).  One that cannot
+        (``can_pivot`` false) sails the shortest Dubins curve of the radius it holds in its
+        current.  Where no such way reaches the first pose, it tries points a little further
+        along the path (``_join``), and leaves out the path before the one it joins at.  Where
+        none is clear either, it is put on the first pose, and ``jump_m`` says how far; but
+        never on one where its hull would touch land (the path is refused, and the boat keeps
+        the one it has).
 
         :raises ValueError: when the path is empty, has poses that are not finite or are off
             the land map, or when the boat would be put on a first pose within half its hull of
@@ -176,7 +185,8 @@ class SteeringBoat(VisitCounts):
                              'is outside the map')
         sailed_before = len(self._points) > 0
         was = (self.x, self.y)
-        self._sailing_back, self._jump_reason = False, ''
+        self._sailing_back = self._went_round = False
+        self._jump_reason = ''
         joined = self._join(poses, join_within_m) if sailed_before else None
         if joined is None:
             clearance = self.polyline_clearance_m(poses[:1, :2])
@@ -232,30 +242,68 @@ class SteeringBoat(VisitCounts):
         """
         Return (way, the path after it, metres along, behind), or None: start on the first pose.
 
-        ``way`` (K x 3) runs from the boat onto the path and ends on it.  When the first pose is
-        within ``join_within_m``, the way goes to it where one is clear (``_way_to``), else to
-        the first of a few points further along the path that one reaches (``_join_points``).
-        Otherwise, or when none is clear, it goes to a point of the path's start that retraces
-        the way the boat came (``_join_behind``), and ``behind`` is true.  The boat leaves out
-        the path before the point it joins at.
+        ``way`` (K x 3) runs from the boat onto the path and ends on it.  The boat leaves out
+        the path before the point it joins at, so it tries first the points that leave out
+        nothing, or only the path's start that retraces the way it came (which it sailed):
+
+        1. when the first pose is within ``join_within_m``: a way to it (``_way_to``), then to
+           the points a little further along the path (``_join_points``) on that retracing
+           start (``behind`` is true: they are on the way it came);
+        2. the points of that start near the boat (``_join_behind``; ``behind`` is true);
+        3. when the first pose is within ``join_within_m``: a way round the land to it
+           (``_way_round``), then the points further along that leave out path not sailed;
+        4. otherwise, when the first pose is near the way it came: back along that way
+           (``_way_back``), else round the land (``_way_round``) to the first pose.
         """
-        near = math.hypot(poses[0, 0] - self.x, poses[0, 1] - self.y) <= join_within_m
-        ahead = self._join_points(poses, join_within_m) if near else ()
-        for behind, candidates in ((False, ahead),
-                                   (True, self._join_behind(poses, join_within_m))):
+        gap = math.hypot(poses[0, 0] - self.x, poses[0, 1] - self.y)
+        near = gap <= join_within_m
+        came = self._way_came()[1] if len(self._lengths) else np.array([(self.x, self.y)])
+        sailed = len(self._lengths) > 0 and len(poses) > 1
+        retraced = retraced_behind(poses[:, :2], came, join_within_m, self.grid.resolution) \
+            if sailed else None
+        # How far the path's start retraces the way the boat came, metres along it (-1: it
+        # does not start on it): from the way's piece it starts on, not the last one near.
+        on_way = retraced_behind(poses[:, :2], came, RETRACE_CELLS * self.grid.resolution,
+                                 self.grid.resolution) if sailed else None
+        retraced_m = float(on_way[4][-1]) if on_way is not None and len(on_way[4]) else -1.0
+        ahead = list(self._join_points(poses, join_within_m)) if near else []
+        limit_m = WAY_ROUND_LIMIT * (gap + join_within_m)
+
+        def way_round_first():
+            way = self._way_round(poses[0], limit_m)
+            return () if way is None else ((way, 1, 0.0, False),)
+
+        def straight(candidates, behind=False):
             for pose, after, along in candidates:
                 way = self._way_to(pose)
                 if way is not None:
-                    return way, poses[after:], along, behind
+                    yield way, after, along, behind
+
+        tries = (
+            lambda: straight(ahead[:1]),
+            # Points on the way it came: behind the boat, which sailed the path before them.
+            lambda: straight((point for point in ahead[1:] if point[2] <= retraced_m + 1e-9),
+                             behind=True),
+            lambda: straight(self._join_behind(poses, join_within_m, retraced), behind=True),
+            lambda: way_round_first() if near else (),
+            lambda: straight(point for point in ahead[1:] if point[2] > retraced_m + 1e-9))
+        for attempt in tries:
+            for way, after, along, behind in attempt():
+                return way, poses[after:], along, behind
         way = None if near else self._way_back(poses, join_within_m)
         if way is not None:
             self._sailing_back = True
             return way, poses[1:], 0.0, True
+        if not near and len(came) > 1 and feet_on_segments(
+                poses[0, :2], came[:-1], came[1:])[1].min() <= join_within_m:
+            way = self._way_round(poses[0], limit_m)
+            if way is not None:
+                return way, poses[1:], 0.0, True
         kind = 'a Dubins curve, can_pivot false' if not self.model.can_pivot else \
-            'a straight leg' if near else 'a straight leg, or its last path backwards'
-        self._jump_reason = jump_reason(
-            poses[0, :2], (self.x, self.y), self._way_came()[1] if len(self._lengths) else
-            np.array([(self.x, self.y)]), join_within_m, kind, kept='its hull')
+            'a straight leg, or a way round the land' if near else \
+            'a straight leg, its last path backwards, or a way round the land'
+        self._jump_reason = jump_reason(poses[0, :2], (self.x, self.y), came, join_within_m,
+                                        kind, kept='its hull')
         return None
 
     def _way_back(self, poses, join_within_m):
@@ -289,11 +337,7 @@ class SteeringBoat(VisitCounts):
         way = np.vstack([[(self.x, self.y, self.yaw), (self.x, self.y, about)], backwards,
                          [(*foot, backwards[-1, 2]), (*foot, heading),
                           (*poses[0, :2], heading), poses[0]]])
-        # Drop poses that repeat the one before: a pivot of no angle would stop the boat.
-        steps = np.diff(way, axis=0)
-        repeats = (np.abs(steps[:, :2]) <= 1e-9).all(axis=1) & \
-            (np.abs(np.angle(np.exp(1j * steps[:, 2]))) <= 1e-9)
-        way = way[np.concatenate([[True], ~repeats])]
+        way = _without_repeats(way)
         if self.polyline_clearance_m(way[:, :2]) < self.half_hull_m - 1e-9:
             return None
         return way
@@ -308,7 +352,7 @@ class SteeringBoat(VisitCounts):
         index = min(self._piece, len(self._lengths) - 1)
         return index, np.vstack([self._points[:index + 1], self._foot(), (self.x, self.y)])
 
-    def _join_behind(self, poses, join_within_m):
+    def _join_behind(self, poses, join_within_m, retraced):
         """
         Yield (pose, index of the next pose, metres along) of points behind the boat to join at.
 
@@ -324,12 +368,9 @@ class SteeringBoat(VisitCounts):
         the boat.  The boat that joins one leaves out the path before it, which it sailed.
         Last, when the first pose is further than ``join_within_m`` from the boat, the first
         pose itself: the boat sails back there (a rest planned anew from where it was leaves
-        its way at once).
+        its way at once).  ``retraced`` is ``simulation.retraced_behind`` of the path and that
+        way, or None: the path does not start near it.
         """
-        if len(self._lengths) == 0 or len(poses) < 2:
-            return
-        retraced = retraced_behind(poses[:, :2], self._way_came()[1], join_within_m,
-                                   self.grid.resolution)
         if retraced is None:
             return
         _, _, samples, pieces, along = retraced
@@ -392,6 +433,110 @@ class SteeringBoat(VisitCounts):
         if self.polyline_clearance_m(leg[:, :2]) < self.half_hull_m - 1e-9:
             return None
         return leg
+
+    def _way_round(self, pose, limit_m):
+        """
+        Return the poses (K x 3) from the boat round land to ``pose``, ending on it, or None.
+
+        For a boat that can pivot: a shortest way through the land map's cells whose centres
+        keep half the hull from land (4 neighbours: a step between two such centres keeps it
+        too), from a cell whose centre a straight leg from the boat reaches to one whose
+        centre a leg reaches ``pose`` from, pulled tight into the fewest straight legs that
+        keep the hull off land.  The boat pivots between legs, as on ``_way_to``'s leg.  The
+        cells searched are those a way at most ``limit_m`` long could pass through.  None when
+        it cannot pivot, when those cells are more than ``WAY_ROUND_MAX_CELLS``, or when the
+        way found among them is longer than ``limit_m`` (or there is none).
+        """
+        if not self.model.can_pivot:
+            return None
+        land, here = self.land_map, np.array([self.x, self.y])
+        resolution, (height, width) = land.resolution, land.occupancy.shape
+        ends = map_to_grid(np.array([here, pose[:2]]), land.origin) / resolution
+        cells = np.clip(np.floor(ends).astype(int), 0, (width - 1, height - 1))
+        # A way at most limit_m long stays in the ellipse with the two ends as foci, whose
+        # half minor axis is the most it reaches out of their box.
+        gap = math.dist(here, pose[:2])
+        reach_m = math.sqrt(max(limit_m ** 2 - gap ** 2, 0.0)) / 2.0
+        margin = int(math.ceil(reach_m / resolution)) + 1
+        low = np.maximum(cells.min(axis=0) - margin, 0)
+        high = np.minimum(cells.max(axis=0) + margin + 1, (width, height))
+        if np.prod(high - low) > WAY_ROUND_MAX_CELLS:
+            return None
+        navigable = self._navigable_centres(low, high)
+        origin = np.asarray(land.origin[:2], dtype=np.float64)
+
+        def centre(cell):
+            return origin + (np.asarray(cell, dtype=np.float64) + low + 0.5) * resolution
+
+        def clear(*points):
+            return self.polyline_clearance_m(np.array(points)) >= self.half_hull_m - 1e-9
+
+        ends_cells = []
+        for point, (column, row) in zip((here, pose[:2]), cells - low):
+            # The end's own cell first, then its neighbours, nearest the point first.
+            around = sorted(((column + dx, row + dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1)
+                             if 0 <= column + dx < navigable.shape[1]
+                             and 0 <= row + dy < navigable.shape[0]
+                             and navigable[row + dy, column + dx]),
+                            key=lambda cell: math.dist(centre(cell), point))
+            reached = next((cell for cell in around if clear(point, centre(cell))), None)
+            if reached is None:
+                return None
+            ends_cells.append(reached)
+        cells_path = astar(navigable, ends_cells[0], ends_cells[1])
+        if cells_path is None:
+            return None
+        points = [here] + [centre(cell) for cell in cells_path] + [pose[:2]]
+        # Pulled tight: from each corner, on to the furthest point a clear leg reaches.
+        corners, at = [here], 0
+        while at < len(points) - 1:
+            to = at + 1
+            while to + 1 < len(points) and clear(points[at], points[to + 1]):
+                to += 1
+            corners.append(points[to])
+            at = to
+        corners = np.array(corners)
+        legs = np.diff(corners, axis=0)
+        if np.hypot(*legs.T).sum() > limit_m:
+            return None
+        headings = np.arctan2(legs[:, 1], legs[:, 0])
+        way = [(self.x, self.y, self.yaw)]
+        for (start, end), heading in zip(zip(corners[:-1], corners[1:]), headings):
+            way += [(*start, heading), (*end, heading)]
+        way = _without_repeats(np.vstack([way, pose]))
+        if not clear(*way[:, :2]):
+            return None
+        self._went_round = True
+        return way
+
+    def _navigable_centres(self, low, high):
+        """
+        Return which centres keep half the hull from land: bool [y, x], cells low to high.
+
+        ``low`` and ``high`` are (x, y) cells of the land map, ``high`` excluded.  A centre is
+        kept if it is half the hull from every land square and from the map's edge.
+
+        Exact: a centre's distance to a square ``(dx, dy)`` cells away is
+        ``hypot(max(|dx| - 1/2, 0), max(|dy| - 1/2, 0))`` cells, and off the map is land.
+        """
+        land, resolution = self.land_map, self.land_map.resolution
+        reach = int(math.ceil(self.half_hull_m / resolution)) + 1
+        height, width = land.occupancy.shape
+        padded = np.zeros((high[1] - low[1] + 2 * reach, high[0] - low[0] + 2 * reach), bool)
+        rows = slice(max(low[1] - reach, 0), min(high[1] + reach, height))
+        columns = slice(max(low[0] - reach, 0), min(high[0] + reach, width))
+        padded[rows.start - low[1] + reach:rows.stop - low[1] + reach,
+               columns.start - low[0] + reach:columns.stop - low[0] + reach] = \
+            land.water[rows, columns]
+        inner_height, inner_width = high[1] - low[1], high[0] - low[0]
+        navigable = padded[reach:reach + inner_height, reach:reach + inner_width].copy()
+        for dy in range(-reach, reach + 1):
+            for dx in range(-reach, reach + 1):
+                gap = resolution * math.hypot(max(abs(dx) - 0.5, 0.0), max(abs(dy) - 0.5, 0.0))
+                if (dx or dy) and gap < self.half_hull_m - 1e-9:
+                    navigable &= padded[reach + dy:reach + dy + inner_height,
+                                        reach + dx:reach + dx + inner_width]
+        return navigable
 
     def _curve_to(self, pose):
         """
@@ -458,6 +603,11 @@ class SteeringBoat(VisitCounts):
     def leg_retraced(self):
         """Tell whether the boat joined its path by sailing its last one backwards."""
         return self._sailing_back
+
+    @property
+    def leg_round_land(self):
+        """Tell whether the boat joined its path by legs round land (``_way_round``)."""
+        return self._went_round
 
     def turns_too_tight(self, poses):
         """
@@ -1124,6 +1274,18 @@ class SteeringBoat(VisitCounts):
             entered = np.array(sorted(entered), dtype=np.int64).reshape(-1, 2)
             self._enter_all(entered[:, 0], entered[:, 1])
         self._under_tool = under
+
+
+def _without_repeats(way):
+    """
+    Return the poses (K x 3) of ``way`` without those that repeat the one before.
+
+    A pivot of no angle would stop the boat for nothing.
+    """
+    steps = np.diff(way, axis=0)
+    repeats = (np.abs(steps[:, :2]) <= 1e-9).all(axis=1) & \
+        (np.abs(np.angle(np.exp(1j * steps[:, 2]))) <= 1e-9)
+    return way[np.concatenate([[True], ~repeats])]
 
 
 def _in_triangle(point, a, b, c):

@@ -112,7 +112,9 @@ def test_a_new_path_near_the_boat_is_joined_by_a_leg_from_where_it_is():
 
 def test_a_new_path_behind_land_or_too_far_starts_on_its_first_pose():
     lake = open_lake(20, 8)
-    lake.occupancy[3, 5:15] = 100  # a wall between the lanes
+    # A wall between the lanes: the way round either end, 14 m or more, is longer than twice
+    # the gap and the join distance (12 m at most), so the boat does not sail round it.
+    lake.occupancy[3, 5:15] = 100
     for gap, join_within_m in ((3.0, 3.0), (4.0, 3.0)):
         boat = boat_on(lake)
         boat.start_path([[2.5, 1.5, 0.0], [10.5, 1.5, 0.0]])
@@ -123,7 +125,8 @@ def test_a_new_path_behind_land_or_too_far_starts_on_its_first_pose():
         # It was put there, and says how far and why.
         assert boat.jump_m == pytest.approx(gap, abs=1e-3)
         assert boat.jump_reason == (
-            'no way there keeps its hull off land (a straight leg)' if gap <= join_within_m else
+            'no way there keeps its hull off land (a straight leg, or a way round the land)'
+            if gap <= join_within_m else
             'it starts 4.00 m from the boat and 4.00 m from the way it came, further than a '
             'rest does (3.00 m)')
     # Never where its hull would be on land: a path that starts on the wall is refused, and
@@ -133,6 +136,49 @@ def test_a_new_path_behind_land_or_too_far_starts_on_its_first_pose():
             'its hull on land (0.00 m from it, under half the hull, 0.5 m)')):
         boat.start_path([[10.5, 3.5, math.pi], [2.5, 3.5, math.pi]], 3.0)
     assert boat.track[0] == (10.5, 5.5, math.pi) and boat.jump_m == pytest.approx(4.0, abs=1e-3)
+
+
+def test_a_boat_that_can_pivot_sails_round_land_to_a_rest_no_straight_leg_reaches():
+    lake = open_lake(20, 8)
+    lake.occupancy[3, 3:12] = 100  # a wall, x 3..12 m, y 3..4 m
+    boat = boat_on(lake)
+    boat.start_path([[2.5, 1.5, 0.0], [10.5, 1.5, 0.0]])
+    assert boat.advance(1000.0)
+    rest = [[10.5, 4.5, math.pi], [2.5, 4.5, math.pi]]
+    boat.start_path(rest, 3.0)
+    # The cells' way round the wall's end, pulled tight: to (12.5, 2.5), up its end half the
+    # hull off it, and back to the rest, pivoting between the legs.  Nothing is left out.
+    assert boat.leg_round_land and not boat.leg_retraced and boat.jump_m == 0.0
+    assert boat.leg_m == pytest.approx(math.sqrt(5.0) + 2.0 + 2.0)
+    assert boat.joined_along_m == 0.0 and not boat.joined_behind
+    assert boat._points.tolist() == [[10.5, 1.5], [10.5, 1.5], [12.5, 2.5], [12.5, 2.5],
+                                     [12.5, 4.5], [12.5, 4.5], [10.5, 4.5], [2.5, 4.5]]
+    assert boat.advance(1000.0) and boat.stopped is None
+    assert (boat.x, boat.y) == pytest.approx((2.5, 4.5), abs=1e-3)
+    track = np.array(boat.track)
+    assert np.hypot(*np.diff(track[:, :2], axis=0).T).max() < 0.2  # it never jumps
+    assert boat.polyline_clearance_m(track[:, :2]) >= 0.5 - 1e-9
+    # A rest on the way it came, 8.06 m back and too far to be near, with a rock between:
+    # the way it came, backwards, is its current piece, which no way back takes, so it sails
+    # round the rock.
+    lake = open_lake(20, 8)
+    lake.occupancy[2, 12] = 100  # the square x 12..13 m, y 2..3 m
+    boat = boat_on(lake)
+    boat.start_path([[2.5, 1.5, 0.0], [18.5, 1.5, 0.0]])
+    assert boat.advance(1000.0)
+    boat.start_path([[8.5, 2.5, math.pi], [2.5, 2.5, math.pi]], 3.0)
+    assert boat.leg_round_land and boat.joined_behind and boat.jump_m == 0.0
+    assert boat.leg_m == pytest.approx(7.0 + math.sqrt(10.0))
+    assert boat._points[:6].tolist() == [[18.5, 1.5], [18.5, 1.5], [11.5, 1.5], [11.5, 1.5],
+                                         [8.5, 2.5], [8.5, 2.5]]
+    assert boat.advance(1000.0) and boat.stopped is None
+    assert boat.polyline_clearance_m(np.array(boat.track)[:, :2]) >= 0.5 - 1e-9
+    # A boat that cannot pivot has no way round: it is put on the first pose.
+    boat = boat_on(lake, model=BoatModel(1.5, 0.0, 30.0, can_pivot=False))
+    boat.start_path([[2.5, 1.5, 0.0], [18.5, 1.5, 0.0]])
+    assert boat.advance(1000.0)
+    boat.start_path([[8.5, 2.5, math.pi], [2.5, 2.5, math.pi]], 3.0)
+    assert not boat.leg_round_land and boat.jump_m == pytest.approx(math.hypot(10.0, 1.0))
 
 
 def test_a_first_path_off_the_map_or_starting_on_land_is_refused_and_nothing_is_sailed():
@@ -288,6 +334,12 @@ def test_the_boat_node_says_how_either_boat_joined_its_path():
                                       'came')
     steered.start_path([[9.5, 0.5, 0.0], [10.5, 0.5, 0.0]], 1.9)  # put there
     assert how_it_joined(steered) == '' and steered.jump_m > 0
+    # From (9.5, 0.5) the rock at (5, 2) stands between it and (4.5, 3.5): it sails to
+    # (6.5, 3.5), past the rock's corner, and on.
+    steered.start_path([[4.5, 3.5, math.pi], [0.5, 3.5, math.pi]], 6.0)
+    assert steered.leg_round_land and steered.leg_m == pytest.approx(3.0 * math.sqrt(2) + 2.0)
+    assert how_it_joined(steered) == (', joined by straight legs round the land of 6.2 m from '
+                                      'where the boat is')
 
 
 def test_a_polylines_clearance_is_the_exact_distance_to_the_land_squares_and_the_edge():

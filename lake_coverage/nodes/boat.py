@@ -850,11 +850,13 @@ def how_it_joined(boat):
 
     ``boat`` is a simulation.BoatSimulation or a steering.SteeringBoat just after its
     ``start_path``: its ``leg_m`` (the way it joined by, metres, or None), ``leg_curved``,
-    ``leg_retraced``, ``joined_along_m`` and ``joined_behind``.
+    ``leg_retraced``, ``leg_round_land``, ``joined_along_m`` and ``joined_behind``.
     """
     leg_m, along_m, behind = boat.leg_m, boat.joined_along_m, boat.joined_behind
     way = 'a Dubins curve' if getattr(boat, 'leg_curved', False) else \
-        'its last path backwards' if boat.leg_retraced else 'a straight leg'
+        'its last path backwards' if boat.leg_retraced else \
+        'straight legs round the land' if getattr(boat, 'leg_round_land', False) else \
+        'a straight leg'
     joined = f', joined by {way} of {leg_m:.1f} m from where the boat is' if leg_m else ''
     if along_m > 0:
         why = 'it starts on the way the boat came, which it leaves out' if behind else \
