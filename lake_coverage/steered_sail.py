@@ -13,7 +13,9 @@ it stopped.
 
 The loop differs from the nodes in its clock: planning takes no boat time (the boat waits for
 each plan, where the node's boat sails on), and looks come at a fixed boat-time interval, where
-the node's come at a wall-clock rate.  So a run is the same every time.
+the node's come at a wall-clock rate.  So a run is the same every time.  ``replan_lag_s`` lets
+the boat sail on for a fixed boat time while each rest is planned, as the node's does (at 60
+times real time a tenth of a second of planning is 6 s of sailing).
 
 When the path is done the sail ends, as the boat node's does: the tool's footprint decides what
 is swept, and a cell whose centre it passed beside is not sailed for again.
@@ -139,7 +141,7 @@ class SteeredSailResult:
 def steer_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_boustrophedon',
                           start=None, connectivity=None, boat=None, model=None,
                           lane_angle_deg=None, sensor_fov_deg=360.0, current=(0.0, 0.0),
-                          shore_pass=False, observer=None):
+                          shore_pass=False, observer=None, replan_lag_s=0.0):
     """
     Sail ``lake_map``, whose real lake is ``truth``, with the kinematic boat; see the module.
 
@@ -156,10 +158,21 @@ def steer_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bo
         on the first path's first pose and after every ``LOOK_EVERY_S`` of boat time, and
         ``observer.end(boat, sensing)`` once the sail has ended.  ``boat`` is the
         SteeringBoat, ``sensing`` the LakeSensing.  The sail is the same with or without it.
+    :param replan_lag_s: boat seconds the boat sails on between asking for a rest and taking
+        it (0: it waits for each plan).
     :raises PlanningInputError: for a truth on another grid, a start on the truth's land or
-        within its clearance, a bad sensor or current, and whatever planning refuses.
+        within its clearance, a bad sensor or current, a lag that is not a finite number of
+        seconds of at least 0, and whatever planning refuses.
     """
     current = checked_current(current)
+    given_lag = replan_lag_s
+    try:
+        replan_lag_s = float(replan_lag_s)
+    except (TypeError, ValueError):
+        replan_lag_s = math.nan
+    if not (math.isfinite(replan_lag_s) and replan_lag_s >= 0.0):
+        raise PlanningInputError(f'replan_lag_s must be a finite number of seconds of at least '
+                                 f'0, got {given_lag!r}')
     model = BoatModel() if model is None else model
     sensing = LakeSensing(lake_map, truth, sensor_range_m, sensor_fov_deg)
     first = plan_and_sail(lake_map, lane_angle_deg, planner_name,
@@ -228,6 +241,11 @@ def steer_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bo
             # As the planner node: the boat keeps the path it has.
             remainder, rest = None, None
             reason = f'cannot replan the rest: {error}'
+        if rest is not None and replan_lag_s > 0.0:
+            # As the node's boat, it sailed on while the rest was planned.
+            steering.advance(replan_lag_s)
+            if observer is not None:
+                observer.sailed(steering)
         if rest is not None:
             try:
                 track = list(steering.track)

@@ -3,6 +3,7 @@
 import json
 import math
 from pathlib import Path
+import re
 import subprocess
 import sys
 
@@ -14,6 +15,7 @@ from lake_coverage.errors import PlanningInputError
 from lake_coverage.geometry import map_to_grid
 from lake_coverage.maps import FREE, LakeMap, OCCUPIED, save_map
 from lake_coverage.obstacles import add_obstacles
+from lake_coverage.preparation import default_start
 from lake_coverage.sailing import LandClearance
 from lake_coverage.steered_sail import steer_with_replanning
 from lake_coverage.synthetic import generate_lake
@@ -88,6 +90,28 @@ def test_a_steered_sail_refuses_a_start_on_the_truths_land_and_a_bad_current():
                               lane_angle_deg=0.0)
     with pytest.raises(PlanningInputError, match='the current must be two finite numbers'):
         steer_with_replanning(lake, truth, 4.0, current=(math.nan, 0.0), lane_angle_deg=0.0)
+    for lag in (-1.0, math.inf, 'soon'):
+        expected = re.escape(f'replan_lag_s must be a finite number of seconds of at least 0, '
+                             f'got {lag!r}')
+        with pytest.raises(PlanningInputError, match=expected):
+            steer_with_replanning(lake, truth, 4.0, lane_angle_deg=0.0, replan_lag_s=lag)
+
+
+def test_a_boat_that_sails_on_while_each_rest_is_planned_sails_to_every_rest():
+    # As the boat node's at a high time_scale: each rest starts where the boat was 15 s
+    # before.  It joins each on the way it came, or sails round land to its first pose;
+    # before the way round it was put on 5 first poses here, 40.55 m in all, and its track
+    # jumped (tools/join_lag.py --lag 15 --lakes 3 4).
+    lake = generate_lake(60, 44, 3)
+    truth, _ = add_obstacles(lake, 8, 3.0, 4, default_start(lake.water))
+    result = steer_with_replanning(lake, truth, 10 * lake.resolution, replan_lag_s=15.0)
+    assert result.ended == 'the path is done' and len(result.replans) >= 10
+    assert result.jumps_m == [] and result.coverage == 1.0
+    # One track, a step (a tenth of the tool) at a time, never nearer land than half the hull.
+    assert np.hypot(*np.diff(result.track[:, :2], axis=0).T).max() <= 0.1 + 1e-9
+    assert result.lowest_clearance_m >= result.half_hull_m - 1e-9
+    # The lag is sailed: it takes longer than the sail that waits for each plan.
+    assert result.time_s > steer_with_replanning(lake, truth, 10 * lake.resolution).time_s
 
 
 @settings(max_examples=example_count(6), deadline=None,
