@@ -314,6 +314,15 @@ def steered_sail(arguments, lake_map, truth, boat, model, sensor_range, current)
                   + (f"; {report['recovery_turns']} recovery turns on the spot"
                      if report['recovery_turns'] else '')),
     ]
+    joins = report['joins']
+    taken = [f'{joins[kind]} {words}' for kind, words in (
+        ('first_pose', 'at their first pose'), ('on_the_way_it_came', 'on the way it came'),
+        ('round_land', 'round land')) if joins[kind]]
+    if joins['further_along']:
+        taken.append(f"{joins['further_along']} further along ({joins['further_along_m']:.1f} m "
+                     'of path left out, not sailed)')
+    if taken:
+        rows.insert(-1, ('joins', ', '.join(taken)))
     if report['pivots_it_cannot_make']:
         unable = report['pivots_it_cannot_make']
         rows.append(('warning', f'the boat turned on the spot at {unable} pivots of its paths, '

@@ -45,6 +45,34 @@ LOOK_EVERY_S = 0.5
 TIME_LIMIT_ESTIMATES = 10.0
 
 
+#: How a boat took a rest (``SteeringBoat.start_path``), as ``join_kind`` names it.
+JOIN_KINDS = ('first_pose', 'on_the_way_it_came', 'round_land', 'further_along', 'put_on')
+
+
+def join_kind(boat):
+    """
+    Return how a SteeringBoat just given a rest took it: one of ``JOIN_KINDS``.
+
+    ``first_pose``: by a way to it; ``on_the_way_it_came``: at a point of the rest on the way
+    the boat came, which leaves out only path it sailed, or back along that way to the first
+    pose; ``round_land``: by straight legs round land to the first pose; ``further_along``:
+    at a point further along, which leaves out path it did not sail; ``put_on``: it was put on
+    the first pose (``jump_m``).
+    """
+    if boat.jump_m > 0.0:
+        return 'put_on'
+    if boat.leg_round_land:
+        return 'round_land'
+    if boat.joined_behind:
+        return 'on_the_way_it_came'
+    return 'further_along' if boat.joined_along_m > 0.0 else 'first_pose'
+
+
+def no_joins():
+    """Return the ``SteeredSailResult.joins`` of a sail with no rests."""
+    return {**dict.fromkeys(JOIN_KINDS, 0), 'further_along_m': 0.0}
+
+
 @dataclass
 class SteeredSailResult:
     """
@@ -76,6 +104,8 @@ class SteeredSailResult:
         tool's footprint; ``sensing`` what the boat saw, ``truth_map`` the real lake (for
         ``render.draw_sail``, as of a ``replanning.SailResult``).
     :ivar planning: the first plan's lane angle and route, as ``sail`` reports them.
+    :ivar joins: how the boat took the rests (``join_kind``), ``JOIN_KINDS`` to their counts,
+        and ``further_along_m``: the path it left out, not sailed, in all.
     """
 
     track: np.ndarray
@@ -103,6 +133,7 @@ class SteeredSailResult:
     pivots_it_cannot_make: int = 0
     recovery_turns: int = 0
     planning: dict = field(default_factory=dict)
+    joins: dict = field(default_factory=no_joins)
 
     @property
     def swept_coverage(self):
@@ -135,6 +166,8 @@ class SteeredSailResult:
             'water_cells_found': self.water_cells_found,
             'pivots_it_cannot_make': self.pivots_it_cannot_make,
             'recovery_turns': self.recovery_turns,
+            'joins': {kind: round(value, 3) if kind == 'further_along_m' else value
+                      for kind, value in self.joins.items()},
         }
 
 
@@ -204,6 +237,7 @@ def steer_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bo
     join_within_m = (START_SEARCH_CELLS + 1) * math.sqrt(2.0) * grid.lake_map.resolution
     route_cells, path_points = route.cells, smoothed.poses[:, :2]
     replans, stops, sailed, jumps = [], [], [], []
+    joins = no_joins()
     ended, last_stop = None, None
     sensing.sense(*steering.pose())
     while ended is None:
@@ -263,6 +297,10 @@ def steer_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bo
             if steering.jump_m > 0:
                 # Not joined (too far, or no clear way): the boat was put on the first pose.
                 jumps.append(steering.jump_m)
+            kind = join_kind(steering)
+            joins[kind] += 1
+            if kind == 'further_along':
+                joins['further_along_m'] += steering.joined_along_m
             route_cells, path_points = remainder.cells, rest.poses[:, :2]
             replans.append(Replan(steering.time_s, time.perf_counter() - asked_at,
                                   remainder.reason, len(remainder.cells)))
@@ -277,11 +315,11 @@ def steer_with_replanning(lake_map, truth, sensor_range_m, planner_name='cell_bo
     if observer is not None:
         observer.end(steering, sensing)
     return _measured(steering, track, truth, truth_grid, start_cell, sensing, replans, stops,
-                     jumps, ended, estimate, first)
+                     jumps, ended, estimate, first, joins)
 
 
 def _measured(steering, track, truth, truth_grid, start_cell, sensing, replans, stops, jumps,
-              ended, estimate, first):
+              ended, estimate, first, joins):
     """Return the SteeredSailResult of a finished sail, measured on the boat's ``track``."""
     swept, sweepable, lowest = track_figures(track, truth_grid, start_cell, truth)
     reachable = reachable_from(truth_grid.navigable, start_cell)
@@ -303,4 +341,5 @@ def _measured(steering, track, truth, truth_grid, start_cell, sensing, replans, 
         visit_counts=counts.copy(), grid=first.route.grid, sensing=sensing, truth_map=truth,
         pivots_it_cannot_make=len(steering.pivots_it_cannot_make),
         recovery_turns=steering.recovery_turns,
-        planning={'lane_angle_deg': first.angle_deg, 'first_route_cells': len(first.route.cells)})
+        planning={'lane_angle_deg': first.angle_deg, 'first_route_cells': len(first.route.cells)},
+        joins=joins)

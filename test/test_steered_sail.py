@@ -17,7 +17,7 @@ from lake_coverage.maps import FREE, LakeMap, OCCUPIED, save_map
 from lake_coverage.obstacles import add_obstacles
 from lake_coverage.preparation import default_start
 from lake_coverage.sailing import LandClearance
-from lake_coverage.steered_sail import steer_with_replanning
+from lake_coverage.steered_sail import JOIN_KINDS, steer_with_replanning
 from lake_coverage.synthetic import generate_lake
 from mcap_ros2.reader import read_ros2_messages
 import numpy as np
@@ -107,11 +107,16 @@ def test_a_boat_that_sails_on_while_each_rest_is_planned_sails_to_every_rest():
     result = steer_with_replanning(lake, truth, 10 * lake.resolution, replan_lag_s=15.0)
     assert result.ended == 'the path is done' and len(result.replans) >= 10
     assert result.jumps_m == [] and result.coverage == 1.0
+    # The lag is sailed: rests begin behind the boat (with no lag it joins every one at its
+    # first pose), and it reaches some round land; it leaves out no path it did not sail.
+    joins = result.joins
+    assert joins['on_the_way_it_came'] >= 1 and joins['round_land'] >= 1
+    assert (joins['further_along'], joins['further_along_m'], joins['put_on']) == (0, 0.0, 0)
+    assert sum(joins[kind] for kind in JOIN_KINDS) == len(result.replans)
+    assert result.report()['joins'] == joins
     # One track, a step (a tenth of the tool) at a time, never nearer land than half the hull.
     assert np.hypot(*np.diff(result.track[:, :2], axis=0).T).max() <= 0.1 + 1e-9
     assert result.lowest_clearance_m >= result.half_hull_m - 1e-9
-    # The lag is sailed: it takes longer than the sail that waits for each plan.
-    assert result.time_s > steer_with_replanning(lake, truth, 10 * lake.resolution).time_s
 
 
 @settings(max_examples=example_count(6), deadline=None,
@@ -227,6 +232,12 @@ def test_sail_steer_on_the_command_line(tmp_path):
     assert document['steer'] is True and document['metrics']['ended'] == 'the path is done'
     points = np.array(document['track']['points'])
     assert points.shape[1] == 3 and len(document['replans']) == document['metrics']['replans']
+    # A boat that waits for each plan takes each rest at its first pose, and says so.
+    replans = document['metrics']['replans']
+    assert document['metrics']['joins'] == {
+        'first_pose': replans, 'on_the_way_it_came': 0, 'round_land': 0, 'further_along': 0,
+        'put_on': 0, 'further_along_m': 0.0}
+    assert f'\njoins          {replans} at their first pose\n' in sailed.stdout
     # The visit counts on the 2 m coverage grid: every cell covered, repeats as reported.
     counts = np.array(document['visit_counts']['data'])
     assert document['visit_counts']['cell_m'] == 2.0

@@ -6,9 +6,9 @@ was, metres behind it at a high ``time_scale``.  ``sail --steer`` waits for each
 ``steered_sail.steer_with_replanning`` lets it sail on for ``--lag`` boat seconds first
 (``replan_lag_s``), the lakes of the obstacle node test's kind: 60 x 44 cells, 8 obstacles of
 3 m (``obstacles.add_obstacles``, seed 4), a sensor of 10 cells.  It prints how the boat joined
-each lake's rests (``SteeringBoat.start_path``): how many on the way it came (leaving out path it
-sailed), how many further along (leaving out path it did not sail), how many round land, how
-many it was put on (and how far), and what it swept and how long it took.
+each lake's rests (``SteeredSailResult.joins``: at the first pose, on the way it came, which
+leaves out only path it sailed, round land, further along, which leaves out path it did not
+sail, or put on the first pose, and how far), and what it swept and how long it took.
 
     .venv/bin/python tools/join_lag.py [--lag 6] [--lakes 0 8]
 """
@@ -18,35 +18,8 @@ import math
 
 from lake_coverage.obstacles import add_obstacles
 from lake_coverage.preparation import default_start
-from lake_coverage.steered_sail import steer_with_replanning
+from lake_coverage.steered_sail import JOIN_KINDS, no_joins, steer_with_replanning
 from lake_coverage.synthetic import generate_lake
-
-
-class Joins:
-    """How the boat took each rest: the observer ``steer_with_replanning`` calls."""
-
-    def __init__(self):
-        self.ahead_m, self.jumps_m = [], []
-        self.rests = self.behind = self.round_land = 0
-
-    def begin(self, boat, poses, estimate_s):
-        """Take the first path: nothing joined."""
-
-    def sailed(self, boat):
-        """Sample the boat: not kept."""
-
-    def end(self, boat, sensing):
-        """End the sail: nothing more to count."""
-
-    def path(self, boat, poses, sensing):
-        """Count how the boat joined a rest it just took."""
-        self.rests += 1
-        if boat.joined_along_m > 0.0 and not boat.joined_behind:
-            self.ahead_m.append(boat.joined_along_m)
-        self.behind += boat.joined_behind
-        self.round_land += boat.leg_round_land
-        if boat.jump_m > 0.0:
-            self.jumps_m.append(boat.jump_m)
 
 
 def main():
@@ -60,36 +33,36 @@ def main():
     if not (math.isfinite(arguments.lag) and arguments.lag >= 0.0):
         parser.error(f'--lag must be a finite number of seconds of at least 0, got '
                      f'{arguments.lag}')
-    totals = Joins()
-    covered = sweeps = seconds = 0.0
+    totals = no_joins()
+    covered = sweeps = seconds = put_m = 0.0
     lakes = range(*arguments.lakes)
     for seed in lakes:
         lake = generate_lake(60, 44, seed)
         truth, _ = add_obstacles(lake, 8, 3.0, 4, default_start(lake.water))
-        joins = Joins()
-        result = steer_with_replanning(lake, truth, 10 * lake.resolution, observer=joins,
+        result = steer_with_replanning(lake, truth, 10 * lake.resolution,
                                        replan_lag_s=arguments.lag)
-        seconds += result.time_s
         print(f'lake {seed}: {result.coverage:.2%} of the cells, {result.swept_coverage:.2%} '
-              f'swept, {result.time_s:,.1f} s; {joins.rests} rests: '
-              f'{joins.behind} on the way it came, {len(joins.ahead_m)} further along '
-              f'({", ".join(f"{m:.2f}" for m in joins.ahead_m) or "-"} m), '
-              f'{joins.round_land} round land, put on {len(joins.jumps_m)} '
-              f'({sum(joins.jumps_m):.2f} m); {result.ended}', flush=True)
-        totals.rests += joins.rests
-        totals.behind += joins.behind
-        totals.ahead_m += joins.ahead_m
-        totals.round_land += joins.round_land
-        totals.jumps_m += joins.jumps_m
+              f'swept, {result.time_s:,.1f} s; {_joins(result.joins, sum(result.jumps_m))}; '
+              f'{result.ended}', flush=True)
+        for kind, value in result.joins.items():
+            totals[kind] += value
         covered += result.coverage
         sweeps += result.swept_coverage
+        seconds += result.time_s
+        put_m += sum(result.jumps_m)
     count = max(len(lakes), 1)
-    print(f'{len(lakes)} lakes, lag {arguments.lag:g} s: {totals.rests} rests joined: '
-          f'{totals.behind} on the way it came, {len(totals.ahead_m)} further along '
-          f'({sum(totals.ahead_m):.2f} m of path not sailed left out), '
-          f'{totals.round_land} round land, put on {len(totals.jumps_m)} '
-          f'({sum(totals.jumps_m):.2f} m); mean {covered / count:.3%} of the cells, '
-          f'{sweeps / count:.3%} swept; {seconds:,.1f} s of boat time')
+    print(f'{len(lakes)} lakes, lag {arguments.lag:g} s: {_joins(totals, put_m)}; mean '
+          f'{covered / count:.3%} of the cells, {sweeps / count:.3%} swept; {seconds:,.1f} s of '
+          'boat time')
+
+
+def _joins(joins, put_m):
+    """Return how rests were joined (``SteeredSailResult.joins``), in words."""
+    return (f"{sum(joins[kind] for kind in JOIN_KINDS)} rests: {joins['first_pose']} at their "
+            f"first pose, {joins['on_the_way_it_came']} on the way it came, "
+            f"{joins['round_land']} round land, {joins['further_along']} further along "
+            f"({joins['further_along_m']:.2f} m of path left out, not sailed), put on "
+            f"{joins['put_on']} ({put_m:.2f} m)")
 
 
 if __name__ == '__main__':
