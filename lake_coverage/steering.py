@@ -74,6 +74,10 @@ WAY_ROUND_LIMIT = 2.0
 #: ... searched among this many map cells at most (a search in Python, about 0.1 s for these:
 #: the boat node's callback waits for it).
 WAY_ROUND_MAX_CELLS = 40_000
+#: A Dubins curve that turns, by which a boat that cannot pivot joins a path, keeps this many
+#: tool widths beyond half the hull from land: pursuit runs a little wide on it, and on one
+#: exactly half the hull from land the boat stopped before land for good.
+JOIN_CURVE_SLACK_TOOL_WIDTHS = 0.1
 #: How many ground speeds, from cruise speed down, a curve's speed in a current is chosen from.
 CURVE_SPEED_TRIES = 24
 #: A cell centre on the edge of the area the tool sweeps in a step is under the tool: within
@@ -209,6 +213,10 @@ class SteeringBoat(VisitCounts):
             way, after, self.joined_along_m, self.joined_behind = joined
             self.leg_m = float(np.hypot(*np.diff(way[:, :2], axis=0).T).sum())
             poses = np.vstack([way, after])
+        # A pose that repeats the one before (the end of one fillet and the start of the next,
+        # say) is no pivot: the boat would brake to rest there, and one that cannot pivot
+        # cannot turn again until it has way on.
+        poses = _without_repeats(poses)
         self._points, self._yaws = poses[:, :2].copy(), poses[:, 2].copy()
         self._lengths = np.hypot(*np.diff(self._points, axis=0).T) if len(poses) > 1 else \
             np.zeros(0)
@@ -544,7 +552,8 @@ class SteeringBoat(VisitCounts):
 
         Its radius is the tightest the boat holds in its current
         (``boat_model.path_turn_radius_in_m``), and its poses are at most a quarter of the tool
-        width apart, as the sailed path's are.
+        width apart, as the sailed path's are.  Clear: half the hull from land, and a curve
+        that turns ``JOIN_CURVE_SLACK_TOOL_WIDTHS`` more.
         """
         from lake_coverage.sailing import dubins_poses, longest_dubins_m
         here = (self.x, self.y, self.yaw)
@@ -557,7 +566,12 @@ class SteeringBoat(VisitCounts):
         land = self.land_map
         curve = dubins_poses(radius, here, pose, 0.25 * self.tool_width_m, longest_dubins_m(
             land.width * land.resolution, land.height * land.resolution))
-        if curve is None or self.polyline_clearance_m(curve[:, :2]) < self.half_hull_m - 1e-9:
+        if curve is None:
+            return None
+        turns = np.abs(np.angle(np.exp(1j * np.diff(curve[:, 2])))).max() > 1e-9 \
+            if len(curve) > 1 else False
+        slack = JOIN_CURVE_SLACK_TOOL_WIDTHS * self.tool_width_m if turns else 0.0
+        if self.polyline_clearance_m(curve[:, :2]) < self.half_hull_m + slack - 1e-9:
             return None
         return curve
 

@@ -403,6 +403,52 @@ def test_a_boat_that_cannot_pivot_does_not_join_a_path_its_curve_would_take_onto
             assert boat.leg_m is None and boat.track[0] == (10.5, 4.5, math.pi)
 
 
+def test_a_boat_that_cannot_pivot_joins_on_a_curve_only_with_room_to_run_a_little_wide():
+    # The half circle about (10.5, 3.5) reaches x = 11.5.  With land from x = 12 it would run
+    # exactly half the hull (0.5 m) from it, where pursuit running wide stopped the boat for
+    # good: it needs a tenth of the tool (0.1 m) more, or it is put on the first pose.
+    model = BoatModel(1.5, 1.0, 30.0, can_pivot=False)
+    for land_from, joined in ((12, False), (13, True)):
+        lake = open_lake(20, 8)
+        lake.occupancy[:, land_from:] = 100
+        boat = boat_on(lake, model=model)
+        boat.start_path([[2.5, 2.5, 0.0], [10.5, 2.5, 0.0]])
+        assert boat.advance(1000.0)
+        boat.start_path([[10.5, 4.5, math.pi], [2.5, 4.5, math.pi]], join_within_m=3.0)
+        assert boat.leg_curved == joined and (boat.jump_m == 0.0) == joined
+        if joined:
+            assert boat.polyline_clearance_m(boat._points[:14]) >= 0.6
+            assert boat.advance(1000.0) and boat.stopped is None
+    # A curve that does not turn is a straight leg, which the boat holds: exactly half the
+    # hull from land is enough for it.
+    lake = open_lake(20, 8)
+    lake.occupancy[:2, :] = 100  # land to y = 2 m, half the hull from the lane at y = 2.5 m
+    boat = boat_on(lake, model=model)
+    boat.start_path([[2.5, 2.5, 0.0], [6.5, 2.5, 0.0]])
+    assert boat.advance(1000.0)
+    boat.start_path([[8.5, 2.5, 0.0], [14.5, 2.5, 0.0]], join_within_m=3.0)
+    assert boat.leg_curved and boat.leg_m == pytest.approx(2.0) and boat.jump_m == 0.0
+    assert boat.advance(1000.0) and boat.stopped is None
+
+
+def test_a_pose_that_repeats_the_one_before_is_no_pivot_the_boat_stops_at():
+    # The end of one fillet and the start of the next are one pose, given twice.  The boat
+    # sails on through it, as it does where the path gives it once: the same run exactly.
+    for model in (BoatModel(1.5, 0.0, 30.0), BoatModel(1.5, 1.0, 30.0, can_pivot=False)):
+        once, twice = boat_on(open_lake(20, 5), model=model), boat_on(open_lake(20, 5),
+                                                                      model=model)
+        once.start_path([[2.5, 2.5, 0.0], [6.5, 2.5, 0.0], [14.5, 2.5, 0.0]])
+        twice.start_path([[2.5, 2.5, 0.0], [6.5, 2.5, 0.0], [6.5, 2.5, 0.0], [14.5, 2.5, 0.0]])
+        assert once.advance(1000.0) and twice.advance(1000.0)
+        assert twice.time_s == once.time_s and twice.track == once.track
+        # At cruise speed all the way but the braking onto the end: no stop at x = 6.5.
+        assert once.time_s < 12.0 / 1.5 + 2.0
+        # A pivot of the path (a turn on the spot, two headings at one point) still stops it.
+        pivot = boat_on(open_lake(20, 5), model=model)
+        pivot.start_path([[2.5, 2.5, 0.0], [6.5, 2.5, 0.0], [6.5, 2.5, 0.5], [14.5, 2.5, 0.5]])
+        assert pivot.advance(1000.0) and pivot.time_s > once.time_s
+
+
 def test_a_boat_that_cannot_pivot_joins_further_along_a_path_whose_first_pose_it_cannot_reach():
     # A channel 2 m wide (y from 2 to 4); the hull's half, 0.25 m, leaves the centre 1.5 m.
     lake = open_lake(20, 6)
