@@ -10,12 +10,14 @@ each lake's rests (``SteeredSailResult.joins``: at the first pose, on the way it
 leaves out only path it sailed, round land, further along, which leaves out path it did not
 sail, or put on the first pose, and how far), and what it swept and how long it took.
 
-    .venv/bin/python tools/join_lag.py [--lag 6] [--lakes 0 8]
+    .venv/bin/python tools/join_lag.py [--lag 6] [--lakes 0 8] [--no-pivot] [--safety-margin M]
 """
 
 import argparse
 import math
 
+from lake_coverage.boat_model import BoatModel
+from lake_coverage.coverage_grid import BoatGeometry
 from lake_coverage.obstacles import add_obstacles
 from lake_coverage.preparation import default_start
 from lake_coverage.steered_sail import JOIN_KINDS, no_joins, steer_with_replanning
@@ -29,6 +31,11 @@ def main():
                         help='boat seconds sailed on while a rest is planned (default 6)')
     parser.add_argument('--lakes', type=int, nargs=2, default=(0, 8), metavar=('FIRST', 'END'),
                         help='the seeds of the random lakes, END excluded (default 0 8)')
+    parser.add_argument('--no-pivot', action='store_true',
+                        help='a boat that cannot turn on the spot (can_pivot false)')
+    parser.add_argument('--safety-margin', type=float, default=0.0,
+                        help='metres kept from land beyond half the hull (default 0: the '
+                        'path runs exactly half the hull from land)')
     arguments = parser.parse_args()
     if not (math.isfinite(arguments.lag) and arguments.lag >= 0.0):
         parser.error(f'--lag must be a finite number of seconds of at least 0, got '
@@ -40,6 +47,8 @@ def main():
         lake = generate_lake(60, 44, seed)
         truth, _ = add_obstacles(lake, 8, 3.0, 4, default_start(lake.water))
         result = steer_with_replanning(lake, truth, 10 * lake.resolution,
+                                       boat=BoatGeometry(safety_margin_m=arguments.safety_margin),
+                                       model=BoatModel(can_pivot=not arguments.no_pivot),
                                        replan_lag_s=arguments.lag)
         print(f'lake {seed}: {result.coverage:.2%} of the cells, {result.swept_coverage:.2%} '
               f'swept, {result.time_s:,.1f} s; {_joins(result.joins, sum(result.jumps_m))}; '
