@@ -119,6 +119,20 @@ def travel_headings(points):
     return headings
 
 
+def without_repeated_poses(poses):
+    """
+    Return the poses (K x 3: x, y, yaw) of ``poses`` without those that repeat the one before.
+
+    A pose at the point of the one before with its heading (within 1e-9 m and rad) adds a piece
+    of no length and no turn: no pivot, which turns, and no straight run, which moves.
+    """
+    poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
+    steps = np.diff(poses, axis=0)
+    repeats = (np.abs(steps[:, :2]) <= 1e-9).all(axis=1) & \
+        (np.abs(np.angle(np.exp(1j * steps[:, 2]))) <= 1e-9)
+    return poses[np.concatenate([[True], ~repeats])]
+
+
 def wrap_angle(angle):
     """Return ``angle`` (radians, a number or an array) wrapped into [-pi, pi)."""
     return (angle + math.pi) % (2.0 * math.pi) - math.pi

@@ -53,7 +53,7 @@ from lake_coverage.arrays import ragged_ranges
 from lake_coverage.boat_model import piece_lengths_and_turns, piece_times, pivot_pieces
 from lake_coverage.boat_model import STRAIGHT_TURN_RAD, time_floor_s, turn_radii_m
 from lake_coverage.errors import LakeCoverageError
-from lake_coverage.geometry import feet_on_segments, wrap_angle
+from lake_coverage.geometry import feet_on_segments, without_repeated_poses, wrap_angle
 from lake_coverage.lanes import map_water, water_polygon
 from lake_coverage.preparation import reachable_from
 from lake_coverage.route import measure_route, merge_consecutive_duplicates, waypoints_of
@@ -549,8 +549,11 @@ def _smooth(route, lake_map, model, shore_pass=False, visited=None):
     def finished(builder, poses):
         poses = builder.pivot_where_fillets_miss(poses)
         # A replanned rest starts on the boat's own cell, swept already.
-        return _on_to_end_cells_edges(poses, land, clearance_m, navigable, tool_width,
-                                      from_start=visited is None)
+        poses = _on_to_end_cells_edges(poses, land, clearance_m, navigable, tool_width,
+                                       from_start=visited is None)
+        # Two fillets that meet give their common end twice: a piece of no length and no
+        # turn, which a follower may take for a pivot, or for a heading of atan2(0, 0).
+        return without_repeated_poses(poses)
 
     cells, corners_cleared = cleared(route.cells)
     if not shore_pass:

@@ -37,7 +37,8 @@ import time
 from lake_coverage.boat_model import path_turn_radius_in_m, turn_radii_m
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.geometry import (
-    cell_centre, feet_on_segments, map_point_to_grid, map_to_grid, points_to_cells, wrap_angle)
+    cell_centre, feet_on_segments, map_point_to_grid, map_to_grid, points_to_cells,
+    without_repeated_poses, wrap_angle)
 from lake_coverage.search import astar
 from lake_coverage.simulation import (
     jump_reason, last_piece_near, RETRACE_CELLS, retraced_behind, VisitCounts)
@@ -216,7 +217,7 @@ class SteeringBoat(VisitCounts):
         # A pose that repeats the one before (the end of one fillet and the start of the next,
         # say) is no pivot: the boat would brake to rest there, and one that cannot pivot
         # cannot turn again until it has way on.
-        poses = _without_repeats(poses)
+        poses = without_repeated_poses(poses)
         self._points, self._yaws = poses[:, :2].copy(), poses[:, 2].copy()
         self._lengths = np.hypot(*np.diff(self._points, axis=0).T) if len(poses) > 1 else \
             np.zeros(0)
@@ -345,7 +346,7 @@ class SteeringBoat(VisitCounts):
         way = np.vstack([[(self.x, self.y, self.yaw), (self.x, self.y, about)], backwards,
                          [(*foot, backwards[-1, 2]), (*foot, heading),
                           (*poses[0, :2], heading), poses[0]]])
-        way = _without_repeats(way)
+        way = without_repeated_poses(way)
         if self.polyline_clearance_m(way[:, :2]) < self.half_hull_m - 1e-9:
             return None
         return way
@@ -511,7 +512,7 @@ class SteeringBoat(VisitCounts):
         way = [(self.x, self.y, self.yaw)]
         for (start, end), heading in zip(zip(corners[:-1], corners[1:]), headings):
             way += [(*start, heading), (*end, heading)]
-        way = _without_repeats(np.vstack([way, pose]))
+        way = without_repeated_poses(np.vstack([way, pose]))
         if not clear(*way[:, :2]):
             return None
         self._went_round = True
@@ -1288,18 +1289,6 @@ class SteeringBoat(VisitCounts):
             entered = np.array(sorted(entered), dtype=np.int64).reshape(-1, 2)
             self._enter_all(entered[:, 0], entered[:, 1])
         self._under_tool = under
-
-
-def _without_repeats(way):
-    """
-    Return the poses (K x 3) of ``way`` without those that repeat the one before.
-
-    A pivot of no angle would stop the boat for nothing.
-    """
-    steps = np.diff(way, axis=0)
-    repeats = (np.abs(steps[:, :2]) <= 1e-9).all(axis=1) & \
-        (np.abs(np.angle(np.exp(1j * steps[:, 2]))) <= 1e-9)
-    return way[np.concatenate([[True], ~repeats])]
 
 
 def _in_triangle(point, a, b, c):

@@ -466,6 +466,8 @@ def test_sailed_paths_turn_within_the_radius_and_measure_their_clearance_exactly
     curved = (lengths > 1e-9) & (turns > 1e-9)
     assert np.all(lengths[curved] / (2 * np.sin(turns[curved] / 2)) >= radius * (1 - 1e-6))
     assert np.count_nonzero((lengths <= 1e-9) & (turns > 1e-9)) == sailed.pivots
+    # And no pose repeats the one before: every piece moves or turns.
+    assert not ((lengths <= 1e-9) & (turns <= 1e-9)).any()
     # Turns cut short of a corner are Dubins turns, and only a boat that cannot pivot cuts.
     assert 0 <= sailed.cut_turns <= sailed.dubins_turns
     assert model.can_pivot is False or sailed.cut_turns == 0
