@@ -571,21 +571,23 @@ class SteeringBoat(VisitCounts):
             return None
         turns = np.abs(np.angle(np.exp(1j * np.diff(curve[:, 2])))).max() > 1e-9 \
             if len(curve) > 1 else False
-        slack = JOIN_CURVE_SLACK_TOOL_WIDTHS * self.tool_width_m if turns else 0.0
-        if self.polyline_clearance_m(curve[:, :2]) < self.half_hull_m + slack - 1e-9:
+        needed = self.half_hull_m + (JOIN_CURVE_SLACK_TOOL_WIDTHS * self.tool_width_m
+                                     if turns else 0.0)
+        if self.polyline_clearance_m(curve[:, :2], needed) < needed - 1e-9:
             return None
         return curve
 
-    def polyline_clearance_m(self, points):
+    def polyline_clearance_m(self, points, within_m=None):
         """
         Return the distance from the polyline through ``points`` to land or the map's edge.
 
         Exact, to the squares of the land cells (map-frame metres in and out; K x 2, K >= 1).
-        Land further than the hull's half width is not measured: the distance is then at
-        least that.
+        Land further than ``within_m`` (None: the hull's half width) is not measured: the
+        distance is then at least that.
         """
         land = self.land_map
         resolution = land.resolution
+        within_m = self.half_hull_m if within_m is None else within_m
         local = map_to_grid(np.asarray(points, dtype=np.float64).reshape(-1, 2), land.origin)
         height, width = land.occupancy.shape
         # The map's edge: a convex box, so nearest the polyline at one of its points.
@@ -594,7 +596,7 @@ class SteeringBoat(VisitCounts):
                                      height * resolution - local[:, 1])).min()
         if edge <= 0:
             return 0.0
-        reach = int(math.ceil(self.half_hull_m / resolution)) + 1
+        reach = int(math.ceil(within_m / resolution)) + 1
         low = np.floor(local.min(axis=0) / resolution).astype(int) - reach
         high = np.floor(local.max(axis=0) / resolution).astype(int) + reach + 1
         rows = slice(max(low[1], 0), min(high[1], height))

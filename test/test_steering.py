@@ -419,6 +419,13 @@ def test_a_boat_that_cannot_pivot_joins_on_a_curve_only_with_room_to_run_a_littl
         if joined:
             assert boat.polyline_clearance_m(boat._points[:14]) >= 0.6
             assert boat.advance(1000.0) and boat.stopped is None
+    # Open water, and a hull of two cells: the land within half the hull and that tenth is
+    # measured, not only within half the hull (which held the curve to 1 m and refused it).
+    boat = boat_on(open_lake(20, 8), model=model, hull=2.0)
+    boat.start_path([[2.5, 2.5, 0.0], [10.5, 2.5, 0.0]])
+    assert boat.advance(1000.0)
+    boat.start_path([[10.5, 4.5, math.pi], [2.5, 4.5, math.pi]], join_within_m=3.0)
+    assert boat.leg_curved and boat.jump_m == 0.0
     # A curve that does not turn is a straight leg, which the boat holds: exactly half the
     # hull from land is enough for it.
     lake = open_lake(20, 8)
