@@ -35,10 +35,11 @@ import math
 import time
 
 from lake_coverage.boat_model import path_turn_radius_in_m, turn_radii_m
+from lake_coverage.coverage_grid import inflate_obstacles
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.geometry import (
-    cell_centre, feet_on_segments, map_point_to_grid, map_to_grid, points_to_cells,
-    without_repeated_poses, wrap_angle)
+    cell_centre, map_point_to_grid, map_to_grid, points_to_cells, without_repeated_poses,
+    wrap_angle)
 from lake_coverage.search import astar
 from lake_coverage.simulation import (
     jump_reason, last_piece_near, RETRACE_CELLS, retraced_behind, VisitCounts)
@@ -303,8 +304,7 @@ class SteeringBoat(VisitCounts):
         if way is not None:
             self._sailing_back = True
             return way, poses[1:], 0.0, True
-        if not near and len(came) > 1 and feet_on_segments(
-                poses[0, :2], came[:-1], came[1:])[1].min() <= join_within_m:
+        if not near and last_piece_near(poses[0, :2], came, join_within_m) is not None:
             way = self._way_round(poses[0], limit_m)
             if way is not None:
                 return way, poses[1:], 0.0, True
@@ -522,30 +522,23 @@ class SteeringBoat(VisitCounts):
         """
         Return which centres keep half the hull from land: bool [y, x], cells low to high.
 
-        ``low`` and ``high`` are (x, y) cells of the land map, ``high`` excluded.  A centre is
-        kept if it is half the hull from every land square and from the map's edge.
-
-        Exact: a centre's distance to a square ``(dx, dy)`` cells away is
-        ``hypot(max(|dx| - 1/2, 0), max(|dy| - 1/2, 0))`` cells, and off the map is land.
+        ``low`` and ``high`` are (x, y) cells of the land map, ``high`` excluded: the cells
+        whose centre is half the hull from every land square and from the map's edge
+        (``coverage_grid.inflate_obstacles`` on them and the land round them).
         """
         land, resolution = self.land_map, self.land_map.resolution
         reach = int(math.ceil(self.half_hull_m / resolution)) + 1
         height, width = land.occupancy.shape
+        # The cells and every one within reach of them; off the map is land, and the window's
+        # own edge is further than the clearance from the cells asked for.
         padded = np.zeros((high[1] - low[1] + 2 * reach, high[0] - low[0] + 2 * reach), bool)
         rows = slice(max(low[1] - reach, 0), min(high[1] + reach, height))
         columns = slice(max(low[0] - reach, 0), min(high[0] + reach, width))
         padded[rows.start - low[1] + reach:rows.stop - low[1] + reach,
                columns.start - low[0] + reach:columns.stop - low[0] + reach] = \
             land.water[rows, columns]
-        inner_height, inner_width = high[1] - low[1], high[0] - low[0]
-        navigable = padded[reach:reach + inner_height, reach:reach + inner_width].copy()
-        for dy in range(-reach, reach + 1):
-            for dx in range(-reach, reach + 1):
-                gap = resolution * math.hypot(max(abs(dx) - 0.5, 0.0), max(abs(dy) - 0.5, 0.0))
-                if (dx or dy) and gap < self.half_hull_m - 1e-9:
-                    navigable &= padded[reach + dy:reach + dy + inner_height,
-                                        reach + dx:reach + dx + inner_width]
-        return navigable
+        safe = inflate_obstacles(padded, self.half_hull_m / resolution)
+        return safe[reach:reach + high[1] - low[1], reach:reach + high[0] - low[0]]
 
     def _curve_to(self, pose):
         """
