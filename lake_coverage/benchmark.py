@@ -30,7 +30,7 @@ from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
 from lake_coverage.preparation import default_start, prepare_problem
 from lake_coverage.replanning import sail_with_replanning
-from lake_coverage.sailed_plan import plan_and_sail
+from lake_coverage.sailed_plan import plan_and_sail, TODAYS_WAY
 from lake_coverage.sailing import format_figure, sail_route, smooth_route
 from lake_coverage.steered_sail import steer_with_replanning
 from lake_coverage.synthetic import generate_rough_lake
@@ -184,11 +184,6 @@ class TodaysRoute:
 
     route_turning_deg: float
     pivoting_time_s: float
-
-
-#: The way today's routes are planned, as ``sailed_plan.Candidate.key``: (angle, along_lanes,
-#: lane_worth).
-TODAYS_WAY = (0.0, False, None)
 
 
 def pivoting_model(model):

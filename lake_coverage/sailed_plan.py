@@ -53,6 +53,9 @@ import numpy as np
 #: reachable cells: on the benchmark, planning and smoothing lakes of 300,000 to 530,000 cells
 #: took 0.7 to 1.5 s.
 COMPARED_MAX_CELLS = 500_000
+#: Today's way, issue 11's baseline (``--lane-angle 0``), as ``Candidate.key``: (angle,
+#: along_lanes, lane_worth): lanes along x or y as the planner lays them, at its own price.
+TODAYS_WAY = (0.0, False, None)
 
 
 @dataclass
@@ -336,7 +339,7 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
                 # the planner's own price.  So auto never keeps a turned angle that sails
                 # slower than today's route, for one more plan.
                 over_limit = True
-                tries[:] = [(0.0, False, None if prices_lanes else worth)]
+                tries[:] = [TODAYS_WAY if prices_lanes else (*TODAYS_WAY[:2], worth)]
             else:
                 after = [(angle_deg, along_lanes, None)] \
                     if prices_lanes and lane_worth is not None else []
