@@ -11,7 +11,7 @@ import math
 
 from lake_coverage.arrays import ragged_ranges
 from lake_coverage.geometry import (
-    distances_to_segments, feet_on_segments, points_to_cells, travel_headings)
+    cell_centres, distances_to_segments, feet_on_segments, points_to_cells, travel_headings)
 from lake_coverage.preparation import reachable_from
 from lake_coverage.route import distinct_values, repetition_rate
 import numpy as np
@@ -146,14 +146,66 @@ def first_land_along(points, lake_map):
                               (points[segment + 1] - points[segment]), points[-1:]])
     along = np.concatenate([cumulative[segment] + fraction * lengths[segment],
                             cumulative[-1:]])
-    cells = points_to_cells(samples, lake_map)
+    hits = np.flatnonzero(_on_land(samples, lake_map))
+    return float(along[hits[0]]) if len(hits) else math.inf
+
+
+def _on_land(points, lake_map):
+    """Tell which points (N x 2 map metres) are in land of ``lake_map``; off the map is land."""
+    cells = points_to_cells(points, lake_map)
     height, width = lake_map.occupancy.shape
     inside = (cells[:, 0] >= 0) & (cells[:, 0] < width) & (cells[:, 1] >= 0) & \
         (cells[:, 1] < height)
     land = ~inside
     land[inside] = ~lake_map.water[cells[inside, 1], cells[inside, 0]]
-    hits = np.flatnonzero(land)
-    return float(along[hits[0]]) if len(hits) else math.inf
+    return land
+
+
+def counted_entries(points, cells):
+    """
+    Return the cells a boat counts along a polyline, as ``BoatSimulation`` counts them.
+
+    ``points`` is (N, 2) metres and ``cells`` (N, 2) the cell of each.  Each segment is
+    rasterised into the cells it crosses (``geometry.line_cells``, its first cell left out: the
+    cell the segment before ended in); the boat enters a cell at that cell's point on the
+    segment.  Returns (cumulative, (along, x, y)): the metres along the polyline at each of its
+    N points, and for every entry in order how far along it is and its cell.  All segments at
+    once.
+    """
+    segment_lengths = np.hypot(*np.diff(points, axis=0).T) if len(points) > 1 \
+        else np.zeros(0)
+    cumulative = np.concatenate([[0.0], np.cumsum(segment_lengths)])
+    steps = np.diff(cells, axis=0)
+    counts = np.abs(steps).max(axis=1) if len(steps) else np.zeros(0, dtype=np.int64)
+    segment, step = ragged_ranges(counts)
+    step += 1
+    fraction = step / counts[segment] if len(segment) else np.zeros(0)
+    entry_x = np.rint(cells[segment, 0] + fraction * steps[segment, 0]).astype(np.int64)
+    entry_y = np.rint(cells[segment, 1] + fraction * steps[segment, 1]).astype(np.int64)
+    entry_along = cumulative[segment] + fraction * segment_lengths[segment]
+    return cumulative, (entry_along, entry_x, entry_y)
+
+
+def counted_land_along(points, counting_map, land_map):
+    """
+    Return how far along a polyline (N x 2 map metres) a sliding boat first meets land.
+
+    That is where the polyline itself first is in land of ``land_map`` (``first_land_along``),
+    or, if sooner, where the boat counting on ``counting_map``'s cells enters a cell whose
+    centre is land of ``land_map`` (``counted_entries``).  The cells it counts are those of
+    the step line between the cells of each two points: some the polyline only passes,
+    within half a cell, so a boat that stopped only before the polyline's land could still
+    count a cell of land it passed close by.  ``math.inf`` when it meets none; 0.0 when it
+    starts on land.
+    """
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    real = first_land_along(points, land_map)
+    if len(points) < 2 or real == 0.0:
+        return real
+    _, (along, xs, ys) = counted_entries(points, points_to_cells(points, counting_map))
+    hits = np.flatnonzero(_on_land(cell_centres(np.column_stack([xs, ys]), counting_map),
+                                   land_map))
+    return min(real, float(along[hits[0]])) if len(hits) else real
 
 
 class VisitCounts:
@@ -296,7 +348,7 @@ class BoatSimulation(VisitCounts):
         than ``join_within_m`` from that point and on a straight leg over the water, from where
         it is along that leg (a planner starts a new path at a cell near the boat, not at it).
         The leg must also keep off the land of ``land_map`` (a LakeMap, the real lake's), to a
-        tenth of its cell (``first_land_along``).
+        tenth of its cell, and count no cell whose centre is its land (``counted_land_along``).
 
         A path that starts further away, but within ``join_within_m`` of the way the boat came
         on its current path, began where the boat was: a rest planned while it sailed on.  The
@@ -318,7 +370,7 @@ class BoatSimulation(VisitCounts):
                 self._join_behind(points, join_within_m)
             for leg, after, along_m in legs if gap > 0.0 else ():
                 if land_map is None or len(leg) == 1 or math.isinf(
-                        first_land_along(leg, land_map)):
+                        counted_land_along(leg, self.lake_map, land_map)):
                     try:
                         self._start(np.vstack([leg, points[after:]]))
                         self._given = points
@@ -392,19 +444,7 @@ class BoatSimulation(VisitCounts):
             raise ValueError(f'pose {index} at ({points[index, 0]:.2f}, {points[index, 1]:.2f}) m '
                              f'is outside the map')
         water = self.lake_map.water
-        segment_lengths = np.hypot(*np.diff(points, axis=0).T) if len(points) > 1 \
-            else np.zeros(0)
-        cumulative = np.concatenate([[0.0], np.cumsum(segment_lengths)])
-        # Every cell each segment enters (geometry.line_cells, its first cell left out), and
-        # how far along the path the boat is when it enters it: all segments at once.
-        steps = np.diff(cells, axis=0)
-        counts = np.abs(steps).max(axis=1) if len(steps) else np.zeros(0, dtype=np.int64)
-        segment, step = ragged_ranges(counts)
-        step += 1
-        fraction = step / counts[segment] if len(segment) else np.zeros(0)
-        entry_x = np.rint(cells[segment, 0] + fraction * steps[segment, 0]).astype(np.int64)
-        entry_y = np.rint(cells[segment, 1] + fraction * steps[segment, 1]).astype(np.int64)
-        entry_along = cumulative[segment] + fraction * segment_lengths[segment]
+        cumulative, (entry_along, entry_x, entry_y) = counted_entries(points, cells)
         if not water[cells[0, 1], cells[0, 0]]:
             raise ValueError(f'the path starts on cell ({cells[0, 0]}, {cells[0, 1]}), '
                              f'which is not water')

@@ -7,7 +7,8 @@ from lake_coverage.geometry import (
     travel_headings)
 from lake_coverage.maps import lake_map_from_matrix, LakeMap
 from lake_coverage.planning import plan_coverage
-from lake_coverage.simulation import BoatSimulation, first_land_along, retracing_start
+from lake_coverage.simulation import (
+    BoatSimulation, counted_entries, counted_land_along, first_land_along, retracing_start)
 import numpy as np
 import pytest
 
@@ -116,6 +117,21 @@ def test_a_new_path_near_the_boat_is_joined_from_where_the_boat_is():
                         land_map=land_map)
         assert boat.pose()[:2] == first
         assert boat.jump_m == (2.0 if land_map is truth else 0.0)
+
+    # A leg that stays on the real lake's water, but whose cells the boat counts, the step line
+    # between its ends' cells, pass one of its land cells: (0, 0) to (10, 1) counts (7, 1).
+    occupancy = np.zeros((3, 12), dtype=np.int8)
+    lake_map = LakeMap(occupancy, 1.0)
+    truth = LakeMap(occupancy.copy(), 1.0)
+    truth.occupancy[1, 7] = 100
+    for land_map, jump_m in ((None, 0.0), (truth, math.hypot(10.79, 0.01))):
+        boat = BoatSimulation(lake_map)
+        boat.start_path([[0.0, 0.99], [0.2, 0.99]])
+        boat.advance(1.0, 1.0)
+        boat.start_path([[10.99, 1.0], [11.5, 1.5]], join_within_m=11.0, land_map=land_map)
+        assert boat.jump_m == pytest.approx(jump_m, abs=1e-12)
+        boat.advance(100.0, 1.0)
+        assert boat.visit_counts[1, 7] == (1 if land_map is None else 0)
 
 
 def test_a_rest_that_starts_behind_the_boat_is_joined_where_it_passes_nearest():
@@ -252,3 +268,30 @@ def test_first_land_along_finds_where_a_path_meets_land_to_a_tenth_of_a_cell():
     # A diagonal that clips the land cell's corner (12, 6) m is caught too.
     assert first_land_along([[10.0, 7.9], [12.5, 5.4]], lake_map) < math.inf
     assert first_land_along([[1.0, 1.0], [25.0, 1.0]], lake_map) == pytest.approx(19.0, abs=0.2)
+
+
+def test_a_sliding_boat_meets_land_where_it_would_count_a_cell_of_it_beside_its_path():
+    # A piece from cell (0, 0) to cell (10, 1) just under the line y = 1 m: the boat counts
+    # the cells of the step line between them, (6..10, 1) among them, though the piece stays in
+    # row 0 until its end.  Land at (7, 1) is 0.7 of the way along that line.
+    occupancy = np.zeros((3, 12), dtype=np.int8)
+    occupancy[1, 7] = 100
+    lake_map = LakeMap(occupancy, 1.0, (0.0, 0.0, 0.0))
+    piece = [[0.0, 0.99], [10.99, 1.0]]
+    assert first_land_along(piece, lake_map) == math.inf
+    assert counted_land_along(piece, lake_map, lake_map) == pytest.approx(
+        0.7 * math.hypot(10.99, 0.01), abs=1e-12)
+    _, (_, xs, ys) = counted_entries(np.array(piece), np.array([[0, 0], [10, 1]]))
+    assert xs.tolist() == list(range(1, 11)) and ys.tolist() == [0] * 5 + [1] * 5
+    # On a counting grid of 2 m cells the boat counts (1..5, 0): their centres are at y = 1 m,
+    # row 1 of the land's grid, and (3, 0)'s centre (7, 1) m is the land cell: 3 of 5 steps.
+    counting = LakeMap(np.zeros((2, 6), dtype=np.int8), 2.0, (0.0, 0.0, 0.0))
+    assert counted_land_along(piece, counting, lake_map) == pytest.approx(
+        0.6 * math.hypot(10.99, 0.01), abs=1e-12)
+    # Where the piece itself enters land first, that is where it meets it; on land, at 0.
+    occupancy[0, 3] = 100
+    assert counted_land_along(piece, lake_map, lake_map) == first_land_along(piece, lake_map)
+    assert first_land_along(piece, lake_map) == pytest.approx(3.0, abs=0.11)
+    assert counted_land_along([[3.5, 0.5], [5.5, 0.5]], lake_map, lake_map) == 0.0
+    # Clear of land both ways: never.
+    assert counted_land_along([[0.5, 2.5], [11.5, 2.5]], lake_map, lake_map) == math.inf

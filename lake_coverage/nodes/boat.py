@@ -59,7 +59,7 @@ from lake_coverage.replanning import START_SEARCH_CELLS
 from lake_coverage.sailing import LandClearance
 from lake_coverage.sensing import check_same_grid, LakeSensing, longest_sensor_range_m, \
     SensorRangeError
-from lake_coverage.simulation import BoatSimulation, first_land_along
+from lake_coverage.simulation import BoatSimulation, counted_land_along, first_land_along
 from lake_coverage.steering import legs_nearer_land, SteeringBoat
 from nav_msgs.msg import GridCells, OccupancyGrid, Odometry, Path
 import numpy as np
@@ -763,13 +763,16 @@ class Boat(LakeCoverageNode):
         """
         Return how much of ``seconds`` the sliding boat may sail before the truth's land.
 
-        It stops half a cell short of the first land the path enters, says so once, and says
-        again once ``blocked_timeout_s`` has passed with no new path.  While stopped it
-        publishes its observation again every ``ASK_AGAIN_WHILE_BLOCKED_S``.
+        It stops half a cell short of the first land the path enters, or of the first cell of
+        land it would count (``simulation.counted_land_along``), says so once, and says again
+        once ``blocked_timeout_s`` has passed with no new path.  While stopped it publishes its
+        observation again every ``ASK_AGAIN_WHILE_BLOCKED_S``.
         """
         if self._land_along is None:
-            # Where the path first runs into the truth's land: once per path and truth.
-            self._land_along = first_land_along(simulation.path_points, self.sensing.truth) \
+            # Where the path first runs into the truth's land, or counts a cell of it: once
+            # per path and truth.
+            self._land_along = counted_land_along(
+                simulation.path_points, simulation.lake_map, self.sensing.truth) \
                 if self._has_truth else math.inf
         if math.isinf(self._land_along):
             return seconds
