@@ -682,7 +682,10 @@ def test_a_kinematic_boat_asked_to_sail_faster_than_it_steps_keeps_publishing_an
     heard = []
     graph.node.create_subscription(PoseStamped, '/boat/pose',
                                    lambda message: heard.append(time.monotonic()), 100)
-    graph.spin_until(lambda: False, 5.0)
+    # Not longer: at about 3,300 boat seconds a second it sails the demo lake's 51,261 s in
+    # some 16 s, and the pause below must come before the end (it came 5 s after the warning,
+    # at 63 % of the path, on an idle machine with 5 s here).
+    graph.spin_until(lambda: False, 3.0)
     gaps = np.diff(heard)
     # It publishes at its rate_hz of 10, give or take a busy machine.
     assert len(heard) >= 10 and gaps.max() < 2.0, gaps
