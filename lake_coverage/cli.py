@@ -287,7 +287,7 @@ def steered_sail(arguments, lake_map, truth, boat, model, sensor_range, current)
         lake_map, truth, sensor_range, arguments.planner,
         tuple(arguments.start) if arguments.start else None, arguments.connectivity, boat,
         model, parse_lane_angle(arguments.lane_angle), arguments.sensor_fov,
-        current, arguments.shore_pass, observer=recording)
+        current, arguments.shore_pass, observer=recording, replan_lag_s=arguments.replan_lag)
     report = result.report()
     jumps = report['jumps_m']
     rows = [
@@ -307,7 +307,9 @@ def steered_sail(arguments, lake_map, truth, boat, model, sensor_range, current)
         ('replans', f"{report['replans']}, median latency "
                     + (f"{report['median_replan_latency_s']:.3f} s"
                        if report['median_replan_latency_s'] is not None else '-')
-                    + ' (the boat waits for each)'),
+                    + (f' (the boat sails on {arguments.replan_lag:g} s of boat time before '
+                       'it takes each)' if arguments.replan_lag else
+                       ' (the boat waits for each)')),
         ('stops', f"{len(report['stops'])} before land"
                   + (f'; put on {len(jumps)} rests it could not join, up to {max(jumps):.1f} m '
                      'away' if jumps else '')
@@ -329,7 +331,8 @@ def steered_sail(arguments, lake_map, truth, boat, model, sensor_range, current)
                                 'which a boat that cannot pivot (--no-pivot) must turn some '
                                 'other way (reversing, say)'))
     _report_sail(arguments, lake_map, result, rows, report, sensor_range,
-                 {'steer': True, 'current': list(current)},
+                 {'steer': True, 'current': list(current),
+                  'replan_lag_s': arguments.replan_lag},
                  f'steered with a {sensor_range:g} m sensor: swept '
                  f"{report['swept_coverage']:.1%}, {report['replans']} replans\n"
                  f"{report['length_m']:,.0f} m, {report['obstacle_cells_found']} obstacle "
@@ -406,10 +409,14 @@ def command_sail(arguments):
     if not arguments.steer:
         for option, given in (('--no-pivot', not arguments.can_pivot),
                               ('--shore-pass', arguments.shore_pass),
-                              ('--current', tuple(arguments.current) != (0.0, 0.0))):
+                              ('--current', tuple(arguments.current) != (0.0, 0.0)),
+                              ('--replan-lag', arguments.replan_lag != 0.0)):
             if given:
                 raise LakeCoverageError(f'{option} does nothing with sail: it sails the '
                                         "route's cells, not a sailed path (add --steer)")
+    if not (math.isfinite(arguments.replan_lag) and arguments.replan_lag >= 0.0):
+        raise LakeCoverageError(f'--replan-lag must be a finite number of seconds of at least 0, '
+                                f'got {arguments.replan_lag:g}')
     boat = BoatGeometry(arguments.tool_width, arguments.hull_width, arguments.safety_margin)
     from lake_coverage.steering import checked_current
     # As plan: the paths' turns are planned for the current they are to be sailed in.
@@ -976,6 +983,10 @@ def build_parser():
     sail.add_argument('--current', nargs=2, type=float, default=(0.0, 0.0),
                       metavar=('CX', 'CY'),
                       help='with --steer: steady water current over the ground, m/s')
+    sail.add_argument('--replan-lag', type=float, default=0.0, metavar='S',
+                      help='with --steer: boat seconds the boat sails on after each '
+                           'observation before it takes the rest planned for it, as the boat '
+                           'node does while the planner plans (default 0: it waits for each)')
     sail.add_argument('--sensor-range', type=float, metavar='M',
                       help="how far the boat sees, metres (default: 10 of the map's cells)")
     sail.add_argument('--sensor-fov', type=float, default=360.0, metavar='DEG',

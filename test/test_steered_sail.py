@@ -252,3 +252,29 @@ def test_sail_steer_on_the_command_line(tmp_path):
     assert refused.returncode == 2
     assert refused.stderr == 'lake-coverage: error: --current does nothing with sail: it ' \
         "sails the route's cells, not a sailed path (add --steer)\n"
+    refused = subprocess.run(arguments + ['--replan-lag', '6'], capture_output=True,
+                             text=True, timeout=120)
+    assert refused.returncode == 2
+    assert refused.stderr == 'lake-coverage: error: --replan-lag does nothing with sail: it ' \
+        "sails the route's cells, not a sailed path (add --steer)\n"
+    for lag in ('-1', 'nan', 'inf'):
+        refused = subprocess.run(arguments + ['--steer', '--replan-lag', lag],
+                                 capture_output=True, text=True, timeout=120)
+        assert refused.returncode == 2
+        assert refused.stderr == 'lake-coverage: error: --replan-lag must be a finite number ' \
+            f'of seconds of at least 0, got {float(lag):g}\n'
+    # A boat that sails on while each rest is planned, as the boat node's does: said so, and
+    # every rest still taken one way or another, none jumped to on this pond.
+    lagged = subprocess.run(arguments + ['--steer', '--replan-lag', '3', '--json',
+                                         str(tmp_path / 'lagged.json')],
+                            capture_output=True, text=True, timeout=300)
+    assert lagged.returncode == 0, lagged.stderr
+    document = json.loads((tmp_path / 'lagged.json').read_text())
+    metrics = document['metrics']
+    assert document['replan_lag_s'] == 3.0 and metrics['ended'] == 'the path is done'
+    assert metrics['replans'] >= 1 and metrics['jumps_m'] == []
+    joins = metrics['joins']
+    assert sum(joins[kind] for kind in ('first_pose', 'on_the_way_it_came', 'round_land',
+                                        'further_along', 'put_on')) == metrics['replans']
+    assert f"replans        {metrics['replans']}, median latency " in lagged.stdout
+    assert '(the boat sails on 3 s of boat time before it takes each)\n' in lagged.stdout
