@@ -11,9 +11,11 @@ import math
 
 from lake_coverage.arrays import ragged_ranges
 from lake_coverage.geometry import (
-    cell_centres, distances_to_segments, feet_on_segments, points_to_cells, travel_headings)
+    cell_centres, distances_to_segments, feet_on_segments, grid_to_map, map_to_grid,
+    points_to_cells, travel_headings)
 from lake_coverage.preparation import reachable_from
 from lake_coverage.route import distinct_values, repetition_rate
+from lake_coverage.search import astar
 import numpy as np
 
 
@@ -26,6 +28,13 @@ RETRACE_CELLS = math.sqrt(0.5)
 RETRACE_SPACING_CELLS = 0.25
 #: Samples of a new path's start measured against the way at once (``retracing_start``).
 _RETRACE_SAMPLES_AT_ONCE = 64
+#: A boat with no straight leg to a new path's first pose sails there round the land by a way
+#: through the cells at most this many times as long as the straight line and the join
+#: distance together (``way_round``) ...
+WAY_ROUND_LIMIT = 2.0
+#: ... searched among this many map cells at most (a search in Python, about 0.1 s for these:
+#: the boat node's callback waits for it).
+WAY_ROUND_MAX_CELLS = 40_000
 
 
 def retracing_start(points, way, reach_m, spacing_m, within_m):
@@ -208,6 +217,68 @@ def counted_land_along(points, counting_map, land_map):
     return min(real, float(along[hits[0]])) if len(hits) else real
 
 
+def way_round(here, there, land_map, passable, clear, limit_m):
+    """
+    Return the corners (K x 2 map metres) of a way round land from ``here`` to ``there``, or None.
+
+    A shortest way through the cells of ``land_map`` that ``passable(low, high)`` marks (bool
+    [y, x] over the cells (x, y) from ``low`` to ``high``, excluded), by 4 neighbours: a step
+    between two of their centres must keep whatever ``clear`` asks.  It leaves ``here`` for the
+    nearest such centre among its cell's and its neighbours' that ``clear(here, centre)``, and
+    reaches ``there`` the same way, and it is pulled tight into the fewest straight legs that
+    are ``clear``: from each corner, on to the furthest point of the way a clear leg reaches.
+    The corners run from ``here`` to ``there``.  The cells searched are those a way at most
+    ``limit_m`` long could pass through: None when they are more than ``WAY_ROUND_MAX_CELLS``,
+    when the way is longer than ``limit_m``, or when there is none.
+    """
+    here, there = np.asarray(here, dtype=np.float64), np.asarray(there, dtype=np.float64)
+    resolution, (height, width) = land_map.resolution, land_map.occupancy.shape
+    ends = map_to_grid(np.array([here, there]), land_map.origin) / resolution
+    cells = np.clip(np.floor(ends).astype(int), 0, (width - 1, height - 1))
+    # A way at most limit_m long stays in the ellipse with the two ends as foci, whose half
+    # minor axis is the most it reaches out of their box.
+    gap = math.dist(here, there)
+    reach_m = math.sqrt(max(limit_m ** 2 - gap ** 2, 0.0)) / 2.0
+    margin = int(math.ceil(reach_m / resolution)) + 1
+    low = np.maximum(cells.min(axis=0) - margin, 0)
+    high = np.minimum(cells.max(axis=0) + margin + 1, (width, height))
+    if np.prod(high - low) > WAY_ROUND_MAX_CELLS:
+        return None
+    navigable = passable(low, high)
+
+    def centre(cell):
+        return grid_to_map((np.asarray(cell, dtype=np.float64) + low + 0.5) * resolution,
+                           land_map.origin)[0]
+
+    ends_cells = []
+    for point, (column, row) in zip((here, there), cells - low):
+        # The end's own cell first, then its neighbours, nearest the point first.
+        around = sorted(((column + dx, row + dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1)
+                         if 0 <= column + dx < navigable.shape[1]
+                         and 0 <= row + dy < navigable.shape[0]
+                         and navigable[row + dy, column + dx]),
+                        key=lambda cell: math.dist(centre(cell), point))
+        reached = next((cell for cell in around if clear(point, centre(cell))), None)
+        if reached is None:
+            return None
+        ends_cells.append(reached)
+    cells_path = astar(navigable, ends_cells[0], ends_cells[1])
+    if cells_path is None:
+        return None
+    points = [here] + [centre(cell) for cell in cells_path] + [there]
+    corners, at = [here], 0
+    while at < len(points) - 1:
+        to = at + 1
+        while to + 1 < len(points) and clear(points[at], points[to + 1]):
+            to += 1
+        corners.append(points[to])
+        at = to
+    corners = np.array(corners)
+    if np.hypot(*np.diff(corners, axis=0).T).sum() > limit_m:
+        return None
+    return corners
+
+
 class VisitCounts:
     """
     Visit counts on a grid and the figures read from them: progress and repetition rate.
@@ -336,8 +407,9 @@ class BoatSimulation(VisitCounts):
         #: (``_join_behind``); the sliding boat joins a path further along it only there.
         self.joined_behind = False
         #: The length of the leg it joined its newest path by, metres, or None: it started on
-        #: the first point.  ``leg_retraced``: the leg runs back along the way it came.
-        self.leg_m, self.leg_retraced = None, False
+        #: the first point.  ``leg_retraced``: the leg runs back along the way it came;
+        #: ``leg_round_land``: it is a way round the land (``_way_round``).
+        self.leg_m, self.leg_retraced, self.leg_round_land = None, False, False
         self.jump_reason = ''
 
     def start_path(self, points, join_within_m=0.0, land_map=None):
@@ -368,27 +440,35 @@ class BoatSimulation(VisitCounts):
             gap = math.hypot(points[0, 0] - here[0], points[0, 1] - here[1])
             legs = [(np.array([here[:2], points[0]]), 1, 0.0)] if gap <= join_within_m else \
                 self._join_behind(points, join_within_m)
+            if gap > 0.0 and (legs or gap <= join_within_m):
+                # Last, round the land: a rest near the boat, or near the way it came.
+                legs = legs + [(lambda: self._way_round(points[0], land_map, WAY_ROUND_LIMIT * (
+                    gap + join_within_m)), 1, 0.0)]
             for leg, after, along_m in legs if gap > 0.0 else ():
-                if land_map is None or len(leg) == 1 or math.isinf(
-                        counted_land_along(leg, self.lake_map, land_map)):
+                round_land = callable(leg)
+                leg = leg() if round_land else leg
+                if leg is not None and (round_land or land_map is None or len(leg) == 1 or
+                                        math.isinf(counted_land_along(leg, self.lake_map,
+                                                                      land_map))):
                     try:
                         self._start(np.vstack([leg, points[after:]]))
                         self._given = points
                         self.jump_m, self.joined_along_m = 0.0, along_m
                         self.joined_behind = gap > join_within_m
                         self.leg_m = float(np.hypot(*np.diff(leg, axis=0).T).sum())
-                        self.leg_retraced = len(leg) > 2
+                        self.leg_retraced = len(leg) > 2 and not round_land
+                        self.leg_round_land = round_land
                         return
                     except ValueError:
                         pass  # The leg crosses land: the next, or the path's first point.
         reason = '' if gap == 0.0 else jump_reason(
             points[0], here[:2], self._way_came(), join_within_m,
-            'a straight leg' if gap <= join_within_m else
-            'a straight leg, or back along the way it came')
+            'a straight leg, or a way round the land' if gap <= join_within_m else
+            'a straight leg, back along the way it came, or a way round the land')
         self._start(points)
         self._given = points
         self.jump_m, self.joined_along_m, self.joined_behind = gap, 0.0, False
-        self.leg_m, self.leg_retraced = None, False
+        self.leg_m, self.leg_retraced, self.leg_round_land = None, False, False
         #: Why it was put on the first point ('' when it was not): ``jump_reason``.
         self.jump_reason = reason
 
@@ -429,6 +509,30 @@ class BoatSimulation(VisitCounts):
             foot, after = points[after], after + 1
         leg = np.array([here] if gaps[best] <= 1e-9 else [here, foot])
         return [(leg, after, float(along[best]))]
+
+    def _way_round(self, there, land_map, limit_m):
+        """
+        Return a way (K x 2 metres) from the boat round land to ``there``, or None.
+
+        ``way_round`` through the cells of ``land_map`` (the real lake's; or, without one,
+        this boat's map) that are water, by legs that keep off the land of both and count no
+        cell of it (``counted_land_along``): the boat sails to the first point of a rest that
+        no straight leg reaches, rather than be put there.
+        """
+        land = self.lake_map if land_map is None else land_map
+        maps = (land,) if land is self.lake_map else (land, self.lake_map)
+
+        def passable(low, high):
+            return land.water[low[1]:high[1], low[0]:high[0]]
+
+        def clear(*points):
+            return all(math.isinf(counted_land_along(points, self.lake_map, each))
+                       for each in maps)
+
+        way = way_round(self.pose()[:2], there, land, passable, clear, limit_m)
+        # Its steps from centre to centre were not asked: on the real lake's grid they keep
+        # to two water cells, but the cells this boat counts may be another grid's.
+        return way if way is not None and clear(*way) else None
 
     def _start(self, points):
         if len(points) == 0:

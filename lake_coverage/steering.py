@@ -40,9 +40,9 @@ from lake_coverage.errors import PlanningInputError
 from lake_coverage.geometry import (
     cell_centre, map_point_to_grid, map_to_grid, points_to_cells, without_repeated_poses,
     wrap_angle)
-from lake_coverage.search import astar
 from lake_coverage.simulation import (
-    jump_reason, last_piece_near, RETRACE_CELLS, retraced_behind, VisitCounts)
+    jump_reason, last_piece_near, RETRACE_CELLS, retraced_behind, VisitCounts, way_round,
+    WAY_ROUND_LIMIT)
 import numpy as np
 import shapely
 
@@ -69,13 +69,6 @@ STALL_S = 60.0
 JOIN_ALONG_RADII = 4.0
 #: ... this many of them at most.
 JOIN_TRIES = 16
-#: A boat that can pivot, with no straight leg to a new path's first pose, sails there round
-#: the land by a way through the cells at most this many times as long as the straight line
-#: and the join distance together (``SteeringBoat._way_round``) ...
-WAY_ROUND_LIMIT = 2.0
-#: ... searched among this many map cells at most (a search in Python, about 0.1 s for these:
-#: the boat node's callback waits for it).
-WAY_ROUND_MAX_CELLS = 40_000
 #: A Dubins curve that turns, by which a boat that cannot pivot joins a path, keeps this many
 #: tool widths beyond half the hull from land: pursuit runs a little wide on it, and on one
 #: exactly half the hull from land the boat stopped before land for good.
@@ -453,61 +446,21 @@ class SteeringBoat(VisitCounts):
         centre a leg reaches ``pose`` from, pulled tight into the fewest straight legs that
         keep the hull off land.  The boat pivots between legs, as on ``_way_to``'s leg.  The
         cells searched are those a way at most ``limit_m`` long could pass through.  None when
-        it cannot pivot, when those cells are more than ``WAY_ROUND_MAX_CELLS``, or when the
-        way found among them is longer than ``limit_m`` (or there is none).
+        it cannot pivot, when those cells are more than ``simulation.WAY_ROUND_MAX_CELLS``, or
+        when the way found among them is longer than ``limit_m`` (or there is none): the
+        search is ``simulation.way_round``'s.
         """
         if not self.model.can_pivot:
             return None
-        land, here = self.land_map, np.array([self.x, self.y])
-        resolution, (height, width) = land.resolution, land.occupancy.shape
-        ends = map_to_grid(np.array([here, pose[:2]]), land.origin) / resolution
-        cells = np.clip(np.floor(ends).astype(int), 0, (width - 1, height - 1))
-        # A way at most limit_m long stays in the ellipse with the two ends as foci, whose
-        # half minor axis is the most it reaches out of their box.
-        gap = math.dist(here, pose[:2])
-        reach_m = math.sqrt(max(limit_m ** 2 - gap ** 2, 0.0)) / 2.0
-        margin = int(math.ceil(reach_m / resolution)) + 1
-        low = np.maximum(cells.min(axis=0) - margin, 0)
-        high = np.minimum(cells.max(axis=0) + margin + 1, (width, height))
-        if np.prod(high - low) > WAY_ROUND_MAX_CELLS:
-            return None
-        navigable = self._navigable_centres(low, high)
-        origin = np.asarray(land.origin[:2], dtype=np.float64)
-
-        def centre(cell):
-            return origin + (np.asarray(cell, dtype=np.float64) + low + 0.5) * resolution
 
         def clear(*points):
             return self.polyline_clearance_m(np.array(points)) >= self.half_hull_m - 1e-9
 
-        ends_cells = []
-        for point, (column, row) in zip((here, pose[:2]), cells - low):
-            # The end's own cell first, then its neighbours, nearest the point first.
-            around = sorted(((column + dx, row + dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1)
-                             if 0 <= column + dx < navigable.shape[1]
-                             and 0 <= row + dy < navigable.shape[0]
-                             and navigable[row + dy, column + dx]),
-                            key=lambda cell: math.dist(centre(cell), point))
-            reached = next((cell for cell in around if clear(point, centre(cell))), None)
-            if reached is None:
-                return None
-            ends_cells.append(reached)
-        cells_path = astar(navigable, ends_cells[0], ends_cells[1])
-        if cells_path is None:
+        corners = way_round((self.x, self.y), pose[:2], self.land_map, self._navigable_centres,
+                            clear, limit_m)
+        if corners is None:
             return None
-        points = [here] + [centre(cell) for cell in cells_path] + [pose[:2]]
-        # Pulled tight: from each corner, on to the furthest point a clear leg reaches.
-        corners, at = [here], 0
-        while at < len(points) - 1:
-            to = at + 1
-            while to + 1 < len(points) and clear(points[at], points[to + 1]):
-                to += 1
-            corners.append(points[to])
-            at = to
-        corners = np.array(corners)
         legs = np.diff(corners, axis=0)
-        if np.hypot(*legs.T).sum() > limit_m:
-            return None
         headings = np.arctan2(legs[:, 1], legs[:, 0])
         way = [(self.x, self.y, self.yaw)]
         for (start, end), heading in zip(zip(corners[:-1], corners[1:]), headings):

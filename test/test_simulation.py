@@ -100,23 +100,37 @@ def test_a_new_path_near_the_boat_is_joined_from_where_the_boat_is():
     assert boat.path_points.tolist() == [[5.5, 2.5], [0.5, 0.5], [2.5, 0.5]]
     boat.advance(math.hypot(5.0, 2.0) + 1.5, 1.0)  # at (2.0, 0.5) m
     assert boat.pose()[:2] == pytest.approx((2.0, 0.5))
-    # A leg across land: the path starts at its first point, and the boat says how far it was
-    # put.
+    # A leg across land: the boat sails round the rock at (3, 0), by the centre of (3, 1) and
+    # past the rock's corners (a point, it keeps off land's inside), to the first point.
     boat.start_path(cell_centres([(4, 0), (5, 0)], lake_map), join_within_m=3.0)
-    assert boat.pose()[:2] == (4.5, 0.5)
-    assert boat.jump_reason == 'no way there keeps the boat off land (a straight leg)'
-    assert boat.jump_m == 2.5
+    assert boat.pose()[:2] == (2.0, 0.5)
+    assert boat.path_points.tolist() == [[2.0, 0.5], [3.5, 1.5], [4.5, 0.5], [5.5, 0.5]]
+    assert (boat.jump_m, boat.joined_behind, boat.leg_round_land) == (0.0, False, True)
+    assert boat.leg_m == math.hypot(1.5, 1.0) + math.hypot(1.0, 1.0)
+    # With no way round either (a wall across the lake), the path starts at its first point,
+    # and the boat says how far it was put.
+    walled = LakeMap(occupancy.copy(), 1.0)
+    walled.occupancy[:, 3] = 100
+    cut_off = BoatSimulation(walled)
+    cut_off.start_path([[0.5, 0.5], [2.0, 0.5]])
+    cut_off.advance(100.0, 1.0)
+    cut_off.start_path(cell_centres([(4, 0), (5, 0)], walled), join_within_m=3.0)
+    assert cut_off.pose()[:2] == (4.5, 0.5)
+    assert cut_off.jump_reason == 'no way there keeps the boat off land (a straight leg, or a ' \
+        'way round the land)'
+    assert (cut_off.jump_m, cut_off.leg_m, cut_off.leg_round_land) == (2.5, None, False)
     # A leg over the map's water through land of the real lake (a moored boat at (4, 1)): the
-    # path starts at its first point; without the real lake, the leg is sailed.
+    # boat sails round it, past its corners; without the real lake, the leg is sailed.
     truth = LakeMap(occupancy.copy(), 1.0)
     truth.occupancy[1, 4] = 100
-    for land_map, first in ((truth, (3.5, 1.5)), (None, (5.5, 1.5))):
+    for land_map, way in ((truth, [[5.5, 1.5], [4.5, 2.5], [3.5, 1.5]]),
+                          (None, [[5.5, 1.5], [3.5, 1.5]])):
         boat.start_path(cell_centres([(5, 2), (5, 1)], lake_map))
         boat.advance(1.0, 1.0)  # at (5.5, 1.5) m
         boat.start_path(cell_centres([(3, 1), (0, 1)], lake_map), join_within_m=3.0,
                         land_map=land_map)
-        assert boat.pose()[:2] == first
-        assert boat.jump_m == (2.0 if land_map is truth else 0.0)
+        assert boat.path_points.tolist() == way + [[0.5, 1.5]]
+        assert (boat.jump_m, boat.leg_round_land) == (0.0, land_map is truth)
 
     # A leg that stays on the real lake's water, but whose cells the boat counts, the step line
     # between its ends' cells, pass one of its land cells: (0, 0) to (10, 1) counts (7, 1).
@@ -124,14 +138,16 @@ def test_a_new_path_near_the_boat_is_joined_from_where_the_boat_is():
     lake_map = LakeMap(occupancy, 1.0)
     truth = LakeMap(occupancy.copy(), 1.0)
     truth.occupancy[1, 7] = 100
-    for land_map, jump_m in ((None, 0.0), (truth, math.hypot(10.79, 0.01))):
+    # With the real lake the straight leg is refused, and the boat sails round that cell.
+    for land_map in (None, truth):
         boat = BoatSimulation(lake_map)
         boat.start_path([[0.0, 0.99], [0.2, 0.99]])
         boat.advance(1.0, 1.0)
         boat.start_path([[10.99, 1.0], [11.5, 1.5]], join_within_m=11.0, land_map=land_map)
-        assert boat.jump_m == pytest.approx(jump_m, abs=1e-12)
+        assert (boat.jump_m, boat.leg_round_land) == (0.0, land_map is truth)
         boat.advance(100.0, 1.0)
         assert boat.visit_counts[1, 7] == (1 if land_map is None else 0)
+        assert boat.pose()[:2] == (11.5, 1.5)
 
 
 def test_a_rest_that_starts_behind_the_boat_is_joined_where_it_passes_nearest():
@@ -166,16 +182,25 @@ def test_a_rest_that_starts_behind_the_boat_is_joined_where_it_passes_nearest():
     boat.start_path([[2.5, 1.5], [4.5, 1.5], [4.5, 2.5], [10.5, 2.5]], join_within_m=1.9)
     assert (boat.pose()[:2], boat.jump_m, boat.joined_along_m) == ((6.5, 1.5), 0.0, 0.0)
     assert boat.joined_behind and boat.path_points[:2].tolist() == [[6.5, 1.5], [2.5, 1.5]]
-    # Across land of the real lake, it is put on the first point.
+    # Across land of the real lake, a rock at (5, 1) on the way back: round it, past its
+    # corner (6, 2) and above it, to the first point.
     truth = LakeMap(lake_map.occupancy.copy(), 1.0)
     truth.occupancy[1, 5] = 100
     boat = boat_at_6_5()
     boat.start_path([[2.5, 1.5], [4.5, 1.5], [4.5, 2.5], [10.5, 2.5]], join_within_m=1.9,
                     land_map=truth)
+    assert (boat.pose()[:2], boat.jump_m, boat.joined_behind) == ((6.5, 1.5), 0.0, True)
+    assert boat.path_points[:3].tolist() == [[6.5, 1.5], [5.5, 2.5], [2.5, 1.5]]
+    assert boat.leg_round_land and boat.leg_m == math.hypot(1.0, 1.0) + math.hypot(3.0, 1.0)
+    # A wall of it across the lake: put on the first point.
+    truth.occupancy[:, 5] = 100
+    boat = boat_at_6_5()
+    boat.start_path([[2.5, 1.5], [4.5, 1.5], [4.5, 2.5], [10.5, 2.5]], join_within_m=1.9,
+                    land_map=truth)
     assert (boat.pose()[:2], boat.jump_m, boat.joined_behind) == ((2.5, 1.5), 4.0, False)
     assert boat.jump_reason == ('it starts 0.00 m from the way the boat came, and no way back '
-                                'there keeps the boat off land (a straight leg, or back along '
-                                'the way it came)')
+                                'there keeps the boat off land (a straight leg, back along the '
+                                'way it came, or a way round the land)')
     # Where the straight leg back crosses land (the boat came east, then north past a rock at
     # (5, 2)), it sails back along the way it came.
     rocky = LakeMap(np.zeros((5, 12), dtype=np.int8), 1.0)

@@ -858,7 +858,7 @@ def how_it_joined(boat):
     leg_m, along_m, behind = boat.leg_m, boat.joined_along_m, boat.joined_behind
     way = 'a Dubins curve' if getattr(boat, 'leg_curved', False) else \
         'its last path backwards' if boat.leg_retraced else \
-        'straight legs round the land' if getattr(boat, 'leg_round_land', False) else \
+        'straight legs round the land' if boat.leg_round_land else \
         'a straight leg'
     joined = f', joined by {way} of {leg_m:.1f} m from where the boat is' if leg_m else ''
     if along_m > 0:
