@@ -93,6 +93,29 @@ def points_to_cells(points, lake_map):
     return np.floor(local / lake_map.resolution).astype(np.int64)
 
 
+def on_water(points, lake_map):
+    """
+    Tell which map-frame points (N x 2 metres) lie in a water cell of ``lake_map``: bool (N,).
+
+    A point off the map is not on water.
+    """
+    cells = points_to_cells(points, lake_map)
+    height, width = lake_map.occupancy.shape
+    inside = (cells[:, 0] >= 0) & (cells[:, 0] < width) & (cells[:, 1] >= 0) & \
+        (cells[:, 1] < height)
+    water = np.zeros(len(cells), dtype=bool)
+    water[inside] = lake_map.water[cells[inside, 1], cells[inside, 0]]
+    return water
+
+
+def centres_on_water(grid_map, lake_map):
+    """Return bool [y, x] over ``grid_map``'s cells: whose centre is ``lake_map``'s water."""
+    height, width = grid_map.occupancy.shape
+    ys, xs = np.indices((height, width))
+    centres = cell_centres(np.column_stack([xs.ravel(), ys.ravel()]), grid_map)
+    return on_water(centres, lake_map).reshape(height, width)
+
+
 def travel_headings(points):
     """
     Return the yaw (radians) of travel at each point of a polyline, shape (N,).

@@ -17,7 +17,7 @@ from array import array
 import math
 
 from lake_coverage.errors import PlanningInputError
-from lake_coverage.geometry import cell_centres, map_point_to_grid, points_to_cells
+from lake_coverage.geometry import centres_on_water, map_point_to_grid
 from lake_coverage.maps import FREE, LakeMap, UNKNOWN
 import numpy as np
 
@@ -357,13 +357,4 @@ class LakeSensing:
 
         The real lake's water as progress counts it on a grid of another cell size or angle.
         """
-        height, width = grid_map.occupancy.shape
-        ys, xs = np.indices((height, width))
-        centres = cell_centres(np.column_stack([xs.ravel(), ys.ravel()]), grid_map)
-        cells = points_to_cells(centres, self.truth)
-        truth_height, truth_width = self.truth.occupancy.shape
-        inside = (cells[:, 0] >= 0) & (cells[:, 0] < truth_width) & (cells[:, 1] >= 0) & \
-            (cells[:, 1] < truth_height)
-        water = np.zeros(len(cells), dtype=bool)
-        water[inside] = self.truth.water[cells[inside, 1], cells[inside, 0]]
-        return water.reshape(height, width)
+        return centres_on_water(grid_map, self.truth)

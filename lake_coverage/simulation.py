@@ -12,7 +12,7 @@ import math
 from lake_coverage.arrays import ragged_ranges
 from lake_coverage.geometry import (
     cell_centres, distances_to_segments, feet_on_segments, grid_to_map, map_to_grid,
-    points_to_cells, travel_headings)
+    on_water, points_to_cells, travel_headings)
 from lake_coverage.preparation import reachable_from
 from lake_coverage.route import distinct_values, repetition_rate
 from lake_coverage.search import astar
@@ -155,19 +155,8 @@ def first_land_along(points, lake_map):
                               (points[segment + 1] - points[segment]), points[-1:]])
     along = np.concatenate([cumulative[segment] + fraction * lengths[segment],
                             cumulative[-1:]])
-    hits = np.flatnonzero(_on_land(samples, lake_map))
+    hits = np.flatnonzero(~on_water(samples, lake_map))
     return float(along[hits[0]]) if len(hits) else math.inf
-
-
-def _on_land(points, lake_map):
-    """Tell which points (N x 2 map metres) are in land of ``lake_map``; off the map is land."""
-    cells = points_to_cells(points, lake_map)
-    height, width = lake_map.occupancy.shape
-    inside = (cells[:, 0] >= 0) & (cells[:, 0] < width) & (cells[:, 1] >= 0) & \
-        (cells[:, 1] < height)
-    land = ~inside
-    land[inside] = ~lake_map.water[cells[inside, 1], cells[inside, 0]]
-    return land
 
 
 def counted_entries(points, cells):
@@ -212,8 +201,8 @@ def counted_land_along(points, counting_map, land_map):
     if len(points) < 2 or real == 0.0:
         return real
     _, (along, xs, ys) = counted_entries(points, points_to_cells(points, counting_map))
-    hits = np.flatnonzero(_on_land(cell_centres(np.column_stack([xs, ys]), counting_map),
-                                   land_map))
+    centres = cell_centres(np.column_stack([xs, ys]), counting_map)
+    hits = np.flatnonzero(~on_water(centres, land_map))
     return min(real, float(along[hits[0]])) if len(hits) else real
 
 

@@ -27,7 +27,8 @@ brakes to a stop at a constant deceleration.
 
 Visits are counted from the tool's footprint: the tool is a segment of the tool width across the
 heading, centred on the boat, and a cell is visited each time the tool starts to sweep over its
-centre.
+centre, where that centre is water of the land map too (a tool wider than the hull reaches
+over land the hull keeps off: a rock of the real lake is not swept).
 """
 
 from dataclasses import asdict, dataclass
@@ -38,8 +39,8 @@ from lake_coverage.boat_model import path_turn_radius_in_m, turn_radii_m
 from lake_coverage.coverage_grid import inflate_obstacles
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.geometry import (
-    cell_centre, map_point_to_grid, map_to_grid, points_to_cells, without_repeated_poses,
-    wrap_angle)
+    cell_centre, centres_on_water, map_point_to_grid, map_to_grid, points_to_cells,
+    without_repeated_poses, wrap_angle)
 from lake_coverage.simulation import (
     jump_reason, last_piece_near, RETRACE_CELLS, retraced_behind, VisitCounts, way_round,
     WAY_ROUND_LIMIT)
@@ -109,8 +110,9 @@ class SteeringBoat(VisitCounts):
         self.current = (float(current[0]), float(current[1]))
         self.lookahead_m = max(0.25 * self.tool_width_m, 0.25 * model.turn_radius_m)
         super().__init__(grid.occupancy.shape, sweepable)
-        #: The grid's water as nested lists, read a few cells a step.
-        self._water = grid.water.tolist()
+        #: The grid's water whose centre is the land map's water too, as nested lists, read a
+        #: few cells a step.  On a grid laid on the land map itself that is all of its water.
+        self._water = (grid.water & centres_on_water(grid, land_map)).tolist()
         self._points = np.zeros((0, 2))
         self._under_tool = set()
         self.x = self.y = self.yaw = 0.0

@@ -3,8 +3,8 @@
 import math
 
 from lake_coverage.geometry import (
-    cell_centres, distances_to_segments, feet_on_segments, line_cells, points_to_cells,
-    travel_headings)
+    cell_centres, centres_on_water, distances_to_segments, feet_on_segments, line_cells,
+    on_water, points_to_cells, travel_headings)
 from lake_coverage.maps import lake_map_from_matrix, LakeMap
 from lake_coverage.planning import plan_coverage
 from lake_coverage.simulation import (
@@ -320,3 +320,19 @@ def test_a_sliding_boat_meets_land_where_it_would_count_a_cell_of_it_beside_its_
     assert counted_land_along([[3.5, 0.5], [5.5, 0.5]], lake_map, lake_map) == 0.0
     # Clear of land both ways: never.
     assert counted_land_along([[0.5, 2.5], [11.5, 2.5]], lake_map, lake_map) == math.inf
+
+
+def test_the_centres_of_a_turned_coarser_grid_are_on_a_maps_water_where_its_cell_is():
+    # Land in the right half (x >= 5 m) of a 10 x 4 m map of 1 m cells.  A grid of 2 m cells
+    # turned 90 degrees about (10, 0): its cell (column, row) spans x from 10 - 2 (row + 1) to
+    # 10 - 2 row and y from 2 column to 2 (column + 1), so its centre is at
+    # (9 - 2 row, 2 column + 1) m, on water for rows 3 and 4 (x = 3 and 1 m), on land below.
+    occupancy = np.zeros((4, 10), dtype=np.int8)
+    occupancy[:, 5:] = 100
+    lake_map = LakeMap(occupancy, 1.0)
+    turned = LakeMap(np.zeros((5, 2), dtype=np.int8), 2.0, (10.0, 0.0, math.pi / 2))
+    assert centres_on_water(turned, lake_map).tolist() == [[False, False]] * 3 + \
+        [[True, True]] * 2
+    # A point off the map is not on water; one on a water cell is.
+    assert on_water([[-0.5, 1.0], [4.5, 3.5], [5.0, 1.0], [1.0, 4.0]], lake_map).tolist() == [
+        False, True, False, False]

@@ -771,6 +771,22 @@ def test_progress_counts_only_the_water_of_the_real_lake_when_one_is_given():
     assert int(boat.reachable.sum()) == 100 and boat.progress() == visited / 100
 
 
+def test_a_tool_wider_than_the_hull_sweeps_no_rock_of_the_land_map_the_grid_shows_as_water():
+    # The boat node with a truth map: the hull keeps half a metre off a rock at (10, 3), and
+    # the 3 m tool reaches over it, but the rock is not swept: its neighbours are.
+    grid = open_lake(20, 5)
+    truth = open_lake(20, 5)
+    truth.occupancy[3, 10] = 100
+    for land_map, rock_visits in ((grid, 1), (truth, 0)):
+        boat = SteeringBoat(grid, land_map, BoatModel(1.5, 0.0, 30.0), 3.0, 1.0)
+        # Along y = 2.5 m: the hull keeps exactly half a metre from the rock's square.
+        boat.start_path([[2.5, 2.5, 0.0], [17.5, 2.5, 0.0]])
+        assert boat.advance(1000.0) and boat.stopped is None
+        assert boat.visit_counts[1:3, 2:18].tolist() == [[1] * 16] * 2
+        assert boat.visit_counts[3, 2:18].tolist() == [1] * 8 + [rock_visits] + [1] * 7
+        assert boat.visit_counts.sum() == 47 + rock_visits
+
+
 def test_a_step_past_a_land_corner_is_measured_along_its_whole_length():
     # One land cell, the square [5, 6] x [5, 6]; the hull keeps 0.5 m.  A step across the
     # corner's diagonal, 0.45 m from the corner at its middle: both ends are 0.718 m off.
