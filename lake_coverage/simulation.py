@@ -417,8 +417,9 @@ class BoatSimulation(VisitCounts):
         how far along it that is (0 otherwise); where the path leaves the boat's way behind it
         (a rest planned anew from where the boat was), the boat sails back to its first point
         (straight, or else back along its way), on the same conditions as a leg to a path near
-        it.  ``joined_behind`` says it joined either way.  Otherwise it is put on the first
-        point, and ``jump_m`` says how far that was.
+        it.  ``joined_behind`` says it joined either way.  Where no such leg is clear, the boat
+        sails round the land to the first point (``_way_round``; ``leg_round_land``).
+        Otherwise it is put on the first point, and ``jump_m`` says how far that was.
 
         :raises ValueError: when the path is empty, not finite, or leaves the map or its water.
         """
@@ -429,27 +430,18 @@ class BoatSimulation(VisitCounts):
             gap = math.hypot(points[0, 0] - here[0], points[0, 1] - here[1])
             legs = [(np.array([here[:2], points[0]]), 1, 0.0)] if gap <= join_within_m else \
                 self._join_behind(points, join_within_m)
+            for leg, after, along_m in legs if gap > 0.0 else ():
+                if (land_map is None or len(leg) == 1 or math.isinf(
+                        counted_land_along(leg, self.lake_map, land_map))) and \
+                        self._joined_by(leg, points, after, along_m, gap > join_within_m):
+                    return
             if gap > 0.0 and (legs or gap <= join_within_m):
                 # Last, round the land: a rest near the boat, or near the way it came.
-                legs = legs + [(lambda: self._way_round(points[0], land_map, WAY_ROUND_LIMIT * (
-                    gap + join_within_m)), 1, 0.0)]
-            for leg, after, along_m in legs if gap > 0.0 else ():
-                round_land = callable(leg)
-                leg = leg() if round_land else leg
-                if leg is not None and (round_land or land_map is None or len(leg) == 1 or
-                                        math.isinf(counted_land_along(leg, self.lake_map,
-                                                                      land_map))):
-                    try:
-                        self._start(np.vstack([leg, points[after:]]))
-                        self._given = points
-                        self.jump_m, self.joined_along_m = 0.0, along_m
-                        self.joined_behind = gap > join_within_m
-                        self.leg_m = float(np.hypot(*np.diff(leg, axis=0).T).sum())
-                        self.leg_retraced = len(leg) > 2 and not round_land
-                        self.leg_round_land = round_land
-                        return
-                    except ValueError:
-                        pass  # The leg crosses land: the next, or the path's first point.
+                way = self._way_round(points[0], land_map,
+                                      WAY_ROUND_LIMIT * (gap + join_within_m))
+                if way is not None and self._joined_by(way, points, 1, 0.0,
+                                                       gap > join_within_m, round_land=True):
+                    return
         reason = '' if gap == 0.0 else jump_reason(
             points[0], here[:2], self._way_came(), join_within_m,
             'a straight leg, or a way round the land' if gap <= join_within_m else
@@ -460,6 +452,26 @@ class BoatSimulation(VisitCounts):
         self.leg_m, self.leg_retraced, self.leg_round_land = None, False, False
         #: Why it was put on the first point ('' when it was not): ``jump_reason``.
         self.jump_reason = reason
+
+    def _joined_by(self, leg, points, after, along_m, behind, round_land=False):
+        """
+        Start sailing ``leg`` (K x 2 metres, from the boat) and then ``points`` from ``after``.
+
+        Returns whether it could: False when the two cross a cell that is not water.
+        ``along_m`` is how far along ``points`` that joins it, ``behind`` whether it was
+        joined as a rest that began on the way the boat came, and ``round_land`` whether the
+        leg is a way round the land.
+        """
+        try:
+            self._start(np.vstack([leg, points[after:]]))
+        except ValueError:
+            return False  # The leg crosses land: the next, or the path's first point.
+        self._given = points
+        self.jump_m, self.joined_along_m, self.joined_behind = 0.0, along_m, behind
+        self.leg_m = float(np.hypot(*np.diff(leg, axis=0).T).sum())
+        self.leg_retraced = len(leg) > 2 and not round_land
+        self.leg_round_land = round_land
+        return True
 
     def _way_came(self):
         """Return the way the boat came on its current path: N x 2 metres, ending at the boat."""
