@@ -110,6 +110,12 @@ def on_water(points, lake_map):
 
 def centres_on_water(grid_map, lake_map):
     """Return bool [y, x] over ``grid_map``'s cells: whose centre is ``lake_map``'s water."""
+    if grid_map.occupancy.shape == lake_map.occupancy.shape and \
+            grid_map.resolution == lake_map.resolution and \
+            tuple(grid_map.origin) == tuple(lake_map.origin):
+        # One grid: each centre is in its own cell.  No arrays of every centre (hundreds of
+        # megabytes on the largest lakes).
+        return lake_map.water.copy()
     height, width = grid_map.occupancy.shape
     ys, xs = np.indices((height, width))
     centres = cell_centres(np.column_stack([xs.ravel(), ys.ravel()]), grid_map)

@@ -333,6 +333,8 @@ def test_the_centres_of_a_turned_coarser_grid_are_on_a_maps_water_where_its_cell
     turned = LakeMap(np.zeros((5, 2), dtype=np.int8), 2.0, (10.0, 0.0, math.pi / 2))
     assert centres_on_water(turned, lake_map).tolist() == [[False, False]] * 3 + \
         [[True, True]] * 2
+    # On the map's own grid, its water.
+    assert np.array_equal(centres_on_water(lake_map, lake_map), lake_map.water)
     # A point off the map is not on water; one on a water cell is.
     assert on_water([[-0.5, 1.0], [4.5, 3.5], [5.0, 1.0], [1.0, 4.0]], lake_map).tolist() == [
         False, True, False, False]
