@@ -282,3 +282,28 @@ def test_a_signal_inside_a_deferred_section_takes_effect_after_it():
     # Outside a deferred section a signal stops the node at once.
     with pytest.raises(KeyboardInterrupt):
         common._interrupt(signal.SIGINT, None)
+
+
+def test_a_signal_while_a_node_publishes_a_recorded_message_comes_after_its_record(tmp_path):
+    # Ctrl-C between the publish and the write once left the demo's boat a /boat/pose it had
+    # published and not recorded (342/343 in its log).
+    from lake_coverage.nodes import common
+    from lake_coverage.nodes.recording import NodeRecording, RecordedPublisher
+
+    class Publisher:
+        topic_name = '/coverage/progress'
+
+        def publish(self, message):
+            common._interrupt(signal.SIGINT, None)  # the signal, as the message goes out
+
+    # The recording without its node: its clock and what it was offered.
+    recording = NodeRecording.__new__(NodeRecording)
+    recording.now_ns, recording.offered = (lambda: 1_000_000_000), {}
+    recording.recorder = BagRecorder(tmp_path / 'bag', on_failure=pytest.fail)
+    with pytest.raises(KeyboardInterrupt):
+        RecordedPublisher(Publisher(), recording, False).publish(Float32(data=0.5))
+    recording.recorder.close()
+    assert recording.offered == recording.recorder.counts == {'/coverage/progress': 1}
+    (topic, _, message), = [(m.channel.topic, m.log_time, m.ros_msg) for m in
+                            read_ros2_messages(str(tmp_path / 'bag' / 'bag.mcap'))]
+    assert (topic, message.data) == ('/coverage/progress', 0.5)

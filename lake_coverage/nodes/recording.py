@@ -31,9 +31,12 @@ class RecordedPublisher:
         self.latched = latched
 
     def publish(self, message):
-        """Publish ``message``, then record it."""
-        self.publisher.publish(message)
-        self.recording.record(self.publisher.topic_name, message, self.latched)
+        """Publish ``message``, then record it: Ctrl-C comes before both or after both."""
+        # A signal between the two left a message published and not recorded: the demo's boat
+        # once logged /boat/pose 342/343 as it stopped.
+        with interrupts_deferred():
+            self.publisher.publish(message)
+            self.recording.record(self.publisher.topic_name, message, self.latched)
 
 
 class NodeRecording:
@@ -65,15 +68,17 @@ class NodeRecording:
         return RecordedPublisher(publisher, self, latched)
 
     def record(self, topic, message, latched=False):
-        """Record a message the node publishes."""
-        self.offered[topic] = self.offered.get(topic, 0) + 1
-        if self.recorder.recording:
-            self.write(topic, message_type_name(type(message)), serialize_message(message),
-                       latched)
+        """Record a message the node publishes; counted as offered only with its write."""
+        with interrupts_deferred():
+            self.offered[topic] = self.offered.get(topic, 0) + 1
+            if self.recorder.recording:
+                self.write(topic, message_type_name(type(message)), serialize_message(message),
+                           latched)
 
     def _heard(self, topic, message_type, data):
-        self.offered[topic] = self.offered.get(topic, 0) + 1
-        self.write(topic, message_type, data, latched=True)
+        with interrupts_deferred():
+            self.offered[topic] = self.offered.get(topic, 0) + 1
+            self.write(topic, message_type, data, latched=True)
 
     def write(self, topic, message_type, data, latched=False):
         """Record serialized message ``data`` on ``topic``, stamped with ``now_ns()``."""
