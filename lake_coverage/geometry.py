@@ -158,7 +158,7 @@ def without_repeated_poses(poses):
     poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
     steps = np.diff(poses, axis=0)
     repeats = (np.abs(steps[:, :2]) <= 1e-9).all(axis=1) & \
-        (np.abs(np.angle(np.exp(1j * steps[:, 2]))) <= 1e-9)
+        (np.abs(wrap_angle(steps[:, 2])) <= 1e-9)
     return poses[np.concatenate([[True], ~repeats])]
 
 

@@ -35,7 +35,8 @@ from dataclasses import asdict, dataclass
 import math
 import time
 
-from lake_coverage.boat_model import path_turn_radius_in_m, turn_radii_m
+from lake_coverage.boat_model import (
+    path_turn_radius_in_m, piece_lengths_and_turns, STRAIGHT_TURN_RAD, turn_radii_m)
 from lake_coverage.coverage_grid import inflate_obstacles
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.geometry import (
@@ -517,8 +518,7 @@ class SteeringBoat(VisitCounts):
             land.width * land.resolution, land.height * land.resolution))
         if curve is None:
             return None
-        turns = np.abs(np.angle(np.exp(1j * np.diff(curve[:, 2])))).max() > 1e-9 \
-            if len(curve) > 1 else False
+        turns = len(curve) > 1 and piece_lengths_and_turns(curve)[1].max() > STRAIGHT_TURN_RAD
         needed = self.half_hull_m + (JOIN_CURVE_SLACK_TOOL_WIDTHS * self.tool_width_m
                                      if turns else 0.0)
         if self.polyline_clearance_m(curve[:, :2], needed) < needed - 1e-9:
