@@ -132,7 +132,9 @@ def test_a_map_whose_reference_does_not_come_is_planned_without_it_and_says_so(
     # It comes after all: the map is planned again, with the shoreline.
     geo_publisher.publish(String(data=geo_message(load_geo_reference(coarse_lake), lake_map)))
     planner.wait_for_log(r'published /datum .* the surveyed shoreline', timeout=120)
-    assert planner.log().count('planned cell_boustrophedon') == 2
+    # The planner logs the datum before the plan's figures: wait for the second plan's.
+    planner.wait_for_log(r'planned cell_boustrophedon', count=2)
+    assert planner.log().count('planned cell_boustrophedon') == 2, planner.log()
     assert planner.stop(signal.SIGINT) == 0
 
 
