@@ -55,7 +55,8 @@ def join_kind(boat):
 
     ``first_pose``: by a way to it; ``on_the_way_it_came``: at a point of the rest on the way
     the boat came, which leaves out only path it sailed, or back along that way to the first
-    pose; ``round_land``: by straight legs round land to the first pose; ``further_along``:
+    pose; ``round_land``: by a way round land to the first pose (straight legs, or for a boat
+    that cannot pivot arcs of its radius and straights); ``further_along``:
     at a point further along, which leaves out path it did not sail; ``put_on``: it was put on
     the first pose (``jump_m``).
     """

@@ -38,6 +38,7 @@ import time
 from lake_coverage.boat_model import (
     path_turn_radius_in_m, piece_lengths_and_turns, STRAIGHT_TURN_RAD, turn_radii_m)
 from lake_coverage.coverage_grid import inflate_obstacles
+from lake_coverage.curved_way import curved_way
 from lake_coverage.errors import PlanningInputError
 from lake_coverage.geometry import (
     cell_centre, centres_on_water, map_point_to_grid, map_to_grid, points_to_cells,
@@ -304,7 +305,8 @@ class SteeringBoat(VisitCounts):
             way = self._way_round(poses[0], limit_m)
             if way is not None:
                 return way, poses[1:], 0.0, True
-        kind = 'a Dubins curve, can_pivot false' if not self.model.can_pivot else \
+        kind = 'a Dubins curve, or a curved way round the land, can_pivot false' \
+            if not self.model.can_pivot else \
             'a straight leg, or a way round the land' if near else \
             'a straight leg, its last path backwards, or a way round the land'
         self._jump_reason = jump_reason(poses[0, :2], (self.x, self.y), came, join_within_m,
@@ -448,13 +450,13 @@ class SteeringBoat(VisitCounts):
         too), from a cell whose centre a straight leg from the boat reaches to one whose
         centre a leg reaches ``pose`` from, pulled tight into the fewest straight legs that
         keep the hull off land.  The boat pivots between legs, as on ``_way_to``'s leg.  The
-        cells searched are those a way at most ``limit_m`` long could pass through.  None when
-        it cannot pivot, when those cells are more than ``simulation.WAY_ROUND_MAX_CELLS``, or
-        when the way found among them is longer than ``limit_m`` (or there is none): the
-        search is ``simulation.way_round``'s.
+        cells searched are those a way at most ``limit_m`` long could pass through.  None
+        when those cells are more than ``simulation.WAY_ROUND_MAX_CELLS``, or when the way
+        found among them is longer than ``limit_m`` (or there is none): the search is
+        ``simulation.way_round``'s.  For one that cannot pivot: ``_curved_way_round``.
         """
         if not self.model.can_pivot:
-            return None
+            return self._curved_way_round(pose, limit_m)
 
         def clear(*points):
             return self.polyline_clearance_m(np.array(points)) >= self.half_hull_m - 1e-9
@@ -470,6 +472,31 @@ class SteeringBoat(VisitCounts):
             way += [(*start, heading), (*end, heading)]
         way = without_repeated_poses(np.vstack([way, pose]))
         if not clear(*way[:, :2]):
+            return None
+        self._went_round = True
+        return way
+
+    def _curved_way_round(self, pose, limit_m):
+        """
+        Return the poses (K x 3) of a curved way from the boat to ``pose``, or None.
+
+        For a boat that cannot pivot, where land cuts the Dubins curve there (``_curve_to``):
+        the shortest way ``curved_way.curved_way`` finds of pieces of the radius it holds in
+        its current, and at most ``limit_m`` long.  Its straights keep half the hull from land,
+        and what turns keeps ``JOIN_CURVE_SLACK_TOOL_WIDTHS`` more, as ``_curve_to``'s curves
+        do.  Its pieces are a quarter of the smaller of a land cell and the turn's diameter
+        long, times 1.5: a piece from one cell of the search's lattice reaches past the next.
+        None for a boat of no turning radius (its Dubins curves are turns on the spot).
+        """
+        radius = path_turn_radius_in_m(self.model, math.hypot(*self.current))
+        if not (math.isfinite(radius) and radius > 0.0):
+            return None
+        turning = self.half_hull_m + JOIN_CURVE_SLACK_TOOL_WIDTHS * self.tool_width_m
+        way = curved_way((self.x, self.y, self.yaw), pose, radius,
+                         1.5 * min(self.land_map.resolution, 2.0 * radius) / 4.0,
+                         0.25 * self.tool_width_m, self.polyline_clearance_m, self.land_distance,
+                         (self.half_hull_m, turning), limit_m)
+        if way is None:
             return None
         self._went_round = True
         return way

@@ -173,12 +173,27 @@ def test_a_boat_that_can_pivot_sails_round_land_to_a_rest_no_straight_leg_reache
                                          [8.5, 2.5], [8.5, 2.5]]
     assert boat.advance(1000.0) and boat.stopped is None
     assert boat.polyline_clearance_m(np.array(boat.track)[:, :2]) >= 0.5 - 1e-9
-    # A boat that cannot pivot has no way round: it is put on the first pose.
+    # A boat that cannot pivot, of no turning radius, has no way round: it is put on the first
+    # pose.
     boat = boat_on(lake, model=BoatModel(1.5, 0.0, 30.0, can_pivot=False))
     boat.start_path([[2.5, 1.5, 0.0], [18.5, 1.5, 0.0]])
     assert boat.advance(1000.0)
     boat.start_path([[8.5, 2.5, math.pi], [2.5, 2.5, math.pi]], 3.0)
     assert not boat.leg_round_land and boat.jump_m == pytest.approx(math.hypot(10.0, 1.0))
+    # One of radius 0.5 m comes about round the rock, on arcs of that radius
+    # (``curved_way``), where its Dubins curve would pass within 0.6 m of the rock.
+    boat = boat_on(lake, model=BoatModel(1.5, 0.5, 30.0, can_pivot=False))
+    boat.start_path([[2.5, 1.5, 0.0], [18.5, 1.5, 0.0]])
+    assert boat.advance(1000.0)
+    boat.start_path([[8.5, 2.5, math.pi], [2.5, 2.5, math.pi]], 3.0)
+    assert boat.leg_round_land and boat.leg_curved and boat.joined_behind
+    assert boat.jump_m == 0.0 and boat.leg_m > 10.0
+    assert boat.turns_too_tight(np.column_stack([boat._points, boat._yaws])) is None
+    assert boat.advance(1000.0) and boat.stopped is None
+    assert (boat.x, boat.y) == pytest.approx((2.5, 2.5), abs=1e-3)
+    track = np.array(boat.track)
+    assert np.hypot(*np.diff(track[:, :2], axis=0).T).max() < 0.2  # it never jumps
+    assert boat.polyline_clearance_m(track[:, :2]) >= 0.5 - 1e-9
 
 
 def test_a_first_path_off_the_map_or_starting_on_land_is_refused_and_nothing_is_sailed():
@@ -281,17 +296,29 @@ def test_a_rest_that_starts_behind_the_boat_is_joined_on_the_way_it_came():
     assert boat.distance_m == pytest.approx(9.0 + 5.0 + 4.0, abs=1e-3)
     track = np.array(boat.track)
     assert (np.isclose(track[:, 0], 6.5) | np.isclose(track[:, 1], 1.5)).all()
-    # A boat that cannot pivot has no such way (nor a clear Dubins curve), and a rest 2 m off
-    # the way the boat came (beyond 1.9 m) is not behind it: put on the first pose.
+    # A boat that cannot pivot has no such way, nor a clear Dubins curve: it comes about on
+    # arcs of its radius north of the rock and back round its east side (``curved_way``).
     boat = boat_on(rocky, model=BoatModel(1.5, 0.5, 30.0, can_pivot=False))
+    boat.start_path(came)
+    assert boat.advance(1000.0) and boat.stopped is None
+    boat.start_path(west, 1.9)
+    assert (boat.joined_behind, boat.leg_round_land, boat.leg_curved) == (True, True, True)
+    assert boat.jump_m == 0.0 and boat.leg_m > math.hypot(2.0, 3.0)
+    assert boat.advance(1000.0) and boat.stopped is None
+    assert (boat.x, boat.y) == pytest.approx((0.5, 1.5), abs=1e-3)
+    track = np.array(boat.track)
+    assert np.hypot(*np.diff(track[:, :2], axis=0).T).max() < 0.2  # it never jumps
+    assert boat.polyline_clearance_m(track[:, :2]) >= 0.5 - 1e-9
+    # Of no turning radius it has no way round: put on the first pose.
+    boat = boat_on(rocky, model=BoatModel(1.5, 0.0, 30.0, can_pivot=False))
     boat.start_path(came)
     assert boat.advance(1000.0) and boat.stopped is None
     boat.start_path(west, 1.9)
     assert (boat.joined_behind, boat.leg_m) == (False, None)
     assert boat.jump_m == pytest.approx(math.hypot(2.0, 3.0), abs=1e-3)
     assert boat.jump_reason == ('it starts 0.00 m from the way the boat came, and no way back '
-                                'there keeps its hull off land (a Dubins curve, can_pivot '
-                                'false)')
+                                'there keeps its hull off land (a Dubins curve, or a curved '
+                                'way round the land, can_pivot false)')
     boat = boat_at_6_5()
     boat.start_path([[2.5, 3.5, 0.0], [10.5, 3.5, 0.0]], 1.9)
     assert (boat.joined_behind, boat.jump_m) == (False, pytest.approx(math.hypot(4.0, 2.0)))
@@ -340,6 +367,15 @@ def test_the_boat_node_says_how_either_boat_joined_its_path():
     assert steered.leg_round_land and steered.leg_m == pytest.approx(3.0 * math.sqrt(2) + 2.0)
     assert how_it_joined(steered) == (', joined by straight legs round the land of 6.2 m from '
                                       'where the boat is')
+    # A boat that cannot pivot, sailed east past the rock, comes about round it on arcs.
+    curving = boat_on(lake, model=BoatModel(1.5, 0.5, 30.0, can_pivot=False))
+    curving.start_path([[0.5, 1.5, 0.0], [10.5, 1.5, 0.0]])
+    assert curving.advance(1000.0)
+    curving.start_path([[3.5, 2.5, math.pi], [0.5, 2.5, math.pi]], 3.0)
+    assert curving.leg_round_land and curving.leg_curved and curving.jump_m == 0.0
+    assert how_it_joined(curving) == (f', joined by a curved way round the land of '
+                                      f'{curving.leg_m:.1f} m from where the boat is, back to '
+                                      'its first pose on the way the boat came')
 
 
 def test_a_polylines_clearance_is_the_exact_distance_to_the_land_squares_and_the_edge():

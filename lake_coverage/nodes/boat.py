@@ -856,7 +856,9 @@ def how_it_joined(boat):
     ``leg_retraced``, ``leg_round_land``, ``joined_along_m`` and ``joined_behind``.
     """
     leg_m, along_m, behind = boat.leg_m, boat.joined_along_m, boat.joined_behind
-    way = 'a Dubins curve' if getattr(boat, 'leg_curved', False) else \
+    curved = getattr(boat, 'leg_curved', False)
+    way = 'a curved way round the land' if curved and boat.leg_round_land else \
+        'a Dubins curve' if curved else \
         'its last path backwards' if boat.leg_retraced else \
         'straight legs round the land' if boat.leg_round_land else \
         'a straight leg'
