@@ -185,6 +185,7 @@ def test_a_boat_that_can_pivot_sails_round_land_to_a_rest_no_straight_leg_reache
     boat = boat_on(lake, model=BoatModel(1.5, 0.5, 30.0, can_pivot=False))
     boat.start_path([[2.5, 1.5, 0.0], [18.5, 1.5, 0.0]])
     assert boat.advance(1000.0)
+    assert boat._curve_to(np.array([8.5, 2.5, math.pi])) is None
     boat.start_path([[8.5, 2.5, math.pi], [2.5, 2.5, math.pi]], 3.0)
     assert boat.leg_round_land and boat.leg_curved and boat.joined_behind
     assert boat.jump_m == 0.0 and boat.leg_m > 10.0
@@ -297,10 +298,12 @@ def test_a_rest_that_starts_behind_the_boat_is_joined_on_the_way_it_came():
     track = np.array(boat.track)
     assert (np.isclose(track[:, 0], 6.5) | np.isclose(track[:, 1], 1.5)).all()
     # A boat that cannot pivot has no such way, nor a clear Dubins curve: it comes about on
-    # arcs of its radius north of the rock and back round its east side (``curved_way``).
+    # arcs of its radius, turning east and passing the rock's east and south sides
+    # (``curved_way``).
     boat = boat_on(rocky, model=BoatModel(1.5, 0.5, 30.0, can_pivot=False))
     boat.start_path(came)
     assert boat.advance(1000.0) and boat.stopped is None
+    assert boat._curve_to(np.array(west[0])) is None
     boat.start_path(west, 1.9)
     assert (boat.joined_behind, boat.leg_round_land, boat.leg_curved) == (True, True, True)
     assert boat.jump_m == 0.0 and boat.leg_m > math.hypot(2.0, 3.0)
