@@ -481,25 +481,33 @@ class SteeringBoat(VisitCounts):
         Return the poses (K x 3) of a curved way from the boat to ``pose``, or None.
 
         For a boat that cannot pivot, where land cuts the Dubins curve there (``_curve_to``):
-        the shortest way ``curved_way.curved_way`` finds of pieces of the radius it holds in
-        its current, and at most ``limit_m`` long.  Its straights keep half the hull from land,
-        and what turns keeps ``JOIN_CURVE_SLACK_TOOL_WIDTHS`` more, as ``_curve_to``'s curves
-        do.  Its pieces are a quarter of the smaller of a land cell and the turn's diameter
-        long, times 1.5: a piece from one cell of the search's lattice reaches past the next.
-        None for a boat of no turning radius (its Dubins curves are turns on the spot).
+        ``curved_way_between`` from where the boat is.
+        """
+        way = self.curved_way_between((self.x, self.y, self.yaw), pose, limit_m)
+        if way is not None:
+            self._went_round = True
+        return way
+
+    def curved_way_between(self, begin, end, limit_m):
+        """
+        Return the poses (K x 3) of a curved way from pose ``begin`` to ``end``, or None.
+
+        The shortest way ``curved_way.curved_way`` finds of pieces of the radius this boat
+        holds in its current, and at most ``limit_m`` long.  Its straights keep half the hull
+        from land, and what turns keeps ``JOIN_CURVE_SLACK_TOOL_WIDTHS`` more, as
+        ``_curve_to``'s curves do.  Its pieces are a quarter of the smaller of a land cell and
+        the turn's diameter long, times 1.5: a piece from one cell of the search's lattice
+        reaches past the next.  None for a boat of no turning radius (its Dubins curves are
+        turns on the spot).
         """
         radius = path_turn_radius_in_m(self.model, math.hypot(*self.current))
         if not (math.isfinite(radius) and radius > 0.0):
             return None
         turning = self.half_hull_m + JOIN_CURVE_SLACK_TOOL_WIDTHS * self.tool_width_m
-        way = curved_way((self.x, self.y, self.yaw), pose, radius,
-                         1.5 * min(self.land_map.resolution, 2.0 * radius) / 4.0,
-                         0.25 * self.tool_width_m, self.polyline_clearance_m, self.land_distance,
-                         (self.half_hull_m, turning), limit_m)
-        if way is None:
-            return None
-        self._went_round = True
-        return way
+        return curved_way(begin, end, radius,
+                          1.5 * min(self.land_map.resolution, 2.0 * radius) / 4.0,
+                          0.25 * self.tool_width_m, self.polyline_clearance_m,
+                          self.land_distance, (self.half_hull_m, turning), limit_m)
 
     def _navigable_centres(self, low, high):
         """

@@ -2,8 +2,8 @@
 What a curved way round land costs a boat that cannot pivot, and how often one is found.
 
 ``curved_way.curved_way`` runs in the boat node's callback when a kinematic boat that cannot
-pivot joins a rest its Dubins curve does not reach (``SteeringBoat._curved_way_round``).  This
-times, for the default boat (radius 0.5 m, hull 1 m, 1 m cells):
+pivot joins a rest its Dubins curve does not reach (``SteeringBoat.curved_way_between``, which
+this calls).  This times, for the default boat (radius 0.5 m, hull 1 m, 1 m cells):
 
 - the worst case: a goal walled in by rocks on a 60 x 44 m lake, so that the search expands
   every pose it may (``MOST_EXPANDED``) and finds nothing, ``--runs`` times;
@@ -19,9 +19,9 @@ import random
 import time
 
 from lake_coverage.boat_model import BoatModel
-from lake_coverage.curved_way import curved_way, MOST_EXPANDED
+from lake_coverage.curved_way import MOST_EXPANDED
 from lake_coverage.maps import FREE, LakeMap, OCCUPIED
-from lake_coverage.steering import JOIN_CURVE_SLACK_TOOL_WIDTHS, SteeringBoat
+from lake_coverage.steering import SteeringBoat
 import numpy as np
 
 RADIUS_M, HULL_M, TOOL_M = 0.5, 1.0, 1.0
@@ -40,11 +40,8 @@ def timed_search(lake, begin, end, limit_m):
     """Return (the way or None, seconds) of the default boat's search on ``lake``."""
     boat = SteeringBoat(lake, lake, BoatModel(1.5, RADIUS_M, 30.0, can_pivot=False), TOOL_M,
                         HULL_M, (0.0, 0.0))
-    turning = HULL_M / 2.0 + JOIN_CURVE_SLACK_TOOL_WIDTHS * TOOL_M
     began = time.perf_counter()
-    way = curved_way(begin, end, RADIUS_M, 1.5 * min(1.0, 2.0 * RADIUS_M) / 4.0, TOOL_M / 4.0,
-                     boat.polyline_clearance_m, boat.land_distance, (HULL_M / 2.0, turning),
-                     limit_m)
+    way = boat.curved_way_between(begin, end, limit_m)
     return way, time.perf_counter() - began
 
 
