@@ -24,9 +24,9 @@ from ompl import base as ompl_base
 
 #: Headings of the search's lattice: a pose is expanded once per cell and per 10 degrees.
 HEADINGS = 36
-#: The most poses expanded: 2,000 took 0.23 to 0.28 s for the default boat and a goal walled
-#: in on a 60 x 44 m lake (``tools/curved_way_cost.py``, four runs), and the boat node's
-#: callback waits for the search.
+#: The most poses expanded: 2,000 took 0.22 to 0.38 s for the default boat and a goal walled
+#: in on a 60 x 44 m lake, and the slowest of 200 random searches on a small rocky lake up to
+#: 0.50 s (``tools/curved_way_cost.py``, six runs); the boat node's callback waits for it.
 MOST_EXPANDED = 2000
 #: The Dubins curve to the goal is tried from the first pose expanded and every this many
 #: after it: the trial is most of an expansion's time.
