@@ -9,6 +9,20 @@ import numpy as np
 from scipy import ndimage
 
 
+def walled_lake(width, height, rocks=()):
+    """
+    Return a ``width`` x ``height`` m lake of 1 m cells inside a wall one cell thick.
+
+    :param rocks: (x, y) cells of the lake, counted from its lower left water cell, that are
+        land.
+    """
+    occupancy = np.full((height + 2, width + 2), OCCUPIED, dtype=np.int8)
+    occupancy[1:-1, 1:-1] = FREE
+    for x, y in rocks:
+        occupancy[y + 1, x + 1] = OCCUPIED
+    return LakeMap(occupancy, 1.0)
+
+
 def _shoreline_radius(angles, generator, roughness, harmonics):
     """Radius factor (around 1) of a star-shaped shoreline at each angle, random harmonics."""
     radius = np.ones_like(angles)

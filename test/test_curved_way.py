@@ -7,24 +7,15 @@ from hypothesis import given, settings, strategies as st
 from lake_coverage.boat_model import BoatModel, piece_lengths_and_turns, turn_radii_m
 from lake_coverage.curved_way import curved_way
 from lake_coverage.geometry import map_to_grid
-from lake_coverage.maps import FREE, LakeMap, OCCUPIED
 from lake_coverage.sailing import dubins_poses, LandClearance
 from lake_coverage.steering import SteeringBoat
+from lake_coverage.synthetic import walled_lake
 import numpy as np
 import pytest
 
 #: The default boat: radius 0.5 m, hull 1 m; what a straight keeps and what a turn keeps.
 RADIUS_M, STRAIGHT_M, TURNING_M = 0.5, 0.5, 0.6
 SPACING_M = 0.25
-
-
-def walled_lake(width, height, rocks=()):
-    """Return a width x height m lake of 1 m cells inside a wall one cell thick, with rocks."""
-    occupancy = np.full((height + 2, width + 2), OCCUPIED, dtype=np.int8)
-    occupancy[1:-1, 1:-1] = FREE
-    for x, y in rocks:
-        occupancy[y + 1, x + 1] = OCCUPIED
-    return LakeMap(occupancy, 1.0)
 
 
 def search(lake, begin, end, limit_m=50.0):

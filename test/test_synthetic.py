@@ -3,7 +3,7 @@
 from conftest import REPOSITORY
 from lake_coverage.maps import load_map
 from lake_coverage.preparation import reachable_from
-from lake_coverage.synthetic import DEMO_LAKE, generate_lake, generate_rough_lake
+from lake_coverage.synthetic import DEMO_LAKE, generate_lake, generate_rough_lake, walled_lake
 import numpy as np
 from scipy import ndimage
 
@@ -64,3 +64,16 @@ def test_rough_lake_features_add_water_beyond_the_plain_lake():
     plain = generate_rough_lake(160, 160, seed=2, islands=0)
     with_arms = generate_rough_lake(160, 160, seed=2, islands=0, arms=2, channels=2)
     assert with_arms.water.sum() > plain.water.sum()
+
+
+def test_a_walled_lake_is_its_water_inside_a_wall_one_cell_thick_with_its_rocks():
+    lake = walled_lake(4, 3, rocks=[(0, 0), (3, 2)])
+    assert lake.resolution == 1.0
+    # Row 0 of the grid is the bottom: the rock (0, 0) is the lake's lower left cell.
+    assert lake.water.astype(int).tolist() == [
+        [0, 0, 0, 0, 0, 0],
+        [0, 0, 1, 1, 1, 0],
+        [0, 1, 1, 1, 1, 0],
+        [0, 1, 1, 1, 0, 0],
+        [0, 0, 0, 0, 0, 0],
+    ]

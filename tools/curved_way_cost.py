@@ -20,20 +20,10 @@ import time
 
 from lake_coverage.boat_model import BoatModel
 from lake_coverage.curved_way import MOST_EXPANDED
-from lake_coverage.maps import FREE, LakeMap, OCCUPIED
 from lake_coverage.steering import SteeringBoat
-import numpy as np
+from lake_coverage.synthetic import walled_lake
 
 RADIUS_M, HULL_M, TOOL_M = 0.5, 1.0, 1.0
-
-
-def walled_lake(width, height, rocks):
-    """Return a width x height m lake of 1 m cells inside a wall one cell thick, with rocks."""
-    occupancy = np.full((height + 2, width + 2), OCCUPIED, dtype=np.int8)
-    occupancy[1:-1, 1:-1] = FREE
-    for x, y in rocks:
-        occupancy[y + 1, x + 1] = OCCUPIED
-    return LakeMap(occupancy, 1.0)
 
 
 def timed_search(lake, begin, end, limit_m):
