@@ -12,7 +12,7 @@ import time
 
 from conftest import PAPER_LAKE_YAML, record_reliability
 from lake_coverage.geometry import points_to_cells
-from lake_coverage.maps import LakeMap
+from lake_coverage.maps import LakeMap, load_map, OCCUPIED, save_map
 from lake_coverage.messages import lake_map_to_occupancy_grid, path_to_points, route_to_path
 from lake_coverage.nodes import common
 from lake_coverage.nodes.common import decimal_point_hint, LATCHED_QOS, nan_for_auto_hint
@@ -20,6 +20,7 @@ from lake_coverage.planners import DEFAULT_PLANNER
 from lake_coverage.planning import plan_coverage
 from lake_coverage.route import cells_between_waypoints
 from lake_coverage.sailed_plan import plan_and_sail
+from lake_coverage.synthetic import walled_lake
 from nav_msgs.msg import OccupancyGrid, Path
 import numpy as np
 import pytest
@@ -158,6 +159,53 @@ def test_restarted_planner_and_map_server_leave_the_boat_sailing(graph, paper_la
     assert planner.log().count(f'planned {DEFAULT_PLANNER}') == 2
     assert boat.log().count('sailing a new path') == 1 and boat.alive()
     record_reliability('restart: map_server restarted', 1, 'planner replans once, boat sails on')
+
+
+def test_a_new_lake_at_run_time_is_planned_and_sailed_afresh_with_no_error(graph, tmp_path):
+    # The paper lake with a rock at its far corner: the same grid size, and the old path's
+    # first pose still on water.
+    edited = load_map(PAPER_LAKE_YAML)
+    edited.occupancy[0, 7] = OCCUPIED
+    edited_yaml = tmp_path / 'edited.yaml'
+    save_map(edited, edited_yaml)
+    map_server = graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}')
+    planner = graph.start('planner')
+    boat = graph.start('boat', '-p', 'time_scale:=50.0')
+    boat.wait_for_log(r'path done', timeout=120)
+    results = graph.set_parameters('map_server', [Parameter('yaml_filename',
+                                                            value=str(edited_yaml))])
+    assert results[0].successful
+    map_server.wait_for_log(r'serving .*edited.yaml: 8 x 5 cells at 1 m, 32 water cells')
+    boat.wait_for_log(r'visit counts start afresh', timeout=60)
+    # The old plan's path is not sailed on the new grid: only the one planned on it is.
+    boat.wait_for_log(r'the last path is older than the new /coverage_grid: waiting for the '
+                      r'path planned on it')
+    boat.wait_for_log(r'path done: coverage 100\.0% of 32 reachable', timeout=60)
+    graph.spin_until(lambda: False, 2.0)
+    assert boat.log().count('sailing a new path') == 2, boat.log()
+    for node in (map_server, planner, boat):
+        assert '[ERROR]' not in node.log(), node.log()
+        assert node.alive()
+    record_reliability('map_server: a new lake set at run time', 1,
+                       "planned and sailed afresh, the old plan's path not sailed, no error")
+
+
+def test_a_path_of_the_last_map_that_does_not_fit_a_new_one_is_dropped_and_said(graph,
+                                                                                paper_lake):
+    # No planner: the boat counts on /map, and sails the path it was given again on a new one.
+    boat = graph.start('boat', '-p', 'steer:=false')
+    maps = graph.node.create_publisher(OccupancyGrid, '/map', LATCHED_QOS)
+    paths = graph.node.create_publisher(Path, '/coverage_path', LATCHED_QOS)
+    maps.publish(grid_message(graph, paper_lake))
+    boat.wait_for_log(r'counting visits on /map: 8 x 5 cells')
+    paths.publish(route_to_path(plan_coverage(paper_lake).cells, paper_lake, 'map',
+                                graph.node.get_clock().now().to_msg(), 'waypoints'))
+    boat.wait_for_log(r'sailing a new path')
+    # A lake of 6 x 4 m inside a wall: the path's first pose, (0.5, 4.5) m, is on the wall.
+    maps.publish(grid_message(graph, walled_lake(6, 4)))
+    boat.wait_for_log(r'\[WARN\].*the last path does not fit the new grid: the path starts '
+                      r'on cell \(0, 4\), which is not water; waiting for a path on it')
+    assert '[ERROR]' not in boat.log() and boat.alive()
 
 
 def test_a_boat_says_how_far_it_got_on_the_way_and_when_stopped_short(graph):

@@ -90,6 +90,11 @@ PAUSED_BEFORE_SAILING = ('paused: the boat will hold where it is, and no boat ti
                          'until paused is false')
 
 
+def _stamp_ns(message):
+    """Return a message's header stamp in nanoseconds."""
+    return message.header.stamp.sec * 10**9 + message.header.stamp.nanosec
+
+
 def same_grid(first, second):
     """Tell whether two LakeMaps have the same water cells, size, resolution and origin."""
     return (first.occupancy.shape == second.occupancy.shape
@@ -376,6 +381,7 @@ class Boat(LakeCoverageNode):
             f'{lake_map.resolution:g} m' + ('; visit counts start afresh'
                                             if self.simulation is not None else ''))
         # The boat model was checked as its parameters were set (_check_parameters).
+        afresh = self.simulation is not None
         self.simulation = self._new_simulation(lake_map)
         self._sailing_since_wall = None
         self._jumps = (0, 0.0)
@@ -385,8 +391,20 @@ class Boat(LakeCoverageNode):
         # its first path, and zeros tell it this boat has not sailed.
         self._last_tick = None
         self._publish_counts(self.simulation)
+        if held is None and afresh and topic == 'coverage_grid' and \
+                self.path_message is not None and \
+                _stamp_ns(self.path_message) < _stamp_ns(message):
+            # The planner publishes a grid and the path planned on it with one stamp (a rest
+            # resumed from the boat later): an older path is of an older plan, which it
+            # replaces at once.  Started, it would put the boat on its first pose and count
+            # what it sailed of that plan on this grid.
+            self.path_message = None
+            self.get_logger().info('the last path is older than the new /coverage_grid: '
+                                   'waiting for the path planned on it')
         if held is not None or self.path_message is not None:
-            self._on_path(held if held is not None else self.path_message)
+            # A path of the last grid, or one that came before the first.
+            self._on_path(held if held is not None else self.path_message,
+                          again=afresh and held is None)
 
     def _watch(self, lake_map):
         """Sense the truth (or the map itself) beside a new /map; what was seen starts afresh."""
@@ -506,15 +524,33 @@ class Boat(LakeCoverageNode):
             # Its shoreline is part of what the planner's grid keeps clear of.
             self.simulation.set_sweepable(self._sweepable(self.simulation.lake_map))
 
-    def _on_path(self, message):
+    def _on_path(self, message, again=False):
+        """
+        Start sailing a path message, or refuse it with the reason and keep the current path.
+
+        ``again``: the last grid's path, started afresh on a new grid (``_on_grid``).  There is
+        no current path to keep then: one that does not fit the new grid is dropped, and the
+        boat waits for the planner's path on it.
+        """
         if self.simulation is None:
             self.path_message = message
             self.get_logger().info('got a path before the map; it will start when /map arrives')
             return
+
+        def refuse(reason):
+            if again:
+                self.path_message = None
+                self.get_logger().warning(f'the last path does not fit the new grid: {reason}; '
+                                          'waiting for a path on it')
+            else:
+                self.get_logger().error(f'ignored path: {reason}; keeping the current path')
         frame = message.header.frame_id or self.frame_id
         if frame != self.frame_id:
-            self.get_logger().error(f'ignored path in frame {frame!r}: the map is in '
-                                    f'{self.frame_id!r}; keeping the current path')
+            if again:
+                refuse(f'it is in frame {frame!r}, and the map in {self.frame_id!r}')
+            else:
+                self.get_logger().error(f'ignored path in frame {frame!r}: the map is in '
+                                        f'{self.frame_id!r}; keeping the current path')
             return
         points = path_to_points(message)
         if self.simulation.is_current_path(points):
@@ -529,8 +565,7 @@ class Boat(LakeCoverageNode):
                                    'checked against the truth map')
             return
         if self._has_truth and first_land_along(points[:1], self.sensing.truth) == 0.0:
-            self.get_logger().error('ignored path: its first pose is on land the map does not '
-                                    'show; keeping the current path')
+            refuse('its first pose is on land the map does not show')
             return
         try:
             # The planner starts the rest of a path at the navigable cell nearest the boat:
@@ -548,7 +583,7 @@ class Boat(LakeCoverageNode):
                     points, join_within_m=join_within_m,
                     land_map=self.sensing.truth if self._has_truth else None)
         except ValueError as error:
-            self.get_logger().error(f'ignored path: {error}; keeping the current path')
+            refuse(str(error))
             return
         self.path_message = message
         self.reported = False
