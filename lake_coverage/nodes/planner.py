@@ -432,7 +432,14 @@ class Planner(LakeCoverageNode):
         try:
             check_same_grid(self.sailing.lake_map, observed, '/coverage/observed_map')
         except LakeCoverageError as error:
-            self.get_logger().error(f'ignored /coverage/observed_map: {error}')
+            if self._on_a_map_being_planned(observed):
+                # Topics are not ordered across each other: a boat sees a new /map as soon as
+                # it comes, before this node has planned it.  What it sees then it sees again
+                # on the new path, and it stops before what it finds.
+                self.get_logger().info('ignored /coverage/observed_map: it is of the newest /map, '
+                                       'and the path out is of an earlier one')
+            else:
+                self.get_logger().error(f'ignored /coverage/observed_map: {error}')
             return
         with self._wake:
             if isinstance(self._pending, PlanRequest):
@@ -442,6 +449,17 @@ class Planner(LakeCoverageNode):
                 observed.occupancy, self.visit_counts,
                 self.boat_xy if boat_xy is None else boat_xy, received, always)
             self._wake.notify()
+
+    def _on_a_map_being_planned(self, observed):
+        """Tell whether ``observed`` is on the grid of a /map newer than the one sailed."""
+        lake_map = self.lake_map
+        if lake_map is None or self.sailing is None or lake_map is self.sailing.lake_map:
+            return False
+        try:
+            check_same_grid(lake_map, observed)
+        except LakeCoverageError:
+            return False
+        return True
 
     @staticmethod
     def _parameter(name, value):
