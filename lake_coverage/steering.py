@@ -609,6 +609,22 @@ class SteeringBoat(VisitCounts):
         """Tell whether the boat joined its path by legs round land (``_way_round``)."""
         return self._went_round
 
+    def change_boat(self, model, current):
+        """
+        Sail on from where the boat is with another resolved ``model`` and ``current``.
+
+        A boat whose parameters are set while it sails: it keeps its pose, path, visits and
+        time, and what it derives from them is made afresh (its lookahead, the speeds of the
+        path's curves).
+
+        :raises PlanningInputError: for a current that is not two finite numbers.
+        """
+        self.current = checked_current(current)
+        self.model = model
+        self.lookahead_m = max(0.25 * self.tool_width_m, 0.25 * model.turn_radius_m)
+        if len(self._points):
+            self._piece_speeds = self._curve_speeds()
+
     def turns_too_tight(self, poses):
         """
         Return (tightest, holdable) radii, metres, if ``poses`` turn tighter than this boat holds.

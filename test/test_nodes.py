@@ -268,6 +268,26 @@ def test_the_planner_publishes_the_sailed_path_and_logs_its_time_and_clearance(g
                        'rejected with the reason, old value kept')
 
 
+def test_a_kinematic_boat_set_faster_and_in_a_current_as_it_sails_sails_on_so(graph):
+    # 0.05 m/s at 20 times real time: the paper lake's 36.5 m would take some 40 s of wall clock.
+    boat = graph.start('boat', '-p', 'speed_mps:=0.05', '-p', 'time_scale:=20.0')
+    graph.start('map_server', '-p', f'yaml_filename:={PAPER_LAKE_YAML}')
+    graph.start('planner')
+    boat.wait_for_log(r'sailing a new path of \d+ poses', timeout=60)
+    results = graph.set_parameters('boat', [Parameter('speed_mps', value=0.5),
+                                            Parameter('current_y_mps', value=0.02)])
+    assert all(result.successful for result in results)
+    boat.wait_for_log(r'the kinematic boat sails on as set: 0\.5 m/s, turning radius 0\.5 m, '
+                      r'yaw rate 30 deg/s, it can pivot, current \(0, 0\.02\) m/s')
+    # Ten times as fast, it is done in a few seconds.
+    boat.wait_for_log(r'path done: coverage 100\.0%', timeout=25)
+    # Set wider than the path's turns, it says it would run wide of them.
+    assert graph.set_parameters('boat', [Parameter('turn_radius_m', value=2.0)])[0].successful
+    boat.wait_for_log(r'\[WARN\].*this path turns as tight as 0\.51 m, and this boat holds '
+                      r'turns of 2\.\d\d m or wider')
+    assert boat.alive() and '[ERROR]' not in boat.log()
+
+
 def test_a_paused_boat_holds_where_it_is_and_sails_on_when_resumed(graph):
     boat = graph.start('boat', '-p', 'time_scale:=10.0', '-p', 'paused:=true')
     boat.wait_for_log(r'paused: the boat will hold where it is, and no boat time will pass, '

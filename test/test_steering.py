@@ -550,6 +550,28 @@ def test_a_cross_current_is_crabbed_against_and_the_line_held():
     assert np.median(yaws) == pytest.approx(-math.asin(0.3 / 1.5), abs=1e-3)
 
 
+def test_a_boat_given_another_speed_and_current_as_it_sails_sails_on_with_them():
+    boat = boat_on(open_lake(80, 9), model=BoatModel(1.5, 0.5, 30.0))
+    boat.start_path([[2.5, 4.5, 0.0], [77.5, 4.5, 0.0]])
+    boat.advance(10.0)
+    x, time_s = boat.x, boat.time_s
+    assert boat.speed == pytest.approx(1.5) and boat.lookahead_m == 0.25
+    boat.change_boat(BoatModel(3.0, 2.0, 30.0), (0.0, 0.3))
+    assert boat.lookahead_m == 0.5 and boat.current == (0.0, 0.3)
+    boat.advance(10.0)
+    # On along the same straight, from where it was, at the new speed over the ground: the
+    # water speed that makes 3 m/s along x against 0.3 m/s across it.  (Less than a step of
+    # the time handed out is owed to the next call.)
+    assert boat.time_s - time_s == pytest.approx(10.0, abs=0.1 / 1.5)
+    assert (boat.x - x) / (boat.time_s - time_s) == pytest.approx(3.0, abs=0.05)
+    assert boat.stopped is None and boat.max_cross_track_m < 0.1
+    # It heads into the current by asin(0.3 / 3).
+    assert boat.yaw == pytest.approx(-math.asin(0.3 / 3.0), abs=1e-3)
+    with pytest.raises(PlanningInputError, match='two finite numbers'):
+        boat.change_boat(BoatModel(1.0, 1.0, 30.0), (math.nan, 0.0))
+    assert boat.model == BoatModel(3.0, 2.0, 30.0) and boat.current == (0.0, 0.3)
+
+
 def test_a_pivot_in_a_current_ends_on_the_heading_that_holds_the_next_line():
     # East, a pivot, then north across a current from the west: it turns on the spot to the
     # heading that sails north over the ground at cruise speed, asin(0.3 / 1.5) west of north.

@@ -90,6 +90,12 @@ PAUSED_BEFORE_SAILING = ('paused: the boat will hold where it is, and no boat ti
                          'until paused is false')
 
 
+#: The kinematic boat's parameters it takes up at once, sailing on from where it is (the
+#: hull and margin wait for the next grid: the cells progress counts are laid with them).
+SAILING_PARAMETERS = frozenset(('speed_mps', 'turn_radius_m', 'yaw_rate_dps', 'can_pivot',
+                                'current_x_mps', 'current_y_mps'))
+
+
 def _stamp_ns(message):
     """Return a message's header stamp in nanoseconds."""
     return message.header.stamp.sec * 10**9 + message.header.stamp.nanosec
@@ -135,7 +141,7 @@ class Boat(LakeCoverageNode):
             "Dubins curve, and says so where the path's pivots make it turn on the spot"))
         self.declare_parameter('hull_width_m', 0.0, describe(
             "kinematic boat: hull width, metres, kept off land; 0: /map's resolution, as the "
-            "planner's",
+            "planner's; taken up on the next grid",
             floating_point_range=[FloatingPointRange(from_value=0.0, to_value=1.0e6)]))
         self.declare_parameter('safety_margin_m', 0.0, describe(
             "with truth_map_yaml: the planner's safety_margin_m, metres; with hull_width_m it "
@@ -323,15 +329,36 @@ class Boat(LakeCoverageNode):
         if not self.steer:
             return BoatSimulation(lake_map, self._sweepable(lake_map))
         land = self.sensing.truth if self.sensing is not None else self.grids['map'][0]
+        hull = self._hull_width_m()
+        return SteeringBoat(lake_map, land, self._kinematic_model(lake_map), lake_map.resolution,
+                            hull, self._current(), keep_track=False,
+                            sweepable=self._sweepable(lake_map))
+
+    def _kinematic_model(self, lake_map):
+        """Return the kinematic boat's resolved BoatModel on a grid, from the parameters."""
         speed, radius, yaw_rate, can_pivot = (self.get_parameter(name).value for name in (
             'speed_mps', 'turn_radius_m', 'yaw_rate_dps', 'can_pivot'))
-        model = boat_model(speed, radius, yaw_rate, can_pivot=can_pivot).resolved(
+        return boat_model(speed, radius, yaw_rate, can_pivot=can_pivot).resolved(
             lake_map.resolution)
-        hull = self._hull_width_m()
-        return SteeringBoat(lake_map, land, model, lake_map.resolution, hull,
-                            (self.get_parameter('current_x_mps').value,
-                             self.get_parameter('current_y_mps').value), keep_track=False,
-                            sweepable=self._sweepable(lake_map))
+
+    def _current(self):
+        """Return the current (cx, cy) m/s of the parameters."""
+        return (self.get_parameter('current_x_mps').value,
+                self.get_parameter('current_y_mps').value)
+
+    def _sail_on_as_set(self):
+        """Give the sailing kinematic boat the model and current just set, and say so."""
+        simulation = self.simulation
+        model = self._kinematic_model(simulation.lake_map)
+        simulation.change_boat(model, self._current())
+        pivot = 'it can pivot' if model.can_pivot else 'it cannot pivot'
+        cx, cy = simulation.current
+        self.get_logger().info(
+            f'the kinematic boat sails on as set: {model.speed_mps:g} m/s, turning radius '
+            f'{model.turn_radius_m:g} m, yaw rate {model.yaw_rate_dps:g} deg/s, {pivot}, '
+            f'current ({cx:g}, {cy:g}) m/s')
+        if self.path_message is not None:
+            self._warn_of_tight_turns(path_to_poses(self.path_message))
 
     def _parameters_set(self, parameters):
         for parameter in parameters:
@@ -348,6 +375,9 @@ class Boat(LakeCoverageNode):
         if any(parameter.name in ('time_scale', 'paused') for parameter in parameters):
             # The rate it keeps is measured afresh: a pause's wall time sails no boat time.
             self._behind_since = None
+        if isinstance(self.simulation, SteeringBoat) and \
+                any(parameter.name in SAILING_PARAMETERS for parameter in parameters):
+            self._sail_on_as_set()
         if any(parameter.name == 'rate_hz' for parameter in parameters):
             self.timer.cancel()
             self.timer = self.create_timer(1.0 / self.get_parameter('rate_hz').value,
