@@ -27,7 +27,7 @@ from nav_msgs.msg import OccupancyGrid, Odometry, Path
 import numpy as np
 import pytest
 from rclpy.parameter import Parameter
-from ros_harness import ROS2
+from ros_harness import claim_domain_id, ROS2
 from std_msgs.msg import Float32
 import yaml
 
@@ -286,6 +286,28 @@ def test_a_kinematic_boat_set_faster_and_in_a_current_as_it_sails_sails_on_so(gr
     boat.wait_for_log(r'\[WARN\].*this path turns as tight as 0\.51 m, and this boat holds '
                       r'turns of 2\.\d\d m or wider')
     assert boat.alive() and '[ERROR]' not in boat.log()
+
+
+def test_the_boats_rates_set_at_run_time_are_its_timers_periods():
+    # In this process, on a domain of its own: the timers' periods are read off the node.
+    import rclpy
+    from lake_coverage.nodes.boat import Boat
+    domain_id, lock = claim_domain_id()
+    rclpy.init(args=[], domain_id=domain_id)
+    try:
+        boat = Boat()
+        assert (boat.timer.timer_period_ns, boat.observed_timer.timer_period_ns) == \
+            (100_000_000, 500_000_000)
+        results = boat.set_parameters([Parameter('rate_hz', value=20.0),
+                                       Parameter('observed_map_rate_hz', value=10.0)])
+        assert all(result.successful for result in results)
+        # Until it was taken up, observed_map_rate_hz was answered as set and kept at 2 Hz.
+        assert (boat.timer.timer_period_ns, boat.observed_timer.timer_period_ns) == \
+            (50_000_000, 100_000_000)
+        boat.destroy_node()
+    finally:
+        rclpy.try_shutdown()
+        lock.close()
 
 
 def test_a_paused_boat_holds_where_it_is_and_sails_on_when_resumed(graph):

@@ -379,9 +379,13 @@ class Boat(LakeCoverageNode):
                 any(parameter.name in SAILING_PARAMETERS for parameter in parameters):
             self._sail_on_as_set()
         if any(parameter.name == 'rate_hz' for parameter in parameters):
-            self.timer.cancel()
+            self.destroy_timer(self.timer)
             self.timer = self.create_timer(1.0 / self.get_parameter('rate_hz').value,
                                            self._tick)
+        if any(parameter.name == 'observed_map_rate_hz' for parameter in parameters):
+            self.destroy_timer(self.observed_timer)
+            self.observed_timer = self.create_timer(
+                1.0 / self.get_parameter('observed_map_rate_hz').value, self._publish_observed)
 
     def _on_grid(self, topic, message):
         try:
