@@ -20,7 +20,7 @@ map's water grid itself, so the paper's lake is planned as in the paper.
 from dataclasses import asdict, dataclass
 import math
 
-from lake_coverage.errors import PlanningInputError
+from lake_coverage.errors import NoSweepableWater, PlanningInputError
 from lake_coverage.maps import FREE, LakeMap, OCCUPIED
 from lake_coverage.shore import shore_safe
 import numpy as np
@@ -240,13 +240,13 @@ def _is_one_map_cell(ratio):
 
 def require_sweepable(grid, water):
     """
-    Raise PlanningInputError when the map has water but the boat can sweep none of it.
+    Raise NoSweepableWater when the map has water but the boat can sweep none of it.
 
     :param grid: the CoverageGrid of the map.
     :param water: bool [y, x], the map's water.
     """
     if water.any() and not grid.navigable.any():
-        raise PlanningInputError(
+        raise NoSweepableWater(
             f'no water is sweepable: no {grid.boat.tool_width_m:g} m tool cell fits on water '
             f'that keeps {grid.boat.clearance_m:g} m (half the hull width plus the safety '
             f'margin) from land and the map edge')

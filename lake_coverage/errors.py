@@ -13,5 +13,9 @@ class PlanningInputError(LakeCoverageError):
     """The map or the start given to a planner cannot be planned on."""
 
 
+class NoSweepableWater(PlanningInputError):
+    """The map has water, but the boat can sweep none of it (no whole tool cell fits)."""
+
+
 class PlanningCancelled(Exception):
     """A plan was abandoned because its caller asked it to stop (newer input arrived)."""

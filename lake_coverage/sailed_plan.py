@@ -41,7 +41,7 @@ import time
 
 from lake_coverage.boat_model import BoatModel, estimated_time_s, lane_worth_cells
 from lake_coverage.coverage_grid import BoatGeometry
-from lake_coverage.errors import PlanningInputError
+from lake_coverage.errors import NoSweepableWater, PlanningInputError
 from lake_coverage.lanes import align_lanes, aligned_map, AREA_KEPT, axis_sweepable_m2, \
     is_quarter_turn, route_lanes
 from lake_coverage.planners import get_planner
@@ -312,9 +312,11 @@ def plan_and_sail(lake_map, lane_angle_deg, planner_name, start_for, connectivit
         except PlanningInputError as error:
             if not axis_m2:
                 raise
-            raise PlanningInputError(
-                f'{error}, on the grid turned to the lane angle of {angle:g} deg; lanes along x '
-                f'(a lane angle of 0) have {axis_m2:,.1f} m2 of sweepable water') from error
+            # What lanes along x have is said where the turned grid has no sweepable water.
+            along_x = f'; lanes along x (a lane angle of 0) have {axis_m2:,.1f} m2 of sweepable ' \
+                'water' if isinstance(error, NoSweepableWater) else ''
+            raise type(error)(f'{error}, on the grid turned to the lane angle of {angle:g} '
+                              f'deg{along_x}') from error
         return alone(route, began)
     tool_width_m = (boat or BoatGeometry()).resolved(lake_map.resolution).tool_width_m
     worth = lane_worth_cells(model.resolved(tool_width_m), tool_width_m)

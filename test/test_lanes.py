@@ -347,6 +347,14 @@ def test_a_fixed_turned_angle_that_loses_water_says_how_much_and_auto_never_does
     assert str(refused.value).endswith(
         'on the grid turned to the lane angle of 45 deg; lanes along x (a lane angle of 0) have '
         '33.0 m2 of sweepable water')
+    # Another refusal on a turned grid says which grid, but not what lanes along x would have:
+    # that is no answer to it.
+    with pytest.raises(PlanningInputError) as refused:
+        plan_and_sail(long_lake(), 40.0, 'cell_boustrophedon', lambda grid_map: (0, 0),
+                      boat=boat)
+    assert str(refused.value) == (
+        'start (0, 0) is not water (it is land or unknown), on the grid turned to the lane '
+        'angle of 40 deg')
 
 
 def test_plan_warns_of_a_fixed_angle_that_loses_water_and_writes_both_areas(tmp_path):

@@ -288,6 +288,17 @@ def test_a_kinematic_boat_set_faster_and_in_a_current_as_it_sails_sails_on_so(gr
     assert boat.alive() and '[ERROR]' not in boat.log()
 
 
+def test_a_start_is_both_coordinates_or_neither():
+    from lake_coverage.errors import PlanningInputError
+    from lake_coverage.nodes.planner import check_start_pair
+    assert check_start_pair(math.nan, math.nan) is False
+    assert check_start_pair(3.0, -1.0) is True
+    for pair in ((3.0, math.nan), (math.nan, 0.0)):
+        with pytest.raises(PlanningInputError) as refused:
+            check_start_pair(*pair)
+        assert str(refused.value) == 'set both start_x and start_y, or neither (NaN)'
+
+
 def test_the_boats_rates_set_at_run_time_are_its_timers_periods():
     # In this process, on a domain of its own: the timers' periods are read off the node.
     import rclpy

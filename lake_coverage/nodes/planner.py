@@ -89,10 +89,8 @@ def start_cell(lake_map, start_x, start_y):
 
     :raises PlanningInputError: when the start is outside the map or on land.
     """
-    if math.isnan(start_x) and math.isnan(start_y):
+    if not check_start_pair(start_x, start_y):
         return None
-    if math.isnan(start_x) or math.isnan(start_y):
-        raise PlanningInputError('set both start_x and start_y, or neither (NaN)')
     (x, y), = points_to_cells([[start_x, start_y]], lake_map).tolist()
     where = f'start ({start_x:.2f}, {start_y:.2f}) m, cell ({x}, {y}),'
     if not (0 <= x < lake_map.width and 0 <= y < lake_map.height):
@@ -101,6 +99,17 @@ def start_cell(lake_map, start_x, start_y):
     if not lake_map.water[y, x]:
         raise PlanningInputError(f'{where} is not water (it is land or unknown)')
     return x, y
+
+
+def check_start_pair(start_x, start_y):
+    """
+    Tell whether a start is given (both numbers), or not (both NaN).
+
+    :raises PlanningInputError: when only one of them is given.
+    """
+    if math.isnan(start_x) != math.isnan(start_y):
+        raise PlanningInputError('set both start_x and start_y, or neither (NaN)')
+    return not math.isnan(start_x)
 
 
 def boat_geometry(tool_width_m, hull_width_m, safety_margin_m):
@@ -516,6 +525,8 @@ class Planner(LakeCoverageNode):
         self.get_logger().info(f'planning {request.planner} on a {lake_map.width} x '
                                f'{lake_map.height} map')
         try:
+            # A start half given is no map's fault: said before any map is planned.
+            check_start_pair(request.start_x, request.start_y)
             angle = None if math.isnan(request.lane_angle_deg) else request.lane_angle_deg
             plan = plan_and_sail(
                 request.lake_map, angle, request.planner,
