@@ -180,9 +180,15 @@ def test_a_new_lake_at_run_time_is_planned_and_sailed_afresh_with_no_error(graph
     # The old plan's path is not sailed on the new grid: only the one planned on it is.
     boat.wait_for_log(r'the last path is older than the new /coverage_grid: waiting for the '
                       r'path planned on it')
+    # It starts the new grid on that path's first pose, and says how far from where it was.
+    boat.wait_for_log(r'\[WARN\].*put the boat on the first pose of the new path, 0\.50 m from '
+                      r'where it was: the first path on a new grid starts afresh on its first '
+                      r'pose, as its visit counts do')
     boat.wait_for_log(r'path done: coverage 100\.0% of 32 reachable', timeout=60)
     graph.spin_until(lambda: False, 2.0)
     assert boat.log().count('sailing a new path') == 2, boat.log()
+    assert re.search(r'put on the first pose of 1 new path, 0\.5 m in all, not sailed',
+                     boat.log()), boat.log()
     for node in (map_server, planner, boat):
         assert '[ERROR]' not in node.log(), node.log()
         assert node.alive()

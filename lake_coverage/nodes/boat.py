@@ -60,7 +60,7 @@ from lake_coverage.sailing import LandClearance
 from lake_coverage.sensing import check_same_grid, LakeSensing, longest_sensor_range_m, \
     SensorRangeError
 from lake_coverage.simulation import BoatSimulation, counted_land_along, first_land_along
-from lake_coverage.steering import legs_nearer_land, SteeringBoat
+from lake_coverage.steering import ARRIVED_M, legs_nearer_land, SteeringBoat
 from nav_msgs.msg import GridCells, OccupancyGrid, Odometry, Path
 import numpy as np
 from rcl_interfaces.msg import FloatingPointRange, SetParametersResult
@@ -278,6 +278,7 @@ class Boat(LakeCoverageNode):
         # far in all, it was put on a new path's first pose: its summary's totals, not a path's.
         self._sailing_since_wall = None
         self._jumps = (0, 0.0)
+        self._last_grid_pose = None
         self._counts_dirty = False
         # Whether the cells visited changed since they were last published, and when that was.
         self._cells_dirty = False
@@ -416,6 +417,10 @@ class Boat(LakeCoverageNode):
                                             if self.simulation is not None else ''))
         # The boat model was checked as its parameters were set (_check_parameters).
         afresh = self.simulation is not None
+        # Where the boat was on the last grid, if it sailed there: a boat on a new grid starts
+        # on its first path's first pose, and says how far that was from here.
+        self._last_grid_pose = self.simulation.pose() \
+            if afresh and self._sailing_since_wall is not None else None
         self.simulation = self._new_simulation(lake_map)
         self._sailing_since_wall = None
         self._jumps = (0, 0.0)
@@ -641,6 +646,16 @@ class Boat(LakeCoverageNode):
             self.get_logger().warning(
                 f'put the boat on the first pose of the new path, {self.simulation.jump_m:.2f} '
                 f'm from where it was: {self.simulation.jump_reason}')
+        was, self._last_grid_pose = self._last_grid_pose, None
+        if was is not None:
+            here = self.simulation.pose()
+            jump_m = math.hypot(here[0] - was[0], here[1] - was[1])
+            if jump_m > ARRIVED_M:
+                self._jumps = (self._jumps[0] + 1, self._jumps[1] + jump_m)
+                self.get_logger().warning(
+                    f'put the boat on the first pose of the new path, {jump_m:.2f} m from where '
+                    'it was: the first path on a new grid starts afresh on its first pose, as '
+                    'its visit counts do')
 
     def _warn_of_legs_near_land(self, poses):
         """Say so when the path itself comes nearer /map's land than the hull keeps off it."""
