@@ -176,19 +176,25 @@ def test_a_new_lake_at_run_time_is_planned_and_sailed_afresh_with_no_error(graph
                                                             value=str(edited_yaml))])
     assert results[0].successful
     map_server.wait_for_log(r'serving .*edited.yaml: 8 x 5 cells at 1 m, 32 water cells')
-    boat.wait_for_log(r'visit counts start afresh', timeout=60)
-    # The old plan's path is not sailed on the new grid: only the one planned on it is.
-    boat.wait_for_log(r'the last path is older than the new /coverage_grid: waiting for the '
-                      r'path planned on it')
-    # It starts the new grid on that path's first pose, and says how far from where it was.
-    boat.wait_for_log(r'\[WARN\].*put the boat on the first pose of the new path, 0\.50 m from '
-                      r'where it was: the first path on a new grid starts afresh on its first '
-                      r'pose, as its visit counts do')
     boat.wait_for_log(r'path done: coverage 100\.0% of 32 reachable', timeout=60)
     graph.spin_until(lambda: False, 2.0)
-    assert boat.log().count('sailing a new path') == 2, boat.log()
-    assert re.search(r'put on the first pose of 1 new path, 0\.5 m in all, not sailed',
-                     boat.log()), boat.log()
+    log = boat.log()
+    # The old plan's path is not sailed on the new grid: only the one planned on it is.
+    old, new = (len(sailed_points(lake_map)) for lake_map in (load_map(PAPER_LAKE_YAML), edited))
+    assert old != new
+    before, after = log.split('visit counts start afresh')
+    assert re.findall(r'sailing a new path of (\d+) poses', before) == [str(old)], log
+    assert set(re.findall(r'sailing a new path of (\d+) poses', after)) == {str(new)}, log
+    if 'the last path is older than the new /coverage_grid: waiting for the path planned on ' \
+            'it' in after:
+        # The grid came before its path, as the planner sends them (topics are not ordered
+        # across each other, so the path may come first): the boat starts on the new path's
+        # first pose, and says how far that was from where it was.
+        assert after.count('sailing a new path') == 1, log
+        assert re.search(r'\[WARN\].*put the boat on the first pose of the new path, 0\.50 m '
+                         r'from where it was: the first path on a new grid starts afresh on '
+                         r'its first pose, as its visit counts do', after), log
+        assert 'put on the first pose of 1 new path, 0.5 m in all, not sailed' in after, log
     for node in (map_server, planner, boat):
         assert '[ERROR]' not in node.log(), node.log()
         assert node.alive()
