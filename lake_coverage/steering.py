@@ -110,7 +110,6 @@ class SteeringBoat(VisitCounts):
         self.tool_width_m = float(tool_width_m)
         self.half_hull_m = float(hull_width_m) / 2.0
         self.current = (float(current[0]), float(current[1]))
-        self.lookahead_m = max(0.25 * self.tool_width_m, 0.25 * model.turn_radius_m)
         super().__init__(grid.occupancy.shape, sweepable)
         #: The grid's water whose centre is the land map's water too, as nested lists, read a
         #: few cells a step.  On a grid laid on the land map itself that is all of its water.
@@ -614,16 +613,20 @@ class SteeringBoat(VisitCounts):
         Sail on from where the boat is with another resolved ``model`` and ``current``.
 
         A boat whose parameters are set while it sails: it keeps its pose, path, visits and
-        time, and what it derives from them is made afresh (its lookahead, the speeds of the
-        path's curves).
+        time, and the speeds of the path's curves are made afresh (its lookahead follows the
+        model).
 
         :raises PlanningInputError: for a current that is not two finite numbers.
         """
         self.current = checked_current(current)
         self.model = model
-        self.lookahead_m = max(0.25 * self.tool_width_m, 0.25 * model.turn_radius_m)
         if len(self._points):
             self._piece_speeds = self._curve_speeds()
+
+    @property
+    def lookahead_m(self):
+        """Return how far ahead of its projection on the path the boat steers for, metres."""
+        return max(0.25 * self.tool_width_m, 0.25 * self.model.turn_radius_m)
 
     def turns_too_tight(self, poses):
         """

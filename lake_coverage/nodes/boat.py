@@ -96,11 +96,6 @@ SAILING_PARAMETERS = frozenset(('speed_mps', 'turn_radius_m', 'yaw_rate_dps', 'c
                                 'current_x_mps', 'current_y_mps'))
 
 
-def _stamp_ns(message):
-    """Return a message's header stamp in nanoseconds."""
-    return message.header.stamp.sec * 10**9 + message.header.stamp.nanosec
-
-
 def same_grid(first, second):
     """Tell whether two LakeMaps have the same water cells, size, resolution and origin."""
     return (first.occupancy.shape == second.occupancy.shape
@@ -432,7 +427,8 @@ class Boat(LakeCoverageNode):
         self._publish_counts(self.simulation)
         if held is None and afresh and topic == 'coverage_grid' and \
                 self.path_message is not None and \
-                _stamp_ns(self.path_message) < _stamp_ns(message):
+                Time.from_msg(self.path_message.header.stamp).nanoseconds < \
+                Time.from_msg(message.header.stamp).nanoseconds:
             # The planner publishes a grid and the path planned on it with one stamp (a rest
             # resumed from the boat later): an older path is of an older plan, which it
             # replaces at once.  Started, it would put the boat on its first pose and count
@@ -641,21 +637,19 @@ class Boat(LakeCoverageNode):
             if self.get_parameter('paused').value else ''
         self.get_logger().info(
             f'sailing a new path of {len(message.poses)} poses{joined}{held}')
-        if self.simulation.jump_m > 0:
-            self._jumps = (self._jumps[0] + 1, self._jumps[1] + self.simulation.jump_m)
-            self.get_logger().warning(
-                f'put the boat on the first pose of the new path, {self.simulation.jump_m:.2f} '
-                f'm from where it was: {self.simulation.jump_reason}')
+        jump_m, reason = self.simulation.jump_m, self.simulation.jump_reason
         was, self._last_grid_pose = self._last_grid_pose, None
         if was is not None:
+            # A new grid's simulation has not sailed: it starts on the first pose.
             here = self.simulation.pose()
             jump_m = math.hypot(here[0] - was[0], here[1] - was[1])
-            if jump_m > ARRIVED_M:
-                self._jumps = (self._jumps[0] + 1, self._jumps[1] + jump_m)
-                self.get_logger().warning(
-                    f'put the boat on the first pose of the new path, {jump_m:.2f} m from where '
-                    'it was: the first path on a new grid starts afresh on its first pose, as '
-                    'its visit counts do')
+            reason = 'the first path on a new grid starts afresh on its first pose, as its ' \
+                'visit counts do'
+        if jump_m > (ARRIVED_M if was is not None else 0.0):
+            self._jumps = (self._jumps[0] + 1, self._jumps[1] + jump_m)
+            self.get_logger().warning(
+                f'put the boat on the first pose of the new path, {jump_m:.2f} m from where it '
+                f'was: {reason}')
 
     def _warn_of_legs_near_land(self, poses):
         """Say so when the path itself comes nearer /map's land than the hull keeps off it."""
